@@ -1,0 +1,56 @@
+# multigrain: verification suite and benchmark harness for SPH dust-gas algorithms.
+cmake_minimum_required(VERSION 3.25)
+project(multigrain VERSION 0.1.0 LANGUAGES C CXX)  # C is needed by find_package(HDF5)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MULTIGRAIN_WERROR "Treat warnings in multigrain's own code as errors" ON)
+option(MULTIGRAIN_NATIVE "Tune for the build machine (-march=native)" ON)
+option(MULTIGRAIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(GSL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# Compile flags for multigrain's own targets only (never for third-party code).
+add_library(multigrain_flags INTERFACE)
+target_compile_options(multigrain_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${MULTIGRAIN_WERROR}>:-Werror>
+  # GCC 12 reports false maybe-uninitialized positives inside its own AVX-512 intrinsics when
+  # inlining Eigen kernels (the warning points into avx512fintrin.h, not at our code), and false
+  # -Wrestrict positives in std::string concatenation at -O3 (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict>)
+if(MULTIGRAIN_NATIVE)
+  target_compile_options(multigrain_flags INTERFACE -march=native)
+endif()
+if(MULTIGRAIN_SANITIZE)
+  target_compile_options(multigrain_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(multigrain_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(common)
+add_subdirectory(analytic)
+add_subdirectory(solver)
+add_subdirectory(cli)
+add_subdirectory(verification)
+add_subdirectory(benchmarks)

@@ -1,0 +1,12 @@
+add_library(multigrain_analytic
+  src/registry.cpp
+  src/dustywave.cpp
+  src/dustybox.cpp
+  src/soundwave.cpp
+  src/diffusion.cpp
+)
+add_library(multigrain::analytic ALIAS multigrain_analytic)
+target_include_directories(multigrain_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(multigrain_analytic
+  PUBLIC multigrain::common Eigen3::Eigen GSL::gsl
+  PRIVATE multigrain_flags fmt::fmt)

@@ -1,0 +1,202 @@
+// DUSTYWAVE exact solution (see dustywave.hpp; Laibe & Price 2011, MNRAS 418, 1491).
+#include "multigrain/analytic/dustywave.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_poly.h>
+
+#include <cmath>
+#include <numbers>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "multigrain/common/params.hpp"
+#include "problems.hpp"
+
+namespace multigrain::analytic {
+
+void DustyWaveSetup::validate() const {
+  auto require = [](bool ok, const std::string& msg) {
+    if (!ok) throw ParameterError(msg);
+  };
+  require(rho_g > 0 && std::isfinite(rho_g), "parameter --rhog must be in (0, inf)");
+  require(cs > 0 && std::isfinite(cs), "parameter --cs must be in (0, inf)");
+  require(L > 0 && std::isfinite(L), "parameter --L must be in (0, inf)");
+  require(mode >= 1, "parameter --mode must be an integer >= 1");
+  require(!adiabatic || gamma > 1, "parameter --gamma must be in (1, inf) for adiabatic gas");
+  require(!rho_d.empty(), "parameter --rhod needs at least one species");
+  require(rho_d.size() == K.size(), "parameters --rhod and --K must have one value per species");
+  for (double r : rho_d) require(r > 0 && std::isfinite(r), "parameter --rhod must be in (0, inf)");
+  for (double k : K) require(k >= 0 && std::isfinite(k), "parameter --K must be in [0, inf)");
+}
+
+namespace {
+
+Eigen::VectorXcd default_amplitudes(const DustyWaveSetup& s) {
+  // sin(kx) = Re[-i e^{ikx}]: every phase starts with rho = rho0 (1 + A sin kx) and
+  // v = vfac A cs sin kx; the adiabatic gas starts isentropic (dP = cs^2 drho).
+  const std::size_t n = s.rho_d.size();
+  const int gas = s.adiabatic ? 3 : 2;
+  Eigen::VectorXcd X(gas + 2 * int(n));
+  const std::complex<double> minus_i(0.0, -1.0);
+  X(0) = minus_i * s.amp * s.rho_g;
+  X(1) = minus_i * s.amp * s.vfac * s.cs;
+  if (s.adiabatic) X(2) = minus_i * s.amp * s.rho_g * s.cs * s.cs;
+  for (std::size_t j = 0; j < n; ++j) {
+    X(gas + 2 * int(j)) = minus_i * s.amp * s.rho_d[j];
+    X(gas + 2 * int(j) + 1) = minus_i * s.amp * s.vfac * s.cs;
+  }
+  return X;
+}
+
+}  // namespace
+
+DustyWave::DustyWave(DustyWaveSetup setup) : DustyWave(setup, default_amplitudes(setup)) {}
+
+DustyWave::DustyWave(DustyWaveSetup setup, Eigen::VectorXcd initial_amplitudes)
+    : setup_(std::move(setup)), X0_(std::move(initial_amplitudes)) {
+  setup_.validate();
+  gas_vars_ = setup_.adiabatic ? 3 : 2;
+  k_ = 2.0 * std::numbers::pi * setup_.mode / setup_.L;
+  const int n = gas_vars_ + 2 * int(species());
+  if (X0_.size() != n) throw ParameterError("DustyWave: initial amplitudes have the wrong size");
+  const Complex ik(0.0, k_);
+  const double rg = setup_.rho_g, cs2 = setup_.cs * setup_.cs;
+  A_ = Eigen::MatrixXcd::Zero(n, n);
+  // Linearised (1), (3) [and the pressure form of (5)]; drag heating is second order.
+  A_(0, 1) = -ik * rg;
+  if (setup_.adiabatic) {
+    A_(1, 2) = -ik / rg;        // -d(dP)/dx / rho_g
+    A_(2, 1) = -ik * rg * cs2;  // dP/dt = -gamma P0 div v = -rho_g cs^2 div v
+  } else {
+    A_(1, 0) = -ik * cs2 / rg;  // isothermal: dP = cs^2 drho_g
+  }
+  for (std::size_t j = 0; j < species(); ++j) {
+    const int r = rho_d_index(j), v = v_d_index(j);
+    const double K = setup_.K[j], rd = setup_.rho_d[j];
+    A_(r, v) = -ik * rd;  // (2)
+    A_(1, v) += K / rg;   // (3): gas pulled towards each dust species
+    A_(1, 1) -= K / rg;
+    A_(v, v) = -K / rd;   // (4)
+    A_(v, 1) = K / rd;
+  }
+}
+
+Eigen::VectorXcd DustyWave::amplitudes(double t) const {
+  const Eigen::MatrixXcd At = A_ * t;
+  const Eigen::MatrixXcd E = At.exp();
+  return E * X0_;
+}
+
+Eigen::VectorXcd DustyWave::frequencies() const {
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> solver(A_, false);
+  return Complex(0.0, 1.0) * solver.eigenvalues();
+}
+
+Table DustyWave::evaluate(double t, std::span<const double> x) const {
+  const Eigen::VectorXcd X = amplitudes(t);
+  const std::size_t m = x.size(), n = species();
+  Table table;
+  auto& xs = table.add("x", m);
+  std::copy(x.begin(), x.end(), xs.begin());
+  // Column order and the (background, state index) of each field.
+  struct Field {
+    double background;
+    Complex amplitude;
+  };
+  std::vector<Field> fields;
+  std::vector<std::vector<double>*> out;
+  auto field = [&](const std::string& name, double f0, Complex a) {
+    out.push_back(&table.add(name, m));
+    fields.push_back({f0, a});
+  };
+  field("rho_g", setup_.rho_g, X(0));
+  field("v_g", 0.0, X(1));
+  for (std::size_t j = 0; j < n; ++j) {
+    field(species_column("rho_d", j, n), setup_.rho_d[j], X(rho_d_index(j)));
+    field(species_column("v_d", j, n), 0.0, X(v_d_index(j)));
+  }
+  if (setup_.adiabatic) {
+    // u = P/((gamma-1) rho): du = dP/((gamma-1) rho0) - u0 drho/rho0, P0 = rho0 cs^2/gamma.
+    const double g = setup_.gamma, rg = setup_.rho_g;
+    const double u0 = setup_.cs * setup_.cs / (g * (g - 1.0));
+    field("u_g", u0, X(P_index()) / ((g - 1.0) * rg) - u0 * X(0) / rg);
+  }
+  // Table::add may reallocate earlier columns: take pointers only after all columns exist.
+  for (std::size_t c = 0; c < fields.size(); ++c) out[c] = &table.columns[c + 1];
+  for (std::size_t i = 0; i < m; ++i) {
+    const double c = std::cos(k_ * x[i]), s = std::sin(k_ * x[i]);
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      const Complex a = fields[f].amplitude;
+      (*out[f])[i] = fields[f].background + (a.real() * c - a.imag() * s);
+    }
+  }
+  return table;
+}
+
+std::array<std::complex<double>, 3> dustywave_dispersion_roots(double rho_g, double rho_d,
+                                                               double cs, double K, double k) {
+  using C = std::complex<double>;
+  const double rho = rho_g + rho_d;
+  const double ts = rho_d * rho_g / (K * rho);  // Laibe & Price 2011 eq. (7)
+  const double ct2 = cs * cs * rho_g / rho;     // modified sound speed squared, eq. (8)
+  const double ck2 = cs * cs * k * k;
+  // ts s^3 + s^2 + ts cs^2 k^2 s + ct^2 k^2 = 0, with omega = i s.
+  const double coeff[4] = {ct2 * k * k, ts * ck2, 1.0, ts};
+  double z[6];
+  gsl_poly_complex_workspace* w = gsl_poly_complex_workspace_alloc(4);
+  const int status = gsl_poly_complex_solve(coeff, 4, w, z);
+  gsl_poly_complex_workspace_free(w);
+  if (status != 0) throw std::runtime_error("dispersion relation: GSL polynomial solver failed");
+  std::array<C, 3> roots;
+  for (int r = 0; r < 3; ++r) {
+    C s(z[2 * r], z[2 * r + 1]);
+    // Newton polish in s: the companion matrix loses relative accuracy when ts k cs << 1.
+    for (int it = 0; it < 4; ++it) {
+      const C p = ((ts * s + 1.0) * s + ts * ck2) * s + ct2 * k * k;
+      const C dp = (3.0 * ts * s + 2.0) * s + ts * ck2;
+      if (std::abs(dp) == 0.0) break;
+      s -= p / dp;
+    }
+    roots[r] = C(0.0, 1.0) * s;
+  }
+  return roots;
+}
+
+ProblemInfo dustywave_problem() {
+  ProblemInfo p;
+  p.name = "dustywave";
+  p.summary = "linear sound wave in a gas with N dust species (two-fluid, exact exp(At))";
+  p.params = {
+      positive("rhog", "1", "density", "background gas density"),
+      list(positive("rhod", "1", "density", "background dust density per species")),
+      positive("cs", "1", "velocity", "gas sound speed (adiabatic: sqrt(gamma P/rho_g))"),
+      choice("eos", "isothermal", {"isothermal", "adiabatic"}, "gas equation of state"),
+      number("gamma", "1.6666666666666667", "", "adiabatic index", 1.0, 1e3, true, false),
+      positive("L", "1", "length", "box length (wavelength for --mode 1)"),
+      integer("mode", "1", "number of wavelengths in the box", 1, 1000000),
+      number("amp", "1e-4", "", "relative density amplitude A (rho = rho0 (1 + A sin kx))", 0.0,
+             1.0, false, true),
+      number("vfac", "1", "", "velocity amplitude in units of A cs (v = vfac A cs sin kx)",
+             -1e6, 1e6),
+  };
+  for (auto& s : drag_param_specs("1000")) p.params.push_back(std::move(s));
+  p.default_t = "0";
+  p.default_x = "0:1:11";
+  p.evaluate = [](const ParamValues& v, double t, const std::vector<double>& x) {
+    DustyWaveSetup s;
+    s.rho_g = v.number("rhog");
+    const std::size_t n = species_count(v, {"rhod", "K", "tau"});
+    s.rho_d = species_list(v, "rhod", n);
+    s.K = drag_coefficients(v, s.rho_g, s.rho_d);
+    s.cs = v.number("cs");
+    s.adiabatic = v.choice("eos") == "adiabatic";
+    s.gamma = v.number("gamma");
+    s.L = v.number("L");
+    s.mode = int(v.integer("mode"));
+    s.amp = v.number("amp");
+    s.vfac = v.number("vfac");
+    return DustyWave(s).evaluate(t, x);
+  };
+  return p;
+}
+
+}  // namespace multigrain::analytic

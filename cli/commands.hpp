@@ -1,0 +1,25 @@
+// The `multigrain` subcommands; each registers itself on the CLI11 app and runs when selected.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "multigrain/common/params.hpp"
+
+namespace multigrain::cli {
+
+/// Adds one `--name` text option per parameter spec to `app`, storing raw text in `storage`.
+/// After parsing, `given_text(app, storage)` returns only the options the user gave.
+void add_param_options(CLI::App& app, const std::vector<ParamSpec>& specs,
+                       std::map<std::string, std::string>& storage);
+std::map<std::string, std::string> given_text(const CLI::App& app,
+                                              const std::map<std::string, std::string>& storage);
+
+void add_analytic_command(CLI::App& app);
+void add_list_command(CLI::App& app);
+void add_report_command(CLI::App& app);
+
+}  // namespace multigrain::cli

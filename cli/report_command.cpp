@@ -1,0 +1,59 @@
+// `multigrain report`: the validation report. For now a short table of analytic reference
+// results, each computed by the analytic library on built-in defaults.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "commands.hpp"
+#include "multigrain/analytic/diffusion.hpp"
+#include "multigrain/analytic/dustybox.hpp"
+#include "multigrain/analytic/dustywave.hpp"
+
+namespace multigrain::cli {
+namespace {
+
+void print_analytic_summary() {
+  fmt::print("multigrain analytic reference results (built-in defaults)\n\n");
+  fmt::print("{:<46} {:>24} {:>24}\n", "quantity", "value", "check");
+
+  // DUSTYWAVE, K = 1000: eigenvalues of exp(At) against the roots of the dispersion relation.
+  analytic::DustyWave wave{analytic::DustyWaveSetup{}};
+  const auto roots = analytic::dustywave_dispersion_roots(1, 1, 1, 1000, wave.wavenumber());
+  for (const auto& r : roots)
+    fmt::print("{:<46} {:>24} {:>24}\n", "dustywave K=1000: root of dispersion (8)",
+               fmt::format("{:.6f}{:+.6e}i", r.real(), r.imag()), "");
+  const auto omega = wave.frequencies();
+  double worst = 0;
+  for (const auto& r : roots) {
+    double best = INFINITY;
+    for (Eigen::Index i = 0; i < omega.size(); ++i)
+      best = std::min(best, std::abs(omega(i) - r) / std::abs(r));
+    worst = std::max(worst, best);
+  }
+  fmt::print("{:<46} {:>24.3e} {:>24}\n", "dustywave: max rel. |eig(A) - root|", worst,
+             worst < 1e-9 ? "ok (< 1e-9)" : "FAIL");
+
+  // DUSTYBOX (Phantom's case): exact delta v = exp(-2 K t).
+  analytic::DustyBox box{analytic::DustyBoxSetup{}};
+  const auto v = box.velocities(1.0);
+  const double dv = v(1) - v(0);
+  fmt::print("{:<46} {:>24.17g} {:>24}\n", "dustybox K=0.35: v_d - v_g at t=1", dv,
+             std::abs(dv - std::exp(-0.7)) < 1e-12 ? "ok (= e^-0.7)" : "FAIL");
+
+  // Dust diffusion: front radius at t = 10 (3D).
+  analytic::DustDiffusion diff{analytic::DiffusionSetup{}};
+  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: support radius at t=10",
+             diff.front(10.0), "");
+  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: eps(r=0) at t=10", diff.eps(10.0, 0.0),
+             "");
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("report", "validation report (tables of results)");
+  cmd->callback([] { print_analytic_summary(); });
+}
+
+}  // namespace multigrain::cli

@@ -1,0 +1,1 @@
+# multigrain::solver — added by the SPH core.

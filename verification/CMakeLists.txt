@@ -1,0 +1,22 @@
+# Tests: `unit` (components against exact truths), `verification` (solutions and convergence
+# against exact solutions), `long` (long studies, not in CI's default set).
+function(multigrain_test name labels)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main multigrain_flags ${MULTIGRAIN_TEST_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120)
+endfunction()
+
+set(MULTIGRAIN_TEST_LIBS multigrain::analytic)
+file(GLOB ANALYTIC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analytic/test_*.cpp)
+foreach(src ${ANALYTIC_TESTS})
+  get_filename_component(stem ${src} NAME_WE)
+  multigrain_test(analytic_${stem} verification ${src})
+endforeach()
+target_link_libraries(analytic_test_params PRIVATE multigrain::common)
+
+add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:multigrain>)
+set_tests_properties(cli_contract PROPERTIES LABELS "unit;cli")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
+  add_subdirectory(solver)
+endif()

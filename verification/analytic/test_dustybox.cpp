@@ -1,0 +1,56 @@
+// DUSTYBOX exact relaxation: Phantom's one-species case, momentum conservation, energy
+// bookkeeping, and the N-species solution against direct numerical integration (RK4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "multigrain/analytic/dustybox.hpp"
+
+using namespace multigrain::analytic;
+
+TEST(DustyBox, PhantomCaseDeltaVDecaysAsExpMinus2Kt) {
+  DustyBox box{DustyBoxSetup{}};  // rho_g = rho_d = 1, K = 0.35, v_d = 1, v_g = 0
+  for (double t : {0.0, 0.1, 0.5, 1.0, 3.0}) {
+    const auto v = box.velocities(t);
+    EXPECT_NEAR(v(1) - v(0), std::exp(-0.7 * t), 1e-13);
+    EXPECT_NEAR(v(0) + v(1), 1.0, 1e-13);  // total momentum
+  }
+}
+
+TEST(DustyBox, NSpeciesConservesMomentumAndMatchesRK4) {
+  DustyBoxSetup s;
+  s.rho_g = 1.0;
+  s.rho_d = {0.1, 0.5, 1.2, 2.0};
+  s.K = {0.5, 3.0, 10.0, 0.0};
+  s.v_g = 0.3;
+  s.v_d = {1.0, -2.0, 0.5, 4.0};
+  DustyBox box(s);
+  auto momentum = [&](const Eigen::VectorXd& v) {
+    double p = s.rho_g * v(0);
+    for (int j = 0; j < 4; ++j) p += s.rho_d[j] * v(j + 1);
+    return p;
+  };
+  const Eigen::VectorXd v0 = box.velocities(0);
+  // Independent truth: classical RK4 on the ODEs with a small step.
+  Eigen::VectorXd y = v0;
+  auto rhs = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(5);
+    for (int j = 0; j < 4; ++j) {
+      const double f = s.K[j] * (v(j + 1) - v(0));
+      d(0) += f / s.rho_g;
+      d(j + 1) = -f / s.rho_d[j];
+    }
+    return d;
+  };
+  const double T = 2.0, h = 1e-4;
+  for (int n = 0; n < int(T / h + 0.5); ++n) {
+    const Eigen::VectorXd k1 = rhs(y), k2 = rhs(y + 0.5 * h * k1), k3 = rhs(y + 0.5 * h * k2),
+                          k4 = rhs(y + h * k3);
+    y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const Eigen::VectorXd v = box.velocities(T);
+  EXPECT_LT((v - y).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_NEAR(momentum(v), momentum(v0), 1e-13);
+  EXPECT_GT(box.heat(T), 0.0);
+  EXPECT_NEAR(v(4), 4.0, 1e-13);  // K = 0: uncoupled species keeps its velocity
+}

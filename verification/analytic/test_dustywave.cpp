@@ -1,0 +1,179 @@
+// DUSTYWAVE exact solution against independent truths: the roots of the dispersion relation (8),
+// the decoupled and perfectly coupled limits, the one-species reduction of N equal sub-species,
+// the initial condition, and the linearised PDEs themselves (differentiated numerically).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "multigrain/analytic/dustywave.hpp"
+
+using namespace multigrain::analytic;
+
+namespace {
+
+double max_rel_root_mismatch(const DustyWave& wave, double K) {
+  const auto roots = dustywave_dispersion_roots(1, 1, 1, K, wave.wavenumber());
+  const Eigen::VectorXcd omega = wave.frequencies();
+  double worst = 0.0;
+  for (const auto& r : roots) {
+    double best = INFINITY;
+    for (Eigen::Index i = 0; i < omega.size(); ++i)
+      best = std::min(best, std::abs(omega(i) - r) / std::abs(r));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(DustyWave, DispersionRootsOfPaperExample) {
+  // physics.md §1: rho_g = rho_d = cs = 1, k = 2 pi, K = 1000.
+  const auto roots = dustywave_dispersion_roots(1, 1, 1, 1000, 2 * std::numbers::pi);
+  int waves = 0, damped = 0;
+  for (const auto& r : roots) {
+    if (std::abs(r.real()) > 1) {
+      EXPECT_NEAR(std::abs(r.real()), 4.44289, 1e-5);
+      EXPECT_NEAR(r.imag(), -4.9348e-3, 1e-7);
+      ++waves;
+    } else {
+      EXPECT_NEAR(r.imag(), -1999.99, 1e-2);
+      ++damped;
+    }
+  }
+  EXPECT_EQ(waves, 2);
+  EXPECT_EQ(damped, 1);
+}
+
+class DustyWaveEigen : public ::testing::TestWithParam<double> {};
+
+TEST_P(DustyWaveEigen, EigenvaluesAreRootsOfDispersionRelationTo1em9) {
+  DustyWaveSetup s;
+  s.K = {GetParam()};
+  DustyWave wave(s);
+  EXPECT_LT(max_rel_root_mismatch(wave, GetParam()), 1e-9) << "K = " << GetParam();
+}
+INSTANTIATE_TEST_SUITE_P(KFrom1em3To1e6, DustyWaveEigen,
+                         ::testing::Values(1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6));
+
+TEST(DustyWave, InitialConditionReproduced) {
+  DustyWaveSetup s;
+  s.rho_d = {0.3, 0.7};
+  s.K = {10, 500};
+  DustyWave wave(s);
+  std::vector<double> x{0.0, 0.1, 0.37, 0.5, 0.9};
+  const auto t = wave.evaluate(0.0, x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double sn = std::sin(2 * std::numbers::pi * x[i]);
+    EXPECT_NEAR(t.column("rho_g")[i], 1 + 1e-4 * sn, 1e-15);
+    EXPECT_NEAR(t.column("v_g")[i], 1e-4 * sn, 1e-18);
+    EXPECT_NEAR(t.column("rho_d1")[i], 0.3 * (1 + 1e-4 * sn), 1e-15);
+    EXPECT_NEAR(t.column("v_d2")[i], 1e-4 * sn, 1e-18);
+  }
+}
+
+TEST(DustyWave, NoDragGivesGasSoundWaveAtCs) {
+  // K = 0: the gas is an ordinary sound wave; with v = A cs sin kx it travels right at cs.
+  DustyWaveSetup s;
+  s.K = {0.0};
+  DustyWave wave(s);
+  std::vector<double> x{0.05, 0.3, 0.55, 0.8};
+  const double t = 0.37;
+  const auto tab = wave.evaluate(t, x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double ph = std::sin(2 * std::numbers::pi * (x[i] - t));
+    EXPECT_NEAR(tab.column("rho_g")[i] - 1, 1e-4 * ph, 1e-15);
+    EXPECT_NEAR(tab.column("v_g")[i], 1e-4 * ph, 1e-15);
+  }
+}
+
+TEST(DustyWave, StrongDragGivesWaveAtModifiedSoundSpeed) {
+  // ts -> 0: the mixture carries a wave at ct = cs (1 + rho_d/rho_g)^(-1/2); initial velocity
+  // amplitude ct A makes it a single right-going wave. Corrections are O(k ct ts) ~ 1e-9 here.
+  DustyWaveSetup s;
+  s.K = {1e9};
+  const double ct = 1.0 / std::sqrt(2.0);
+  s.vfac = ct;
+  DustyWave wave(s);
+  std::vector<double> x{0.1, 0.4, 0.7};
+  const double t = 0.6;
+  const auto tab = wave.evaluate(t, x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double ph = std::sin(2 * std::numbers::pi * (x[i] - ct * t));
+    EXPECT_NEAR(tab.column("rho_g")[i] - 1, 1e-4 * ph, 1e-11);
+    EXPECT_NEAR(tab.column("v_d")[i], 1e-4 * ct * ph, 1e-11);
+  }
+}
+
+TEST(DustyWave, EqualSubSpeciesGiveOneSpeciesGasSolutionTo1em10) {
+  DustyWaveSetup one;
+  one.K = {1000};
+  const int N = 10;
+  DustyWaveSetup many = one;
+  many.rho_d.assign(N, 1.0 / N);
+  many.K.assign(N, 1000.0 / N);
+  std::vector<double> x;
+  for (int i = 0; i < 50; ++i) x.push_back(i / 50.0);
+  for (double t : {0.1, 0.5, 1.3}) {
+    const auto a = DustyWave(one).evaluate(t, x);
+    const auto b = DustyWave(many).evaluate(t, x);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // Relative to the perturbation amplitude (the background would hide any error).
+      EXPECT_NEAR(a.column("rho_g")[i], b.column("rho_g")[i], 1e-10 * 1e-4);
+      EXPECT_NEAR(a.column("v_g")[i], b.column("v_g")[i], 1e-10 * 1e-4);
+      double rd = 0;
+      for (int j = 0; j < N; ++j) rd += b.columns[3 + 2 * j][i];
+      EXPECT_NEAR(a.column("rho_d")[i], rd, 1e-10 * 1e-4);
+    }
+  }
+}
+
+class DustyWavePde : public ::testing::TestWithParam<bool> {};
+
+TEST_P(DustyWavePde, SatisfiesLinearisedEquations) {
+  // Differentiate the solution numerically (central differences) and check (1)-(4) (and the
+  // adiabatic energy equation through u_g) at several points, relative to the term sizes.
+  DustyWaveSetup s;
+  s.adiabatic = GetParam();
+  s.rho_d = {0.5, 2.0};
+  s.K = {3.0, 40.0};
+  DustyWave wave(s);
+  const double t = 0.3, h = 1e-4;
+  const std::vector<double> x{0.13, 0.42, 0.77};
+  auto at = [&](double tt, double dx) {
+    std::vector<double> xs;
+    for (double xi : x) xs.push_back(xi + dx);
+    return wave.evaluate(tt, xs);
+  };
+  const auto c = at(t, 0), tp = at(t + h, 0), tm = at(t - h, 0), xp = at(t, h), xm = at(t, -h);
+  auto dt = [&](const char* f, std::size_t i) {
+    return (tp.column(f)[i] - tm.column(f)[i]) / (2 * h);
+  };
+  auto dx = [&](const char* f, std::size_t i) {
+    return (xp.column(f)[i] - xm.column(f)[i]) / (2 * h);
+  };
+  const double tol = 1e-6 * 1e-4 * 2 * std::numbers::pi * 40;  // FD error << this
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_NEAR(dt("rho_g", i), -s.rho_g * dx("v_g", i), tol);
+    const char* rho_d[] = {"rho_d1", "rho_d2"};
+    const char* v_d[] = {"v_d1", "v_d2"};
+    double drag_on_gas = 0;
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR(dt(rho_d[j], i), -s.rho_d[j] * dx(v_d[j], i), tol);
+      const double rel = c.column(v_d[j])[i] - c.column("v_g")[i];
+      EXPECT_NEAR(dt(v_d[j], i), -s.K[j] / s.rho_d[j] * rel, tol);
+      drag_on_gas += s.K[j] / s.rho_g * rel;
+    }
+    double grad_p;
+    if (s.adiabatic) {
+      const double g = s.gamma;  // P = (g-1) rho u, linearised
+      const double u0 = 1.0 / (g * (g - 1));
+      grad_p = (g - 1) * (u0 * dx("rho_g", i) + s.rho_g * dx("u_g", i));
+      EXPECT_NEAR(dt("u_g", i), -(g - 1) * u0 * dx("v_g", i), tol);
+    } else {
+      grad_p = dx("rho_g", i);
+    }
+    EXPECT_NEAR(dt("v_g", i), -grad_p / s.rho_g + drag_on_gas, tol);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(IsothermalAndAdiabatic, DustyWavePde, ::testing::Bool());

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Command-line contract: CSV header and precision, per-problem help, and clear errors with a
+# non-zero exit for bad input.
+set -u
+mg="$1"
+fail=0
+check() {  # check <description> <command...>: command must succeed
+  local what="$1"; shift
+  if ! "$@" >/dev/null 2>&1; then echo "FAIL: $what"; fail=1; fi
+}
+expect_error() {  # expect_error <pattern> <args...>: non-zero exit and message matching pattern
+  local pattern="$1"; shift
+  local out; out=$("$mg" "$@" 2>&1); local rc=$?
+  if [ $rc -eq 0 ]; then echo "FAIL: '$*' exited 0"; fail=1; return; fi
+  if ! grep -q -- "$pattern" <<<"$out"; then echo "FAIL: '$*' message lacks '$pattern': $out"; fail=1; fi
+  if grep -qi "nan" <<<"$out"; then echo "FAIL: '$*' printed nan"; fail=1; fi
+}
+for p in $("$mg" list | awk '/^analytic problems/{a=1;next} /^[^ ]/{a=0} a&&NF{print $1}'); do
+  check "$p --help" "$mg" analytic "$p" --help
+  out=$("$mg" analytic "$p" 2>&1) || { echo "FAIL: $p on defaults: $out"; fail=1; continue; }
+  head -1 <<<"$out" | grep -q '^x,\|^t,x,' || { echo "FAIL: $p header: $(head -1 <<<"$out")"; fail=1; }
+  if grep -qi "nan\|inf" <<<"$out"; then echo "FAIL: $p printed nan/inf"; fail=1; fi
+done
+header=$("$mg" analytic dustywave --K 1,3 --rhod 1,1 --t 0.1 --x 0,0.5 | head -1)
+[ "$header" = "x,rho_g,v_g,rho_d1,v_d1,rho_d2,v_d2" ] || { echo "FAIL: two-species header: $header"; fail=1; }
+header=$("$mg" analytic dustywave --t 0.1 --x 0.25 | head -1)
+[ "$header" = "x,rho_g,v_g,rho_d,v_d" ] || { echo "FAIL: one-species header: $header"; fail=1; }
+# Full precision: rho_g at x = 0.25, t = 0 is exactly 1 + 1e-4 and must print as 1.0001.
+val=$("$mg" analytic dustywave --t 0 --x 0.25 | sed -n 2p | cut -d, -f2)
+[ "$val" = "1.0001" ] || { echo "FAIL: precision: rho_g(0.25,0) printed as $val"; fail=1; }
+"$mg" analytic dustywave --help | grep -q -- "--K" || { echo "FAIL: help lacks --K"; fail=1; }
+"$mg" analytic dustywave --help | grep -q "default" || { echo "FAIL: help lacks defaults"; fail=1; }
+expect_error "--K" analytic dustywave --K -1
+expect_error "--K" analytic dustywave --K abc
+expect_error "--rhod" analytic dustywave --rhod 1,1,1 --K 1,2
+expect_error "--amp" analytic dustywave --amp 2
+expect_error "--ts" analytic dustywave --ts 0.1 --K 3
+expect_error "--t" analytic dustywave --t -1
+expect_error "--x" analytic dustywave --x 0:1
+expect_error "unknown\|not expected\|extras\|following argument" analytic dustywave --nonsense 3
+expect_error "dustyw\|Subcommand\|subcommand\|problem" analytic notaproblem
+exit $fail
