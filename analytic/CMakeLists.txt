@@ -4,6 +4,9 @@ add_library(multigrain_analytic
   src/dustybox.cpp
   src/soundwave.cpp
   src/diffusion.cpp
+  src/riemann.cpp
+  src/dustyshock.cpp
+  src/dustyshock_drag.cpp
 )
 add_library(multigrain::analytic ALIAS multigrain_analytic)
 target_include_directories(multigrain_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/table.hpp"
+#include "multigrain/solver/scenes.hpp"
 
 namespace multigrain::cli {
 
@@ -83,6 +84,8 @@ void add_list_command(CLI::App& app) {
   cmd->callback([] {
     fmt::print("analytic problems (multigrain analytic <problem> --help):\n");
     for (const auto& p : analytic::problems()) fmt::print("  {:<18} {}\n", p.name, p.summary);
+    fmt::print("\nscenes (multigrain run <scene> --help):\n");
+    for (const auto& s : solver::scenes()) fmt::print("  {:<18} {}\n", s.name, s.summary);
   });
 }
 

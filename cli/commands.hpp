@@ -21,5 +21,6 @@ std::map<std::string, std::string> given_text(const CLI::App& app,
 void add_analytic_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 
 }  // namespace multigrain::cli

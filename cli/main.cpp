@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
       "multigrain: verification suite and benchmark harness for SPH dust-gas algorithms"};
   app.require_subcommand(1);
   multigrain::cli::add_analytic_command(app);
+  multigrain::cli::add_run_command(app);
   multigrain::cli::add_list_command(app);
   multigrain::cli::add_report_command(app);
   try {

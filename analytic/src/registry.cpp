@@ -11,6 +11,9 @@ const std::vector<ProblemInfo>& problems() {
       dustybox_problem(),
       soundwave_problem(),
       diffusion_problem(),
+      dustyshock_problem(),
+      sod_problem(),
+      dustyshock_drag_problem(),
   };
   return all;
 }

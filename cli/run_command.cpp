@@ -1,0 +1,92 @@
+// `multigrain run <scene>`: runs a scene and prints (or writes) the JSON summary of design.md;
+// `--out FILE.h5` writes the final snapshot (atomically).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "multigrain/common/atomic_file.hpp"
+#include "multigrain/solver/scenes.hpp"
+
+namespace multigrain::cli {
+namespace {
+
+struct RunCliOptions {
+  std::map<std::string, std::string> params;
+  std::string out, json;
+};
+
+nlohmann::json summary(const std::string& scene, const ParamValues& values,
+                       const solver::SceneSetup& setup, const solver::RunResult& r) {
+  nlohmann::json j;
+  j["scene"] = scene;
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [k, v] : values.as_text()) params[k] = v;
+  j["params"] = params;
+  j["dim"] = setup.physics.dim;
+  j["kernel"] = solver::kernel_name(setup.physics.kernel);
+  j["particles"] = r.final.size();
+  j["steps"] = r.steps;
+  j["t_end"] = r.final.t;
+  j["wall_seconds"] = r.wall_seconds;
+  j["pass_seconds"] = r.pass_seconds;
+  j["neighbour_pairs"] = r.neighbour_pairs;
+  j["seconds_per_particle_step"] =
+      r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
+  j["dt_min"] = r.dt_min;
+  j["dt_max"] = r.dt_max;
+  nlohmann::json errors = nlohmann::json::object();
+  if (setup.errors)
+    for (const auto& [name, n] : setup.errors(r.final))
+      errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
+  j["errors"] = errors;
+  const auto& a = r.totals_initial;
+  const auto& b = r.totals_final;
+  double dp = 0.0;
+  for (int d = 0; d < 3; ++d) dp = std::max(dp, std::abs(b.momentum[d] - a.momentum[d]));
+  const double pscale = a.momentum_scale > 0 ? a.momentum_scale : 1.0;
+  nlohmann::json cons;
+  cons["mass"] = std::abs(b.mass - a.mass) / a.mass;
+  cons["momentum"] = dp / pscale;  // relative to sum m|v| at t = 0
+  if (setup.physics.adiabatic()) cons["energy"] = std::abs(b.energy - a.energy) / std::abs(a.energy);
+  else cons["energy"] = nullptr;  // isothermal gas: total energy is not conserved
+  cons["dust_mass"] = nlohmann::json::array();
+  j["conservation"] = cons;
+  return j;
+}
+
+void run_scene(const solver::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
+  const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
+  const solver::SceneSetup setup = scene.build(values);
+  solver::RunOptions ro;
+  ro.tmax = setup.tmax;
+  const auto result = solver::run(setup.physics, setup.state, ro);
+  if (!opts.out.empty()) {
+    solver::SnapshotMetadata meta;
+    meta.scene = scene.name;
+    meta.params = values.as_text();
+    meta.code_version = "0.1.0";
+    solver::write_hdf5(opts.out, result.final, meta);
+  }
+  const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
+  if (opts.json.empty()) std::cout << text;
+  else write_text_atomically(opts.json, text);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "run an SPH scene and print its JSON summary");
+  cmd->require_subcommand(1);
+  for (const auto& scene : solver::scenes()) {
+    auto* sub = cmd->add_subcommand(scene.name, scene.summary);
+    auto opts = std::make_shared<RunCliOptions>();
+    add_param_options(*sub, scene.params, opts->params);
+    sub->add_option("--out", opts->out, "write the final snapshot to this HDF5 file");
+    sub->add_option("--json", opts->json, "write the JSON summary to this file instead of stdout");
+    sub->callback([&scene, sub, opts] { run_scene(scene, *sub, *opts); });
+  }
+}
+
+}  // namespace multigrain::cli

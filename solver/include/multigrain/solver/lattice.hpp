@@ -1,0 +1,32 @@
+// Particle placement: uniform lines, cubic and hexagonal close-packed lattices, and 1D density
+// profiles by stretching a uniform distribution (mass coordinate matching, Herant 1994 / Price
+// 2012 "stretch mapping").
+#pragma once
+
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace multigrain::solver {
+
+enum class LatticeKind { kCubic, kClosePacked };
+
+struct LatticePoints {
+  std::array<std::vector<double>, 3> x;
+  std::array<double, 3> lo{}, hi{};  // the periodic cell the lattice tiles exactly
+  double spacing = 0.0;               // nearest-neighbour distance
+};
+
+/// n points per axis (cubic), or the close-packed arrangement with about n points along x
+/// (rows offset by half a spacing, layers offset as in hcp), tiling a periodic box starting at lo.
+LatticePoints make_lattice(int dim, LatticeKind kind, std::array<int, 3> n, double spacing,
+                           std::array<double, 3> lo);
+
+/// Maps coordinates uniformly distributed on [a, b] so that they follow the density rho(x):
+/// M(x_new) = M(b) (x_old - a)/(b - a), with M the cumulative mass from a (cumulative(x) must be
+/// increasing, cumulative(a) = 0). Newton's method, to round-off.
+void stretch_map(std::vector<double>& x, double a, double b,
+                 const std::function<double(double)>& cumulative,
+                 const std::function<double(double)>& density);
+
+}  // namespace multigrain::solver

@@ -1,0 +1,42 @@
+// Particle state as a structure of arrays. Persistent state only: what the integrator needs from
+// one step to the next. Scratch of individual passes lives with the passes.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace multigrain::solver {
+
+template <int Dim>
+struct Particles {
+  std::array<std::vector<double>, Dim> x;   // position
+  std::array<std::vector<double>, Dim> v;   // velocity
+  std::array<std::vector<double>, Dim> a;   // acceleration (last evaluation)
+  std::vector<double> m;                    // mass
+  std::vector<double> h;                    // smoothing length
+  std::vector<double> rho;                  // density (from the h-rho iteration)
+  std::vector<double> omega;                // grad-h term Omega (Price 2012, eq. 9)
+  std::vector<double> u;                    // specific thermal energy (adiabatic only)
+  std::vector<double> du;                   // du/dt (adiabatic only)
+  std::vector<std::uint32_t> id;            // original index, kept through spatial sorting
+
+  [[nodiscard]] std::size_t size() const { return m.size(); }
+  void resize(std::size_t n, bool with_energy) {
+    for (int d = 0; d < Dim; ++d) {
+      x[d].resize(n);
+      v[d].resize(n);
+      a[d].resize(n);
+    }
+    m.resize(n);
+    h.resize(n);
+    rho.resize(n);
+    omega.resize(n, 1.0);
+    u.resize(with_energy ? n : 0);
+    du.resize(with_energy ? n : 0);
+    id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+  }
+};
+
+}  // namespace multigrain::solver

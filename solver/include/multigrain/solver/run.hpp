@@ -1,0 +1,57 @@
+// Running a simulation from a dimension-independent initial state: one dispatch on dimension and
+// kernel at the top, then the templated solver. Reports timings, diagnostics and snapshots.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "multigrain/solver/physics.hpp"
+#include "multigrain/solver/snapshot.hpp"
+
+namespace multigrain::solver {
+
+struct InitialState {
+  int dim = 1;
+  std::array<double, 3> lo{}, hi{};
+  std::array<bool, 3> periodic{};
+  std::array<std::vector<double>, 3> x, v;
+  std::vector<double> m, h, u;  // u only for adiabatic gas
+  [[nodiscard]] std::size_t size() const { return m.size(); }
+};
+
+struct RunOptions {
+  double tmax = 1.0;
+  long max_steps = 100000000;
+  /// Called with the state at t = 0 and at the end (and every output_every, if > 0).
+  std::function<void(const Snapshot&)> on_snapshot;
+  double output_every = 0.0;
+};
+
+/// Conserved totals: mass, momentum (vector), energy (kinetic + thermal + external potential).
+struct Totals {
+  double mass = 0.0;
+  std::array<double, 3> momentum{};
+  double energy = 0.0;
+  double momentum_scale = 0.0;  // sum of m |v|, to make momentum drifts relative
+};
+
+struct RunResult {
+  Snapshot initial, final;
+  long steps = 0;
+  double wall_seconds = 0.0;
+  std::map<std::string, double> pass_seconds;
+  std::size_t neighbour_pairs = 0;  // listed pairs at the end
+  Totals totals_initial, totals_final;
+  double dt_min = 0.0, dt_max = 0.0;
+};
+
+/// Totals of a snapshot for the given physics (gravity potential 1/2 Omega^2 z^2 if present;
+/// thermal energy m u if adiabatic).
+Totals totals(const Snapshot& s, const Physics& physics);
+
+RunResult run(const Physics& physics, const InitialState& initial, const RunOptions& options);
+
+}  // namespace multigrain::solver

@@ -1,0 +1,33 @@
+// A dimension-independent copy of the particle state in original particle order, for output,
+// error norms and conservation diagnostics; and its self-describing HDF5 form.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace multigrain::solver {
+
+struct Snapshot {
+  int dim = 1;
+  double t = 0.0;
+  long step = 0;
+  std::array<std::vector<double>, 3> x, v;  // only the first `dim` are filled
+  std::vector<double> m, h, rho, u;         // u empty when isothermal
+  [[nodiscard]] std::size_t size() const { return m.size(); }
+};
+
+struct SnapshotMetadata {
+  std::string scene;
+  std::map<std::string, std::string> params;
+  std::string code_version;
+  std::string units = "code units (G-free, scene-defined); see scene help";
+};
+
+/// Writes an HDF5 file (atomically: temporary file, then rename). Datasets carry `units` and
+/// `description` attributes; the root carries time, step, scene, parameters and code version.
+void write_hdf5(const std::filesystem::path& path, const Snapshot& s, const SnapshotMetadata& meta);
+
+}  // namespace multigrain::solver

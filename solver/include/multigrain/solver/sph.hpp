@@ -1,0 +1,408 @@
+// The SPH gas solver for one dimension and kernel: neighbour build, density with the h-rho
+// Newton-Raphson iteration (the paper's eq. 37; Price 2012, JCP 231, 759, eqs. 9-11), forces
+// (38)-(39) with artificial viscosity (40) and conductivity, external gravity, and leapfrog
+// kick-drift-kick with Courant and force time-step limits. Physics options are resolved once
+// per pass into template flags, so pair loops carry no runtime branches for absent physics.
+// Pair sums are gathers over each particle's sorted neighbour list, so results do not depend
+// on the number of OpenMP threads.
+#pragma once
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "multigrain/solver/box.hpp"
+#include "multigrain/solver/kernels.hpp"
+#include "multigrain/solver/neighbours.hpp"
+#include "multigrain/solver/particles.hpp"
+#include "multigrain/solver/physics.hpp"
+
+namespace multigrain::solver {
+
+/// Accumulates wall time per pass name.
+class PassTimer {
+ public:
+  class Scope {
+   public:
+    Scope(PassTimer& t, const char* name)
+        : timer_(t), name_(name), start_(std::chrono::steady_clock::now()) {}
+    ~Scope() {
+      timer_.seconds[name_] +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+
+   private:
+    PassTimer& timer_;
+    const char* name_;
+    std::chrono::steady_clock::time_point start_;
+  };
+  std::map<std::string, double> seconds;
+};
+
+/// Below this many particles the passes run on one thread: the fork/join cost would dominate.
+inline constexpr std::size_t kSerialBelow = 4096;
+
+template <int Dim, class Shape>
+class Sph {
+ public:
+  using K = Kernel<Shape, Dim>;
+
+  Sph(Physics physics, Box<Dim> box, Particles<Dim> particles)
+      : phys_(std::move(physics)), box_(box), p_(std::move(particles)) {
+    phys_.validate();
+    hfact_ = phys_.hfact > 0 ? phys_.hfact : Shape::default_hfact;
+    if (phys_.threads > 0) omp_set_num_threads(phys_.threads);
+    if (const auto* iso = std::get_if<Isothermal>(&phys_.gas)) cs_iso_ = iso->cs;
+    if (const auto* ad = std::get_if<Adiabatic>(&phys_.gas)) gamma_ = ad->gamma;
+  }
+
+  Particles<Dim>& particles() { return p_; }
+  const Particles<Dim>& particles() const { return p_; }
+  const Box<Dim>& box() const { return box_; }
+  const NeighbourList& neighbours() const { return list_; }
+  const Physics& physics() const { return phys_; }
+  PassTimer& timer() { return timer_; }
+  double hfact() const { return hfact_; }
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+
+  // ---- passes -------------------------------------------------------------------------------
+
+  /// Sorts particles by cell and rebuilds the neighbour list.
+  void build_neighbours_pass() {
+    PassTimer::Scope s(timer_, "neighbours");
+    const double reach = K::radius * (1.0 + phys_.neighbour_skin);
+    const double hmax = *std::max_element(p_.h.begin(), p_.h.end());
+    sort_by_cell(p_, box_, reach * hmax);
+    build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+  }
+
+  /// Density and grad-h term by Newton-Raphson on rho_sum(h) = m (hfact/h)^nu (eq. 37), with
+  /// relative tolerance h_tolerance on h. Rebuilds the list if an h outgrows it; throws
+  /// std::runtime_error naming the particle if the iteration does not converge.
+  void density_pass() {
+    PassTimer::Scope s(timer_, "density");
+    const std::size_t n = p_.size();
+    std::vector<char> outgrown(n, 0);
+    std::vector<std::size_t> todo(n);
+    for (std::size_t a = 0; a < n; ++a) todo[a] = a;
+    for (int rebuild = 0; rebuild < 20; ++rebuild) {
+      bool any_outgrown = false;
+      long failed = -1;
+#pragma omp parallel for schedule(dynamic, 256) reduction(|| : any_outgrown) if (n > kSerialBelow)
+      for (std::size_t k = 0; k < todo.size(); ++k) {
+        const std::size_t a = todo[k];
+        const int status = iterate_h(a);
+        if (status == 1) {
+          outgrown[a] = 1;
+          any_outgrown = true;
+        } else if (status == 2) {
+#pragma omp critical
+          failed = std::max(failed, long(a));
+        }
+      }
+      if (failed >= 0) {
+        const auto a = std::size_t(failed);
+        std::string where;
+        for (int d = 0; d < Dim; ++d) where += (d ? ", " : "") + std::to_string(p_.x[d][a]);
+        throw std::runtime_error("density: h-rho iteration did not converge for particle " +
+                                 std::to_string(p_.id[a]) + " at (" + where + "), h = " +
+                                 std::to_string(p_.h[a]));
+      }
+      if (!any_outgrown) return;
+      // Grow the outgrown h and rebuild the list (without re-sorting: the integrator's
+      // half-step scratch is in the current order), then redo only the outgrown particles.
+      todo.clear();
+      for (std::size_t a = 0; a < n; ++a)
+        if (outgrown[a]) {
+          p_.h[a] *= 1.0 + phys_.neighbour_skin;
+          todo.push_back(a);
+        }
+      {
+        PassTimer::Scope s2(timer_, "neighbours");
+        build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+      }
+      std::fill(outgrown.begin(), outgrown.end(), 0);
+    }
+    throw std::runtime_error("density: neighbour list rebuilt 20 times without covering h");
+  }
+
+  /// Pressure, sound speed and the per-particle factors the force loop gathers.
+  void eos_pass() {
+    PassTimer::Scope s(timer_, "eos");
+    const std::size_t n = p_.size();
+    P_.resize(n);
+    cs_.resize(n);
+    pfac_.resize(n);
+    qfac_.resize(n);
+    inv_h_.resize(n);
+    gnorm_.resize(n);
+    const double adiabatic = phys_.adiabatic();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double rho = p_.rho[a];
+      if (adiabatic) {
+        P_[a] = (gamma_ - 1.0) * rho * p_.u[a];
+        cs_[a] = std::sqrt(gamma_ * P_[a] / rho);
+      } else {
+        P_[a] = cs_iso_ * cs_iso_ * rho;
+        cs_[a] = cs_iso_;
+      }
+      pfac_[a] = P_[a] / (p_.omega[a] * rho * rho);
+      qfac_[a] = 1.0 / (p_.omega[a] * rho);
+      inv_h_[a] = 1.0 / p_.h[a];
+      gnorm_[a] = K::norm() / (K::h_power(p_.h[a]) * p_.h[a]);
+    }
+  }
+
+  /// Accelerations (38) with viscosity (40), gravity, and du/dt (39) with conductivity; also the
+  /// signal speeds for the Courant limit.
+  void force_pass() {
+    PassTimer::Scope s(timer_, "force");
+    const bool visc = phys_.viscosity && (phys_.viscosity->alpha > 0 || phys_.viscosity->beta > 0);
+    const bool cond = phys_.adiabatic() && phys_.conductivity && phys_.conductivity->alpha_u > 0;
+    if (phys_.adiabatic()) {
+      if (visc && cond) force_loop<true, true, true>();
+      else if (visc) force_loop<true, true, false>();
+      else if (cond) force_loop<true, false, true>();
+      else force_loop<true, false, false>();
+    } else {
+      if (visc) force_loop<false, true, false>();
+      else force_loop<false, false, false>();
+    }
+    if (phys_.gravity) {
+      const double w2 = phys_.gravity->omega * phys_.gravity->omega;
+      constexpr int z = Dim - 1;
+      const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) p_.a[z][a] -= w2 * p_.x[z][a];
+    }
+  }
+
+  /// All derivative passes at the current positions and velocities.
+  void derivatives() {
+    build_neighbours_pass();
+    density_pass();
+    eos_pass();
+    force_pass();
+  }
+
+  /// Global time step: min over particles of C_cour h/v_sig and C_force sqrt(h/|a|).
+  double timestep() const {
+    double dt = std::numeric_limits<double>::infinity();
+    const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static) reduction(min : dt) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      double a2 = 0.0;
+      for (int d = 0; d < Dim; ++d) a2 += p_.a[d][a] * p_.a[d][a];
+      const double h = p_.h[a];
+      double dta = phys_.courant * h / vsig_[a];
+      if (a2 > 0) dta = std::min(dta, phys_.force_factor * std::sqrt(h / std::sqrt(a2)));
+      dt = std::min(dt, dta);
+    }
+    return dt;
+  }
+
+  void initialise() {
+    if (p_.u.empty() && phys_.adiabatic())
+      throw std::invalid_argument("adiabatic gas needs initial thermal energies u");
+    derivatives();
+  }
+
+  /// One kick-drift-kick step of size dt (Price et al. 2018, PASA 35, e031, eqs. 48-51):
+  /// velocity-dependent terms use the predicted v = v^n + dt a^n.
+  void step(double dt) {
+    const std::size_t n = p_.size();
+    const bool energy = phys_.adiabatic();
+    {
+      PassTimer::Scope s(timer_, "integrate");
+      v_half_.resize(Dim * n);
+      u_half_.resize(energy ? n : 0);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        for (int d = 0; d < Dim; ++d) {
+          const double vh = p_.v[d][a] + 0.5 * dt * p_.a[d][a];
+          v_half_[d * n + a] = vh;
+          p_.x[d][a] = box_.wrap(d, p_.x[d][a] + dt * vh);
+          p_.v[d][a] = vh + 0.5 * dt * p_.a[d][a];  // predictor
+        }
+        if (energy) {
+          const double uh = p_.u[a] + 0.5 * dt * p_.du[a];
+          u_half_[a] = uh;
+          p_.u[a] = uh + 0.5 * dt * p_.du[a];
+        }
+      }
+      // The half-step values travel with the particles through the spatial sort.
+      for (int d = 0; d < Dim; ++d)
+        std::copy(v_half_.begin() + std::ptrdiff_t(d * n),
+                  v_half_.begin() + std::ptrdiff_t((d + 1) * n), p_.a[d].begin());
+      if (energy) std::copy(u_half_.begin(), u_half_.end(), p_.du.begin());
+    }
+    // p_.a / p_.du hold the half-step v / u during the neighbour sort; move them aside after.
+    {
+      PassTimer::Scope s(timer_, "neighbours");
+      const double reach = K::radius * (1.0 + phys_.neighbour_skin);
+      const double hmax = *std::max_element(p_.h.begin(), p_.h.end());
+      sort_by_cell(p_, box_, reach * hmax);
+      build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+      for (int d = 0; d < Dim; ++d)
+        std::copy(p_.a[d].begin(), p_.a[d].end(), v_half_.begin() + std::ptrdiff_t(d * n));
+      if (energy) std::copy(p_.du.begin(), p_.du.end(), u_half_.begin());
+    }
+    density_pass();
+    eos_pass();
+    force_pass();
+    {
+      PassTimer::Scope s(timer_, "integrate");
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        for (int d = 0; d < Dim; ++d) p_.v[d][a] = v_half_[d * n + a] + 0.5 * dt * p_.a[d][a];
+        if (energy) p_.u[a] = u_half_[a] + 0.5 * dt * p_.du[a];
+      }
+    }
+    t_ += dt;
+    ++steps_;
+  }
+
+ private:
+  /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
+  int iterate_h(std::size_t a) {
+    const double ma = p_.m[a];
+    double h = p_.h[a];
+    const std::uint64_t begin = list_.offsets[a], end = list_.offsets[a + 1];
+    for (int it = 0; it < phys_.h_max_iterations; ++it) {
+      if (!list_.covers(a, h)) {
+        p_.h[a] = h;
+        return 1;
+      }
+      const double inv_h = 1.0 / h;
+      const double r2max = (K::radius * h) * (K::radius * h);
+      double w_sum = Shape::f(0.0) * ma;  // self contribution
+      double dwdh_sum = -Dim * Shape::f(0.0) * ma;
+      for (std::uint64_t k = begin; k < end; ++k) {
+        const std::uint32_t b = list_.indices[k];
+        double r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          const double dx = box_.separation(d, p_.x[d][a], p_.x[d][b]);
+          r2 += dx * dx;
+        }
+        const double q = std::sqrt(r2) * inv_h;
+        const double inside = r2 < r2max ? p_.m[b] : 0.0;
+        const double f = Shape::f(q), df = Shape::df(q);
+        w_sum += inside * f;
+        dwdh_sum -= inside * (Dim * f + q * df);
+      }
+      const double norm = K::norm() / K::h_power(h);
+      const double rho_sum = norm * w_sum;
+      const double drho_dh = norm * inv_h * dwdh_sum;
+      const double rho_h = ma * std::pow(hfact_ * inv_h, Dim);
+      const double fun = rho_h - rho_sum;
+      const double dfun = -Dim * rho_h * inv_h - drho_dh;
+      double h_new = h - fun / dfun;
+      if (!(h_new > 0.5 * h && h_new < 2.0 * h)) h_new = std::clamp(h_new, 0.7 * h, 1.4 * h);
+      if (!std::isfinite(h_new)) return 2;
+      const bool converged = std::abs(h_new - h) < phys_.h_tolerance * h;
+      h = h_new;
+      if (converged) {
+        if (!list_.covers(a, h)) {
+          p_.h[a] = h;
+          return 1;
+        }
+        // Density consistent with h (eq. 37), Omega from the last sums (Price 2012, eq. 10).
+        p_.h[a] = h;
+        p_.rho[a] = ma * std::pow(hfact_ / h, Dim);
+        p_.omega[a] = 1.0 + h / (Dim * rho_sum) * drho_dh;
+        return 0;
+      }
+    }
+    p_.h[a] = h;
+    return 2;
+  }
+
+  template <bool kAdiabatic, bool kViscosity, bool kConductivity>
+  void force_loop() {
+    const std::size_t n = p_.size();
+    vsig_.resize(n);
+    const double alpha = kViscosity ? phys_.viscosity->alpha : 0.0;
+    const double beta = kViscosity ? phys_.viscosity->beta : 0.0;
+    const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
+    const double R2 = K::radius * K::radius;
+#pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      double acc[Dim] = {};
+      double du = 0.0, vsig_max = cs_[a];
+      const double inv_ha = inv_h_[a], gna = gnorm_[a], pfa = pfac_[a], qfa = qfac_[a];
+      const double ca = cs_[a];
+      const double ha2 = p_.h[a] * p_.h[a];
+      for (std::uint64_t k = list_.offsets[a]; k < list_.offsets[a + 1]; ++k) {
+        const std::uint32_t b = list_.indices[k];
+        double dx[Dim], dv[Dim], r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          dx[d] = box_.separation(d, p_.x[d][a], p_.x[d][b]);
+          r2 += dx[d] * dx[d];
+        }
+        const double hb = p_.h[b];
+        if (r2 >= R2 * std::max(ha2, hb * hb) || r2 == 0.0) continue;
+        const double r = std::sqrt(r2), inv_r = 1.0 / r;
+        double vdotr = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          dv[d] = p_.v[d][a] - p_.v[d][b];
+          vdotr += dv[d] * dx[d];
+        }
+        vdotr *= inv_r;
+        const double Fa = gna * Shape::df(r * inv_ha);
+        const double Fb = gnorm_[b] * Shape::df(r * inv_h_[b]);
+        double ta = pfa, tb = pfac_[b];
+        if constexpr (kViscosity) {
+          // q_ab^a/(Omega_a rho_a^2) = -1/2 v_sig,a v_ab.r_hat/(Omega_a rho_a) when approaching.
+          const double approach = std::min(vdotr, 0.0);
+          const double vsa = alpha * ca - beta * approach;
+          const double vsb = alpha * cs_[b] - beta * approach;
+          ta -= 0.5 * vsa * approach * qfa;
+          tb -= 0.5 * vsb * approach * qfac_[b];
+          vsig_max = std::max(vsig_max, std::max(vsa, ca - beta * approach));
+        } else {
+          vsig_max = std::max(vsig_max, ca - 2.0 * std::min(vdotr, 0.0));
+        }
+        const double mb = p_.m[b];
+        const double fscalar = mb * (ta * Fa + tb * Fb) * inv_r;
+        for (int d = 0; d < Dim; ++d) acc[d] -= fscalar * dx[d];
+        if constexpr (kAdiabatic) {
+          du += mb * ta * vdotr * Fa;
+          if constexpr (kConductivity) {
+            const double rho_bar = 0.5 * (p_.rho[a] + p_.rho[b]);
+            const double vsu = std::sqrt(std::abs(P_[a] - P_[b]) / rho_bar);
+            const double Fbar = 0.5 * (Fa / p_.omega[a] + Fb / p_.omega[b]);
+            du += mb * alpha_u * vsu * (p_.u[a] - p_.u[b]) * Fbar / rho_bar;
+          }
+        }
+      }
+      for (int d = 0; d < Dim; ++d) p_.a[d][a] = acc[d];
+      if constexpr (kAdiabatic) p_.du[a] = du;
+      vsig_[a] = vsig_max;
+    }
+  }
+
+  Physics phys_;
+  Box<Dim> box_;
+  Particles<Dim> p_;
+  NeighbourList list_;
+  PassTimer timer_;
+  double hfact_ = 1.2;
+  double cs_iso_ = 1.0;
+  double gamma_ = 5.0 / 3.0;
+  double t_ = 0.0;
+  long steps_ = 0;
+  // Scratch of the passes (not persistent state).
+  std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_;
+};
+
+}  // namespace multigrain::solver

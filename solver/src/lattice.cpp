@@ -1,0 +1,72 @@
+// Lattices and stretch mapping (see lattice.hpp).
+#include "multigrain/solver/lattice.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "multigrain/common/params.hpp"
+
+namespace multigrain::solver {
+
+LatticePoints make_lattice(int dim, LatticeKind kind, std::array<int, 3> n, double spacing,
+                           std::array<double, 3> lo) {
+  LatticePoints out;
+  out.spacing = spacing;
+  std::array<double, 3> step{spacing, spacing, spacing};
+  if (kind == LatticeKind::kClosePacked && dim >= 2) {
+    step[1] = spacing * std::sqrt(3.0) / 2.0;
+    step[2] = spacing * std::sqrt(6.0) / 3.0;
+    // Rows and layers alternate: even counts keep the periodic tiling exact.
+    if (n[1] % 2 != 0 || (dim == 3 && n[2] % 2 != 0))
+      throw ParameterError("close-packed lattice needs even particle counts in y and z");
+  }
+  for (int d = 0; d < 3; ++d) {
+    if (d >= dim) n[d] = 1;
+    out.lo[d] = lo[d];
+    out.hi[d] = lo[d] + n[d] * step[d];
+  }
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i) {
+        double x = lo[0] + (i + 0.5) * step[0];
+        double y = lo[1] + (j + 0.5) * step[1];
+        double z = lo[2] + (k + 0.5) * step[2];
+        if (kind == LatticeKind::kClosePacked) {
+          if (j % 2 == 1) x += 0.5 * spacing;
+          if (k % 2 == 1) {
+            x += 0.5 * spacing;
+            y += spacing / (2.0 * std::sqrt(3.0));
+          }
+          if (x >= out.hi[0]) x -= n[0] * step[0];
+        }
+        out.x[0].push_back(x);
+        if (dim >= 2) out.x[1].push_back(y);
+        if (dim >= 3) out.x[2].push_back(z);
+      }
+  return out;
+}
+
+void stretch_map(std::vector<double>& x, double a, double b,
+                 const std::function<double(double)>& cumulative,
+                 const std::function<double(double)>& density) {
+  const double total = cumulative(b);
+  for (double& xi : x) {
+    const double target = total * (xi - a) / (b - a);
+    double lo = a, hi = b, z = xi;
+    for (int it = 0; it < 200; ++it) {
+      const double f = cumulative(z) - target;
+      if (f > 0) hi = z;
+      else lo = z;
+      double z_new = z - f / density(z);
+      if (!(z_new > lo && z_new < hi)) z_new = 0.5 * (lo + hi);  // safeguarded Newton
+      if (std::abs(z_new - z) <= 1e-15 * (std::abs(z) + (b - a))) {
+        z = z_new;
+        break;
+      }
+      z = z_new;
+    }
+    xi = z;
+  }
+}
+
+}  // namespace multigrain::solver

@@ -1,0 +1,143 @@
+// Dispatch from a runtime initial state to the templated solver, and run diagnostics.
+#include "multigrain/solver/run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "multigrain/solver/sph.hpp"
+
+namespace multigrain::solver {
+namespace {
+
+template <int Dim>
+Snapshot snapshot_of(const Particles<Dim>& p, double t, long step) {
+  // Original particle order, so that snapshots compare across runs and thread counts.
+  Snapshot s;
+  s.dim = Dim;
+  s.t = t;
+  s.step = step;
+  const std::size_t n = p.size();
+  for (int d = 0; d < Dim; ++d) {
+    s.x[d].resize(n);
+    s.v[d].resize(n);
+  }
+  s.m.resize(n);
+  s.h.resize(n);
+  s.rho.resize(n);
+  s.u.resize(p.u.empty() ? 0 : n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const std::size_t i = p.id[a];
+    for (int d = 0; d < Dim; ++d) {
+      s.x[d][i] = p.x[d][a];
+      s.v[d][i] = p.v[d][a];
+    }
+    s.m[i] = p.m[a];
+    s.h[i] = p.h[a];
+    s.rho[i] = p.rho[a];
+    if (!p.u.empty()) s.u[i] = p.u[a];
+  }
+  return s;
+}
+
+template <int Dim, class Shape>
+RunResult run_with(const Physics& physics, const InitialState& init, const RunOptions& opt) {
+  Box<Dim> box;
+  Particles<Dim> p;
+  const std::size_t n = init.size();
+  p.resize(n, physics.adiabatic());
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = init.lo[d];
+    box.hi[d] = init.hi[d];
+    box.periodic[d] = init.periodic[d];
+    p.x[d] = init.x[d];
+    p.v[d] = init.v[d];
+  }
+  p.m = init.m;
+  p.h = init.h;
+  if (physics.adiabatic()) p.u = init.u;
+  for (std::size_t a = 0; a < n; ++a)
+    if (!(p.h[a] > 0) || !(p.m[a] > 0))
+      throw std::invalid_argument("initial state: particle masses and h must be positive");
+
+  const auto start = std::chrono::steady_clock::now();
+  Sph<Dim, Shape> sph(physics, box, std::move(p));
+  sph.initialise();
+  RunResult result;
+  result.initial = snapshot_of(sph.particles(), 0.0, 0);
+  result.totals_initial = totals(result.initial, physics);
+  if (opt.on_snapshot) opt.on_snapshot(result.initial);
+  double next_output = opt.output_every > 0 ? opt.output_every : INFINITY;
+  result.dt_min = INFINITY;
+  while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
+    double dt = sph.timestep();
+    if (!(dt > 0) || !std::isfinite(dt))
+      throw std::runtime_error("time step is not positive and finite (dt = " +
+                               std::to_string(dt) + ") at t = " + std::to_string(sph.time()));
+    // Land exactly on tmax (and output times) without a tiny final step.
+    const double remaining = std::min(opt.tmax, next_output) - sph.time();
+    if (dt >= remaining) dt = remaining;
+    else if (dt > 0.5 * remaining) dt = 0.5 * remaining;
+    result.dt_min = std::min(result.dt_min, dt);
+    result.dt_max = std::max(result.dt_max, dt);
+    sph.step(dt);
+    if (sph.time() >= next_output * (1.0 - 1e-14)) {
+      if (opt.on_snapshot) opt.on_snapshot(snapshot_of(sph.particles(), sph.time(), sph.steps()));
+      next_output += opt.output_every;
+    }
+  }
+  result.final = snapshot_of(sph.particles(), sph.time(), sph.steps());
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.totals_final = totals(result.final, physics);
+  if (opt.on_snapshot && opt.output_every <= 0) opt.on_snapshot(result.final);
+  result.steps = sph.steps();
+  result.pass_seconds = sph.timer().seconds;
+  result.neighbour_pairs = sph.neighbours().pairs();
+  return result;
+}
+
+template <int Dim>
+RunResult run_dim(const Physics& physics, const InitialState& init, const RunOptions& opt) {
+  switch (physics.kernel) {
+    case KernelKind::kCubic: return run_with<Dim, CubicSpline>(physics, init, opt);
+    case KernelKind::kQuintic: return run_with<Dim, QuinticSpline>(physics, init, opt);
+    case KernelKind::kWendlandC2: return run_with<Dim, WendlandC2>(physics, init, opt);
+    case KernelKind::kWendlandC4: return run_with<Dim, WendlandC4>(physics, init, opt);
+  }
+  throw std::logic_error("unknown kernel");
+}
+
+}  // namespace
+
+Totals totals(const Snapshot& s, const Physics& physics) {
+  Totals t;
+  const double w2 = physics.gravity ? physics.gravity->omega * physics.gravity->omega : 0.0;
+  for (std::size_t a = 0; a < s.size(); ++a) {
+    const double m = s.m[a];
+    t.mass += m;
+    double v2 = 0.0;
+    for (int d = 0; d < s.dim; ++d) {
+      t.momentum[d] += m * s.v[d][a];
+      v2 += s.v[d][a] * s.v[d][a];
+    }
+    t.momentum_scale += m * std::sqrt(v2);
+    t.energy += 0.5 * m * v2;
+    if (!s.u.empty()) t.energy += m * s.u[a];
+    if (w2 > 0) t.energy += 0.5 * m * w2 * s.x[s.dim - 1][a] * s.x[s.dim - 1][a];
+  }
+  return t;
+}
+
+RunResult run(const Physics& physics, const InitialState& initial, const RunOptions& options) {
+  physics.validate();
+  if (initial.dim != physics.dim) throw std::invalid_argument("initial state dimension mismatch");
+  switch (physics.dim) {
+    case 1: return run_dim<1>(physics, initial, options);
+    case 2: return run_dim<2>(physics, initial, options);
+    case 3: return run_dim<3>(physics, initial, options);
+    default: throw std::invalid_argument("dimension must be 1, 2 or 3");
+  }
+}
+
+}  // namespace multigrain::solver

@@ -1,0 +1,353 @@
+// Built-in scenes: soundwave (1D/3D), sod (1D), settling-gas hydrostatic column (1D/3D).
+#include "multigrain/solver/scenes.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "multigrain/analytic/problem.hpp"
+#include "multigrain/analytic/soundwave.hpp"
+#include "multigrain/solver/lattice.hpp"
+
+namespace multigrain::solver {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// Parameters every scene shares (numerics, not physics).
+std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
+                                       const std::string& default_beta) {
+  return {
+      choice("kernel", "cubic", {"cubic", "quintic", "wendland-c2", "wendland-c4"},
+             "smoothing kernel"),
+      number("hfact", "0", "", "h = hfact (m/rho)^(1/dim); 0 = kernel default (1.2 cubic)", 0.0,
+             3.0),
+      number("alpha", default_alpha, "", "artificial viscosity alpha (0 = off)", 0.0, 10.0),
+      number("beta", default_beta, "", "artificial viscosity beta", 0.0, 20.0),
+      number("htol", "1e-4", "", "relative tolerance of the h-rho iteration", 1e-14, 0.1, false,
+             true),
+      number("ccour", "0.3", "", "Courant factor", 0.0, 1.0, true, false),
+      number("cforce", "0.25", "", "force time-step factor", 0.0, 1.0, true, false),
+      integer("threads", "0", "OpenMP threads (0 = default)", 0, 1024),
+  };
+}
+
+void apply_numerics(const ParamValues& v, Physics& phys) {
+  phys.kernel = kernel_from_name(v.choice("kernel"));
+  phys.hfact = v.number("hfact");
+  if (phys.hfact != 0.0 && phys.hfact < 0.8)
+    throw ParameterError("parameter --hfact must be 0 (default) or in [0.8, 3]");
+  const double alpha = v.number("alpha"), beta = v.number("beta");
+  if (alpha > 0 || beta > 0) phys.viscosity = Viscosity{alpha, beta};
+  else phys.viscosity.reset();
+  phys.h_tolerance = v.number("htol");
+  phys.courant = v.number("ccour");
+  phys.force_factor = v.number("cforce");
+  phys.threads = int(v.integer("threads"));
+}
+
+void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from) {
+  for (auto& s : from) to.push_back(std::move(s));
+}
+
+double initial_h(const Physics& phys, double m, double rho) {
+  const double hf = phys.hfact > 0 ? phys.hfact : default_hfact(phys.kernel);
+  return hf * std::pow(m / rho, 1.0 / phys.dim);
+}
+
+// ---- soundwave ------------------------------------------------------------------------------
+
+SceneSetup soundwave(const ParamValues& v) {
+  SceneSetup s;
+  Physics& phys = s.physics;
+  phys.dim = int(v.integer("dim"));
+  if (phys.dim == 2) throw ParameterError("parameter --dim: soundwave supports 1 or 3");
+  apply_numerics(v, phys);
+  analytic::SoundWaveSetup wave;
+  wave.rho = v.number("rhog");
+  wave.cs = v.number("cs");
+  wave.adiabatic = v.choice("eos") == "adiabatic";
+  wave.gamma = v.number("gamma");
+  wave.L = v.number("L");
+  wave.amp = v.number("amp");
+  if (wave.adiabatic) phys.gas = Adiabatic{wave.gamma};
+  else phys.gas = Isothermal{wave.cs};
+  const int n = int(v.integer("n"));
+  const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
+  const double dx = wave.L / n;
+  const auto lattice = make_lattice(phys.dim, LatticeKind::kCubic, {n, ny, ny}, dx, {0, 0, 0});
+  InitialState& st = s.state;
+  st.dim = phys.dim;
+  st.lo = lattice.lo;
+  st.hi = lattice.hi;
+  st.periodic = {true, true, true};
+  st.x = lattice.x;
+  // rho = rho0 (1 + A sin kx): mass coordinate M(x) = rho0 (x + A (1 - cos kx)/k).
+  const double k = 2 * kPi / wave.L, A = wave.amp, rho0 = wave.rho;
+  stretch_map(
+      st.x[0], 0.0, wave.L, [&](double x) { return rho0 * (x + A * (1 - std::cos(k * x)) / k); },
+      [&](double x) { return rho0 * (1 + A * std::sin(k * x)); });
+  const std::size_t np = st.x[0].size();
+  const double volume_per_particle = phys.dim == 1 ? dx : dx * dx * dx;
+  st.m.assign(np, rho0 * volume_per_particle);
+  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
+  st.h.resize(np);
+  const double g = wave.gamma, u0 = wave.cs * wave.cs / (g * (g - 1.0));
+  if (wave.adiabatic) st.u.resize(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const double sn = A * std::sin(k * st.x[0][i]);
+    st.v[0][i] = wave.cs * sn;
+    st.h[i] = initial_h(phys, st.m[i], rho0 * (1 + sn));
+    if (wave.adiabatic) st.u[i] = u0 * (1 + (g - 1) * sn);
+  }
+  s.tmax = v.number("tmax");
+  s.errors = [wave](const Snapshot& snap) {
+    analytic::SoundWave exact(wave);
+    const auto ref = exact.evaluate(snap.t, snap.x[0]);
+    std::map<std::string, Norms> e;
+    e["v_g"] = error_norms(snap.v[0], ref.column("v_g"));
+    e["rho_g"] = error_norms(snap.rho, ref.column("rho_g"));
+    return e;
+  };
+  return s;
+}
+
+std::vector<ParamSpec> soundwave_params() {
+  std::vector<ParamSpec> p = {
+      integer("n", "64", "particles per wavelength (per unit length / L)", 8, 10000000),
+      integer("dim", "1", "dimensions (1 or 3)", 1, 3),
+      integer("ny", "8", "3D: particles across y and z (cubic lattice)", 6, 1000),
+      positive("rhog", "1", "density", "background gas density"),
+      positive("cs", "1", "velocity", "sound speed"),
+      choice("eos", "isothermal", {"isothermal", "adiabatic"}, "gas equation of state"),
+      number("gamma", "1.6666666666666667", "", "adiabatic index", 1.0, 1e3, true, false),
+      positive("L", "1", "length", "wavelength = box length"),
+      number("amp", "1e-4", "", "relative density amplitude", 0.0, 0.5, false, false),
+      positive("tmax", "1", "time", "end time"),
+  };
+  // A linear wave has no shocks: viscosity off unless asked for.
+  append(p, numerics_params("0", "0"));
+  return p;
+}
+
+// ---- sod --------------------------------------------------------------------------------------
+
+SceneSetup sod(const ParamValues& v) {
+  SceneSetup s;
+  Physics& phys = s.physics;
+  phys.dim = 1;
+  apply_numerics(v, phys);
+  const double gamma = v.number("gamma");
+  phys.gas = Adiabatic{gamma};
+  if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
+  const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
+  const double PL = v.number("PL"), PR = v.number("PR");
+  const int n = int(v.integer("n"));
+  // Periodic [-1, 1): left state on [-1, 0), right state on [0, 1). The second interface at
+  // x = +-1 launches its waves away from |x| < 0.5, where errors are measured, until t ~ 0.28.
+  const double dxL = 1.0 / n, m = rhoL * dxL, dxR = m / rhoR;
+  InitialState& st = s.state;
+  st.dim = 1;
+  st.lo = {-1, 0, 0};
+  st.hi = {1, 0, 0};
+  st.periodic = {true, false, false};
+  const int nL = n, nR = int(std::lround(1.0 / dxR));
+  if (std::abs(nR * dxR - 1.0) > 1e-9)
+    throw ParameterError(fmt::format(
+        "parameter --n: {} gives a non-integer number of right-state particles ({}); choose n "
+        "a multiple of rhoL/rhoR = {}",
+        n, 1.0 / dxR, rhoL / rhoR));
+  for (int i = 0; i < nL; ++i) st.x[0].push_back(-1.0 + (i + 0.5) * dxL);
+  for (int i = 0; i < nR; ++i) st.x[0].push_back((i + 0.5) * dxR);
+  const std::size_t np = st.x[0].size();
+  st.m.assign(np, m);
+  st.v[0].assign(np, 0.0);
+  st.h.resize(np);
+  st.u.resize(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const bool left = st.x[0][i] < 0;
+    const double rho = left ? rhoL : rhoR, P = left ? PL : PR;
+    st.h[i] = initial_h(phys, m, rho);
+    st.u[i] = P / ((gamma - 1) * rho);
+  }
+  s.tmax = v.number("tmax");
+  if (s.tmax > 0.28 * std::sqrt(1.4 / gamma))
+    throw ParameterError("parameter --tmax: must be <= 0.28 (waves from the periodic image "
+                         "reach the measured region later)");
+  std::map<std::string, std::string> exact_params = {
+      {"gamma", fmt::format("{}", gamma)}, {"rhoL", fmt::format("{}", rhoL)},
+      {"rhoR", fmt::format("{}", rhoR)},   {"PL", fmt::format("{}", PL)},
+      {"PR", fmt::format("{}", PR)}};
+  s.errors = [exact_params](const Snapshot& snap) {
+    const auto& problem = analytic::find_problem("sod");
+    const auto values = ParamValues::parse(problem.params, exact_params);
+    std::vector<double> xs, rho, vx, u;
+    for (std::size_t i = 0; i < snap.size(); ++i)
+      if (std::abs(snap.x[0][i]) < 0.5) {
+        xs.push_back(snap.x[0][i]);
+        rho.push_back(snap.rho[i]);
+        vx.push_back(snap.v[0][i]);
+        u.push_back(snap.u[i]);
+      }
+    const auto ref = problem.evaluate(values, snap.t, xs);
+    std::map<std::string, Norms> e;
+    e["rho_g"] = error_norms(rho, ref.column("rho_g"));
+    e["v_g"] = error_norms(vx, ref.column("v_g"));
+    e["u_g"] = error_norms(u, ref.column("u_g"));
+    return e;
+  };
+  return s;
+}
+
+std::vector<ParamSpec> sod_params() {
+  std::vector<ParamSpec> p = {
+      integer("n", "400", "particles per unit length in the left (dense) state", 16, 10000000),
+      number("gamma", "1.4", "", "adiabatic index", 1.0, 1e3, true, false),
+      positive("rhoL", "1", "density", "left density"),
+      positive("rhoR", "0.125", "density", "right density"),
+      positive("PL", "1", "pressure", "left pressure"),
+      positive("PR", "0.1", "pressure", "right pressure"),
+      positive("tmax", "0.2", "time", "end time (<= 0.28)"),
+      number("alphau", "1", "", "artificial conductivity alpha_u (0 = off)", 0.0, 10.0),
+  };
+  append(p, numerics_params("1", "2"));
+  return p;
+}
+
+// ---- settling-gas -------------------------------------------------------------------------------
+
+SceneSetup settling_gas(const ParamValues& v) {
+  SceneSetup s;
+  Physics& phys = s.physics;
+  phys.dim = int(v.integer("dim"));
+  if (phys.dim == 2) throw ParameterError("parameter --dim: settling-gas supports 1 or 3");
+  apply_numerics(v, phys);
+  const double cs = v.number("cs"), omega = v.number("Omega"), rho0 = v.number("rhog");
+  const double H = cs / omega, zmax = v.number("zmax") * H;
+  phys.gas = Isothermal{cs};
+  phys.gravity = VerticalGravity{omega};
+  const int n = int(v.integer("n"));
+  InitialState& st = s.state;
+  st.dim = phys.dim;
+  // Gaussian column rho = rho0 exp(-z^2/2H^2) (the paper's eq. 43) on [-zmax, zmax].
+  auto cumulative = [&](double z) {
+    return rho0 * H * std::sqrt(kPi / 2) * (std::erf(z / (std::sqrt(2.0) * H)) +
+                                            std::erf(zmax / (std::sqrt(2.0) * H)));
+  };
+  auto density = [&](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
+  const double column_mass = cumulative(zmax);  // per unit area
+  double dx, m;
+  int nz;
+  if (phys.dim == 1) {
+    nz = n;
+    m = column_mass / nz;
+    dx = m / rho0;
+    st.periodic = {false, false, false};
+  } else {
+    // Lattice spacing dx across; layer count so that the midplane spacing is about dx too.
+    const double Lxy = v.number("Lxy") * H;
+    dx = Lxy / n;
+    nz = std::max(4, int(std::lround(column_mass / (rho0 * dx))));
+    m = column_mass * Lxy * Lxy / (double(nz) * n * n);
+    st.periodic = {true, true, false};
+  }
+  const int zaxis = phys.dim - 1;
+  const auto lattice = make_lattice(phys.dim, LatticeKind::kCubic, {n, n, nz}, 1.0, {0, 0, 0});
+  st.x = lattice.x;
+  for (int d = 0; d < zaxis; ++d) {
+    for (double& x : st.x[d]) x *= dx;
+    st.lo[d] = 0;
+    st.hi[d] = n * dx;
+  }
+  // Uniform layers on [-zmax, zmax], then stretched to the Gaussian.
+  for (double& z : st.x[zaxis]) z = -zmax + 2 * zmax * z / nz;
+  stretch_map(st.x[zaxis], -zmax, zmax, cumulative, density);
+  st.lo[zaxis] = -zmax;
+  st.hi[zaxis] = zmax;
+  const std::size_t np = st.x[0].size();
+  st.m.assign(np, m);
+  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
+  st.h.resize(np);
+  for (std::size_t i = 0; i < np; ++i) st.h[i] = initial_h(phys, m, density(st.x[zaxis][i]));
+  s.tmax = v.number("orbits") * 2 * kPi / omega;
+  const double zcheck = v.number("zcheck") * H;
+  s.errors = [=](const Snapshot& snap) {
+    std::vector<double> rho, rho_exact, vz, zero;
+    for (std::size_t i = 0; i < snap.size(); ++i) {
+      const double z = snap.x[zaxis][i];
+      if (std::abs(z) > zcheck) continue;
+      rho.push_back(snap.rho[i] / rho0);
+      rho_exact.push_back(density(z) / rho0);
+      vz.push_back(snap.v[zaxis][i] / cs);
+      zero.push_back(0.0);
+    }
+    std::map<std::string, Norms> e;
+    e["rho_g"] = error_norms(rho, rho_exact);  // relative to rho0
+    e["v_g"] = error_norms(vz, zero);          // in units of cs
+    return e;
+  };
+  return s;
+}
+
+std::vector<ParamSpec> settling_gas_params() {
+  std::vector<ParamSpec> p = {
+      integer("n", "12", "3D: particles across x and y; 1D: particles in the column", 4, 10000000),
+      integer("dim", "3", "dimensions (1 or 3)", 1, 3),
+      positive("cs", "1", "velocity", "isothermal sound speed"),
+      positive("Omega", "1", "1/time", "vertical oscillation frequency (g = -Omega^2 z)"),
+      positive("rhog", "1", "density", "midplane gas density"),
+      number("zmax", "2", "H", "column half-height in scale heights H = cs/Omega", 0.5, 10.0),
+      positive("Lxy", "1", "H", "3D: box width in x and y, in scale heights"),
+      positive("orbits", "10", "2 pi/Omega", "end time in orbits"),
+      number("zcheck", "1.5", "H", "errors are measured for |z| < zcheck", 0.0, 10.0, true),
+  };
+  append(p, numerics_params("1", "2"));
+  return p;
+}
+
+}  // namespace
+
+Norms error_norms(const std::vector<double>& simulated, const std::vector<double>& exact) {
+  Norms nrm;
+  nrm.count = simulated.size();
+  for (std::size_t i = 0; i < simulated.size(); ++i) {
+    const double e = std::abs(simulated[i] - exact[i]);
+    nrm.L1 += e;
+    nrm.L2 += e * e;
+    nrm.Linf = std::max(nrm.Linf, e);
+  }
+  if (nrm.count > 0) {
+    nrm.L1 /= double(nrm.count);
+    nrm.L2 = std::sqrt(nrm.L2 / double(nrm.count));
+  }
+  return nrm;
+}
+
+const std::vector<SceneInfo>& scenes() {
+  static const std::vector<SceneInfo> all = {
+      {"soundwave", "linear gas sound wave, periodic (1D or 3D); error against the exact wave",
+       soundwave_params(), soundwave},
+      {"sod", "Sod shock tube (1D, adiabatic, periodic pair of tubes); error against exact Riemann",
+       sod_params(), sod},
+      {"settling-gas", "hydrostatic gas column in vertical gravity (open z); must stay in equilibrium",
+       settling_gas_params(), settling_gas},
+  };
+  return all;
+}
+
+const SceneInfo& find_scene(const std::string& name) {
+  for (const auto& s : scenes())
+    if (s.name == name) return s;
+  std::string known;
+  for (const auto& s : scenes()) known += (known.empty() ? "" : ", ") + s.name;
+  throw ParameterError(fmt::format("unknown scene '{}' (known: {})", name, known));
+}
+
+SceneSetup build_scene(const std::string& name, const std::map<std::string, std::string>& params) {
+  const SceneInfo& scene = find_scene(name);
+  return scene.build(ParamValues::parse(scene.params, params));
+}
+
+}  // namespace multigrain::solver

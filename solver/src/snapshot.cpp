@@ -1,0 +1,99 @@
+// Self-describing HDF5 snapshots behind RAII handles (see snapshot.hpp).
+#include "multigrain/solver/snapshot.hpp"
+
+#include <hdf5.h>
+
+#include <stdexcept>
+
+#include "multigrain/common/atomic_file.hpp"
+
+namespace multigrain::solver {
+namespace {
+
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw std::runtime_error("HDF5: cannot create " + what);
+  }
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  [[nodiscard]] hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  Closer close_;
+};
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: failed to write " + what);
+}
+
+void string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  check(H5Tset_size(type.get(), value.empty() ? 1 : value.size()), name);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
+  Handle attr(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "attribute " + name);
+  check(H5Awrite(attr.get(), type.get(), value.empty() ? "" : value.c_str()), name);
+}
+
+template <class T>
+void number_attribute(hid_t obj, const std::string& name, T value, hid_t type) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
+  Handle attr(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, "attribute " + name);
+  check(H5Awrite(attr.get(), type, &value), name);
+}
+
+void dataset(hid_t file, const std::string& name, const std::vector<double>& data,
+             const std::string& units, const std::string& description) {
+  const hsize_t dims[1] = {data.size()};
+  Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, "dataspace " + name);
+  Handle set(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                        H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose, "dataset " + name);
+  if (!data.empty())
+    check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), name);
+  string_attribute(set.get(), "units", units);
+  string_attribute(set.get(), "description", description);
+}
+
+}  // namespace
+
+void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
+                const SnapshotMetadata& meta) {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
+    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                "file " + tmp.string());
+    const hid_t root = file.get();
+    number_attribute(root, "time", s.t, H5T_NATIVE_DOUBLE);
+    number_attribute(root, "step", s.step, H5T_NATIVE_LONG);
+    number_attribute(root, "dimensions", s.dim, H5T_NATIVE_INT);
+    number_attribute(root, "particles", static_cast<long>(s.size()), H5T_NATIVE_LONG);
+    string_attribute(root, "scene", meta.scene);
+    string_attribute(root, "code", "multigrain " + meta.code_version);
+    string_attribute(root, "units", meta.units);
+    {
+      Handle params(H5Gcreate2(root, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    H5Gclose, "group parameters");
+      for (const auto& [k, v] : meta.params) string_attribute(params.get(), k, v);
+    }
+    const char* axes[3] = {"x", "y", "z"};
+    for (int d = 0; d < s.dim; ++d) {
+      dataset(root, axes[d], s.x[d], "length", std::string("position, ") + axes[d]);
+      dataset(root, std::string("v") + axes[d], s.v[d], "length/time",
+              std::string("velocity, ") + axes[d]);
+    }
+    dataset(root, "m", s.m, "mass", "particle mass");
+    dataset(root, "h", s.h, "length", "smoothing length");
+    dataset(root, "rho", s.rho, "mass/length^dim", "density (SPH sum)");
+    if (!s.u.empty()) dataset(root, "u", s.u, "length^2/time^2", "specific thermal energy");
+    check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush");
+  });
+}
+
+}  // namespace multigrain::solver
