@@ -236,7 +236,7 @@ SceneSetup settling_gas(const ParamValues& v) {
     return rho0 * H * std::sqrt(kPi / 2) * (std::erf(z / (std::sqrt(2.0) * H)) +
                                             std::erf(zmax / (std::sqrt(2.0) * H)));
   };
-  auto density = [&](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
+  auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
   const double column_mass = cumulative(zmax);  // per unit area
   double dx, m;
   int nz;
@@ -293,13 +293,13 @@ SceneSetup settling_gas(const ParamValues& v) {
 
 std::vector<ParamSpec> settling_gas_params() {
   std::vector<ParamSpec> p = {
-      integer("n", "12", "3D: particles across x and y; 1D: particles in the column", 4, 10000000),
+      integer("n", "24", "3D: particles across x and y; 1D: particles in the column", 4, 10000000),
       integer("dim", "3", "dimensions (1 or 3)", 1, 3),
       positive("cs", "1", "velocity", "isothermal sound speed"),
       positive("Omega", "1", "1/time", "vertical oscillation frequency (g = -Omega^2 z)"),
       positive("rhog", "1", "density", "midplane gas density"),
       number("zmax", "2", "H", "column half-height in scale heights H = cs/Omega", 0.5, 10.0),
-      positive("Lxy", "1", "H", "3D: box width in x and y, in scale heights"),
+      positive("Lxy", "2", "H", "3D: box width in x and y, in scale heights"),
       positive("orbits", "10", "2 pi/Omega", "end time in orbits"),
       number("zcheck", "1.5", "H", "errors are measured for |z| < zcheck", 0.0, 10.0, true),
   };

@@ -1,0 +1,160 @@
+// The SPH gas solver against independent truths: exact sound wave (second-order convergence in
+// 1D; 3D equals 1D), exact Sod solution (bound and first-order convergence), conservation of
+// momentum (round-off) and energy (integrator order), hydrostatic equilibrium, determinism
+// across thread counts, and clear errors for bad scene parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "multigrain/common/params.hpp"
+#include "multigrain/solver/scenes.hpp"
+
+using namespace multigrain;
+using namespace multigrain::solver;
+
+namespace {
+
+struct Outcome {
+  RunResult run;
+  std::map<std::string, Norms> errors;
+};
+
+Outcome run_scene(const std::string& scene, const std::map<std::string, std::string>& params) {
+  const SceneSetup setup = build_scene(scene, params);
+  RunOptions opt;
+  opt.tmax = setup.tmax;
+  Outcome o;
+  o.run = run(setup.physics, setup.state, opt);
+  o.errors = setup.errors(o.run.final);
+  return o;
+}
+
+/// Least-squares slope of log(err) against log(n): the convergence order is minus it.
+double fitted_order(const std::vector<double>& n, const std::vector<double>& err) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double k = double(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double x = std::log(n[i]), y = std::log(err[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return -(k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+}  // namespace
+
+TEST(SoundWave1D, VelocityConvergesAtSecondOrder) {
+  std::vector<double> ns{32, 64, 128, 256}, errs;
+  for (double n : ns) {
+    // h tolerance well below the wave amplitude 1e-4, so it does not limit the error.
+    const auto o = run_scene("soundwave", {{"n", std::to_string(int(n))}, {"htol", "1e-10"}});
+    errs.push_back(o.errors.at("v_g").L1);
+    std::printf("soundwave 1D n=%4d: L1(v) = %.4e (amplitude 1e-4), steps %ld\n", int(n),
+                errs.back(), o.run.steps);
+  }
+  const double order = fitted_order(ns, errs);
+  std::printf("fitted order %.3f\n", order);
+  EXPECT_GE(order, 1.8);
+  EXPECT_LT(errs.back(), 2e-3 * 1e-4);  // 0.2% of the amplitude at 256 particles
+}
+
+TEST(SoundWave3D, MatchesOneDimensionalWave) {
+  const auto one = run_scene("soundwave", {{"n", "32"}, {"htol", "1e-10"}});
+  const auto three = run_scene("soundwave", {{"n", "32"}, {"dim", "3"}, {"htol", "1e-10"}});
+  const double e1 = one.errors.at("v_g").L1, e3 = three.errors.at("v_g").L1;
+  std::printf("L1(v) against exact: 1D %.4e, 3D %.4e\n", e1, e3);
+  // Same x lattice: particle i of every 3D row sits at the x of 1D particle i (mod n).
+  const auto& s1 = one.run.final;
+  const auto& s3 = three.run.final;
+  double diff = 0.0;
+  for (std::size_t a = 0; a < s3.size(); ++a) diff += std::abs(s3.v[0][a] - s1.v[0][a % 32]);
+  diff /= double(s3.size());
+  std::printf("L1(v_3D - v_1D) = %.4e\n", diff);
+  EXPECT_LT(e3, 1.5 * e1 + 1e-3 * 1e-4);
+  EXPECT_LT(diff, 0.5 * e1 + 1e-3 * 1e-4);
+}
+
+TEST(Sod, DensityErrorBoundAt400AndFirstOrderConvergence) {
+  std::vector<double> ns{200, 400, 800}, errs;
+  for (double n : ns) {
+    const auto o = run_scene("sod", {{"n", std::to_string(int(n))}});
+    errs.push_back(o.errors.at("rho_g").L1);
+    std::printf("sod n=%4d: L1(rho) = %.4e, momentum drift %.2e, energy drift %.2e\n", int(n),
+                errs.back(), std::abs(o.run.totals_final.momentum[0]),
+                std::abs(o.run.totals_final.energy / o.run.totals_initial.energy - 1));
+    // Momentum: exactly zero initially; the antisymmetric pair force keeps it at round-off.
+    EXPECT_LT(std::abs(o.run.totals_final.momentum[0]), 1e-14);
+  }
+  const double order = fitted_order(ns, errs);
+  std::printf("fitted order %.3f\n", order);
+  EXPECT_LT(errs[1], 7.5e-3);  // n = 400 (left state): bound on L1(rho) over |x| < 0.5
+  EXPECT_GE(order, 0.75);  // measured 0.80: the contact discontinuity converges below first order
+}
+
+TEST(Conservation, EnergyConservedToSecondOrderInTimeStep) {
+  // Adiabatic, no viscosity or conductivity: energy error of KDK leapfrog scales as dt^2.
+  std::vector<double> drift;
+  for (const char* c : {"0.2", "0.1"}) {
+    const auto o = run_scene("soundwave", {{"n", "64"}, {"eos", "adiabatic"}, {"amp", "0.05"},
+                                           {"ccour", c}, {"cforce", c}, {"htol", "1e-12"}});
+    drift.push_back(std::abs(o.run.totals_final.energy - o.run.totals_initial.energy) /
+                    o.run.totals_initial.energy);
+    std::printf("ccour %s: relative energy error %.3e\n", c, drift.back());
+  }
+  EXPECT_LT(drift[0], 1e-6);
+  EXPECT_GT(drift[0] / drift[1], 3.0);  // ~4 for second order
+}
+
+TEST(Conservation, MomentumConservedToRoundOffIn3D) {
+  const auto o = run_scene("soundwave", {{"n", "16"}, {"dim", "3"}, {"amp", "0.1"},
+                                         {"alpha", "1"}, {"beta", "2"}, {"tmax", "0.3"}});
+  const auto& a = o.run.totals_initial;
+  const auto& b = o.run.totals_final;
+  for (int d = 0; d < 3; ++d)
+    EXPECT_LT(std::abs(b.momentum[d] - a.momentum[d]), 1e-13 * a.momentum_scale) << "axis " << d;
+  EXPECT_EQ(b.mass, a.mass);
+}
+
+TEST(HydrostaticColumn, OneDimensionalColumnStaysInEquilibriumFor10Orbits) {
+  // A column to 4H: the free surface at the top (missing neighbours) then carries too little
+  // mass to disturb |z| < 1.5H. (3D: see the long test.)
+  const auto o = run_scene("settling-gas", {{"dim", "1"}, {"n", "300"}, {"zmax", "4"}});
+  std::printf("1D column, 10 orbits: L1(rho/rho0) = %.3e, max |v|/cs = %.3e (|z| < 1.5H)\n",
+              o.errors.at("rho_g").L1, o.errors.at("v_g").Linf);
+  EXPECT_LT(o.errors.at("rho_g").L1, 5e-3);  // measured 2.1e-3
+  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);   // measured 3.9e-3
+}
+
+TEST(Determinism, SameBitsWithOneAndTwoThreads) {
+  // 3D wave with 32 x 12 x 12 > 4096 particles, so the threaded code paths are used.
+  std::map<std::string, std::string> p = {{"n", "32"}, {"dim", "3"}, {"ny", "12"},
+                                          {"amp", "0.01"}, {"alpha", "1"}, {"tmax", "0.1"}};
+  p["threads"] = "1";
+  const auto one = run_scene("soundwave", p);
+  p["threads"] = "2";
+  const auto two = run_scene("soundwave", p);
+  ASSERT_EQ(one.run.steps, two.run.steps);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(one.run.final.x[d], two.run.final.x[d]);
+  EXPECT_EQ(one.run.final.v[0], two.run.final.v[0]);
+  EXPECT_EQ(one.run.final.rho, two.run.final.rho);
+}
+
+TEST(SceneParameters, BadValuesAreClearErrors) {
+  auto message = [](const std::string& scene, const std::map<std::string, std::string>& p) {
+    try {
+      build_scene(scene, p);
+    } catch (const ParameterError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("soundwave", {{"n", "-4"}}).find("--n"), std::string::npos);
+  EXPECT_NE(message("soundwave", {{"kernel", "gaussian"}}).find("--kernel"), std::string::npos);
+  EXPECT_NE(message("sod", {{"n", "401"}}).find("--n"), std::string::npos);
+  EXPECT_NE(message("sod", {{"tmax", "0.5"}}).find("--tmax"), std::string::npos);
+  EXPECT_NE(message("settling-gas", {{"zmax", "0"}}).find("--zmax"), std::string::npos);
+  EXPECT_THROW(find_scene("nosuchscene"), ParameterError);
+}
