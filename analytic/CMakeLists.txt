@@ -7,6 +7,8 @@ add_library(multigrain_analytic
   src/riemann.cpp
   src/dustyshock.cpp
   src/dustyshock_drag.cpp
+  src/settling_front.cpp
+  src/settling.cpp
 )
 add_library(multigrain::analytic ALIAS multigrain_analytic)
 target_include_directories(multigrain_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

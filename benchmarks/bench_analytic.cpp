@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "multigrain/analytic/dustywave.hpp"
+#include "multigrain/analytic/settling.hpp"
 
 namespace {
 
@@ -27,6 +28,37 @@ void BM_DustyWaveEvaluate(benchmark::State& state) {
       benchmark::Counter(double(points), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_DustyWaveEvaluate)->Args({1000000, 1})->Args({1000000, 10})->Unit(benchmark::kMillisecond);
+
+// Dust settling (Hutchison, Price & Laibe 2018 §4.2): the 10-species TVA PDE with backreaction on
+// its defaults (nz = 400) to 15 orbits, and the single-grain front ODE for every species.
+void BM_SettlingPde(benchmark::State& state) {
+  std::size_t steps = 0, species = 0;
+  for (auto _ : state) {
+    multigrain::analytic::SettlingColumnSetup setup;
+    setup.nz = static_cast<std::size_t>(state.range(0));
+    multigrain::analytic::SettlingColumn column(setup);
+    column.advance(15 * column.setup().disc.orbit_time());
+    steps = column.steps();
+    species = column.species();
+    benchmark::DoNotOptimize(column.dust_mass(9));
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["cell_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(steps * species) * static_cast<double>(state.range(0)),
+      benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SettlingPde)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_SettlingFront(benchmark::State& state) {
+  const multigrain::analytic::SettlingFront front{multigrain::analytic::SettlingDisc{}};
+  const double t = 15 * front.disc().orbit_time();
+  for (auto _ : state)
+    for (std::size_t j = 0; j < front.disc().species(); ++j)
+      benchmark::DoNotOptimize(front.front_height(j, t));
+  state.counters["fronts_per_s"] = benchmark::Counter(
+      static_cast<double>(front.disc().species()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SettlingFront)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -14,6 +14,8 @@ const std::vector<ProblemInfo>& problems() {
       dustyshock_problem(),
       sod_problem(),
       dustyshock_drag_problem(),
+      settling_front_problem(),
+      settling_problem(),
   };
   return all;
 }
