@@ -187,8 +187,8 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
           for (int j = 0; j < k1; ++j)
             for (int l = 0; l < k2; ++l) visit(g.index({c0[i], c1[j], c2[l]}));
       }
-      // Sorted neighbour order: the pair sums then do not depend on the cell traversal.
-      std::sort(buf.begin() + std::ptrdiff_t(before), buf.end());
+      // The order (fixed cell traversal, then cell members in particle order) depends only on
+      // the positions, never on the thread count.
       list.offsets[a + 1] = buf.size() - before;
     }
   }

@@ -21,8 +21,8 @@ TEST(LongSoundWave1D, VelocityConvergesAtSecondOrderTo1024) {
 }
 
 TEST(LongHydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
-  // 24 x 24 across a 2H-wide periodic box, open z to 2H; errors for |z| < 1H.
-  const SceneSetup s = build_scene("settling-gas", {{"n", "24"}, {"zmax", "2"}, {"zcheck", "1"}});
+  // 36 x 36 across a 3H-wide periodic box, open z to 2H; errors for |z| < 1H.
+  const SceneSetup s = build_scene("settling-gas", {{"n", "36"}, {"Lxy", "3"}, {"zmax", "2"}, {"zcheck", "1"}});
   RunOptions opt;
   opt.tmax = s.tmax;
   const auto r = run(s.physics, s.state, opt);

@@ -37,6 +37,7 @@ void expect_same_lists(const Particles<Dim>& p, const Box<Dim>& box) {
                                  fast.indices.begin() + std::ptrdiff_t(fast.offsets[a + 1]));
     std::vector<std::uint32_t> s(slow.indices.begin() + std::ptrdiff_t(slow.offsets[a]),
                                  slow.indices.begin() + std::ptrdiff_t(slow.offsets[a + 1]));
+    std::sort(f.begin(), f.end());
     std::sort(s.begin(), s.end());
     ASSERT_EQ(f, s) << "particle " << a;
   }

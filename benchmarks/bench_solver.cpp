@@ -1,0 +1,139 @@
+// Solver passes on lattices: neighbour build, density (h-rho iteration), force, and a whole gas
+// step, in 3D (cubic lattice, cubic kernel, hfact 1.2: ~58 neighbours within 2h) and 1D, with 1
+// and 2 OpenMP threads. Counters: ns per particle-neighbour pair (pairs within the kernel
+// support, and pairs in the list including its skin) and particles per second.
+// Arguments: particles per side, threads.
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "multigrain/solver/lattice.hpp"
+#include "multigrain/solver/sph.hpp"
+
+namespace {
+
+using namespace multigrain::solver;
+
+template <int Dim>
+Sph<Dim, CubicSpline> make_solver(int per_side, int threads) {
+  const double dx = 1.0 / per_side;
+  const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
+                                {0, 0, 0});
+  Box<Dim> box;
+  Particles<Dim> p;
+  p.resize(lat.x[0].size(), false);
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = lat.lo[d];
+    box.hi[d] = lat.hi[d];
+    box.periodic[d] = true;
+    p.x[d] = lat.x[d];
+    for (std::size_t i = 0; i < p.size(); ++i)  // a smooth velocity field: viscosity is active
+      p.v[d][i] = 0.01 * std::sin(2 * M_PI * p.x[(d + 1) % Dim][i]);
+  }
+  const double m = std::pow(dx, Dim);
+  std::fill(p.m.begin(), p.m.end(), m);
+  std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
+  Physics phys;
+  phys.dim = Dim;
+  phys.threads = threads;
+  omp_set_num_threads(threads);
+  Sph<Dim, CubicSpline> sph(phys, box, std::move(p));
+  sph.initialise();
+  return sph;
+}
+
+/// Pairs strictly inside the kernel support max(h_a, h_b) (the "particle-neighbour pairs").
+template <int Dim>
+double support_pairs(const Sph<Dim, CubicSpline>& sph) {
+  const auto& p = sph.particles();
+  const auto& l = sph.neighbours();
+  double count = 0;
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) {
+      const auto b = l.indices[k];
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double dx = sph.box().separation(d, p.x[d][a], p.x[d][b]);
+        r2 += dx * dx;
+      }
+      const double R = 2.0 * std::max(p.h[a], p.h[b]);
+      count += r2 < R * R;
+    }
+  return count;
+}
+
+template <int Dim>
+void report(benchmark::State& state, const Sph<Dim, CubicSpline>& sph, double pairs_per_iter) {
+  const double n = double(sph.particles().size());
+  state.counters["particles"] = n;
+  state.counters["neighbours_per_particle"] = pairs_per_iter / n;
+  state.counters["ns_per_pair"] = benchmark::Counter(
+      pairs_per_iter * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                 benchmark::Counter::kInvert);
+  state.counters["ns_per_listed_pair"] = benchmark::Counter(
+      double(sph.neighbours().pairs()) * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["particles_per_s"] =
+      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+template <int Dim>
+void BM_Neighbours(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)));
+  const double pairs = support_pairs(sph);
+  for (auto _ : state) sph.build_neighbours_pass();
+  report(state, sph, pairs);
+}
+
+template <int Dim>
+void BM_Density(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)));
+  const double pairs = support_pairs(sph);
+  for (auto _ : state) sph.density_pass();  // converged h: one sum per particle per call
+  report(state, sph, pairs);
+}
+
+template <int Dim>
+void BM_Force(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)));
+  const double pairs = support_pairs(sph);
+  for (auto _ : state) sph.force_pass();
+  report(state, sph, pairs);
+}
+
+template <int Dim>
+void BM_GasStep(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)));
+  const double pairs = support_pairs(sph);
+  const double dt = 0.5 * sph.timestep();
+  for (auto _ : state) sph.step(dt);
+  report(state, sph, pairs);
+  state.counters["us_per_particle_step"] = benchmark::Counter(
+      double(sph.particles().size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void sizes_3d(benchmark::internal::Benchmark* b) {
+  for (int threads : {1, 2})
+    for (int side : {10, 22, 47, 100}) b->Args({side, threads});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+void sizes_1d(benchmark::internal::Benchmark* b) {
+  for (int threads : {1, 2})
+    for (int n : {10, 100000}) b->Args({n, threads});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+BENCHMARK_TEMPLATE(BM_Neighbours, 3)->Apply(sizes_3d);
+BENCHMARK_TEMPLATE(BM_Density, 3)->Apply(sizes_3d);
+BENCHMARK_TEMPLATE(BM_Force, 3)->Apply(sizes_3d);
+BENCHMARK_TEMPLATE(BM_GasStep, 3)->Apply(sizes_3d);
+BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);
+BENCHMARK_TEMPLATE(BM_Density, 1)->Apply(sizes_1d);
+BENCHMARK_TEMPLATE(BM_Force, 1)->Apply(sizes_1d);
+BENCHMARK_TEMPLATE(BM_GasStep, 1)->Apply(sizes_1d);
+
+}  // namespace
+
+BENCHMARK_MAIN();
