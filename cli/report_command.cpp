@@ -2,6 +2,7 @@
 // results, each computed by the analytic library on built-in defaults.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +10,7 @@
 #include "multigrain/analytic/diffusion.hpp"
 #include "multigrain/analytic/dustybox.hpp"
 #include "multigrain/analytic/dustywave.hpp"
+#include "multigrain/analytic/problem.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -47,6 +49,24 @@ void print_analytic_summary() {
              diff.front(10.0), "");
   fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: eps(r=0) at t=10", diff.eps(10.0, 0.0),
              "");
+
+  // Every registered problem on its defaults: the state at the middle default point, timed.
+  fmt::print("\nevery problem on built-in defaults (multigrain analytic <problem>):\n");
+  for (const auto& problem : analytic::problems()) {
+    const ParamValues values = ParamValues::parse(problem.params, {});
+    const auto ts = parse_number_list(problem.default_t, "--t");
+    const auto xs = parse_number_list(problem.default_x, "--x");
+    const auto start = std::chrono::steady_clock::now();
+    const Table table = problem.evaluate(values, ts.back(), xs);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t row = table.rows() / 2;
+    std::string cells;
+    for (std::size_t c = 0; c < table.names.size() && c < 7; ++c)
+      cells += fmt::format("{}{}={:.6g}", c ? " " : "", table.names[c], table.columns[c][row]);
+    if (table.names.size() > 7) cells += fmt::format(" (+{} columns)", table.names.size() - 7);
+    fmt::print("  {:<16} t={:<6g} {:>8.3f} s  {}\n", problem.name, ts.back(), seconds, cells);
+  }
 }
 
 }  // namespace
