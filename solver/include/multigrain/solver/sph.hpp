@@ -224,38 +224,32 @@ class Sph {
     const bool energy = phys_.adiabatic();
     {
       PassTimer::Scope s(timer_, "integrate");
-      v_half_.resize(Dim * n);
-      u_half_.resize(energy ? n : 0);
+      // The half-step v (and u) are stored in p_.a (and p_.du), so that they travel with the
+      // particles through the spatial sort of the neighbour pass; they are moved aside after it.
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
       for (std::size_t a = 0; a < n; ++a) {
         for (int d = 0; d < Dim; ++d) {
-          const double vh = p_.v[d][a] + 0.5 * dt * p_.a[d][a];
-          v_half_[d * n + a] = vh;
+          const double acc = p_.a[d][a];
+          const double vh = p_.v[d][a] + 0.5 * dt * acc;
           p_.x[d][a] = box_.wrap(d, p_.x[d][a] + dt * vh);
-          p_.v[d][a] = vh + 0.5 * dt * p_.a[d][a];  // predictor
+          p_.v[d][a] = vh + 0.5 * dt * acc;  // predictor
+          p_.a[d][a] = vh;
         }
         if (energy) {
-          const double uh = p_.u[a] + 0.5 * dt * p_.du[a];
-          u_half_[a] = uh;
-          p_.u[a] = uh + 0.5 * dt * p_.du[a];
+          const double dudt = p_.du[a];
+          const double uh = p_.u[a] + 0.5 * dt * dudt;
+          p_.u[a] = uh + 0.5 * dt * dudt;
+          p_.du[a] = uh;
         }
       }
-      // The half-step values travel with the particles through the spatial sort.
-      for (int d = 0; d < Dim; ++d)
-        std::copy(v_half_.begin() + std::ptrdiff_t(d * n),
-                  v_half_.begin() + std::ptrdiff_t((d + 1) * n), p_.a[d].begin());
-      if (energy) std::copy(u_half_.begin(), u_half_.end(), p_.du.begin());
     }
-    // p_.a / p_.du hold the half-step v / u during the neighbour sort; move them aside after.
+    build_neighbours_pass();
     {
-      PassTimer::Scope s(timer_, "neighbours");
-      const double reach = K::radius * (1.0 + phys_.neighbour_skin);
-      const double hmax = *std::max_element(p_.h.begin(), p_.h.end());
-      sort_by_cell(p_, box_, reach * hmax);
-      build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+      PassTimer::Scope s(timer_, "integrate");
+      v_half_.resize(Dim * n);
       for (int d = 0; d < Dim; ++d)
         std::copy(p_.a[d].begin(), p_.a[d].end(), v_half_.begin() + std::ptrdiff_t(d * n));
-      if (energy) std::copy(p_.du.begin(), p_.du.end(), u_half_.begin());
+      if (energy) u_half_.assign(p_.du.begin(), p_.du.end());
     }
     density_pass();
     eos_pass();
