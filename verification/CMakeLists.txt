@@ -3,9 +3,11 @@
 function(multigrain_test name labels)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main multigrain_flags ${MULTIGRAIN_TEST_LIBS})
+  target_include_directories(${name} PRIVATE ${MULTIGRAIN_VERIFICATION_DIR})
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120)
 endfunction()
 
+set(MULTIGRAIN_VERIFICATION_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(MULTIGRAIN_TEST_LIBS multigrain::analytic)
 file(GLOB ANALYTIC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analytic/test_*.cpp)
 foreach(src ${ANALYTIC_TESTS})

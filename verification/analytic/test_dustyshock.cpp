@@ -15,6 +15,8 @@
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/params.hpp"
 
+#include "test_support.hpp"
+
 using namespace multigrain;
 using namespace multigrain::analytic;
 
@@ -318,14 +320,7 @@ TEST(DustyShockRiemann, DustActsAsHeavierGas) {
 }
 
 TEST(DustyShockRiemann, BadParametersThrowNamingTheParameter) {
-  auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const ParameterError& e) {
-      return e.what();
-    }
-    return "(no ParameterError)";
-  };
+  auto message = [](auto&& f) { return multigrain::test_support::parameter_error_message(f); };
   auto with = [](auto change) {
     DustyShockSetup s;
     change(s);

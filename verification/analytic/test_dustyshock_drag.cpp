@@ -19,6 +19,8 @@
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/params.hpp"
 
+#include "test_support.hpp"
+
 using namespace multigrain;
 using namespace multigrain::analytic;
 
@@ -287,14 +289,7 @@ TEST(DustyShockDrag, MovingFramesShiftPositionsAndVelocities) {
 }
 
 TEST(DustyShockDrag, BadParametersThrowNamingTheParameter) {
-  auto message = [](auto&& f) -> std::string {
-    try {
-      f();
-    } catch (const ParameterError& e) {
-      return e.what();
-    }
-    return "(no ParameterError)";
-  };
+  auto message = [](auto&& f) { return multigrain::test_support::parameter_error_message(f); };
   auto build = [](DustyShockDragSetup s) { return [s] { DustyShockDrag d(s); }; };
   for (double mach : {1.0, 0.5}) {
     const std::string m = message(build(make({1}, {1}, mach)));

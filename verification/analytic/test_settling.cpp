@@ -20,6 +20,8 @@
 #include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 
+#include "test_support.hpp"
+
 using namespace multigrain::analytic;
 namespace units = multigrain::analytic::settling_units;
 
@@ -71,19 +73,7 @@ double l1_nested(const std::vector<double>& coarse, const std::vector<double>& f
   return err / norm;
 }
 
-// Least-squares slope of log(err) against log(nz): the convergence order is minus that.
-double fitted_order(const std::vector<double>& nz, const std::vector<double>& err) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double m = static_cast<double>(nz.size());
-  for (std::size_t i = 0; i < nz.size(); ++i) {
-    const double x = std::log(nz[i]), y = std::log(err[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return -(m * sxy - sx * sy) / (m * sxx - sx * sx);
-}
+using multigrain::test_support::fitted_order;
 
 }  // namespace
 

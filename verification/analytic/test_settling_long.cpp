@@ -11,6 +11,8 @@
 
 #include "multigrain/analytic/settling.hpp"
 
+#include "test_support.hpp"
+
 using namespace multigrain::analytic;
 
 namespace {
@@ -57,16 +59,7 @@ TEST(SettlingColumnLong, DefaultTenSpeciesConvergeAgainstFineGridMeanOrderAbove0
       }
       err.push_back(e / norm);
     }
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < nzs.size(); ++k) {
-      const double x = std::log(nzs[k]), y = std::log(err[k]);
-      sx += x;
-      sy += y;
-      sxx += x * x;
-      sxy += x * y;
-    }
-    const double m = static_cast<double>(nzs.size());
-    const double order = -(m * sxy - sx * sy) / (m * sxx - sx * sx);
+    const double order = multigrain::test_support::fitted_order(nzs, err);
     std::printf(
         "species %2zu: L1 rel. error nz=100..800 vs 3200: %.3e %.3e %.3e %.3e, order %.2f\n", j + 1,
         err[0], err[1], err[2], err[3], order);

@@ -10,6 +10,8 @@
 #include "multigrain/common/params.hpp"
 #include "multigrain/solver/scenes.hpp"
 
+#include "test_support.hpp"
+
 using namespace multigrain;
 using namespace multigrain::solver;
 
@@ -30,19 +32,7 @@ Outcome run_scene(const std::string& scene, const std::map<std::string, std::str
   return o;
 }
 
-/// Least-squares slope of log(err) against log(n): the convergence order is minus it.
-double fitted_order(const std::vector<double>& n, const std::vector<double>& err) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double k = double(n.size());
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const double x = std::log(n[i]), y = std::log(err[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  return -(k * sxy - sx * sy) / (k * sxx - sx * sx);
-}
+using multigrain::test_support::fitted_order;
 
 }  // namespace
 
@@ -144,12 +134,7 @@ TEST(Determinism, SameBitsWithOneAndTwoThreads) {
 
 TEST(SceneParameters, BadValuesAreClearErrors) {
   auto message = [](const std::string& scene, const std::map<std::string, std::string>& p) {
-    try {
-      build_scene(scene, p);
-    } catch (const ParameterError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return multigrain::test_support::parameter_error_message([&] { build_scene(scene, p); });
   };
   EXPECT_NE(message("soundwave", {{"n", "-4"}}).find("--n"), std::string::npos);
   EXPECT_NE(message("soundwave", {{"kernel", "gaussian"}}).find("--kernel"), std::string::npos);
