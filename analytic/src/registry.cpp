@@ -21,11 +21,7 @@ const std::vector<ProblemInfo>& problems() {
 }
 
 const ProblemInfo& find_problem(const std::string& name) {
-  for (const auto& p : problems())
-    if (p.name == name) return p;
-  std::string known;
-  for (const auto& p : problems()) known += (known.empty() ? "" : ", ") + p.name;
-  throw ParameterError(fmt::format("unknown problem '{}' (known: {})", name, known));
+  return find_by_name(problems(), name, "problem");
 }
 
 std::vector<ParamSpec> drag_param_specs(const std::string& default_K) {

@@ -338,11 +338,7 @@ const std::vector<SceneInfo>& scenes() {
 }
 
 const SceneInfo& find_scene(const std::string& name) {
-  for (const auto& s : scenes())
-    if (s.name == name) return s;
-  std::string known;
-  for (const auto& s : scenes()) known += (known.empty() ? "" : ", ") + s.name;
-  throw ParameterError(fmt::format("unknown scene '{}' (known: {})", name, known));
+  return find_by_name(scenes(), name, "scene");
 }
 
 SceneSetup build_scene(const std::string& name, const std::map<std::string, std::string>& params) {

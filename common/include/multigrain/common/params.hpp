@@ -93,4 +93,15 @@ std::size_t species_count(const ParamValues& values, const std::vector<std::stri
 std::vector<double> species_list(const ParamValues& values, const std::string& name,
                                  std::size_t n);
 
+/// The entry of `entries` (anything with a `name` member) called `name`; otherwise a
+/// ParameterError "unknown <kind> '<name>' (known: a, b, ...)".
+template <class Entries>
+const auto& find_by_name(const Entries& entries, const std::string& name, const std::string& kind) {
+  for (const auto& e : entries)
+    if (e.name == name) return e;
+  std::string known;
+  for (const auto& e : entries) known += (known.empty() ? "" : ", ") + e.name;
+  throw ParameterError("unknown " + kind + " '" + name + "' (known: " + known + ")");
+}
+
 }  // namespace multigrain
