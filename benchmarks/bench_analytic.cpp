@@ -29,6 +29,32 @@ void BM_DustyWaveEvaluate(benchmark::State& state) {
 }
 BENCHMARK(BM_DustyWaveEvaluate)->Args({1000000, 1})->Args({1000000, 10})->Unit(benchmark::kMillisecond);
 
+// The same with the output table reused across times (a study evaluating at every output time):
+// a new solution (matrix exponential) per iteration, no new memory.
+void BM_DustyWaveEvaluateInto(benchmark::State& state) {
+  const auto points = static_cast<std::size_t>(state.range(0));
+  DustyWaveSetup setup;
+  setup.rho_d.assign(static_cast<std::size_t>(state.range(1)), 1.0 / double(state.range(1)));
+  setup.K.assign(setup.rho_d.size(), 1000.0 / double(state.range(1)));
+  std::vector<double> x(points);
+  for (std::size_t i = 0; i < points; ++i) x[i] = double(i) / double(points);
+  multigrain::Table table;
+  DustyWave(setup).evaluate_into(0.0, x, table);  // allocate once, outside the timing
+  double t = 1.0;
+  for (auto _ : state) {
+    DustyWave wave(setup);
+    wave.evaluate_into(t, x, table);
+    t += 0.01;
+    benchmark::DoNotOptimize(table.columns.back().data());
+  }
+  state.counters["points_per_s"] =
+      benchmark::Counter(double(points), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DustyWaveEvaluateInto)
+    ->Args({1000000, 1})
+    ->Args({1000000, 10})
+    ->Unit(benchmark::kMillisecond);
+
 // Dust settling (Hutchison, Price & Laibe 2018 §4.2): the 10-species TVA PDE with backreaction on
 // its defaults (nz = 400) to 15 orbits, and the single-grain front ODE for every species.
 void BM_SettlingPde(benchmark::State& state) {

@@ -92,44 +92,59 @@ Eigen::VectorXcd DustyWave::frequencies() const {
 }
 
 Table DustyWave::evaluate(double t, std::span<const double> x) const {
+  Table table;
+  evaluate_into(t, x, table);
+  return table;
+}
+
+std::vector<std::string> DustyWave::column_names() const {
+  const std::size_t n = species();
+  std::vector<std::string> names = {"x", "rho_g", "v_g"};
+  for (std::size_t j = 0; j < n; ++j) {
+    names.push_back(species_column("rho_d", j, n));
+    names.push_back(species_column("v_d", j, n));
+  }
+  if (setup_.adiabatic) names.push_back("u_g");
+  return names;
+}
+
+void DustyWave::evaluate_into(double t, std::span<const double> x, Table& table) const {
   const Eigen::VectorXcd X = amplitudes(t);
   const std::size_t m = x.size(), n = species();
-  Table table;
-  auto& xs = table.add("x", m);
-  std::copy(x.begin(), x.end(), xs.begin());
-  // Column order and the (background, state index) of each field.
-  struct Field {
-    double background;
-    Complex amplitude;
+  // Reuse the table's storage when its shape already fits: fresh pages cost more than the
+  // evaluation itself at 1e6 points.
+  std::vector<std::string> names = column_names();
+  if (table.names != names || table.rows() != m) {
+    table = Table{};
+    for (auto& name : names) table.add(std::move(name), m);
+  }
+  std::copy(x.begin(), x.end(), table.columns[0].begin());
+  // Background and complex amplitude of each field, in column order after x.
+  std::vector<double> background, re, im;
+  auto field = [&](double f0, Complex a) {
+    background.push_back(f0);
+    re.push_back(a.real());
+    im.push_back(a.imag());
   };
-  std::vector<Field> fields;
-  std::vector<std::vector<double>*> out;
-  auto field = [&](const std::string& name, double f0, Complex a) {
-    out.push_back(&table.add(name, m));
-    fields.push_back({f0, a});
-  };
-  field("rho_g", setup_.rho_g, X(0));
-  field("v_g", 0.0, X(1));
+  field(setup_.rho_g, X(0));
+  field(0.0, X(1));
   for (std::size_t j = 0; j < n; ++j) {
-    field(species_column("rho_d", j, n), setup_.rho_d[j], X(rho_d_index(j)));
-    field(species_column("v_d", j, n), 0.0, X(v_d_index(j)));
+    field(setup_.rho_d[j], X(rho_d_index(j)));
+    field(0.0, X(v_d_index(j)));
   }
   if (setup_.adiabatic) {
     // u = P/((gamma-1) rho): du = dP/((gamma-1) rho0) - u0 drho/rho0, P0 = rho0 cs^2/gamma.
     const double g = setup_.gamma, rg = setup_.rho_g;
     const double u0 = setup_.cs * setup_.cs / (g * (g - 1.0));
-    field("u_g", u0, X(P_index()) / ((g - 1.0) * rg) - u0 * X(0) / rg);
+    field(u0, X(P_index()) / ((g - 1.0) * rg) - u0 * X(0) / rg);
   }
-  // Table::add may reallocate earlier columns: take pointers only after all columns exist.
-  for (std::size_t c = 0; c < fields.size(); ++c) out[c] = &table.columns[c + 1];
+  std::vector<double*> out;
+  for (std::size_t c = 1; c < table.columns.size(); ++c) out.push_back(table.columns[c].data());
+  const std::size_t fields = out.size();
   for (std::size_t i = 0; i < m; ++i) {
     const double c = std::cos(k_ * x[i]), s = std::sin(k_ * x[i]);
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      const Complex a = fields[f].amplitude;
-      (*out[f])[i] = fields[f].background + (a.real() * c - a.imag() * s);
-    }
+    for (std::size_t f = 0; f < fields; ++f) out[f][i] = background[f] + (re[f] * c - im[f] * s);
   }
-  return table;
 }
 
 std::array<std::complex<double>, 3> dustywave_dispersion_roots(double rho_g, double rho_d,

@@ -177,3 +177,22 @@ TEST_P(DustyWavePde, SatisfiesLinearisedEquations) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(IsothermalAndAdiabatic, DustyWavePde, ::testing::Bool());
+
+TEST(DustyWave, EvaluateIntoReusedTableEqualsFreshEvaluation) {
+  DustyWaveSetup s;
+  s.rho_d = {0.4, 0.6};
+  s.K = {5, 50};
+  const DustyWave wave(s);
+  const std::vector<double> x{0.0, 0.2, 0.7};
+  multigrain::Table reused;
+  wave.evaluate_into(0.3, x, reused);  // allocate at another time, then overwrite
+  wave.evaluate_into(1.1, x, reused);
+  const auto fresh = wave.evaluate(1.1, x);
+  EXPECT_EQ(reused.names, fresh.names);
+  EXPECT_EQ(reused.columns, fresh.columns);
+  // A table of another shape is rebuilt, not partially overwritten.
+  multigrain::Table other;
+  DustyWave(DustyWaveSetup{}).evaluate_into(0.0, std::vector<double>{0.5}, other);
+  wave.evaluate_into(1.1, x, other);
+  EXPECT_EQ(other.columns, fresh.columns);
+}

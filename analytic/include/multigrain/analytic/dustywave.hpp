@@ -9,6 +9,7 @@
 #include <array>
 #include <complex>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "multigrain/common/table.hpp"
@@ -55,6 +56,10 @@ class DustyWave {
 
   /// Columns x, rho_g, v_g, rho_d[j], v_d[j] ... (and u_g last when adiabatic) at time t.
   [[nodiscard]] Table evaluate(double t, std::span<const double> x) const;
+  /// The same into `table`, reusing its storage when it already has these columns and rows
+  /// (repeated evaluation, e.g. every output time of a study, then allocates nothing).
+  void evaluate_into(double t, std::span<const double> x, Table& table) const;
+  [[nodiscard]] std::vector<std::string> column_names() const;
 
  private:
   DustyWaveSetup setup_;
