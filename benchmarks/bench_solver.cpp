@@ -48,13 +48,14 @@ template <int Dim>
 double support_pairs(const Sph<Dim, CubicSpline>& sph) {
   const auto& p = sph.particles();
   const auto& l = sph.neighbours();
+  const auto period = image_periods(sph.box());
   double count = 0;
   for (std::size_t a = 0; a < p.size(); ++a)
     for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) {
       const auto b = l.indices[k];
       double r2 = 0;
       for (int d = 0; d < Dim; ++d) {
-        const double dx = sph.box().separation(d, p.x[d][a], p.x[d][b]);
+        const double dx = p.x[d][a] - p.x[d][b] - NeighbourList::image(l.images[k], d) * period[d];
         r2 += dx * dx;
       }
       const double R = 2.0 * std::max(p.h[a], p.h[b]);

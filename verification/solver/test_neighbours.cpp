@@ -32,15 +32,14 @@ void expect_same_lists(const Particles<Dim>& p, const Box<Dim>& box) {
   build_neighbours(p, box, 2.0, 0.1, fast);
   brute_force_neighbours(p, box, 2.0, 0.1, slow);
   ASSERT_EQ(fast.pairs(), slow.pairs());
-  for (std::size_t a = 0; a < p.size(); ++a) {
-    std::vector<std::uint32_t> f(fast.indices.begin() + std::ptrdiff_t(fast.offsets[a]),
-                                 fast.indices.begin() + std::ptrdiff_t(fast.offsets[a + 1]));
-    std::vector<std::uint32_t> s(slow.indices.begin() + std::ptrdiff_t(slow.offsets[a]),
-                                 slow.indices.begin() + std::ptrdiff_t(slow.offsets[a + 1]));
-    std::sort(f.begin(), f.end());
-    std::sort(s.begin(), s.end());
-    ASSERT_EQ(f, s) << "particle " << a;
-  }
+  // Compare the sets of (neighbour, image) entries of every particle.
+  auto entries = [](const NeighbourList& l, std::size_t a) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> e;
+    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) e.emplace_back(l.indices[k], l.images[k]);
+    std::sort(e.begin(), e.end());
+    return e;
+  };
+  for (std::size_t a = 0; a < p.size(); ++a) ASSERT_EQ(entries(fast, a), entries(slow, a)) << "particle " << a;
 }
 
 }  // namespace
@@ -87,12 +86,29 @@ TEST(Neighbours1D, PeriodicAndOpenEqualBruteForce) {
   }
 }
 
-TEST(Neighbours, ThinPeriodicBoxIsAClearError) {
+TEST(Neighbours, KernelWiderThanHalfThePeriodicBoxSeesEveryImage) {
+  // Support 2 * 1.1 * h up to 0.2 against a box 0.1 long in y: several images of the same
+  // particle (and of itself) are separate entries, exactly as in the brute-force sum.
   Box<3> box;
   box.lo = {0, 0, 0};
-  box.hi = {1, 0.1, 1};  // 0.1 < 2 * 2 * 1.1 * 0.09
-  box.periodic = {true, true, true};
-  auto p = random_particles<3>(200, box, 1);
+  box.hi = {1, 0.1, 1};
+  box.periodic = {true, true, false};
+  auto p = random_particles<3>(300, box, 1);
+  expect_same_lists(p, box);
+  NeighbourList list;
+  build_neighbours(p, box, 2.0, 0.1, list);
+  bool self_image = false;
+  for (std::size_t a = 0; a < p.size() && !self_image; ++a)
+    for (auto k = list.offsets[a]; k < list.offsets[a + 1]; ++k) self_image |= list.indices[k] == a;
+  EXPECT_TRUE(self_image);
+}
+
+TEST(Neighbours, SupportOverSevenBoxLengthsIsAClearError) {
+  Box<1> box;
+  box.lo = {0};
+  box.hi = {0.01};
+  box.periodic = {true};
+  auto p = random_particles<1>(20, box, 1);  // h >= 0.03: support > 7 box lengths
   NeighbourList list;
   EXPECT_THROW(build_neighbours(p, box, 2.0, 0.1, list), std::runtime_error);
 }

@@ -1,4 +1,5 @@
-// The simulation domain: per-axis periodic or open boundaries, and minimum-image separations.
+// The simulation domain: per-axis periodic or open boundaries. Separations across periodic
+// boundaries come with each neighbour-list entry (see neighbours.hpp).
 #pragma once
 
 #include <array>
@@ -13,15 +14,6 @@ struct Box {
   std::array<bool, Dim> periodic{};
 
   [[nodiscard]] double length(int axis) const { return hi[axis] - lo[axis]; }
-  /// Separation component along `axis` (minimum image on periodic axes). Positions are kept
-  /// wrapped into [lo, hi), so |a - b| < L and one conditional shift suffices (no division in
-  /// the pair loops). Exactly antisymmetric: separation(a, b) == -separation(b, a).
-  [[nodiscard]] double separation(int axis, double a, double b) const {
-    const double d = a - b;
-    if (!periodic[axis]) return d;
-    const double L = hi[axis] - lo[axis], half = 0.5 * L;
-    return d > half ? d - L : (d < -half ? d + L : d);
-  }
   /// Wraps a coordinate back into [lo, hi) on periodic axes.
   [[nodiscard]] double wrap(int axis, double x) const {
     if (!periodic[axis]) return x;

@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -272,6 +273,9 @@ class Sph {
     const double ma = p_.m[a];
     double h = p_.h[a];
     const std::uint64_t begin = list_.offsets[a], end = list_.offsets[a + 1];
+    const auto period = image_periods(box_);
+    std::array<double, Dim> xa;
+    for (int d = 0; d < Dim; ++d) xa[d] = p_.x[d][a];
     for (int it = 0; it < phys_.h_max_iterations; ++it) {
       if (!list_.covers(a, h)) {
         p_.h[a] = h;
@@ -282,10 +286,10 @@ class Sph {
       double w_sum = Shape::f(0.0) * ma;  // self contribution
       double dwdh_sum = -Dim * Shape::f(0.0) * ma;
       for (std::uint64_t k = begin; k < end; ++k) {
-        const std::uint32_t b = list_.indices[k];
+        const std::uint32_t b = list_.indices[k], image = list_.images[k];
         double r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
-          const double dx = box_.separation(d, p_.x[d][a], p_.x[d][b]);
+          const double dx = xa[d] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
           r2 += dx * dx;
         }
         const double q = std::sqrt(r2) * inv_h;
@@ -329,6 +333,7 @@ class Sph {
     const double beta = kViscosity ? phys_.viscosity->beta : 0.0;
     const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
     const double R2 = K::radius * K::radius;
+    const auto period = image_periods(box_);
 #pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double acc[Dim] = {};
@@ -336,11 +341,13 @@ class Sph {
       const double inv_ha = inv_h_[a], gna = gnorm_[a], pfa = pfac_[a], qfa = qfac_[a];
       const double ca = cs_[a];
       const double ha2 = p_.h[a] * p_.h[a];
+      std::array<double, Dim> xa;
+      for (int d = 0; d < Dim; ++d) xa[d] = p_.x[d][a];
       for (std::uint64_t k = list_.offsets[a]; k < list_.offsets[a + 1]; ++k) {
-        const std::uint32_t b = list_.indices[k];
+        const std::uint32_t b = list_.indices[k], image = list_.images[k];
         double dx[Dim], dv[Dim], r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
-          dx[d] = box_.separation(d, p_.x[d][a], p_.x[d][b]);
+          dx[d] = xa[d] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
           r2 += dx[d] * dx[d];
         }
         const double hb = p_.h[b];
