@@ -44,6 +44,18 @@ struct Grid {
   }
 };
 
+/// A grid of cells of at least `cell_size`, made coarser while there would be far more cells
+/// than particles (a sparse open axis).
+template <int Dim>
+Grid<Dim> make_grid(const Particles<Dim>& p, const Box<Dim>& box, double cell_size) {
+  Grid<Dim> g(p, box, cell_size);
+  while (g.total > 4 * p.size() + 64) {
+    cell_size *= 1.5;
+    g = Grid<Dim>(p, box, cell_size);
+  }
+  return g;
+}
+
 template <int Dim>
 std::vector<std::size_t> cell_of(const Particles<Dim>& p, const Grid<Dim>& g) {
   std::vector<std::size_t> c(p.size());
@@ -88,7 +100,7 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
 template <int Dim>
 std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box,
                                         double cell_size) {
-  const Grid<Dim> g(p, box, cell_size);
+  const Grid<Dim> g = make_grid(p, box, cell_size);
   const auto cells = cell_of(p, g);
   // Counting sort: stable, so equal inputs give equal orders (deterministic).
   std::vector<std::size_t> count(g.total + 1, 0);
@@ -101,11 +113,22 @@ std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box,
 }
 
 template <int Dim>
+double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double skin) {
+  // The median h sets the cell size: with strongly varying h (a disc column's low-density top)
+  // a cell sized on the largest h would put most particles in a few cells.
+  if (p.size() == 0) return 1.0;
+  std::vector<double> h = p.h;
+  auto mid = h.begin() + std::ptrdiff_t(h.size() / 2);
+  std::nth_element(h.begin(), mid, h.end());
+  return kernel_radius * (1.0 + skin) * *mid;
+}
+
+template <int Dim>
 void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
                       double skin, NeighbourList& list) {
   const std::size_t n = p.size();
   const double reach = kernel_radius * (1.0 + skin);
-  const Grid<Dim> g(p, box, reach * max_h(p.h));
+  const Grid<Dim> g = make_grid(p, box, neighbour_cell_size(p, kernel_radius, skin));
   const auto cells = cell_of(p, g);
   // Cell start offsets (particles need not be sorted, but are after sort_by_cell).
   std::vector<std::size_t> start(g.total + 1, 0);
@@ -116,48 +139,23 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     std::vector<std::size_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) members[fill[cells[i]]++] = std::uint32_t(i);
   }
-  // Per axis, the cells to visit and the periodic image each stands for. On a periodic axis the
-  // offsets run over as many cells as the reach spans, through the infinite tiling of the box
-  // (so short boxes and fewer than three cells work); on an open axis they stop at the edges.
-  const double cell_reach = reach * max_h(p.h);
-  struct AxisCells {
-    std::array<int, 2 * NeighbourList::kMaxImage + 3> cell{}, image{};
-    int count = 0;
-  };
-  std::array<int, Dim> span{};
-  for (int d = 0; d < Dim; ++d) {
-    span[d] = box.periodic[d] ? int(std::ceil(cell_reach / g.width[d] - 1e-12)) : 1;
-    if (box.periodic[d] && (span[d] + g.n[d] - 1) / g.n[d] > NeighbourList::kMaxImage)
-      throw std::runtime_error("neighbour search: kernel support " + std::to_string(cell_reach) +
-                               " spans more than " + std::to_string(NeighbourList::kMaxImage) +
-                               " periodic box lengths on axis " + std::to_string(d) +
-                               "; use a longer box or more particles");
-  }
-  auto axis_cells = [&](int d, int c) {
-    AxisCells out;
-    for (int off = -span[d]; off <= span[d]; ++off) {
-      const int raw = c + off;
-      if (box.periodic[d]) {
-        const int image = raw >= 0 ? raw / g.n[d] : -((-raw + g.n[d] - 1) / g.n[d]);
-        out.cell[out.count] = raw - image * g.n[d];
-        out.image[out.count] = image;
-        ++out.count;
-      } else if (raw >= 0 && raw < g.n[d]) {
-        out.cell[out.count] = raw;
-        out.image[out.count] = 0;
-        ++out.count;
-      }
-    }
-    return out;
-  };
   const auto period = image_periods(box);
 
-  list.skin = skin;
-  list.h_built = p.h;
-  list.offsets.assign(n + 1, 0);
+  // Pass 1 (gather): each a collects every b within reach h_a, visiting the cells its own reach
+  // spans; on a periodic axis through the infinite tiling of the box (each offset is one cell
+  // of one image), on an open axis up to the edges. Pairs that b does not gather itself
+  // (reach h_b <= r < reach h_a) are recorded for pass 2, which adds the mirror entry, so the
+  // final lists are symmetric: r < reach max(h_a, h_b).
   const int threads = n > 4096 ? omp_get_max_threads() : 1;
-  std::vector<std::vector<std::uint32_t>> buffers(threads), image_buffers(threads);
+  auto& buffers = list.scratch.indices;
+  auto& image_buffers = list.scratch.images;
+  auto& mirrors = list.scratch.mirrors;
+  buffers.resize(std::size_t(threads));
+  image_buffers.resize(std::size_t(threads));
+  mirrors.resize(std::size_t(threads));
   std::vector<std::size_t> chunk_begin(threads + 1, n);
+  std::vector<std::uint64_t> own(n + 1, 0);
+  std::string error;
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -167,15 +165,43 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     chunk_begin[t] = begin;
     auto& buf = buffers[t];
     auto& imgs = image_buffers[t];
+    auto& mir = mirrors[t];
     buf.clear();
     imgs.clear();
+    mir.clear();
     buf.reserve((end - begin) * 64);
     imgs.reserve((end - begin) * 64);
-    std::array<AxisCells, Dim> axes;
+    std::array<std::vector<int>, Dim> axis_cell, axis_image;
     for (std::size_t a = begin; a < end; ++a) {
-      for (int d = 0; d < Dim; ++d) axes[d] = axis_cells(d, g.coord(d, p.x[d][a]));
+      const double ha = p.h[a], ra = reach * ha, ra2 = ra * ra;
+      bool too_wide = false;
+      for (int d = 0; d < Dim; ++d) {
+        axis_cell[d].clear();
+        axis_image[d].clear();
+        const int c = g.coord(d, p.x[d][a]);
+        const int span = int(std::ceil(ra / g.width[d] - 1e-12));
+        for (int off = -span; off <= span; ++off) {
+          const int raw = c + off;
+          if (box.periodic[d]) {
+            const int image = raw >= 0 ? raw / g.n[d] : -((-raw + g.n[d] - 1) / g.n[d]);
+            too_wide |= std::abs(image) > NeighbourList::kMaxImage;
+            axis_cell[d].push_back(raw - image * g.n[d]);
+            axis_image[d].push_back(image);
+          } else if (raw >= 0 && raw < g.n[d]) {
+            axis_cell[d].push_back(raw);
+            axis_image[d].push_back(0);
+          }
+        }
+      }
+      if (too_wide) {
+#pragma omp critical
+        error = "neighbour search: the kernel support of particle " + std::to_string(p.id[a]) +
+                " (" + std::to_string(ra) + ") spans more than " +
+                std::to_string(NeighbourList::kMaxImage) +
+                " periodic box lengths; use a longer box or more particles";
+        continue;
+      }
       const std::size_t before = buf.size();
-      const double ha = p.h[a];
       std::array<int, 3> image{0, 0, 0};
       std::array<double, Dim> shifted;  // r_a minus the image displacement
       auto visit = [&](std::size_t cell) {
@@ -189,31 +215,35 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
             const double dx = shifted[d] - p.x[d][b];
             r2 += dx * dx;
           }
-          const double rmax = reach * std::max(ha, p.h[b]);
-          if (r2 < rmax * rmax) {
+          if (r2 < ra2) {
             buf.push_back(b);
             imgs.push_back(code);
+            const double rb = reach * p.h[b];
+            if (!(r2 < rb * rb)) {  // b does not gather a: mirror entry (b, a, -image)
+              const std::array<int, 3> back{-image[0], -image[1], -image[2]};
+              mir.push_back({b, std::uint32_t(a), NeighbourList::pack(back)});
+            }
           }
         }
       };
       std::array<int, 3> cc{0, 0, 0};
-      for (int i = 0; i < axes[0].count; ++i) {
-        cc[0] = axes[0].cell[i];
-        image[0] = axes[0].image[i];
+      for (std::size_t i = 0; i < axis_cell[0].size(); ++i) {
+        cc[0] = axis_cell[0][i];
+        image[0] = axis_image[0][i];
         shifted[0] = p.x[0][a] - image[0] * period[0];
         if constexpr (Dim == 1) {
           visit(std::size_t(cc[0]));
         } else {
-          for (int j = 0; j < axes[1].count; ++j) {
-            cc[1] = axes[1].cell[j];
-            image[1] = axes[1].image[j];
+          for (std::size_t j = 0; j < axis_cell[1].size(); ++j) {
+            cc[1] = axis_cell[1][j];
+            image[1] = axis_image[1][j];
             shifted[1] = p.x[1][a] - image[1] * period[1];
             if constexpr (Dim == 2) {
               visit(g.index({cc[0], cc[1]}));
             } else {
-              for (int l = 0; l < axes[2].count; ++l) {
-                cc[2] = axes[2].cell[l];
-                image[2] = axes[2].image[l];
+              for (std::size_t l = 0; l < axis_cell[2].size(); ++l) {
+                cc[2] = axis_cell[2][l];
+                image[2] = axis_image[2][l];
                 shifted[2] = p.x[2][a] - image[2] * period[2];
                 visit(g.index({cc[0], cc[1], cc[2]}));
               }
@@ -221,21 +251,46 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
           }
         }
       }
-      // The order (fixed cell traversal, then cell members in particle order) depends only on
-      // the positions, never on the thread count.
-      list.offsets[a + 1] = buf.size() - before;
+      own[a + 1] = buf.size() - before;
     }
   }
-  for (std::size_t a = 0; a < n; ++a) list.offsets[a + 1] += list.offsets[a];
+  if (!error.empty()) throw std::runtime_error(error);
+
+  // Pass 2 (serial, so the order is fixed): entries of a are its own gathered ones, then the
+  // mirrors in order of the particle that gathered them. Independent of the thread count.
+  std::vector<std::uint64_t> extra(n, 0);
+  for (int t = 0; t < threads; ++t)
+    for (const auto& e : mirrors[t]) ++extra[e.to];
+  for (std::size_t a = 0; a < n; ++a) own[a + 1] += own[a];
+  list.skin = skin;
+  list.h_built = p.h;
+  list.offsets.assign(n + 1, 0);
+  for (std::size_t a = 0; a < n; ++a)
+    list.offsets[a + 1] = list.offsets[a] + (own[a + 1] - own[a]) + extra[a];
   list.indices.resize(list.offsets[n]);
   list.images.resize(list.offsets[n]);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
-    if (buffers[t].empty()) continue;
-    const auto at = std::ptrdiff_t(list.offsets[chunk_begin[t]]);
-    std::copy(buffers[t].begin(), buffers[t].end(), list.indices.begin() + at);
-    std::copy(image_buffers[t].begin(), image_buffers[t].end(), list.images.begin() + at);
+    std::size_t k = 0;
+    const std::size_t end = n * std::size_t(t + 1) / std::size_t(threads);
+    for (std::size_t a = chunk_begin[t]; a < end; ++a) {
+      const std::size_t count = own[a + 1] - own[a];
+      const auto at = std::ptrdiff_t(list.offsets[a]);
+      const auto from = std::ptrdiff_t(k);
+      std::copy(buffers[t].begin() + from, buffers[t].begin() + from + std::ptrdiff_t(count),
+                list.indices.begin() + at);
+      std::copy(image_buffers[t].begin() + from,
+                image_buffers[t].begin() + from + std::ptrdiff_t(count), list.images.begin() + at);
+      k += count;
+    }
   }
+  std::vector<std::uint64_t> fill(n);
+  for (std::size_t a = 0; a < n; ++a) fill[a] = list.offsets[a] + (own[a + 1] - own[a]);
+  for (int t = 0; t < threads; ++t)
+    for (const auto& e : mirrors[t]) {
+      list.indices[fill[e.to]] = e.from;
+      list.images[fill[e.to]++] = e.image;
+    }
 }
 
 template <int Dim>
@@ -281,6 +336,7 @@ void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double
   template std::vector<std::uint32_t> sort_by_cell<D>(Particles<D>&, const Box<D>&, double);   \
   template void build_neighbours<D>(const Particles<D>&, const Box<D>&, double, double,        \
                                     NeighbourList&);                                           \
+  template double neighbour_cell_size<D>(const Particles<D>&, double, double);                 \
   template void brute_force_neighbours<D>(const Particles<D>&, const Box<D>&, double, double, \
                                           NeighbourList&);
 MULTIGRAIN_INSTANTIATE(1)

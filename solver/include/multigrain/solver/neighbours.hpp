@@ -23,6 +23,15 @@ struct NeighbourList {
   double skin = 0.0;
   std::vector<double> h_built;  // h of each particle when the list was built
 
+  /// Build scratch, kept between builds so that rebuilding every step allocates nothing.
+  struct Mirror {
+    std::uint32_t to, from, image;
+  };
+  struct Scratch {
+    std::vector<std::vector<std::uint32_t>> indices, images;
+    std::vector<std::vector<Mirror>> mirrors;
+  } scratch;
+
   static constexpr int kMaxImage = 7;  // |image| per axis, 4 bits each
   /// Image index along `axis` of a packed code.
   static int image(std::uint32_t code, int axis) {
@@ -53,7 +62,11 @@ std::array<double, Dim> image_periods(const Box<Dim>& box) {
 template <int Dim>
 std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box, double cell_size);
 
-/// Builds the list (cells of size >= radius (1 + skin) max h where the box allows).
+/// Cell size used by the search (and the spatial sort): the reach of the median h.
+template <int Dim>
+double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double skin);
+
+/// Builds the list: gathers within each particle's own reach, then adds mirror entries.
 template <int Dim>
 void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
                       double skin, NeighbourList& list);

@@ -80,9 +80,7 @@ class Sph {
   /// Sorts particles by cell and rebuilds the neighbour list.
   void build_neighbours_pass() {
     PassTimer::Scope s(timer_, "neighbours");
-    const double reach = K::radius * (1.0 + phys_.neighbour_skin);
-    const double hmax = *std::max_element(p_.h.begin(), p_.h.end());
-    sort_by_cell(p_, box_, reach * hmax);
+    sort_by_cell(p_, box_, neighbour_cell_size(p_, K::radius, phys_.neighbour_skin));
     build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
   }
 
