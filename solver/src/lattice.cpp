@@ -1,6 +1,7 @@
 // Lattices and stretch mapping (see lattice.hpp).
 #include "multigrain/solver/lattice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -67,6 +68,59 @@ void stretch_map(std::vector<double>& x, double a, double b,
     }
     xi = z;
   }
+}
+
+StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
+                                        const std::function<double(double)>& half_mass,
+                                        const std::function<double(double)>& density) {
+  const double area = Lxy * Lxy, total = half_mass(zmax);
+  const double m_guess = density(0.0) * std::pow(Lxy / n_midplane, 3);
+  // 1. In-plane counts of the layers of the upper half, from the density at each slab's base.
+  std::vector<int> counts;
+  for (double z = 0.0, mass = 0.0; mass < total * (1.0 - 1e-12);) {
+    const double spacing = std::cbrt(m_guess / density(z));
+    const int k = std::clamp(int(std::lround(Lxy / spacing)), 1, n_midplane);
+    counts.push_back(k);
+    mass += k * k * m_guess / area;
+    // Base of the next slab: invert half_mass by bisection.
+    double lo = z, hi = zmax;
+    const double target = std::min(mass, total);
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (half_mass(mid) < target ? lo : hi) = mid;
+    }
+    z = hi;
+    if (counts.size() > 100000) throw std::runtime_error("stratified column: too many layers");
+  }
+  // 2. Equal masses that fill the column exactly; each layer at its slab's mass midpoint.
+  double particles = 0.0;
+  for (int k : counts) particles += double(k) * k;
+  StratifiedColumn out;
+  out.mass = total * area / particles;
+  out.points.lo = {0.0, 0.0, -zmax};
+  out.points.hi = {Lxy, Lxy, zmax};
+  out.points.spacing = Lxy / n_midplane;
+  double below = 0.0;
+  for (std::size_t j = 0; j < counts.size(); ++j) {
+    const int k = counts[j];
+    const double layer = double(k) * k * out.mass / area;
+    const double target = below + 0.5 * layer;
+    below += layer;
+    double lo = 0.0, hi = zmax;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (half_mass(mid) < target ? lo : hi) = mid;
+    }
+    const double z = 0.5 * (lo + hi), step = Lxy / k, offset = double(j % 2) * 0.5 * step;
+    for (double sign : {1.0, -1.0})
+      for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a) {
+          out.points.x[0].push_back(std::fmod((a + 0.5) * step + offset, Lxy));
+          out.points.x[1].push_back(std::fmod((b + 0.5) * step + offset, Lxy));
+          out.points.x[2].push_back(sign * z);
+        }
+  }
+  return out;
 }
 
 }  // namespace multigrain::solver

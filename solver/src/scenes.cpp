@@ -238,32 +238,28 @@ SceneSetup settling_gas(const ParamValues& v) {
   };
   auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
   const double column_mass = cumulative(zmax);  // per unit area
-  double dx, m;
-  int nz;
-  if (phys.dim == 1) {
-    nz = n;
-    m = column_mass / nz;
-    dx = m / rho0;
-    st.periodic = {false, false, false};
-  } else {
-    // Lattice spacing dx across; layer count so that the midplane spacing is about dx too.
-    const double Lxy = v.number("Lxy") * H;
-    dx = Lxy / n;
-    nz = std::max(4, int(std::lround(column_mass / (rho0 * dx))));
-    m = column_mass * Lxy * Lxy / (double(nz) * n * n);
-    st.periodic = {true, true, false};
-  }
   const int zaxis = phys.dim - 1;
-  const auto lattice = make_lattice(phys.dim, LatticeKind::kCubic, {n, n, nz}, 1.0, {0, 0, 0});
-  st.x = lattice.x;
-  for (int d = 0; d < zaxis; ++d) {
-    for (double& x : st.x[d]) x *= dx;
-    st.lo[d] = 0;
-    st.hi[d] = n * dx;
+  double m;
+  if (phys.dim == 1) {
+    // Uniform spacing on [-zmax, zmax], then stretched to the Gaussian.
+    m = column_mass / n;
+    st.periodic = {false, false, false};
+    const auto line = make_lattice(1, LatticeKind::kCubic, {n, 1, 1}, 2 * zmax / n, {-zmax, 0, 0});
+    st.x = line.x;
+    stretch_map(st.x[0], -zmax, zmax, cumulative, density);
+  } else {
+    // Layers whose in-plane count follows the local spacing (nearly isotropic everywhere).
+    const double Lxy = v.number("Lxy") * H;
+    const auto column = make_stratified_column(
+        Lxy, n, zmax, [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
+    m = column.mass;
+    st.x = column.points.x;
+    st.periodic = {true, true, false};
+    for (int d = 0; d < 2; ++d) {
+      st.lo[d] = 0;
+      st.hi[d] = Lxy;
+    }
   }
-  // Uniform layers on [-zmax, zmax], then stretched to the Gaussian.
-  for (double& z : st.x[zaxis]) z = -zmax + 2 * zmax * z / nz;
-  stretch_map(st.x[zaxis], -zmax, zmax, cumulative, density);
   st.lo[zaxis] = -zmax;
   st.hi[zaxis] = zmax;
   const std::size_t np = st.x[0].size();
@@ -293,13 +289,13 @@ SceneSetup settling_gas(const ParamValues& v) {
 
 std::vector<ParamSpec> settling_gas_params() {
   std::vector<ParamSpec> p = {
-      integer("n", "24", "3D: particles across x and y; 1D: particles in the column", 4, 10000000),
+      integer("n", "8", "3D: particles across x and y at the midplane; 1D: particles in the column", 1, 10000000),
       integer("dim", "3", "dimensions (1 or 3)", 1, 3),
       positive("cs", "1", "velocity", "isothermal sound speed"),
       positive("Omega", "1", "1/time", "vertical oscillation frequency (g = -Omega^2 z)"),
       positive("rhog", "1", "density", "midplane gas density"),
-      number("zmax", "2", "H", "column half-height in scale heights H = cs/Omega", 0.5, 10.0),
-      positive("Lxy", "2", "H", "3D: box width in x and y, in scale heights"),
+      number("zmax", "4", "H", "column half-height in scale heights H = cs/Omega", 0.5, 10.0),
+      positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
       positive("orbits", "10", "2 pi/Omega", "end time in orbits"),
       number("zcheck", "1.5", "H", "errors are measured for |z| < zcheck", 0.0, 10.0, true),
   };

@@ -118,6 +118,18 @@ TEST(HydrostaticColumn, OneDimensionalColumnStaysInEquilibriumFor10Orbits) {
   EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);   // measured 3.9e-3
 }
 
+TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
+  // Defaults: 8 x 8 particles across a 0.5H periodic box at the midplane, layered lattice to
+  // 4H (open z), kernels at the top spanning several periodic images.
+  const auto o = run_scene("settling-gas", {{"threads", "2"}});
+  std::printf("3D column (%zu particles), 10 orbits in %.1f s: L1(rho/rho0) = %.3e, "
+              "max |v_z|/cs = %.3e (|z| < 1.5H)\n",
+              o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1,
+              o.errors.at("v_g").Linf);
+  EXPECT_LT(o.errors.at("rho_g").L1, 8e-3);  // measured 4.1e-3
+  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);  // measured 2.3e-3
+}
+
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
   // 3D wave with 32 x 12 x 12 > 4096 particles, so the threaded code paths are used.
   std::map<std::string, std::string> p = {{"n", "32"}, {"dim", "3"}, {"ny", "12"},

@@ -29,4 +29,19 @@ void stretch_map(std::vector<double>& x, double a, double b,
                  const std::function<double(double)>& cumulative,
                  const std::function<double(double)>& density);
 
+/// Equal-mass particles for a horizontally uniform, vertically stratified density rho(z),
+/// symmetric about z = 0, in a periodic square box of side Lxy with z in [-zmax, zmax]: layers of
+/// square lattices whose in-plane count follows the local spacing (m/rho)^(1/3), so that the
+/// particle spacing is nearly isotropic at every height (a single lattice stretched in z becomes
+/// a stack of flat sheets where rho is low, and SPH then overestimates rho there). Layers sit at
+/// the mass midpoints of their slabs; alternate layers are offset by half a spacing.
+/// `half_mass(z)` is the mass per unit area between 0 and z, `density(z)` its derivative.
+struct StratifiedColumn {
+  LatticePoints points;  // x[0], x[1] in [0, Lxy), x[2] = z
+  double mass = 0.0;     // per particle
+};
+StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
+                                        const std::function<double(double)>& half_mass,
+                                        const std::function<double(double)>& density);
+
 }  // namespace multigrain::solver
