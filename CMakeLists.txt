@@ -39,6 +39,9 @@ target_compile_options(multigrain_flags INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(MULTIGRAIN_NATIVE)
   target_compile_options(multigrain_flags INTERFACE -march=native)
 endif()
+# No errno from math functions (we never read it): lets sqrt inline and pair loops vectorise.
+# IEEE results are unchanged (this is not -ffast-math).
+target_compile_options(multigrain_flags INTERFACE -fno-math-errno)
 if(MULTIGRAIN_SANITIZE)
   target_compile_options(multigrain_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)

@@ -172,6 +172,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     buf.reserve((end - begin) * 64);
     imgs.reserve((end - begin) * 64);
     std::array<std::vector<int>, Dim> axis_cell, axis_image;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> skin_entries;
     for (std::size_t a = begin; a < end; ++a) {
       const double ha = p.h[a], ra = reach * ha, ra2 = ra * ra;
       bool too_wide = false;
@@ -216,8 +217,15 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
             r2 += dx * dx;
           }
           if (r2 < ra2) {
-            buf.push_back(b);
-            imgs.push_back(code);
+            // Entries inside the kernel support at the build's h first, the skin after them:
+            // the pair loops' in-support test then branches predictably.
+            const double core = kernel_radius * std::max(ha, p.h[b]);
+            if (r2 < core * core) {
+              buf.push_back(b);
+              imgs.push_back(code);
+            } else {
+              skin_entries.emplace_back(b, code);
+            }
             const double rb = reach * p.h[b];
             if (!(r2 < rb * rb)) {  // b does not gather a: mirror entry (b, a, -image)
               const std::array<int, 3> back{-image[0], -image[1], -image[2]};
@@ -251,6 +259,11 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
           }
         }
       }
+      for (const auto& [b, code] : skin_entries) {
+        buf.push_back(b);
+        imgs.push_back(code);
+      }
+      skin_entries.clear();
       own[a + 1] = buf.size() - before;
     }
   }

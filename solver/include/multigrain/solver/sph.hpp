@@ -159,6 +159,7 @@ class Sph {
       qfac_[a] = 1.0 / (p_.omega[a] * rho);
       inv_h_[a] = 1.0 / p_.h[a];
       gnorm_[a] = K::norm() / (K::h_power(p_.h[a]) * p_.h[a]);
+
     }
   }
 
@@ -283,18 +284,26 @@ class Sph {
       const double r2max = (K::radius * h) * (K::radius * h);
       double w_sum = Shape::f(0.0) * ma;  // self contribution
       double dwdh_sum = -Dim * Shape::f(0.0) * ma;
+      // Raw pointers and a SIMD reduction: the sum order is fixed by the build (vector width),
+      // never by the thread count.
+      const std::uint32_t* idx = list_.indices.data();
+      const std::uint32_t* img = list_.images.data();
+      const double* mass = p_.m.data();
+      std::array<const double*, Dim> pos;
+      for (int d = 0; d < Dim; ++d) pos[d] = p_.x[d].data();
+#pragma omp simd reduction(+ : w_sum, dwdh_sum)
       for (std::uint64_t k = begin; k < end; ++k) {
-        const std::uint32_t b = list_.indices[k], image = list_.images[k];
+        const std::uint32_t b = idx[k], image = img[k];
         double r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
-          const double dx = xa[d] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
+          const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
           r2 += dx * dx;
         }
         const double q = std::sqrt(r2) * inv_h;
-        const double inside = r2 < r2max ? p_.m[b] : 0.0;
+        const double inside = r2 < r2max ? mass[b] : 0.0;
         const double f = Shape::f(q), df = Shape::df(q);
         w_sum += inside * f;
-        dwdh_sum -= inside * (Dim * f + q * df);
+        dwdh_sum += -inside * (Dim * f + q * df);
       }
       const double norm = K::norm() / K::h_power(h);
       const double rho_sum = norm * w_sum;
@@ -332,58 +341,76 @@ class Sph {
     const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
     const double R2 = K::radius * K::radius;
     const auto period = image_periods(box_);
+    // Raw pointers and scalar accumulators keep the loop's state in registers (an accumulator
+    // array is kept in memory by GCC, chaining every iteration through a store and a load).
+    const std::uint32_t* idx = list_.indices.data();
+    const std::uint32_t* img = list_.images.data();
+    std::array<const double*, Dim> pos, vel;
+    for (int d = 0; d < Dim; ++d) {
+      pos[d] = p_.x[d].data();
+      vel[d] = p_.v[d].data();
+    }
+    const double *mass = p_.m.data(), *inv_h = inv_h_.data(), *gnorm = gnorm_.data(), *pfac = pfac_.data(),
+                 *qfac = qfac_.data(), *cs = cs_.data(), *rho = p_.rho.data(),
+                 *omega = p_.omega.data(), *press = P_.data(), *u = p_.u.data();
+    const std::uint64_t* offsets = list_.offsets.data();
 #pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
-      double acc[Dim] = {};
-      double du = 0.0, vsig_max = cs_[a];
-      const double inv_ha = inv_h_[a], gna = gnorm_[a], pfa = pfac_[a], qfa = qfac_[a];
-      const double ca = cs_[a];
-      const double ha2 = p_.h[a] * p_.h[a];
-      std::array<double, Dim> xa;
-      for (int d = 0; d < Dim; ++d) xa[d] = p_.x[d][a];
-      for (std::uint64_t k = list_.offsets[a]; k < list_.offsets[a + 1]; ++k) {
-        const std::uint32_t b = list_.indices[k], image = list_.images[k];
-        double dx[Dim], dv[Dim], r2 = 0.0;
+      double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
+      double du = 0.0, vsig_max = cs[a];
+      const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
+      const double ca = cs[a];
+      const double ha2 = 1.0 / (inv_ha * inv_ha);
+      std::array<double, Dim> xa, va;
+      for (int d = 0; d < Dim; ++d) {
+        xa[d] = pos[d][a];
+        va[d] = vel[d][a];
+      }
+      for (std::uint64_t k = offsets[a]; k < offsets[a + 1]; ++k) {
+        const std::uint32_t b = idx[k], image = img[k];
+        double dx[Dim], r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
-          dx[d] = xa[d] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
+          dx[d] = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
           r2 += dx[d] * dx[d];
         }
-        const double hb = p_.h[b];
-        if (r2 >= R2 * std::max(ha2, hb * hb) || r2 == 0.0) continue;
+        const double inv_hb = inv_h[b];
+        if ((r2 >= R2 * ha2 && r2 * inv_hb * inv_hb >= R2) || r2 == 0.0) continue;
         const double r = std::sqrt(r2), inv_r = 1.0 / r;
         double vdotr = 0.0;
-        for (int d = 0; d < Dim; ++d) {
-          dv[d] = p_.v[d][a] - p_.v[d][b];
-          vdotr += dv[d] * dx[d];
-        }
+        for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
         vdotr *= inv_r;
+        double gnb = K::norm() * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
+        for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
         const double Fa = gna * Shape::df(r * inv_ha);
-        const double Fb = gnorm_[b] * Shape::df(r * inv_h_[b]);
-        double ta = pfa, tb = pfac_[b];
+        const double Fb = gnb * Shape::df(r * inv_hb);
+        double ta = pfa, tb = pfac[b];
         if constexpr (kViscosity) {
           // q_ab^a/(Omega_a rho_a^2) = -1/2 v_sig,a v_ab.r_hat/(Omega_a rho_a) when approaching.
           const double approach = std::min(vdotr, 0.0);
           const double vsa = alpha * ca - beta * approach;
-          const double vsb = alpha * cs_[b] - beta * approach;
+          const double vsb = alpha * cs[b] - beta * approach;
           ta -= 0.5 * vsa * approach * qfa;
-          tb -= 0.5 * vsb * approach * qfac_[b];
+          tb -= 0.5 * vsb * approach * qfac[b];
           vsig_max = std::max(vsig_max, std::max(vsa, ca - beta * approach));
         } else {
           vsig_max = std::max(vsig_max, ca - 2.0 * std::min(vdotr, 0.0));
         }
-        const double mb = p_.m[b];
+        const double mb = mass[b];
         const double fscalar = mb * (ta * Fa + tb * Fb) * inv_r;
-        for (int d = 0; d < Dim; ++d) acc[d] -= fscalar * dx[d];
+        acc0 -= fscalar * dx[0];
+        if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
+        if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
         if constexpr (kAdiabatic) {
           du += mb * ta * vdotr * Fa;
           if constexpr (kConductivity) {
-            const double rho_bar = 0.5 * (p_.rho[a] + p_.rho[b]);
-            const double vsu = std::sqrt(std::abs(P_[a] - P_[b]) / rho_bar);
-            const double Fbar = 0.5 * (Fa / p_.omega[a] + Fb / p_.omega[b]);
-            du += mb * alpha_u * vsu * (p_.u[a] - p_.u[b]) * Fbar / rho_bar;
+            const double rho_bar = 0.5 * (rho[a] + rho[b]);
+            const double vsu = std::sqrt(std::abs(press[a] - press[b]) / rho_bar);
+            const double Fbar = 0.5 * (Fa / omega[a] + Fb / omega[b]);
+            du += mb * alpha_u * vsu * (u[a] - u[b]) * Fbar / rho_bar;
           }
         }
       }
+      const double acc[3] = {acc0, acc1, acc2};
       for (int d = 0; d < Dim; ++d) p_.a[d][a] = acc[d];
       if constexpr (kAdiabatic) p_.du[a] = du;
       vsig_[a] = vsig_max;
