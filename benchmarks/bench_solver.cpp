@@ -16,7 +16,7 @@ namespace {
 using namespace multigrain::solver;
 
 template <int Dim>
-Sph<Dim, CubicSpline> make_solver(int per_side, int threads) {
+Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false) {
   const double dx = 1.0 / per_side;
   const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
                                 {0, 0, 0});
@@ -37,6 +37,7 @@ Sph<Dim, CubicSpline> make_solver(int per_side, int threads) {
   Physics phys;
   phys.dim = Dim;
   phys.threads = threads;
+  phys.velocity_gradients = gradients;
   omp_set_num_threads(threads);
   Sph<Dim, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
@@ -115,6 +116,20 @@ void BM_GasStep(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// The same step for a scene that asks for velocity gradients: the difference to BM_GasStep is
+/// what the gradient pass costs, and what a scene that does not ask for it never pays.
+template <int Dim>
+void BM_GasStepWithGradients(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), true);
+  const double pairs = support_pairs(sph);
+  const double dt = 0.5 * sph.timestep();
+  for (auto _ : state) sph.step(dt);
+  report(state, sph, pairs);
+  state.counters["us_per_particle_step"] = benchmark::Counter(
+      double(sph.particles().size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void sizes_3d(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
     for (int side : {10, 22, 47, 100}) b->Args({side, threads});
@@ -130,6 +145,7 @@ BENCHMARK_TEMPLATE(BM_Neighbours, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Density, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Force, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_GasStep, 3)->Apply(sizes_3d);
+BENCHMARK_TEMPLATE(BM_GasStepWithGradients, 3)->Args({10, 1})->Args({47, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);
 BENCHMARK_TEMPLATE(BM_Density, 1)->Apply(sizes_1d);
 BENCHMARK_TEMPLATE(BM_Force, 1)->Apply(sizes_1d);

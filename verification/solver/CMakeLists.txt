@@ -1,5 +1,6 @@
 set(MULTIGRAIN_TEST_LIBS multigrain::solver multigrain::analytic GSL::gsl)
 multigrain_test(solver_test_kernels unit test_kernels.cpp)
 multigrain_test(solver_test_neighbours unit test_neighbours.cpp)
+multigrain_test(solver_test_gradients unit test_gradients.cpp)
 multigrain_test(solver_test_gas verification test_gas.cpp)
 multigrain_test(solver_test_long long test_long.cpp)

@@ -46,6 +46,9 @@ struct Physics {
   double courant = 0.3;       // C_cour
   double force_factor = 0.25; // C_force
   double neighbour_skin = 0.1;
+  /// Velocity gradients (the paper's eq. 47), for passes that need them (velocity reconstruction,
+  /// switches). Off unless asked for: the pass is then never entered.
+  bool velocity_gradients = false;
   int threads = 0;  // 0 = OpenMP default
 
   [[nodiscard]] bool adiabatic() const { return std::holds_alternative<Adiabatic>(gas); }

@@ -187,10 +187,48 @@ class Sph {
     }
   }
 
+  /// Velocity gradients dv^alpha/dx^beta = -(1/(Omega_a rho_a)) sum_b m_b v_ab^alpha
+  /// grad^beta W_ab(h_a) (the paper's eq. 47; Price & Laibe 2020), stored row-major per
+  /// particle: velocity_gradient(a)[alpha * Dim + beta].
+  void gradient_pass() {
+    PassTimer::Scope s(timer_, "gradients");
+    const std::size_t n = p_.size();
+    grad_v_.resize(n * Dim * Dim);
+    const auto period = image_periods(box_);
+#pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      double g[Dim * Dim] = {};
+      const double h = p_.h[a], inv_h = 1.0 / h;
+      const double gnorm = K::norm() / (K::h_power(h) * h);
+      for (std::uint64_t k = list_.offsets[a]; k < list_.offsets[a + 1]; ++k) {
+        const std::uint32_t b = list_.indices[k], image = list_.images[k];
+        double dx[Dim], r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          dx[d] = p_.x[d][a] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
+          r2 += dx[d] * dx[d];
+        }
+        if (r2 >= (K::radius * h) * (K::radius * h) || r2 == 0.0) continue;
+        const double r = std::sqrt(r2);
+        const double w = p_.m[b] * gnorm * Shape::df(r * inv_h) / r;  // m_b F_ab / |r_ab|
+        for (int i = 0; i < Dim; ++i) {
+          const double dv = p_.v[i][a] - p_.v[i][b];
+          for (int j = 0; j < Dim; ++j) g[i * Dim + j] += w * dv * dx[j];
+        }
+      }
+      const double factor = -1.0 / (p_.omega[a] * p_.rho[a]);
+      for (int i = 0; i < Dim * Dim; ++i) grad_v_[a * Dim * Dim + i] = factor * g[i];
+    }
+  }
+  /// The gradients of the last gradient_pass (empty unless physics asks for them).
+  [[nodiscard]] const double* velocity_gradient(std::size_t a) const {
+    return grad_v_.data() + a * Dim * Dim;
+  }
+
   /// All derivative passes at the current positions and velocities.
   void derivatives() {
     build_neighbours_pass();
     density_pass();
+    if (phys_.velocity_gradients) gradient_pass();
     eos_pass();
     force_pass();
   }
@@ -252,6 +290,7 @@ class Sph {
       if (energy) u_half_.assign(p_.du.begin(), p_.du.end());
     }
     density_pass();
+    if (phys_.velocity_gradients) gradient_pass();
     eos_pass();
     force_pass();
     {
@@ -428,7 +467,7 @@ class Sph {
   double t_ = 0.0;
   long steps_ = 0;
   // Scratch of the passes (not persistent state).
-  std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_;
+  std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_, grad_v_;
 };
 
 }  // namespace multigrain::solver

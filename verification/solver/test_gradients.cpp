@@ -1,0 +1,92 @@
+// Velocity gradients (the paper's eq. 47) against the exact derivatives of a smooth periodic
+// field, with second-order convergence on lattices; and the pass is skipped unless asked for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "multigrain/solver/lattice.hpp"
+#include "multigrain/solver/sph.hpp"
+
+#include "test_support.hpp"
+
+using namespace multigrain::solver;
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// v_x = A sin(2 pi y) + A cos(2 pi x), v_y = A sin(2 pi z), v_z = A cos(2 pi x) on [0,1)^3.
+double exact_gradient(int i, int j, double x, double y, double z) {
+  const double A = 0.01;
+  if (i == 0 && j == 0) return -A * kTwoPi * std::sin(kTwoPi * x);
+  if (i == 0 && j == 1) return A * kTwoPi * std::cos(kTwoPi * y);
+  if (i == 1 && j == 2) return A * kTwoPi * std::cos(kTwoPi * z);
+  if (i == 2 && j == 0) return -A * kTwoPi * std::sin(kTwoPi * x);
+  return 0.0;
+}
+
+Sph<3, CubicSpline> lattice_solver(int n, bool gradients) {
+  const double dx = 1.0 / n;
+  const auto lat = make_lattice(3, LatticeKind::kCubic, {n, n, n}, dx, {0, 0, 0});
+  Box<3> box;
+  box.lo = lat.lo;
+  box.hi = lat.hi;
+  box.periodic = {true, true, true};
+  Particles<3> p;
+  p.resize(lat.x[0].size(), false);
+  for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
+  const double A = 0.01;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.x[0][i], y = p.x[1][i], z = p.x[2][i];
+    p.v[0][i] = A * std::sin(kTwoPi * y) + A * std::cos(kTwoPi * x);
+    p.v[1][i] = A * std::sin(kTwoPi * z);
+    p.v[2][i] = A * std::cos(kTwoPi * x);
+  }
+  std::fill(p.m.begin(), p.m.end(), dx * dx * dx);
+  std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
+  Physics phys;
+  phys.dim = 3;
+  phys.velocity_gradients = gradients;
+  phys.h_tolerance = 1e-10;
+  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  sph.initialise();
+  return sph;
+}
+
+double max_gradient_error(const Sph<3, CubicSpline>& sph) {
+  const auto& p = sph.particles();
+  double err = 0.0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    const double* g = sph.velocity_gradient(a);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        err = std::max(err, std::abs(g[i * 3 + j] -
+                                     exact_gradient(i, j, p.x[0][a], p.x[1][a], p.x[2][a])));
+  }
+  return err;
+}
+
+}  // namespace
+
+TEST(VelocityGradients, MatchExactDerivativesAtSecondOrder) {
+  std::vector<double> ns{12, 24}, errs;
+  for (double n : ns) {
+    const auto sph = lattice_solver(int(n), true);
+    errs.push_back(max_gradient_error(sph));
+    std::printf("n = %d: max |grad v - exact| = %.3e (scale 2 pi A = %.3e)\n", int(n),
+                errs.back(), kTwoPi * 0.01);
+  }
+  // Error ~ (k h)^2 / 10 of the gradient scale: 1.4% measured at n = 24 (h k = 0.31).
+  EXPECT_LT(errs.back(), 2.5e-2 * kTwoPi * 0.01);
+  EXPECT_GT(multigrain::test_support::fitted_order(ns, errs), 1.8);
+}
+
+TEST(VelocityGradients, PassIsSkippedUnlessAskedFor) {
+  const auto without = lattice_solver(8, false);
+  auto& timer_without = const_cast<Sph<3, CubicSpline>&>(without).timer();
+  EXPECT_EQ(timer_without.seconds.count("gradients"), 0u);
+  EXPECT_EQ(timer_without.seconds.count("density"), 1u);
+  auto with = lattice_solver(8, true);
+  EXPECT_EQ(with.timer().seconds.count("gradients"), 1u);
+}
