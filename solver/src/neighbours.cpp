@@ -58,8 +58,10 @@ Grid<Dim> make_grid(const Particles<Dim>& p, const Box<Dim>& box, double cell_si
 
 template <int Dim>
 std::vector<std::size_t> cell_of(const Particles<Dim>& p, const Grid<Dim>& g) {
-  std::vector<std::size_t> c(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t n = p.size();
+  std::vector<std::size_t> c(n);
+#pragma omp parallel for schedule(static) if (n > 4096)
+  for (std::size_t i = 0; i < n; ++i) {
     std::array<int, Dim> cc;
     for (int d = 0; d < Dim; ++d) cc[d] = g.coord(d, p.x[d][i]);
     c[i] = g.index(cc);
@@ -76,9 +78,11 @@ double max_h(const std::vector<double>& h) {
 template <int Dim>
 void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
   std::vector<double> tmp(p.size());
+  const std::size_t n = perm.size();
   auto apply = [&](std::vector<double>& v) {
     if (v.empty()) return;
-    for (std::size_t i = 0; i < perm.size(); ++i) tmp[i] = v[perm[i]];
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::size_t i = 0; i < n; ++i) tmp[i] = v[perm[i]];
     v.swap(tmp);
   };
   for (int d = 0; d < Dim; ++d) {
@@ -163,9 +167,10 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
     chunk_begin[t] = begin;
-    auto& buf = buffers[t];
-    auto& imgs = image_buffers[t];
-    auto& mir = mirrors[t];
+    // Thread-local vector headers (moved in from the scratch and back at the end): push_back
+    // on headers that share a cache line with the other threads' would false-share.
+    std::vector<std::uint32_t> buf = std::move(buffers[t]), imgs = std::move(image_buffers[t]);
+    std::vector<NeighbourList::Mirror> mir = std::move(mirrors[t]);
     buf.clear();
     imgs.clear();
     mir.clear();
@@ -266,6 +271,9 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
       skin_entries.clear();
       own[a + 1] = buf.size() - before;
     }
+    buffers[t] = std::move(buf);
+    image_buffers[t] = std::move(imgs);
+    mirrors[t] = std::move(mir);
   }
   if (!error.empty()) throw std::runtime_error(error);
 
