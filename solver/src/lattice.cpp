@@ -17,9 +17,12 @@ LatticePoints make_lattice(int dim, LatticeKind kind, std::array<int, 3> n, doub
   if (kind == LatticeKind::kClosePacked && dim >= 2) {
     step[1] = spacing * std::sqrt(3.0) / 2.0;
     step[2] = spacing * std::sqrt(6.0) / 3.0;
-    // Rows and layers alternate: even counts keep the periodic tiling exact.
-    if (n[1] % 2 != 0 || (dim == 3 && n[2] % 2 != 0))
-      throw ParameterError("close-packed lattice needs even particle counts in y and z");
+    // Rows alternate (even count in y) and layers stack ABC (count in z a multiple of 3), so
+    // the periodic tiling is exact. ABC (face-centred cubic) rather than ABAB (hcp): every
+    // fcc site is a centre of inversion, so SPH forces on the unperturbed lattice cancel.
+    if (n[1] % 2 != 0 || (dim == 3 && n[2] % 3 != 0))
+      throw ParameterError(
+          "close-packed lattice needs an even particle count in y and a multiple of 3 in z");
   }
   for (int d = 0; d < 3; ++d) {
     if (d >= dim) n[d] = 1;
@@ -34,11 +37,11 @@ LatticePoints make_lattice(int dim, LatticeKind kind, std::array<int, 3> n, doub
         double z = lo[2] + (k + 0.5) * step[2];
         if (kind == LatticeKind::kClosePacked) {
           if (j % 2 == 1) x += 0.5 * spacing;
-          if (k % 2 == 1) {
-            x += 0.5 * spacing;
-            y += spacing / (2.0 * std::sqrt(3.0));
-          }
-          if (x >= out.hi[0]) x -= n[0] * step[0];
+          const int layer = k % 3;  // A, B, C
+          x += 0.5 * spacing * layer;
+          y += spacing / (2.0 * std::sqrt(3.0)) * layer;
+          while (x >= out.hi[0]) x -= n[0] * step[0];
+          if (y >= out.hi[1]) y -= n[1] * step[1];
         }
         out.x[0].push_back(x);
         if (dim >= 2) out.x[1].push_back(y);

@@ -77,7 +77,11 @@ SceneSetup soundwave(const ParamValues& v) {
   const int n = int(v.integer("n"));
   const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
   const double dx = wave.L / n;
-  const auto lattice = make_lattice(phys.dim, LatticeKind::kCubic, {n, ny, ny}, dx, {0, 0, 0});
+  const LatticeKind kind =
+      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
+  // Close-packed layers stack ABC: a multiple of 3 layers (at least ny) in z.
+  const int nz = kind == LatticeKind::kClosePacked ? 3 * ((ny + 2) / 3) : ny;
+  const auto lattice = make_lattice(phys.dim, kind, {n, ny, nz}, dx, {0, 0, 0});
   InitialState& st = s.state;
   st.dim = phys.dim;
   st.lo = lattice.lo;
@@ -90,7 +94,9 @@ SceneSetup soundwave(const ParamValues& v) {
       st.x[0], 0.0, wave.L, [&](double x) { return rho0 * (x + A * (1 - std::cos(k * x)) / k); },
       [&](double x) { return rho0 * (1 + A * std::sin(k * x)); });
   const std::size_t np = st.x[0].size();
-  const double volume_per_particle = phys.dim == 1 ? dx : dx * dx * dx;
+  double volume = 1.0;
+  for (int d = 0; d < phys.dim; ++d) volume *= lattice.hi[d] - lattice.lo[d];
+  const double volume_per_particle = volume / double(np);
   st.m.assign(np, rho0 * volume_per_particle);
   for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
   st.h.resize(np);
@@ -118,7 +124,9 @@ std::vector<ParamSpec> soundwave_params() {
   std::vector<ParamSpec> p = {
       integer("n", "64", "particles per wavelength (per unit length / L)", 8, 10000000),
       integer("dim", "1", "dimensions (1 or 3)", 1, 3),
-      integer("ny", "8", "3D: particles across y and z (cubic lattice)", 6, 1000),
+      integer("ny", "8", "3D: particles across y and z (rows and layers)", 6, 1000),
+      choice("lattice", "cubic", {"cubic", "close"},
+             "3D lattice: cubic, or close-packed (fcc; needs even --ny)"),
       positive("rhog", "1", "density", "background gas density"),
       positive("cs", "1", "velocity", "sound speed"),
       choice("eos", "isothermal", {"isothermal", "adiabatic"}, "gas equation of state"),

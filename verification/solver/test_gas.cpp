@@ -67,6 +67,15 @@ TEST(SoundWave3D, MatchesOneDimensionalWave) {
   EXPECT_LT(diff, 0.5 * e1 + 1e-3 * 1e-4);
 }
 
+TEST(SoundWave3D, ClosePackedLatticeMatchesOneDimensionalWave) {
+  const auto one = run_scene("soundwave", {{"n", "32"}, {"htol", "1e-10"}});
+  const auto close = run_scene(
+      "soundwave", {{"n", "32"}, {"dim", "3"}, {"lattice", "close"}, {"htol", "1e-10"}});
+  const double e1 = one.errors.at("v_g").L1, e3 = close.errors.at("v_g").L1;
+  std::printf("L1(v) against exact: 1D %.4e, 3D close-packed %.4e\n", e1, e3);
+  EXPECT_LT(e3, 1.5 * e1 + 1e-3 * 1e-4);
+}
+
 TEST(Sod, DensityErrorBoundAt400AndFirstOrderConvergence) {
   std::vector<double> ns{200, 400, 800}, errs;
   for (double n : ns) {

@@ -59,7 +59,7 @@ TEST_P(Neighbours3D, RandomParticlesEqualBruteForce) {
 }
 
 TEST_P(Neighbours3D, LatticeParticlesEqualBruteForce) {
-  const auto lat = make_lattice(3, LatticeKind::kClosePacked, {12, 10, 8}, 0.08, {0, 0, 0});
+  const auto lat = make_lattice(3, LatticeKind::kClosePacked, {12, 10, 9}, 0.08, {0, 0, 0});
   Box<3> box;
   box.lo = lat.lo;
   box.hi = lat.hi;

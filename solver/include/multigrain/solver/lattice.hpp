@@ -17,8 +17,8 @@ struct LatticePoints {
   double spacing = 0.0;               // nearest-neighbour distance
 };
 
-/// n points per axis (cubic), or the close-packed arrangement with about n points along x
-/// (rows offset by half a spacing, layers offset as in hcp), tiling a periodic box starting at lo.
+/// n points per axis (cubic), or the close-packed (fcc) arrangement: n points along each row,
+/// rows offset by half a spacing, layers stacked ABC; it tiles a periodic box starting at lo.
 LatticePoints make_lattice(int dim, LatticeKind kind, std::array<int, 3> n, double spacing,
                            std::array<double, 3> lo);
 
