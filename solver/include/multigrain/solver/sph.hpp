@@ -393,6 +393,10 @@ class Sph {
                  *qfac = qfac_.data(), *cs = cs_.data(), *rho = p_.rho.data(),
                  *omega = p_.omega.data(), *press = P_.data(), *u = p_.u.data();
     const std::uint64_t* offsets = list_.offsets.data();
+    // Image displacement by table lookup on the packed image code (see NeighbourList::image).
+    std::array<std::array<double, 16>, Dim> shift;
+    for (int d = 0; d < Dim; ++d)
+      for (int c = 0; c < 16; ++c) shift[d][c] = (c - 8) * period[d];
 #pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
@@ -409,7 +413,7 @@ class Sph {
         const std::uint32_t b = idx[k], image = img[k];
         double dx[Dim], r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
-          dx[d] = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
+          dx[d] = xa[d] - pos[d][b] - shift[d][(image >> (4 * d)) & 15u];
           r2 += dx[d] * dx[d];
         }
         const double inv_hb = inv_h[b];
