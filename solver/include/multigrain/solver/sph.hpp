@@ -400,7 +400,7 @@ class Sph {
 #pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
-      double du = 0.0, vsig_max = cs[a];
+      double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
       const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
       const double ca = cs[a];
       const double ha2 = 1.0 / (inv_ha * inv_ha);
@@ -434,9 +434,9 @@ class Sph {
           const double vsb = alpha * cs[b] - beta * approach;
           ta -= 0.5 * vsa * approach * qfa;
           tb -= 0.5 * vsb * approach * qfac[b];
-          vsig_max = std::max(vsig_max, std::max(vsa, ca - beta * approach));
+          min_approach = std::min(min_approach, approach);
         } else {
-          vsig_max = std::max(vsig_max, ca - 2.0 * std::min(vdotr, 0.0));
+          min_approach = std::min(min_approach, vdotr);
         }
         const double mb = mass[b];
         const double fscalar = mb * (ta * Fa + tb * Fb) * inv_r;
@@ -456,7 +456,10 @@ class Sph {
       const double acc[3] = {acc0, acc1, acc2};
       for (int d = 0; d < Dim; ++d) p_.a[d][a] = acc[d];
       if constexpr (kAdiabatic) p_.du[a] = du;
-      vsig_[a] = vsig_max;
+      // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
+      // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
+      if constexpr (kViscosity) vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+      else vsig_[a] = ca - 2.0 * min_approach;
     }
   }
 
