@@ -80,7 +80,11 @@ class Sph {
   /// Sorts particles by cell and rebuilds the neighbour list.
   void build_neighbours_pass() {
     PassTimer::Scope s(timer_, "neighbours");
-    sort_by_cell(p_, box_, neighbour_cell_size(p_, K::radius, phys_.neighbour_skin));
+    {
+      PassTimer::Scope sort(timer_, "neighbours.sort");
+      sort_by_cell(p_, box_, neighbour_cell_size(p_, K::radius, phys_.neighbour_skin));
+    }
+    PassTimer::Scope build(timer_, "neighbours.build");
     build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
   }
 
