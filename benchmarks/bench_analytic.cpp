@@ -12,13 +12,24 @@ namespace {
 using multigrain::analytic::DustyWave;
 using multigrain::analytic::DustyWaveSetup;
 
-void BM_DustyWaveEvaluate(benchmark::State& state) {
-  const auto points = static_cast<std::size_t>(state.range(0));
+/// Arguments: points, species (K = 1000 and rho_d = 1 split equally between them).
+struct DustyWaveCase {
   DustyWaveSetup setup;
-  setup.rho_d.assign(static_cast<std::size_t>(state.range(1)), 1.0 / double(state.range(1)));
-  setup.K.assign(setup.rho_d.size(), 1000.0 / double(state.range(1)));
-  std::vector<double> x(points);
-  for (std::size_t i = 0; i < points; ++i) x[i] = double(i) / double(points);
+  std::vector<double> x;
+  explicit DustyWaveCase(const benchmark::State& state)
+      : x(static_cast<std::size_t>(state.range(0))) {
+    const double species = double(state.range(1));
+    setup.rho_d.assign(static_cast<std::size_t>(state.range(1)), 1.0 / species);
+    setup.K.assign(setup.rho_d.size(), 1000.0 / species);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = double(i) / double(x.size());
+  }
+};
+
+void BM_DustyWaveEvaluate(benchmark::State& state) {
+  const DustyWaveCase c(state);
+  const auto& setup = c.setup;
+  const auto& x = c.x;
+  const std::size_t points = x.size();
   for (auto _ : state) {
     DustyWave wave(setup);  // includes building the matrix and exp(At)
     auto table = wave.evaluate(1.0, x);
@@ -32,12 +43,10 @@ BENCHMARK(BM_DustyWaveEvaluate)->Args({1000000, 1})->Args({1000000, 10})->Unit(b
 // The same with the output table reused across times (a study evaluating at every output time):
 // a new solution (matrix exponential) per iteration, no new memory.
 void BM_DustyWaveEvaluateInto(benchmark::State& state) {
-  const auto points = static_cast<std::size_t>(state.range(0));
-  DustyWaveSetup setup;
-  setup.rho_d.assign(static_cast<std::size_t>(state.range(1)), 1.0 / double(state.range(1)));
-  setup.K.assign(setup.rho_d.size(), 1000.0 / double(state.range(1)));
-  std::vector<double> x(points);
-  for (std::size_t i = 0; i < points; ++i) x[i] = double(i) / double(points);
+  const DustyWaveCase c(state);
+  const auto& setup = c.setup;
+  const auto& x = c.x;
+  const std::size_t points = x.size();
   multigrain::Table table;
   DustyWave(setup).evaluate_into(0.0, x, table);  // allocate once, outside the timing
   double t = 1.0;

@@ -104,23 +104,11 @@ void BM_Force(benchmark::State& state) {
   report(state, sph, pairs);
 }
 
-template <int Dim>
+/// A whole step; with kGradients the scene also asks for velocity gradients, so the difference
+/// is what that pass costs, and what a scene that does not ask for it never pays.
+template <int Dim, bool kGradients = false>
 void BM_GasStep(benchmark::State& state) {
-  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)));
-  const double pairs = support_pairs(sph);
-  const double dt = 0.5 * sph.timestep();
-  for (auto _ : state) sph.step(dt);
-  report(state, sph, pairs);
-  state.counters["us_per_particle_step"] = benchmark::Counter(
-      double(sph.particles().size()) * 1e-6,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-
-/// The same step for a scene that asks for velocity gradients: the difference to BM_GasStep is
-/// what the gradient pass costs, and what a scene that does not ask for it never pays.
-template <int Dim>
-void BM_GasStepWithGradients(benchmark::State& state) {
-  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), true);
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), kGradients);
   const double pairs = support_pairs(sph);
   const double dt = 0.5 * sph.timestep();
   for (auto _ : state) sph.step(dt);
@@ -145,7 +133,12 @@ BENCHMARK_TEMPLATE(BM_Neighbours, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Density, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Force, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_GasStep, 3)->Apply(sizes_3d);
-BENCHMARK_TEMPLATE(BM_GasStepWithGradients, 3)->Args({10, 1})->Args({47, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_GasStep, 3, true)
+    ->Name("BM_GasStepWithGradients<3>")
+    ->Args({10, 1})
+    ->Args({47, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);
 BENCHMARK_TEMPLATE(BM_Density, 1)->Apply(sizes_1d);
 BENCHMARK_TEMPLATE(BM_Force, 1)->Apply(sizes_1d);
