@@ -90,3 +90,52 @@ TEST(VelocityGradients, PassIsSkippedUnlessAskedFor) {
   auto with = lattice_solver(8, true);
   EXPECT_EQ(with.timer().seconds.count("gradients"), 1u);
 }
+
+// Stress test of the h-rho iteration: random (Poisson) particles and an initial h wrong by a
+// factor 3 either way; every particle must converge to h = hfact (m/rho)^(1/3) with rho the
+// kernel sum at that h (checked independently here).
+class DensityStress : public ::testing::TestWithParam<double> {};
+
+TEST_P(DensityStress, RandomParticlesConvergeFromAPoorGuess) {
+  const std::size_t n = 3000;
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  Particles<3> p;
+  p.resize(n, false);
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // deterministic LCG: the test does not depend on the library's RNG
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(state >> 11) * (1.0 / 9007199254740992.0);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) p.x[d][i] = uniform();
+  const double m = 1.0 / double(n), spacing = std::cbrt(1.0 / double(n));
+  std::fill(p.m.begin(), p.m.end(), m);
+  std::fill(p.h.begin(), p.h.end(), GetParam() * 1.2 * spacing);
+  Physics phys;
+  phys.dim = 3;
+  phys.h_tolerance = 1e-8;
+  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  ASSERT_NO_THROW(sph.initialise());
+  const auto& q = sph.particles();
+  double worst = 0.0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const double h = q.h[a];
+    // Brute-force kernel sum over all particles and the 27 nearest images.
+    double rho = 0.0;
+    for (std::size_t b = 0; b < n; ++b)
+      for (int i = -1; i <= 1; ++i)
+        for (int j = -1; j <= 1; ++j)
+          for (int k = -1; k <= 1; ++k) {
+            const double dx = q.x[0][a] - q.x[0][b] - i, dy = q.x[1][a] - q.x[1][b] - j,
+                         dz = q.x[2][a] - q.x[2][b] - k;
+            rho += m * Kernel<CubicSpline, 3>::W(std::sqrt(dx * dx + dy * dy + dz * dz), h);
+          }
+    worst = std::max(worst, std::abs(rho / (m * std::pow(1.2 / h, 3)) - 1.0));
+  }
+  std::printf("initial h x %.2f: worst |rho_sum/rho(h) - 1| = %.2e\n", GetParam(), worst);
+  EXPECT_LT(worst, 1e-6);
+}
+INSTANTIATE_TEST_SUITE_P(InitialGuessOffByThree, DensityStress, ::testing::Values(1.0 / 3.0, 3.0));

@@ -314,6 +314,7 @@ class Sph {
   int iterate_h(std::size_t a) {
     const double ma = p_.m[a];
     double h = p_.h[a];
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // bracket of the root
     const std::uint64_t begin = list_.offsets[a], end = list_.offsets[a + 1];
     const auto period = image_periods(box_);
     std::array<double, Dim> xa;
@@ -354,9 +355,18 @@ class Sph {
       const double rho_h = ma * std::pow(hfact_ * inv_h, Dim);
       const double fun = rho_h - rho_sum;
       const double dfun = -Dim * rho_h * inv_h - drho_dh;
+      // Safeguarded Newton: rho_sum h^nu never decreases with h (f(q) is non-increasing), so
+      // fun > 0 means h is below the unique root; keep a bracket and bisect whenever Newton would
+      // leave it (or jump by more than 2x), and expand towards the root while one side is open.
+      if (fun > 0) lo = std::max(lo, h);
+      else hi = std::min(hi, h);
       double h_new = h - fun / dfun;
-      if (!(h_new > 0.5 * h && h_new < 2.0 * h)) h_new = std::clamp(h_new, 0.7 * h, 1.4 * h);
-      if (!std::isfinite(h_new)) return 2;
+      if (!(std::isfinite(h_new) && h_new > lo && h_new < hi && h_new > 0.5 * h &&
+            h_new < 2.0 * h)) {
+        if (lo > 0.0 && std::isfinite(hi)) h_new = 0.5 * (lo + hi);
+        else h_new = fun > 0 ? 1.3 * h : h / 1.3;
+      }
+      if (!std::isfinite(h_new) || !(h_new > 0.0)) return 2;
       const bool converged = std::abs(h_new - h) < phys_.h_tolerance * h;
       h = h_new;
       if (converged) {
