@@ -38,8 +38,12 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   j["dt_max"] = r.dt_max;
   nlohmann::json errors = nlohmann::json::object();
   if (setup.errors)
-    for (const auto& [name, n] : setup.errors(r.final))
-      errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
+    for (const auto& [name, n] : setup.errors(r.final)) {
+      if (n.count == 0)  // no particle in the measured region: no error, not a zero error
+        errors[name] = {{"L1", nullptr}, {"L2", nullptr}, {"Linf", nullptr}, {"points", 0}};
+      else
+        errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
+    }
   j["errors"] = errors;
   const auto& a = r.totals_initial;
   const auto& b = r.totals_final;
