@@ -78,6 +78,8 @@ void report(benchmark::State& state, const Sph<Dim, CubicSpline>& sph, double pa
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["particles_per_s"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+  // Whether the pair loops ran on the list's core alone (the Verlet margin sufficed).
+  state.counters["core_only"] = sph.core_only();
 }
 
 template <int Dim>

@@ -32,6 +32,7 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   j["wall_seconds"] = r.wall_seconds;
   j["pass_seconds"] = r.pass_seconds;
   j["neighbour_pairs"] = r.neighbour_pairs;
+  j["neighbour_builds"] = r.neighbour_builds;
   j["seconds_per_particle_step"] =
       r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
   j["dt_min"] = r.dt_min;

@@ -129,9 +129,12 @@ double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double
 
 template <int Dim>
 void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
-                      double skin, NeighbourList& list) {
+                      double skin, NeighbourList& list, double core_skin) {
+  if (!(core_skin >= 0.0 && core_skin <= skin))
+    throw std::invalid_argument("neighbour search: core_skin must be in [0, skin]");
   const std::size_t n = p.size();
   const double reach = kernel_radius * (1.0 + skin);
+  const double core_reach = kernel_radius * (1.0 + core_skin);
   const Grid<Dim> g = make_grid(p, box, neighbour_cell_size(p, kernel_radius, skin));
   const auto cells = cell_of(p, g);
   // Cell start offsets (particles need not be sorted, but are after sort_by_cell).
@@ -158,7 +161,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
   image_buffers.resize(std::size_t(threads));
   mirrors.resize(std::size_t(threads));
   std::vector<std::size_t> chunk_begin(threads + 1, n);
-  std::vector<std::uint64_t> own(n + 1, 0);
+  std::vector<std::uint64_t> own(n + 1, 0), own_core(n, 0);
   std::string error;
 #pragma omp parallel num_threads(threads)
   {
@@ -222,10 +225,10 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
             r2 += dx * dx;
           }
           if (r2 < ra2) {
-            // Entries inside the kernel support at the build's h first, the skin after them:
-            // the pair loops' in-support test then branches predictably.
-            const double core = kernel_radius * std::max(ha, p.h[b]);
-            if (r2 < core * core) {
+            // Core entries first, the skin after them (see NeighbourList).
+            const double core = core_reach * std::max(ha, p.h[b]);
+            const bool in_core = r2 < core * core;
+            if (in_core) {
               buf.push_back(b);
               imgs.push_back(code);
             } else {
@@ -234,7 +237,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
             const double rb = reach * p.h[b];
             if (!(r2 < rb * rb)) {  // b does not gather a: mirror entry (b, a, -image)
               const std::array<int, 3> back{-image[0], -image[1], -image[2]};
-              mir.push_back({b, std::uint32_t(a), NeighbourList::pack(back)});
+              mir.push_back({b, std::uint32_t(a), NeighbourList::pack(back), in_core});
             }
           }
         }
@@ -264,6 +267,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
           }
         }
       }
+      own_core[a] = buf.size() - before;
       for (const auto& [b, code] : skin_entries) {
         buf.push_back(b);
         imgs.push_back(code);
@@ -277,58 +281,76 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
   }
   if (!error.empty()) throw std::runtime_error(error);
 
-  // Pass 2 (serial, so the order is fixed): entries of a are its own gathered ones, then the
-  // mirrors in order of the particle that gathered them. Independent of the thread count.
-  std::vector<std::uint64_t> extra(n, 0);
+  // Pass 2 (serial, so the order is fixed): entries of a are its own core, the mirrored core
+  // (in order of the particle that gathered them), its own skin, the mirrored skin.
+  // Independent of the thread count.
+  std::vector<std::uint64_t> extra_core(n, 0), extra_skin(n, 0);
   for (int t = 0; t < threads; ++t)
-    for (const auto& e : mirrors[t]) ++extra[e.to];
+    for (const auto& e : mirrors[t]) ++(e.core ? extra_core : extra_skin)[e.to];
   for (std::size_t a = 0; a < n; ++a) own[a + 1] += own[a];
+  list.kernel_radius = kernel_radius;
   list.skin = skin;
+  list.core_skin = core_skin;
+  list.drift = 0.0;
   list.h_built = p.h;
   list.offsets.assign(n + 1, 0);
-  for (std::size_t a = 0; a < n; ++a)
-    list.offsets[a + 1] = list.offsets[a] + (own[a + 1] - own[a]) + extra[a];
+  list.core_end.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    list.offsets[a + 1] = list.offsets[a] + (own[a + 1] - own[a]) + extra_core[a] + extra_skin[a];
+    list.core_end[a] = list.offsets[a] + own_core[a] + extra_core[a];
+  }
   list.indices.resize(list.offsets[n]);
   list.images.resize(list.offsets[n]);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
-    std::size_t k = 0;
+    auto from = std::ptrdiff_t(0);
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(threads);
+    auto copy = [&](std::uint64_t count, std::uint64_t at) {
+      const auto c = std::ptrdiff_t(count), to = std::ptrdiff_t(at);
+      std::copy(buffers[t].begin() + from, buffers[t].begin() + from + c, list.indices.begin() + to);
+      std::copy(image_buffers[t].begin() + from, image_buffers[t].begin() + from + c,
+                list.images.begin() + to);
+      from += c;
+    };
     for (std::size_t a = chunk_begin[t]; a < end; ++a) {
-      const std::size_t count = own[a + 1] - own[a];
-      const auto at = std::ptrdiff_t(list.offsets[a]);
-      const auto from = std::ptrdiff_t(k);
-      std::copy(buffers[t].begin() + from, buffers[t].begin() + from + std::ptrdiff_t(count),
-                list.indices.begin() + at);
-      std::copy(image_buffers[t].begin() + from,
-                image_buffers[t].begin() + from + std::ptrdiff_t(count), list.images.begin() + at);
-      k += count;
+      copy(own_core[a], list.offsets[a]);
+      copy(own[a + 1] - own[a] - own_core[a], list.core_end[a]);
     }
   }
-  std::vector<std::uint64_t> fill(n);
-  for (std::size_t a = 0; a < n; ++a) fill[a] = list.offsets[a] + (own[a + 1] - own[a]);
+  std::vector<std::uint64_t> fill_core(n), fill_skin(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    fill_core[a] = list.offsets[a] + own_core[a];
+    fill_skin[a] = list.core_end[a] + (own[a + 1] - own[a] - own_core[a]);
+  }
   for (int t = 0; t < threads; ++t)
     for (const auto& e : mirrors[t]) {
-      list.indices[fill[e.to]] = e.from;
-      list.images[fill[e.to]++] = e.image;
+      auto& at = (e.core ? fill_core : fill_skin)[e.to];
+      list.indices[at] = e.from;
+      list.images[at++] = e.image;
     }
 }
 
 template <int Dim>
 void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
-                            double skin, NeighbourList& list) {
+                            double skin, NeighbourList& list, double core_skin) {
   const std::size_t n = p.size();
   const double reach = kernel_radius * (1.0 + skin);
+  const double core_reach = kernel_radius * (1.0 + core_skin);
   const auto period = image_periods(box);
   // Every image within reach: |image| <= reach max h / L + 1 on periodic axes.
   std::array<int, 3> extent{0, 0, 0};
   for (int d = 0; d < Dim; ++d)
     if (box.periodic[d]) extent[d] = int(reach * max_h(p.h) / period[d]) + 1;
+  list.kernel_radius = kernel_radius;
   list.skin = skin;
+  list.core_skin = core_skin;
+  list.drift = 0.0;
   list.h_built = p.h;
   list.offsets.assign(n + 1, 0);
+  list.core_end.assign(n, 0);
   list.indices.clear();
   list.images.clear();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> skin_entries;
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = 0; b < n; ++b) {
       std::array<int, 3> s{};
@@ -341,13 +363,22 @@ void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double
               const double dx = p.x[d][a] - p.x[d][b] - s[d] * period[d];
               r2 += dx * dx;
             }
-            const double rmax = reach * std::max(p.h[a], p.h[b]);
-            if (r2 < rmax * rmax) {
+            const double hmax = std::max(p.h[a], p.h[b]);
+            const double rmax = reach * hmax, rcore = core_reach * hmax;
+            if (r2 < rcore * rcore) {
               list.indices.push_back(std::uint32_t(b));
               list.images.push_back(NeighbourList::pack(s));
+            } else if (r2 < rmax * rmax) {
+              skin_entries.emplace_back(std::uint32_t(b), NeighbourList::pack(s));
             }
           }
     }
+    list.core_end[a] = list.indices.size();
+    for (const auto& [b, code] : skin_entries) {
+      list.indices.push_back(b);
+      list.images.push_back(code);
+    }
+    skin_entries.clear();
     list.offsets[a + 1] = list.indices.size();
   }
 }
@@ -356,10 +387,10 @@ void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double
   template void permute<D>(Particles<D>&, const std::vector<std::uint32_t>&);                  \
   template std::vector<std::uint32_t> sort_by_cell<D>(Particles<D>&, const Box<D>&, double);   \
   template void build_neighbours<D>(const Particles<D>&, const Box<D>&, double, double,        \
-                                    NeighbourList&);                                           \
+                                    NeighbourList&, double);                                   \
   template double neighbour_cell_size<D>(const Particles<D>&, double, double);                 \
   template void brute_force_neighbours<D>(const Particles<D>&, const Box<D>&, double, double, \
-                                          NeighbourList&);
+                                          NeighbourList&, double);
 MULTIGRAIN_INSTANTIATE(1)
 MULTIGRAIN_INSTANTIATE(2)
 MULTIGRAIN_INSTANTIATE(3)

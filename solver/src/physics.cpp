@@ -32,6 +32,11 @@ void Physics::validate() const {
   require(h_tolerance > 0 && h_tolerance < 0.1, "parameter --htol must be in (0, 0.1)");
   require(courant > 0 && courant <= 1, "parameter --ccour must be in (0, 1]");
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
+  require(neighbour_skin > 0 && neighbour_skin <= 1, "parameter --skin must be in (0, 1]");
+  require(neighbour_core_skin >= 0 && neighbour_core_skin <= neighbour_skin,
+          fmt::format("parameter --core-skin: {} is outside the allowed range [0, {}] (at most "
+                      "--skin)",
+                      neighbour_core_skin, neighbour_skin));
   require(threads >= 0 && threads <= 1024, "parameter --threads must be in [0, 1024]");
 }
 

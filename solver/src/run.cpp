@@ -11,8 +11,9 @@ namespace multigrain::solver {
 namespace {
 
 template <int Dim>
-Snapshot snapshot_of(const Particles<Dim>& p, double t, long step) {
-  // Original particle order, so that snapshots compare across runs and thread counts.
+Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, long step) {
+  // Original particle order, so that snapshots compare across runs and thread counts; positions
+  // wrapped into the box (the solver leaves them unwrapped between neighbour builds).
   Snapshot s;
   s.dim = Dim;
   s.t = t;
@@ -29,7 +30,7 @@ Snapshot snapshot_of(const Particles<Dim>& p, double t, long step) {
   for (std::size_t a = 0; a < n; ++a) {
     const std::size_t i = p.id[a];
     for (int d = 0; d < Dim; ++d) {
-      s.x[d][i] = p.x[d][a];
+      s.x[d][i] = box.wrap(d, p.x[d][a]);
       s.v[d][i] = p.v[d][a];
     }
     s.m[i] = p.m[a];
@@ -64,7 +65,7 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   Sph<Dim, Shape> sph(physics, box, std::move(p));
   sph.initialise();
   RunResult result;
-  result.initial = snapshot_of(sph.particles(), 0.0, 0);
+  result.initial = snapshot_of(sph.particles(), sph.box(), 0.0, 0);
   result.totals_initial = totals(result.initial, physics);
   if (opt.on_snapshot) opt.on_snapshot(result.initial);
   double next_output = opt.output_every > 0 ? opt.output_every : INFINITY;
@@ -82,11 +83,11 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     result.dt_max = std::max(result.dt_max, dt);
     sph.step(dt);
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
-      if (opt.on_snapshot) opt.on_snapshot(snapshot_of(sph.particles(), sph.time(), sph.steps()));
+      if (opt.on_snapshot) opt.on_snapshot(snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps()));
       next_output += opt.output_every;
     }
   }
-  result.final = snapshot_of(sph.particles(), sph.time(), sph.steps());
+  result.final = snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps());
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.totals_final = totals(result.final, physics);
@@ -94,6 +95,7 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   result.steps = sph.steps();
   result.pass_seconds = sph.timer().seconds;
   result.neighbour_pairs = sph.neighbours().pairs();
+  result.neighbour_builds = sph.neighbour_builds();
   return result;
 }
 

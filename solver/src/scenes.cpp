@@ -30,6 +30,10 @@ std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
              true),
       number("ccour", "0.3", "", "Courant factor", 0.0, 1.0, true, false),
       number("cforce", "0.25", "", "force time-step factor", 0.0, 1.0, true, false),
+      number("skin", "0.1", "", "neighbour-list skin, relative to the kernel support", 0.0, 1.0,
+             true, false),
+      number("core-skin", "0.01", "", "inner (core) skin of the neighbour list, at most --skin",
+             0.0, 1.0),
       integer("threads", "0", "OpenMP threads (0 = default)", 0, 1024),
   };
 }
@@ -45,6 +49,8 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   phys.h_tolerance = v.number("htol");
   phys.courant = v.number("ccour");
   phys.force_factor = v.number("cforce");
+  phys.neighbour_skin = v.number("skin");
+  phys.neighbour_core_skin = v.number("core-skin");
   phys.threads = int(v.integer("threads"));
 }
 

@@ -136,7 +136,11 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
               o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1,
               o.errors.at("v_g").Linf);
   EXPECT_LT(o.errors.at("rho_g").L1, 8e-3);  // measured 4.1e-3
-  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);  // measured 2.3e-3
+  // The column relaxes from the lattice through a decaying transient (max |v_z| 2.8e-2 cs at 2
+  // orbits, 2.4e-3 at 20); at 10 orbits the maximum depends on the phase of that transient and
+  // so on round-off (2.3e-3 to 7.1e-3 measured with different summation orders).
+  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);
+  EXPECT_LT(o.errors.at("v_g").L1, 1e-3);  // measured 2.8e-4
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {

@@ -7,6 +7,7 @@
 
 #include "multigrain/solver/lattice.hpp"
 #include "multigrain/solver/neighbours.hpp"
+#include "multigrain/solver/sph.hpp"
 
 using namespace multigrain::solver;
 
@@ -27,19 +28,33 @@ Particles<Dim> random_particles(std::size_t n, const Box<Dim>& box, unsigned see
 }
 
 template <int Dim>
-void expect_same_lists(const Particles<Dim>& p, const Box<Dim>& box) {
+void expect_same_lists(const Particles<Dim>& p, const Box<Dim>& box, bool skin_populated = true) {
   NeighbourList fast, slow;
-  build_neighbours(p, box, 2.0, 0.1, fast);
-  brute_force_neighbours(p, box, 2.0, 0.1, slow);
+  const double core_skin = 0.03;
+  build_neighbours(p, box, 2.0, 0.1, fast, core_skin);
+  brute_force_neighbours(p, box, 2.0, 0.1, slow, core_skin);
   ASSERT_EQ(fast.pairs(), slow.pairs());
-  // Compare the sets of (neighbour, image) entries of every particle.
-  auto entries = [](const NeighbourList& l, std::size_t a) {
+  // Compare the sets of (neighbour, image) entries of every particle: the core (the first
+  // entries) and the whole list.
+  auto entries = [](const NeighbourList& l, std::size_t a, bool core_only) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> e;
-    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) e.emplace_back(l.indices[k], l.images[k]);
+    const auto end = core_only ? l.core_end[a] : l.offsets[a + 1];
+    for (auto k = l.offsets[a]; k < end; ++k) e.emplace_back(l.indices[k], l.images[k]);
     std::sort(e.begin(), e.end());
     return e;
   };
-  for (std::size_t a = 0; a < p.size(); ++a) ASSERT_EQ(entries(fast, a), entries(slow, a)) << "particle " << a;
+  std::size_t core_entries = 0;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    ASSERT_EQ(entries(fast, a, false), entries(slow, a, false)) << "particle " << a;
+    ASSERT_EQ(entries(fast, a, true), entries(slow, a, true)) << "core of particle " << a;
+    core_entries += fast.core_end[a] - fast.offsets[a];
+  }
+  // Both levels are populated (the core test would pass vacuously otherwise); on a lattice
+  // no shell may fall between the two reaches.
+  EXPECT_GT(core_entries, 0u);
+  if (skin_populated) {
+    EXPECT_LT(core_entries, fast.pairs());
+  }
 }
 
 }  // namespace
@@ -68,7 +83,7 @@ TEST_P(Neighbours3D, LatticeParticlesEqualBruteForce) {
   p.resize(lat.x[0].size(), false);
   for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
   std::fill(p.h.begin(), p.h.end(), 1.2 * 0.08);
-  expect_same_lists(p, box);
+  expect_same_lists(p, box, false);
 }
 
 INSTANTIATE_TEST_SUITE_P(PeriodicOpenMixed, Neighbours3D,
@@ -111,4 +126,61 @@ TEST(Neighbours, SupportOverSevenBoxLengthsIsAClearError) {
   auto p = random_particles<1>(20, box, 1);  // h >= 0.03: support > 7 box lengths
   NeighbourList list;
   EXPECT_THROW(build_neighbours(p, box, 2.0, 0.1, list), std::runtime_error);
+}
+
+TEST(VerletList, ReusedListHoldsEveryPairInTheSupportWhileParticlesMove) {
+  // Random particles with random velocities of order the sound speed: the list is reused while
+  // its skin lasts and rebuilt when motion or growing h use it up. After every step, every pair
+  // within the kernel support at the current positions (brute force over the 27 nearest images)
+  // must be among the entries the pair loops visit: the core, if the solver chose it, or all.
+  const std::size_t n = 800;
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  auto p = random_particles<3>(n, box, 11);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, 0.05);
+  for (int d = 0; d < 3; ++d)
+    for (auto& v : p.v[d]) v = gauss(rng);
+  std::fill(p.m.begin(), p.m.end(), 1.0 / double(n));
+  Physics phys;
+  phys.dim = 3;
+  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  sph.initialise();
+  const int steps = 40;
+  int core_steps = 0;
+  for (int step = 0; step < steps; ++step) {
+    sph.step(sph.timestep());
+    const auto& q = sph.particles();
+    const auto& l = sph.neighbours();
+    core_steps += sph.core_only();
+    for (std::size_t a = 0; a < n; ++a) {
+      const auto end = sph.core_only() ? l.core_end[a] : l.offsets[a + 1];
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> listed;
+      for (auto k = l.offsets[a]; k < end; ++k) listed.emplace_back(l.indices[k], l.images[k]);
+      std::sort(listed.begin(), listed.end());
+      for (std::size_t b = 0; b < n; ++b)
+        for (int i = -1; i <= 1; ++i)
+          for (int j = -1; j <= 1; ++j)
+            for (int k = -1; k <= 1; ++k) {
+              if (a == b && i == 0 && j == 0 && k == 0) continue;
+              const double dx = q.x[0][a] - q.x[0][b] - i, dy = q.x[1][a] - q.x[1][b] - j,
+                           dz = q.x[2][a] - q.x[2][b] - k;
+              const double R = 2.0 * std::max(q.h[a], q.h[b]);
+              if (dx * dx + dy * dy + dz * dz >= R * R) continue;
+              const std::pair<std::uint32_t, std::uint32_t> entry{
+                  std::uint32_t(b), NeighbourList::pack({i, j, k})};
+              ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), entry))
+                  << "step " << step << ": pair (" << q.id[a] << ", " << q.id[b] << ") missing";
+            }
+    }
+  }
+  std::printf("%d steps: %ld list builds, %d steps on the core alone\n", steps,
+              sph.neighbour_builds(), core_steps);
+  // All three paths were exercised: rebuilds, reuse of the whole list, and the core alone (the
+  // random start relaxes violently, so most steps rebuild; measured 32 builds, 3 core steps).
+  EXPECT_GT(sph.neighbour_builds(), 2);
+  EXPECT_LT(sph.neighbour_builds(), steps);
+  EXPECT_GT(core_steps, 0);
 }

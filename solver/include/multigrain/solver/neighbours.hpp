@@ -4,7 +4,12 @@
 // force pass. Each entry carries the periodic image of b it refers to, so a kernel may reach
 // beyond half a periodic box (several images of one particle, or of itself, are then separate
 // entries) and pair loops need no minimum-image logic: r_ab = r_a - r_b - image * L.
-// The build also sorts particles by cell for memory locality.
+// The list is a two-level Verlet list: the entries of a start with its core,
+// r < R (1 + core_skin) max(h_a, h_b) at the build's h, which the pair loops alone visit while
+// every particle's h and displacement stay within the core margin; the full skin then covers
+// larger changes, and the list is rebuilt (particles re-sorted by cell) only when that is used
+// up. Positions must not be wrapped into the periodic box between builds (the images would
+// change); wrapping is done before each build.
 #pragma once
 
 #include <array>
@@ -20,12 +25,19 @@ struct NeighbourList {
   std::vector<std::uint64_t> offsets;  // entries of a: [offsets[a], offsets[a+1])
   std::vector<std::uint32_t> indices;  // the neighbour b
   std::vector<std::uint32_t> images;   // its periodic image, packed (see image())
+  std::vector<std::uint64_t> core_end; // core entries of a: [offsets[a], core_end[a])
+  double kernel_radius = 2.0;
   double skin = 0.0;
+  double core_skin = 0.0;
   std::vector<double> h_built;  // h of each particle when the list was built
+  /// Bound on |displacement_a| + |displacement_b| of any pair since the build (twice the
+  /// largest displacement); kept up to date by whoever moves the particles.
+  double drift = 0.0;
 
   /// Build scratch, kept between builds so that rebuilding every step allocates nothing.
   struct Mirror {
     std::uint32_t to, from, image;
+    bool core;
   };
   struct Scratch {
     std::vector<std::vector<std::uint32_t>> indices, images;
@@ -42,9 +54,16 @@ struct NeighbourList {
            (std::uint32_t(image[2] + 8) << 8);
   }
   [[nodiscard]] std::size_t pairs() const { return indices.size(); }
-  /// True when particle a's smoothing length has outgrown the list.
+  /// True when the list holds every b with |r_ab| < R h for particle a at smoothing length h
+  /// (and, if it holds for every particle, every pair within R max(h_a, h_b)): a pair missing
+  /// from the list was at least R (1 + skin) h_built apart at the build, and has closed by at
+  /// most `drift` since.
   [[nodiscard]] bool covers(std::size_t a, double h) const {
-    return h <= h_built[a] * (1.0 + skin);
+    return kernel_radius * h + drift <= kernel_radius * (1.0 + skin) * h_built[a];
+  }
+  /// The same for the core entries alone.
+  [[nodiscard]] bool core_covers(std::size_t a, double h) const {
+    return kernel_radius * h + drift <= kernel_radius * (1.0 + core_skin) * h_built[a];
   }
 };
 
@@ -66,15 +85,17 @@ std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box, 
 template <int Dim>
 double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double skin);
 
-/// Builds the list: gathers within each particle's own reach, then adds mirror entries.
+/// Builds the list: gathers within each particle's own reach, then adds mirror entries. Entries
+/// of a are ordered core first (see NeighbourList). Positions must lie in the box on periodic
+/// axes.
 template <int Dim>
 void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
-                      double skin, NeighbourList& list);
+                      double skin, NeighbourList& list, double core_skin = 0.0);
 
-/// Slow O(N^2 images) oracle with the same criterion (for tests).
+/// Slow O(N^2 images) oracle with the same criteria, core and skin (for tests).
 template <int Dim>
 void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
-                            double skin, NeighbourList& list);
+                            double skin, NeighbourList& list, double core_skin = 0.0);
 
 /// Applies `perm` (new -> old) to every per-particle array.
 template <int Dim>

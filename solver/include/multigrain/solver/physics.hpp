@@ -45,7 +45,11 @@ struct Physics {
   int h_max_iterations = 50;
   double courant = 0.3;       // C_cour
   double force_factor = 0.25; // C_force
+  /// Verlet skins of the neighbour list, relative to the kernel support (see NeighbourList):
+  /// the list is reused across steps until the skin is used up by particle motion and growth
+  /// of h; pair loops visit only the core while the core margin suffices.
   double neighbour_skin = 0.1;
+  double neighbour_core_skin = 0.01;
   /// Velocity gradients (the paper's eq. 47), for passes that need them (velocity reconstruction,
   /// switches). Off unless asked for: the pass is then never entered.
   bool velocity_gradients = false;

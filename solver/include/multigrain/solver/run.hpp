@@ -44,6 +44,7 @@ struct RunResult {
   double wall_seconds = 0.0;
   std::map<std::string, double> pass_seconds;
   std::size_t neighbour_pairs = 0;  // listed pairs at the end
+  long neighbour_builds = 0;        // list builds (the list is reused while its skin lasts)
   Totals totals_initial, totals_final;
   double dt_min = 0.0, dt_max = 0.0;
 };

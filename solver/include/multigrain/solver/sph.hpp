@@ -77,16 +77,37 @@ class Sph {
 
   // ---- passes -------------------------------------------------------------------------------
 
-  /// Sorts particles by cell and rebuilds the neighbour list.
+  /// Wraps positions into the box, sorts particles by cell and rebuilds the neighbour list.
   void build_neighbours_pass() {
     PassTimer::Scope s(timer_, "neighbours");
     {
       PassTimer::Scope sort(timer_, "neighbours.sort");
+      wrap_positions();
       sort_by_cell(p_, box_, neighbour_cell_size(p_, K::radius, phys_.neighbour_skin));
     }
     PassTimer::Scope build(timer_, "neighbours.build");
-    build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+    rebuild_list();
   }
+
+  /// Rebuilds the list only when some particle's h and the drift since the last build have
+  /// used up the skin (a missed pair is then impossible; see NeighbourList::covers).
+  void update_neighbours_pass() {
+    bool covered = list_.offsets.size() == p_.size() + 1;
+    {
+      PassTimer::Scope s(timer_, "neighbours");
+      const std::size_t n = p_.size();
+      if (covered) {
+#pragma omp parallel for schedule(static) reduction(&& : covered) if (n > kSerialBelow)
+        for (std::size_t a = 0; a < n; ++a) covered = covered && list_.covers(a, p_.h[a]);
+      }
+    }
+    if (!covered) build_neighbours_pass();
+  }
+
+  /// Number of neighbour-list builds so far (the initial one included).
+  [[nodiscard]] long neighbour_builds() const { return neighbour_builds_; }
+  /// Whether the last density pass left the force loop to the list's core.
+  [[nodiscard]] bool core_only() const { return core_only_; }
 
   /// Density and grad-h term by Newton-Raphson on rho_sum(h) = m (hfact/h)^nu (eq. 37), with
   /// relative tolerance h_tolerance on h. Rebuilds the list if an h outgrows it; throws
@@ -120,7 +141,14 @@ class Sph {
                                  std::to_string(p_.id[a]) + " at (" + where + "), h = " +
                                  std::to_string(p_.h[a]));
       }
-      if (!any_outgrown) return;
+      if (!any_outgrown) {
+        // Pair loops may stay in the list's core if it covers every particle's h.
+        bool core = true;
+#pragma omp parallel for schedule(static) reduction(&& : core) if (n > kSerialBelow)
+        for (std::size_t a = 0; a < n; ++a) core = core && list_.core_covers(a, p_.h[a]);
+        core_only_ = core;
+        return;
+      }
       // Grow the outgrown h and rebuild the list (without re-sorting: the integrator's
       // half-step scratch is in the current order), then redo only the outgrown particles.
       todo.clear();
@@ -131,7 +159,8 @@ class Sph {
         }
       {
         PassTimer::Scope s2(timer_, "neighbours");
-        build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_);
+        wrap_positions();
+        rebuild_list();
       }
       std::fill(outgrown.begin(), outgrown.end(), 0);
     }
@@ -204,7 +233,8 @@ class Sph {
       double g[Dim * Dim] = {};
       const double h = p_.h[a], inv_h = 1.0 / h;
       const double gnorm = K::norm() / (K::h_power(h) * h);
-      for (std::uint64_t k = list_.offsets[a]; k < list_.offsets[a + 1]; ++k) {
+      const std::uint64_t end = list_.core_covers(a, h) ? list_.core_end[a] : list_.offsets[a + 1];
+      for (std::uint64_t k = list_.offsets[a]; k < end; ++k) {
         const std::uint32_t b = list_.indices[k], image = list_.images[k];
         double dx[Dim], r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
@@ -273,7 +303,9 @@ class Sph {
         for (int d = 0; d < Dim; ++d) {
           const double acc = p_.a[d][a];
           const double vh = p_.v[d][a] + 0.5 * dt * acc;
-          p_.x[d][a] = box_.wrap(d, p_.x[d][a] + dt * vh);
+          // Not wrapped into the box: the list's periodic images stay valid until the next build.
+          p_.x[d][a] += dt * vh;
+          displacement_[d][a] += dt * vh;
           p_.v[d][a] = vh + 0.5 * dt * acc;  // predictor
           p_.a[d][a] = vh;
         }
@@ -285,7 +317,18 @@ class Sph {
         }
       }
     }
-    build_neighbours_pass();
+    {
+      PassTimer::Scope s(timer_, "integrate");
+      double d2max = 0.0;  // a max: independent of the thread count
+#pragma omp parallel for schedule(static) reduction(max : d2max) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        double d2 = 0.0;
+        for (int d = 0; d < Dim; ++d) d2 += displacement_[d][a] * displacement_[d][a];
+        d2max = std::max(d2max, d2);
+      }
+      list_.drift = 2.0 * std::sqrt(d2max);
+    }
+    update_neighbours_pass();
     {
       PassTimer::Scope s(timer_, "integrate");
       v_half_.resize(Dim * n);
@@ -310,12 +353,28 @@ class Sph {
   }
 
  private:
+  void wrap_positions() {
+    const std::size_t n = p_.size();
+    for (int d = 0; d < Dim; ++d) {
+      if (!box_.periodic[d]) continue;
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) p_.x[d][a] = box_.wrap(d, p_.x[d][a]);
+    }
+  }
+  /// A new list at the current positions (which must be wrapped) and h.
+  void rebuild_list() {
+    build_neighbours(p_, box_, K::radius, phys_.neighbour_skin, list_, phys_.neighbour_core_skin);
+    for (auto& disp : displacement_) disp.assign(p_.size(), 0.0);
+    core_only_ = false;
+    ++neighbour_builds_;
+  }
+
   /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
   int iterate_h(std::size_t a) {
     const double ma = p_.m[a];
     double h = p_.h[a];
     double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // bracket of the root
-    const std::uint64_t begin = list_.offsets[a], end = list_.offsets[a + 1];
+    const std::uint64_t begin = list_.offsets[a];
     const auto period = image_periods(box_);
     std::array<double, Dim> xa;
     for (int d = 0; d < Dim; ++d) xa[d] = p_.x[d][a];
@@ -324,6 +383,8 @@ class Sph {
         p_.h[a] = h;
         return 1;
       }
+      // The core alone while it covers h (see NeighbourList).
+      const std::uint64_t end = list_.core_covers(a, h) ? list_.core_end[a] : list_.offsets[a + 1];
       const double inv_h = 1.0 / h;
       const double r2max = (K::radius * h) * (K::radius * h);
       double w_sum = Shape::f(0.0) * ma;  // self contribution
@@ -393,6 +454,9 @@ class Sph {
     const double beta = kViscosity ? phys_.viscosity->beta : 0.0;
     const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
     const double R2 = K::radius * K::radius;
+    // Hoisted: K::norm() is a function-local static, whose guard check inside the pair loop
+    // cost a load and a branch per pair and kept pointers from staying in registers.
+    const double knorm = K::norm();
     const auto period = image_periods(box_);
     // Raw pointers and scalar accumulators keep the loop's state in registers (an accumulator
     // array is kept in memory by GCC, chaining every iteration through a store and a load).
@@ -407,6 +471,8 @@ class Sph {
                  *qfac = qfac_.data(), *cs = cs_.data(), *rho = p_.rho.data(),
                  *omega = p_.omega.data(), *press = P_.data(), *u = p_.u.data();
     const std::uint64_t* offsets = list_.offsets.data();
+    // Every pair within the support of max(h_a, h_b) is in the core if the core covers every h.
+    const std::uint64_t* ends = core_only_ ? list_.core_end.data() : offsets + 1;
     // Image displacement by table lookup on the packed image code (see NeighbourList::image).
     std::array<std::array<double, 16>, Dim> shift;
     for (int d = 0; d < Dim; ++d)
@@ -423,7 +489,7 @@ class Sph {
         xa[d] = pos[d][a];
         va[d] = vel[d][a];
       }
-      for (std::uint64_t k = offsets[a]; k < offsets[a + 1]; ++k) {
+      for (std::uint64_t k = offsets[a], end = ends[a]; k < end; ++k) {
         const std::uint32_t b = idx[k], image = img[k];
         double dx[Dim], r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
@@ -436,7 +502,7 @@ class Sph {
         double vdotr = 0.0;
         for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
         vdotr *= inv_r;
-        double gnb = K::norm() * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
+        double gnb = knorm * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
         for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
         const double Fa = gna * Shape::df(r * inv_ha);
         const double Fb = gnb * Shape::df(r * inv_hb);
@@ -487,6 +553,9 @@ class Sph {
   double gamma_ = 5.0 / 3.0;
   double t_ = 0.0;
   long steps_ = 0;
+  long neighbour_builds_ = 0;
+  bool core_only_ = false;  // the force loop may visit only the list's core
+  std::array<std::vector<double>, Dim> displacement_;  // since the last list build
   // Scratch of the passes (not persistent state).
   std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_, grad_v_;
 };
