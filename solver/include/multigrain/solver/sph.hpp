@@ -115,8 +115,12 @@ class Sph {
   void density_pass() {
     PassTimer::Scope s(timer_, "density");
     const std::size_t n = p_.size();
-    std::vector<char> outgrown(n, 0);
-    std::vector<std::size_t> todo(n);
+    // Scratch kept between passes: fresh allocations here page-faulted on every pass.
+    auto& outgrown = outgrown_;
+    auto& todo = todo_;
+    outgrown.assign(n, 0);
+    todo.resize(n);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) todo[a] = a;
     for (int rebuild = 0; rebuild < 20; ++rebuild) {
       bool any_outgrown = false;
@@ -332,9 +336,12 @@ class Sph {
     {
       PassTimer::Scope s(timer_, "integrate");
       v_half_.resize(Dim * n);
-      for (int d = 0; d < Dim; ++d)
-        std::copy(p_.a[d].begin(), p_.a[d].end(), v_half_.begin() + std::ptrdiff_t(d * n));
-      if (energy) u_half_.assign(p_.du.begin(), p_.du.end());
+      if (energy) u_half_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        for (int d = 0; d < Dim; ++d) v_half_[d * n + a] = p_.a[d][a];
+        if (energy) u_half_[a] = p_.du[a];
+      }
     }
     density_pass();
     if (phys_.velocity_gradients) gradient_pass();
@@ -413,7 +420,7 @@ class Sph {
       const double norm = K::norm() / K::h_power(h);
       const double rho_sum = norm * w_sum;
       const double drho_dh = norm * inv_h * dwdh_sum;
-      const double rho_h = ma * std::pow(hfact_ * inv_h, Dim);
+      const double rho_h = ma * K::h_power(hfact_ * inv_h);  // integer power: libm pow cost 10%
       const double fun = rho_h - rho_sum;
       const double dfun = -Dim * rho_h * inv_h - drho_dh;
       // Safeguarded Newton: rho_sum h^nu never decreases with h (f(q) is non-increasing), so
@@ -437,7 +444,7 @@ class Sph {
         }
         // Density consistent with h (eq. 37), Omega from the last sums (Price 2012, eq. 10).
         p_.h[a] = h;
-        p_.rho[a] = ma * std::pow(hfact_ / h, Dim);
+        p_.rho[a] = ma * K::h_power(hfact_ / h);
         p_.omega[a] = 1.0 + h / (Dim * rho_sum) * drho_dh;
         return 0;
       }
@@ -556,6 +563,8 @@ class Sph {
   long neighbour_builds_ = 0;
   bool core_only_ = false;  // the force loop may visit only the list's core
   std::array<std::vector<double>, Dim> displacement_;  // since the last list build
+  std::vector<char> outgrown_;
+  std::vector<std::size_t> todo_;
   // Scratch of the passes (not persistent state).
   std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_, grad_v_;
 };
