@@ -125,7 +125,7 @@ class Sph {
     for (int rebuild = 0; rebuild < 20; ++rebuild) {
       bool any_outgrown = false;
       long failed = -1;
-#pragma omp parallel for schedule(dynamic, 256) reduction(|| : any_outgrown) if (n > kSerialBelow)
+#pragma omp parallel for schedule(guided) reduction(|| : any_outgrown) if (n > kSerialBelow)
       for (std::size_t k = 0; k < todo.size(); ++k) {
         const std::size_t a = todo[k];
         const int status = iterate_h(a);
@@ -232,7 +232,7 @@ class Sph {
     const std::size_t n = p_.size();
     grad_v_.resize(n * Dim * Dim);
     const auto period = image_periods(box_);
-#pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double g[Dim * Dim] = {};
       const double h = p_.h[a], inv_h = 1.0 / h;
@@ -484,7 +484,7 @@ class Sph {
     std::array<std::array<double, 16>, Dim> shift;
     for (int d = 0; d < Dim; ++d)
       for (int c = 0; c < 16; ++c) shift[d][c] = (c - 8) * period[d];
-#pragma omp parallel for schedule(dynamic, 256) if (n > kSerialBelow)
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
       double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
