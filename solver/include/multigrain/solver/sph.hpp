@@ -480,73 +480,96 @@ class Sph {
     const std::uint64_t* offsets = list_.offsets.data();
     // Every pair within the support of max(h_a, h_b) is in the core if the core covers every h.
     const std::uint64_t* ends = core_only_ ? list_.core_end.data() : offsets + 1;
-    // Image displacement by table lookup on the packed image code (see NeighbourList::image).
-    std::array<std::array<double, 16>, Dim> shift;
-    for (int d = 0; d < Dim; ++d)
-      for (int c = 0; c < 16; ++c) shift[d][c] = (c - 8) * period[d];
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a) {
-      double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
-      double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
-      const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
-      const double ca = cs[a];
-      const double ha2 = 1.0 / (inv_ha * inv_ha);
-      std::array<double, Dim> xa, va;
-      for (int d = 0; d < Dim; ++d) {
-        xa[d] = pos[d][a];
-        va[d] = vel[d][a];
-      }
-      for (std::uint64_t k = offsets[a], end = ends[a]; k < end; ++k) {
-        const std::uint32_t b = idx[k], image = img[k];
-        double dx[Dim], r2 = 0.0;
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      // Per-thread scratch for the geometry of one particle's neighbours (see stage 1).
+      std::vector<double> scratch;
+#pragma omp for schedule(guided)
+      for (std::size_t a = 0; a < n; ++a) {
+        double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
+        double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
+        const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
+        const double ca = cs[a];
+        std::array<double, Dim> xa, va;
         for (int d = 0; d < Dim; ++d) {
-          dx[d] = xa[d] - pos[d][b] - shift[d][(image >> (4 * d)) & 15u];
-          r2 += dx[d] * dx[d];
+          xa[d] = pos[d][a];
+          va[d] = vel[d][a];
         }
-        const double inv_hb = inv_h[b];
-        if ((r2 >= R2 * ha2 && r2 * inv_hb * inv_hb >= R2) || r2 == 0.0) continue;
-        const double r = std::sqrt(r2), inv_r = 1.0 / r;
-        double vdotr = 0.0;
-        for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-        vdotr *= inv_r;
-        double gnb = knorm * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
-        for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
-        const double Fa = gna * Shape::df(r * inv_ha);
-        const double Fb = gnb * Shape::df(r * inv_hb);
-        double ta = pfa, tb = pfac[b];
-        if constexpr (kViscosity) {
-          // q_ab^a/(Omega_a rho_a^2) = -1/2 v_sig,a v_ab.r_hat/(Omega_a rho_a) when approaching.
-          const double approach = std::min(vdotr, 0.0);
-          const double vsa = alpha * ca - beta * approach;
-          const double vsb = alpha * cs[b] - beta * approach;
-          ta -= 0.5 * vsa * approach * qfa;
-          tb -= 0.5 * vsb * approach * qfac[b];
-          min_approach = std::min(min_approach, approach);
-        } else {
-          min_approach = std::min(min_approach, vdotr);
+        const std::uint64_t begin = offsets[a];
+        const std::size_t count = ends[a] - begin;
+        if (scratch.size() < (Dim + 3) * count) scratch.resize((Dim + 3) * count);
+        std::array<double*, Dim> sep;
+        for (int d = 0; d < Dim; ++d) sep[d] = scratch.data() + d * count;
+        double* const inv_r_of = scratch.data() + Dim * count;
+        double* const Fa_of = inv_r_of + count;
+        double* const Fb_of = Fa_of + count;
+        // Stage 1, vectorised over the neighbours: separations, 1/r (0 outside both supports)
+        // and the kernel gradients F_ab(h_a), F_ab(h_b). Taking the square root and division
+        // out of the scalar stage removes their latency from its dependency chain.
+#pragma omp simd
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = idx[begin + j], image = img[begin + j];
+          double r2 = 0.0;
+          for (int d = 0; d < Dim; ++d) {
+            const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
+            sep[d][j] = dx;
+            r2 += dx * dx;
+          }
+          const double inv_hb = inv_h[b];
+          const double r = std::sqrt(r2);
+          const bool inside = (r2 * inv_ha * inv_ha < R2 || r2 * inv_hb * inv_hb < R2) && r2 > 0.0;
+          inv_r_of[j] = inside ? 1.0 / r : 0.0;
+          double gnb = knorm * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
+          for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
+          Fa_of[j] = gna * Shape::df(r * inv_ha);
+          Fb_of[j] = gnb * Shape::df(r * inv_hb);
         }
-        const double mb = mass[b];
-        const double fscalar = mb * (ta * Fa + tb * Fb) * inv_r;
-        acc0 -= fscalar * dx[0];
-        if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
-        if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
-        if constexpr (kAdiabatic) {
-          du += mb * ta * vdotr * Fa;
-          if constexpr (kConductivity) {
-            const double rho_bar = 0.5 * (rho[a] + rho[b]);
-            const double vsu = std::sqrt(std::abs(press[a] - press[b]) / rho_bar);
-            const double Fbar = 0.5 * (Fa / omega[a] + Fb / omega[b]);
-            du += mb * alpha_u * vsu * (u[a] - u[b]) * Fbar / rho_bar;
+        // Stage 2, scalar: velocities, pressures, viscosity and the sums.
+        for (std::size_t j = 0; j < count; ++j) {
+          const double inv_r = inv_r_of[j];
+          if (inv_r == 0.0) continue;
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          for (int d = 0; d < Dim; ++d) dx[d] = sep[d][j];
+          double vdotr = 0.0;
+          for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+          vdotr *= inv_r;
+          const double Fa = Fa_of[j], Fb = Fb_of[j];
+          double ta = pfa, tb = pfac[b];
+          if constexpr (kViscosity) {
+            // q_ab^a/(Omega_a rho_a^2) = -1/2 v_sig,a v_ab.r_hat/(Omega_a rho_a) when approaching.
+            const double approach = std::min(vdotr, 0.0);
+            const double vsa = alpha * ca - beta * approach;
+            const double vsb = alpha * cs[b] - beta * approach;
+            ta -= 0.5 * vsa * approach * qfa;
+            tb -= 0.5 * vsb * approach * qfac[b];
+            min_approach = std::min(min_approach, approach);
+          } else {
+            min_approach = std::min(min_approach, vdotr);
+          }
+          const double mb = mass[b];
+          const double fscalar = mb * (ta * Fa + tb * Fb) * inv_r;
+          acc0 -= fscalar * dx[0];
+          if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
+          if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
+          if constexpr (kAdiabatic) {
+            du += mb * ta * vdotr * Fa;
+            if constexpr (kConductivity) {
+              const double rho_bar = 0.5 * (rho[a] + rho[b]);
+              const double vsu = std::sqrt(std::abs(press[a] - press[b]) / rho_bar);
+              const double Fbar = 0.5 * (Fa / omega[a] + Fb / omega[b]);
+              du += mb * alpha_u * vsu * (u[a] - u[b]) * Fbar / rho_bar;
+            }
           }
         }
+        const double acc[3] = {acc0, acc1, acc2};
+        for (int d = 0; d < Dim; ++d) p_.a[d][a] = acc[d];
+        if constexpr (kAdiabatic) p_.du[a] = du;
+        // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
+        // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
+        if constexpr (kViscosity) vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+        else vsig_[a] = ca - 2.0 * min_approach;
       }
-      const double acc[3] = {acc0, acc1, acc2};
-      for (int d = 0; d < Dim; ++d) p_.a[d][a] = acc[d];
-      if constexpr (kAdiabatic) p_.du[a] = du;
-      // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
-      // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
-      if constexpr (kViscosity) vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
-      else vsig_[a] = ca - 2.0 * min_approach;
     }
   }
 
