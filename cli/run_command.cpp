@@ -57,6 +57,10 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   if (setup.physics.adiabatic()) cons["energy"] = std::abs(b.energy - a.energy) / std::abs(a.energy);
   else cons["energy"] = nullptr;  // isothermal gas: total energy is not conserved
   cons["dust_mass"] = nlohmann::json::array();
+  for (std::size_t s = 0; s < a.dust_mass.size(); ++s)  // relative drift per species
+    cons["dust_mass"].push_back(a.dust_mass[s] > 0
+                                    ? std::abs(b.dust_mass[s] - a.dust_mass[s]) / a.dust_mass[s]
+                                    : std::abs(b.dust_mass[s] - a.dust_mass[s]));
   j["conservation"] = cons;
   return j;
 }

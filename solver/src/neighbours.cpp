@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -96,6 +97,16 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
   apply(p.omega);
   apply(p.u);
   apply(p.du);
+  if (p.species > 0) {  // particle-major blocks of `species` values
+    const std::size_t ns = p.species;
+    std::vector<double> block(p.dust.size());
+    for (auto* v : {&p.dust, &p.ddust}) {
+#pragma omp parallel for schedule(static) if (n > 4096)
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < ns; ++j) block[i * ns + j] = (*v)[perm[i] * ns + j];
+      v->swap(block);
+    }
+  }
   std::vector<std::uint32_t> ids(p.size());
   for (std::size_t i = 0; i < perm.size(); ++i) ids[i] = p.id[perm[i]];
   p.id.swap(ids);

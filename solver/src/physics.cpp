@@ -32,6 +32,18 @@ void Physics::validate() const {
   require(h_tolerance > 0 && h_tolerance < 0.1, "parameter --htol must be in (0, 0.1)");
   require(courant > 0 && courant <= 1, "parameter --ccour must be in (0, 1]");
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
+  require(dust_factor > 0 && dust_factor <= 1, "parameter --cdust must be in (0, 1]");
+  if (dust) {
+    require(!adiabatic(), "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "
+                          "the thermal energy is not implemented)");
+    require(dust->species() >= 1 && dust->species() <= 100,
+            fmt::format("parameter --species: {} is outside the allowed range [1, 100]",
+                        dust->species()));
+    for (double value : dust->value)
+      require(value > 0 && std::isfinite(value),
+              fmt::format("dust stopping time / drag coefficient {} must be in (0, inf)", value));
+  }
+  require(!fixed_particles || dust, "fixed particles need dust (nothing would evolve)");
   require(neighbour_skin > 0 && neighbour_skin <= 1, "parameter --skin must be in (0, 1]");
   require(neighbour_core_skin >= 0 && neighbour_core_skin <= neighbour_skin,
           fmt::format("parameter --core-skin: {} is outside the allowed range [0, {}] (at most "

@@ -27,6 +27,7 @@ Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, lon
   s.h.resize(n);
   s.rho.resize(n);
   s.u.resize(p.u.empty() ? 0 : n);
+  s.eps.assign(p.species, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a) {
     const std::size_t i = p.id[a];
     for (int d = 0; d < Dim; ++d) {
@@ -37,6 +38,10 @@ Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, lon
     s.h[i] = p.h[a];
     s.rho[i] = p.rho[a];
     if (!p.u.empty()) s.u[i] = p.u[a];
+    for (std::size_t j = 0; j < p.species; ++j) {
+      const double sn = std::sin(p.dust_of(a)[j]);
+      s.eps[j][i] = sn * sn;  // eps_j = sin^2 theta_j (the paper's eq. 36)
+    }
   }
   return s;
 }
@@ -46,7 +51,22 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   Box<Dim> box;
   Particles<Dim> p;
   const std::size_t n = init.size();
-  p.resize(n, physics.adiabatic());
+  const std::size_t species = physics.dust ? physics.dust->species() : 0;
+  if (init.eps.size() != species)
+    throw std::invalid_argument("initial state: " + std::to_string(init.eps.size()) +
+                                " dust fractions given for " + std::to_string(species) +
+                                " species");
+  p.resize(n, physics.adiabatic(), species);
+  for (std::size_t j = 0; j < species; ++j) {
+    if (init.eps[j].size() != n)
+      throw std::invalid_argument("initial state: dust fractions must be given per particle");
+    for (std::size_t a = 0; a < n; ++a) {
+      const double e = init.eps[j][a];
+      if (!(e >= 0.0 && e < 1.0))
+        throw std::invalid_argument("initial state: dust fractions must be in [0, 1)");
+      p.dust_of(a)[j] = std::asin(std::sqrt(e));  // theta_j (the paper's eq. 36)
+    }
+  }
   for (int d = 0; d < Dim; ++d) {
     box.lo[d] = init.lo[d];
     box.hi[d] = init.hi[d];
@@ -128,6 +148,9 @@ Totals totals(const Snapshot& s, const Physics& physics) {
     if (!s.u.empty()) t.energy += m * s.u[a];
     if (w2 > 0) t.energy += 0.5 * m * w2 * s.x[s.dim - 1][a] * s.x[s.dim - 1][a];
   }
+  t.dust_mass.assign(s.eps.size(), 0.0);
+  for (std::size_t j = 0; j < s.eps.size(); ++j)
+    for (std::size_t a = 0; a < s.size(); ++a) t.dust_mass[j] += s.m[a] * s.eps[j][a];
   return t;
 }
 

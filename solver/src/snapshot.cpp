@@ -92,6 +92,10 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
     dataset(root, "h", s.h, "length", "smoothing length");
     dataset(root, "rho", s.rho, "mass/length^dim", "density (SPH sum)");
     if (!s.u.empty()) dataset(root, "u", s.u, "length^2/time^2", "specific thermal energy");
+    for (std::size_t j = 0; j < s.eps.size(); ++j)
+      dataset(root, "eps" + std::to_string(j + 1), s.eps[j], "1",
+              "dust fraction rho_d,j/rho of species " + std::to_string(j + 1) +
+                  " (one-fluid dust)");
     check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush");
   });
 }

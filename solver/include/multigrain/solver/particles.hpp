@@ -19,10 +19,19 @@ struct Particles {
   std::vector<double> omega;                // grad-h term Omega (Price 2012, eq. 9)
   std::vector<double> u;                    // specific thermal energy (adiabatic only)
   std::vector<double> du;                   // du/dt (adiabatic only)
+  // One-fluid dust (empty without it): theta_j = asin(sqrt(eps_j)) of each species and its rate,
+  // particle-major (species j of particle a at a * species + j), so a pair visits one run.
+  std::size_t species = 0;
+  std::vector<double> dust;
+  std::vector<double> ddust;
   std::vector<std::uint32_t> id;            // original index, kept through spatial sorting
 
   [[nodiscard]] std::size_t size() const { return m.size(); }
-  void resize(std::size_t n, bool with_energy) {
+  /// theta_j of particle a (species values, contiguous).
+  [[nodiscard]] double* dust_of(std::size_t i) { return dust.data() + i * species; }
+  [[nodiscard]] const double* dust_of(std::size_t i) const { return dust.data() + i * species; }
+  void resize(std::size_t n, bool with_energy, std::size_t dust_species = 0) {
+    species = dust_species;
     for (int d = 0; d < Dim; ++d) {
       x[d].resize(n);
       v[d].resize(n);
@@ -35,6 +44,8 @@ struct Particles {
     u.resize(with_energy ? n : 0);
     du.resize(with_energy ? n : 0);
     id.resize(n);
+    dust.resize(n * species);
+    ddust.resize(n * species);
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 };

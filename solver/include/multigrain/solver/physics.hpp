@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "multigrain/solver/kernels.hpp"
 
@@ -33,6 +34,22 @@ struct VerticalGravity {
   double omega = 1.0;
 };
 
+/// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
+/// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as
+/// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36). Isothermal gas only for now: with an
+/// adiabatic gas the thermal energy needs its own diffusion term (Price & Laibe 2015).
+struct OneFluidDust {
+  /// How the stopping times are given, per species (see physics.md, "stopping-time
+  /// conventions"): kTs: the coefficient t~_s,j of eq. 28 itself (constant; for one species
+  /// the t_s of eq. 7); kTau: the physical stopping time tau_j = rho_d,j / K_j (constant),
+  /// t~_s,j = tau_j - sum_k eps_k tau_k (eq. 33); kK: constant drag coefficients K_j,
+  /// tau_j = eps_j rho / K_j.
+  enum class Law { kTs, kTau, kK };
+  Law law = Law::kTs;
+  std::vector<double> value;  // t~_s,j, tau_j or K_j, one per species
+  [[nodiscard]] std::size_t species() const { return value.size(); }
+};
+
 struct Physics {
   int dim = 1;
   KernelKind kernel = KernelKind::kCubic;
@@ -41,10 +58,17 @@ struct Physics {
   std::optional<Viscosity> viscosity = Viscosity{};
   std::optional<Conductivity> conductivity;
   std::optional<VerticalGravity> gravity;
+  std::optional<OneFluidDust> dust;
+  /// Particles held fixed (no forces, no motion): only the dust variables evolve, as in the
+  /// dust-diffusion test of Price & Laibe 2015, MNRAS 451, 813, §4.2.
+  bool fixed_particles = false;
   double h_tolerance = 1e-4;  // relative tolerance of the h-rho Newton-Raphson iteration
   int h_max_iterations = 50;
   double courant = 0.3;       // C_cour
   double force_factor = 0.25; // C_force
+  /// Dust diffusion: dt <= dust_factor / (row sum of the rate matrix); <= 1 is stable (see
+  /// Sph::dust_pass).
+  double dust_factor = 0.5;
   /// Verlet skins of the neighbour list, relative to the kernel support (see NeighbourList):
   /// the list is reused across steps until the skin is used up by particle motion and growth
   /// of h; pair loops visit only the core while the core margin suffices.

@@ -19,6 +19,8 @@ struct InitialState {
   std::array<bool, 3> periodic{};
   std::array<std::vector<double>, 3> x, v;
   std::vector<double> m, h, u;  // u only for adiabatic gas
+  /// One-fluid dust fractions eps_j per species (species-major: eps[j][a]); empty without dust.
+  std::vector<std::vector<double>> eps;
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 
@@ -36,6 +38,7 @@ struct Totals {
   std::array<double, 3> momentum{};
   double energy = 0.0;
   double momentum_scale = 0.0;  // sum of m |v|, to make momentum drifts relative
+  std::vector<double> dust_mass;  // sum of m eps_j, per species (one-fluid dust)
 };
 
 struct RunResult {

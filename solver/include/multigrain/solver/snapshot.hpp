@@ -16,6 +16,7 @@ struct Snapshot {
   long step = 0;
   std::array<std::vector<double>, 3> x, v;  // only the first `dim` are filled
   std::vector<double> m, h, rho, u;         // u empty when isothermal
+  std::vector<std::vector<double>> eps;     // one-fluid dust fraction per species (or none)
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 

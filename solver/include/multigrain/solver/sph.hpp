@@ -63,6 +63,11 @@ class Sph {
     if (phys_.threads > 0) omp_set_num_threads(phys_.threads);
     if (const auto* iso = std::get_if<Isothermal>(&phys_.gas)) cs_iso_ = iso->cs;
     if (const auto* ad = std::get_if<Adiabatic>(&phys_.gas)) gamma_ = ad->gamma;
+    const std::size_t species = phys_.dust ? phys_.dust->species() : 0;
+    if (p_.species != species || p_.dust.size() != p_.size() * species)
+      throw std::invalid_argument("particles carry " + std::to_string(p_.species) +
+                                  " dust species, the physics asks for " +
+                                  std::to_string(species));
   }
 
   Particles<Dim>& particles() { return p_; }
@@ -182,6 +187,8 @@ class Sph {
     inv_h_.resize(n);
     gnorm_.resize(n);
     const double adiabatic = phys_.adiabatic();
+    const std::size_t ns = p_.species;
+    if (ns > 0) dust_state();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       const double rho = p_.rho[a];
@@ -189,14 +196,82 @@ class Sph {
         P_[a] = (gamma_ - 1.0) * rho * p_.u[a];
         cs_[a] = std::sqrt(gamma_ * P_[a] / rho);
       } else {
-        P_[a] = cs_iso_ * cs_iso_ * rho;
+        // With dust, P = c_s^2 rho_g = c_s^2 (1 - eps) rho (the paper's eq. 24, isothermal).
+        const double gas_fraction = ns > 0 ? 1.0 - eps_[a] : 1.0;
+        P_[a] = cs_iso_ * cs_iso_ * gas_fraction * rho;
         cs_[a] = cs_iso_;
       }
       pfac_[a] = P_[a] / (p_.omega[a] * rho * rho);
       qfac_[a] = 1.0 / (p_.omega[a] * rho);
       inv_h_[a] = 1.0 / p_.h[a];
       gnorm_[a] = K::norm() / (K::h_power(p_.h[a]) * p_.h[a]);
+    }
+  }
 
+  /// dtheta_j/dt of one-fluid dust by the paper's eq. 41 (Hutchison, Price & Laibe 2018, eq. 43
+  /// in their notation), in the regular form: sin(theta_a)/sin(2 theta_a) = 1/(2 cos theta_a),
+  ///   dtheta_j,a/dt = -1/(2 cos theta_j,a) sum_b m_b sin(theta_j,b)/(rho_a rho_b)
+  ///                   (t~_j,a + t~_j,b) (P_a - P_b) Fbar_ab / |r_ab|,
+  /// Fbar_ab = (F_ab(h_a) + F_ab(h_b))/2. The pair term of m_a deps_a/dt is antisymmetric, so
+  /// each species' dust mass is conserved by the rates to round-off.
+  /// Also the stability rate of the explicit update: deps_j,a/dt is linear in the pressure
+  /// differences, and P_b depends on eps_b through -c_s^2 rho_b, so the rate matrix of the total
+  /// eps has the row sum w_a = (c_s^2/rho_a) sum_b m_b |Fbar_ab|/|r_ab| sum_j sin(theta_j,a)
+  /// sin(theta_j,b) (t~_j,a + t~_j,b); by Gershgorin its eigenvalues lie in [-2 max w, 0], so
+  /// dt <= 1/max w keeps Heun (and the leapfrog's predictor) stable. This replaces the
+  /// h^2/(eps t~ c_s^2) form of the paper's eq. 42, whose C0 = 0.25 is above the bound (about
+  /// h^2/(6 eps t~ c_s^2) on a 3D cubic-spline lattice; a 1D run at 0.25 blows up).
+  void dust_pass() {
+    PassTimer::Scope s(timer_, "dust");
+    const std::size_t n = p_.size(), ns = p_.species;
+    const double R2 = K::radius * K::radius;
+    const double knorm = K::norm();
+    const auto period = image_periods(box_);
+    const std::uint64_t* offsets = list_.offsets.data();
+    const std::uint64_t* ends = core_only_ ? list_.core_end.data() : offsets + 1;
+    dust_stiffness_.resize(n);
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      std::vector<double> rate(ns);
+#pragma omp for schedule(guided)
+      for (std::size_t a = 0; a < n; ++a) {
+        std::fill(rate.begin(), rate.end(), 0.0);
+        double stiffness = 0.0;
+        const double* sin_a = sin_theta_.data() + a * ns;
+        const double inv_ha = inv_h_[a], gna = gnorm_[a], Pa = P_[a], rho_a = p_.rho[a];
+        const double* tts_a = tts_.data() + a * ns;
+        for (std::uint64_t k = offsets[a]; k < ends[a]; ++k) {
+          const std::uint32_t b = list_.indices[k], image = list_.images[k];
+          double r2 = 0.0;
+          for (int d = 0; d < Dim; ++d) {
+            const double dx =
+                p_.x[d][a] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
+            r2 += dx * dx;
+          }
+          const double inv_hb = inv_h_[b];
+          if ((r2 * inv_ha * inv_ha >= R2 && r2 * inv_hb * inv_hb >= R2) || r2 == 0.0) continue;
+          const double r = std::sqrt(r2);
+          double gnb = knorm * inv_hb;
+          for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
+          const double Fbar = 0.5 * (gna * Shape::df(r * inv_ha) + gnb * Shape::df(r * inv_hb));
+          const double mF = p_.m[b] * Fbar / r;
+          const double c = mF / (rho_a * p_.rho[b]) * (Pa - P_[b]);
+          const double* sin_b = sin_theta_.data() + b * ns;
+          const double* tts_b = tts_.data() + b * ns;
+          double coupling = 0.0;
+#pragma omp simd reduction(+ : coupling)
+          for (std::size_t j = 0; j < ns; ++j) {
+            const double g = sin_b[j] * (tts_a[j] + tts_b[j]);
+            rate[j] += g * c;
+            coupling += sin_a[j] * g;
+          }
+          stiffness -= mF * coupling;  // Fbar <= 0
+        }
+        const double* theta = p_.dust_of(a);
+        for (std::size_t j = 0; j < ns; ++j)
+          p_.ddust[a * ns + j] = -rate[j] / (2.0 * std::cos(theta[j]));
+        dust_stiffness_[a] = cs_iso_ * cs_iso_ / rho_a * stiffness;
+      }
     }
   }
 
@@ -268,7 +343,8 @@ class Sph {
     density_pass();
     if (phys_.velocity_gradients) gradient_pass();
     eos_pass();
-    force_pass();
+    if (!phys_.fixed_particles) force_pass();
+    if (phys_.dust) dust_pass();
   }
 
   /// Global time step: min over particles of C_cour h/v_sig and C_force sqrt(h/|a|).
@@ -277,11 +353,17 @@ class Sph {
     const std::size_t n = p_.size();
 #pragma omp parallel for schedule(static) reduction(min : dt) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
-      double a2 = 0.0;
-      for (int d = 0; d < Dim; ++d) a2 += p_.a[d][a] * p_.a[d][a];
       const double h = p_.h[a];
-      double dta = phys_.courant * h / vsig_[a];
-      if (a2 > 0) dta = std::min(dta, phys_.force_factor * std::sqrt(h / std::sqrt(a2)));
+      double dta = std::numeric_limits<double>::infinity();
+      if (!phys_.fixed_particles) {
+        double a2 = 0.0;
+        for (int d = 0; d < Dim; ++d) a2 += p_.a[d][a] * p_.a[d][a];
+        dta = phys_.courant * h / vsig_[a];
+        if (a2 > 0) dta = std::min(dta, phys_.force_factor * std::sqrt(h / std::sqrt(a2)));
+      }
+      if (!dust_stiffness_.empty() && dust_stiffness_[a] > 0)
+        // Parabolic limit of the dust diffusion (see dust_pass; the paper's eq. 42).
+        dta = std::min(dta, phys_.dust_factor / dust_stiffness_[a]);
       dt = std::min(dt, dta);
     }
     return dt;
@@ -296,8 +378,13 @@ class Sph {
   /// One kick-drift-kick step of size dt (Price et al. 2018, PASA 35, e031, eqs. 48-51):
   /// velocity-dependent terms use the predicted v = v^n + dt a^n.
   void step(double dt) {
+    if (phys_.fixed_particles) {
+      dust_only_step(dt);
+      return;
+    }
     const std::size_t n = p_.size();
     const bool energy = phys_.adiabatic();
+    const std::size_t dust_values = p_.dust.size();
     {
       PassTimer::Scope s(timer_, "integrate");
       // The half-step v (and u) are stored in p_.a (and p_.du), so that they travel with the
@@ -319,6 +406,12 @@ class Sph {
           p_.u[a] = uh + 0.5 * dt * dudt;
           p_.du[a] = uh;
         }
+      }
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t i = 0; i < dust_values; ++i) {  // theta like u: half step, predictor
+        const double half = p_.dust[i] + 0.5 * dt * p_.ddust[i];
+        p_.dust[i] = half + 0.5 * dt * p_.ddust[i];
+        p_.ddust[i] = half;
       }
     }
     {
@@ -342,11 +435,13 @@ class Sph {
         for (int d = 0; d < Dim; ++d) v_half_[d * n + a] = p_.a[d][a];
         if (energy) u_half_[a] = p_.du[a];
       }
+      dust_half_.assign(p_.ddust.begin(), p_.ddust.end());
     }
     density_pass();
     if (phys_.velocity_gradients) gradient_pass();
     eos_pass();
     force_pass();
+    if (dust_values > 0) dust_pass();
     {
       PassTimer::Scope s(timer_, "integrate");
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
@@ -354,12 +449,79 @@ class Sph {
         for (int d = 0; d < Dim; ++d) p_.v[d][a] = v_half_[d * n + a] + 0.5 * dt * p_.a[d][a];
         if (energy) p_.u[a] = u_half_[a] + 0.5 * dt * p_.du[a];
       }
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t i = 0; i < dust_values; ++i)
+        p_.dust[i] = dust_half_[i] + 0.5 * dt * p_.ddust[i];
     }
     t_ += dt;
     ++steps_;
   }
 
  private:
+  /// Heun (the leapfrog's kick-drift-kick reduced to a first-order system) on theta alone, for
+  /// fixed particles: density, h and the neighbour list stay as initialise() left them.
+  void dust_only_step(double dt) {
+    const std::size_t m = p_.dust.size();
+    {
+      PassTimer::Scope s(timer_, "integrate");
+      dust_half_.resize(m);
+#pragma omp parallel for schedule(static) if (m > kSerialBelow)
+      for (std::size_t i = 0; i < m; ++i) {
+        dust_half_[i] = p_.dust[i] + 0.5 * dt * p_.ddust[i];
+        p_.dust[i] = dust_half_[i] + 0.5 * dt * p_.ddust[i];
+      }
+    }
+    eos_pass();
+    dust_pass();
+    {
+      PassTimer::Scope s(timer_, "integrate");
+#pragma omp parallel for schedule(static) if (m > kSerialBelow)
+      for (std::size_t i = 0; i < m; ++i) p_.dust[i] = dust_half_[i] + 0.5 * dt * p_.ddust[i];
+    }
+    t_ += dt;
+    ++steps_;
+  }
+
+  /// eps = sum_j sin^2 theta_j, sin theta_j and t~_s,j per particle (scratch for the dust
+  /// pass). Throws if the dust fractions leave
+  /// [0, 1) (a time step far too long, or a bad initial state).
+  void dust_state() {
+    const std::size_t n = p_.size(), ns = p_.species;
+    const OneFluidDust& dust = *phys_.dust;
+    eps_.resize(n);
+    sin_theta_.resize(n * ns);
+    tts_.resize(n * ns);
+    long bad = -1;
+#pragma omp parallel for schedule(static) reduction(max : bad) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double* theta = p_.dust_of(a);
+      double* sn = sin_theta_.data() + a * ns;
+      double* tt = tts_.data() + a * ns;
+      double eps = 0.0;
+      for (std::size_t j = 0; j < ns; ++j) {
+        sn[j] = std::sin(theta[j]);
+        eps += sn[j] * sn[j];
+      }
+      if (!(eps < 1.0)) bad = std::max(bad, long(a));
+      eps_[a] = eps;
+      // Stopping times (physics.md, "stopping-time conventions"; eq. 33 in the tau form).
+      double mean_tau = 0.0;  // sum_k eps_k tau_k
+      for (std::size_t j = 0; j < ns; ++j) {
+        const double eps_j = sn[j] * sn[j];
+        if (dust.law == OneFluidDust::Law::kTs) tt[j] = dust.value[j];
+        else tt[j] = dust.law == OneFluidDust::Law::kTau ? dust.value[j]
+                                                         : eps_j * p_.rho[a] / dust.value[j];
+        if (dust.law != OneFluidDust::Law::kTs) mean_tau += eps_j * tt[j];
+      }
+      for (std::size_t j = 0; j < ns; ++j) tt[j] -= mean_tau;
+    }
+    if (bad >= 0)
+      throw std::runtime_error("dust: the dust fraction of particle " +
+                               std::to_string(p_.id[std::size_t(bad)]) +
+                               " left [0, 1) (sum of sin^2 theta_j = " +
+                               std::to_string(eps_[std::size_t(bad)]) + ")");
+  }
+
   void wrap_positions() {
     const std::size_t n = p_.size();
     for (int d = 0; d < Dim; ++d) {
@@ -590,6 +752,7 @@ class Sph {
   std::vector<std::size_t> todo_;
   // Scratch of the passes (not persistent state).
   std::vector<double> P_, cs_, pfac_, qfac_, inv_h_, gnorm_, vsig_, v_half_, u_half_, grad_v_;
+  std::vector<double> eps_, sin_theta_, tts_, dust_stiffness_, dust_half_;  // one-fluid dust
 };
 
 }  // namespace multigrain::solver

@@ -1,0 +1,270 @@
+// One-fluid (MULTIGRAIN, terminal-velocity) dust against independent truths: each species' dust
+// mass conserved by the rates to round-off (antisymmetric pair terms) and by the integrator to
+// its order in dt; dust diffusion against the exact Barenblatt solution (Price & Laibe 2015
+// test) with its convergence; N equal sub-species equal to one species (physics.md §4); a
+// gas-only scene never enters the dust pass; clear errors for bad dust parameters.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "multigrain/common/params.hpp"
+#include "multigrain/solver/scenes.hpp"
+#include "multigrain/analytic/diffusion.hpp"
+#include "multigrain/solver/sph.hpp"
+
+#include "test_support.hpp"
+
+using namespace multigrain;
+using namespace multigrain::solver;
+
+namespace {
+
+struct Outcome {
+  RunResult run;
+  std::map<std::string, Norms> errors;
+};
+
+Outcome run_scene(const std::string& scene, const std::map<std::string, std::string>& params) {
+  const SceneSetup setup = build_scene(scene, params);
+  RunOptions opt;
+  opt.tmax = setup.tmax;
+  Outcome o;
+  o.run = run(setup.physics, setup.state, opt);
+  o.errors = setup.errors(o.run.final);
+  return o;
+}
+
+/// Second moment of the SPH Laplacian (Brookshaw 1985) on a 1D lattice of spacing dx, at the
+/// h and density the h-rho iteration gave: sum_b (m/rho) |F_ab(h)| |x_ab| (1 in the continuum),
+/// by direct kernel sums. At h ~ 1.2 dx it is 1.022, so the 1D lattice scheme diffuses with
+/// eta M instead of eta (in 3D the lattice moment is much closer to 1).
+double lattice_moment_1d(double dx, double m, double h, double rho) {
+  double sum = 0.0;
+  for (int b = 1; b * dx < Kernel<CubicSpline, 1>::radius * h; ++b)
+    sum += 2.0 * (m / rho) * std::abs(Kernel<CubicSpline, 1>::F(b * dx, h)) * (b * dx);
+  return sum;
+}
+
+/// Particles of a 1D periodic lattice carrying eps(x) in `species` equal parts.
+Sph<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
+                                      OneFluidDust dust, bool fixed = true) {
+  const double dx = 1.0 / n;
+  Box<1> box;
+  box.lo = {0};
+  box.hi = {1};
+  box.periodic = {true};
+  const std::size_t ns = dust.species();
+  Particles<1> p;
+  p.resize(std::size_t(n), false, ns);
+  for (int i = 0; i < n; ++i) {
+    p.x[0][i] = (i + 0.5) * dx;
+    p.m[i] = dx;
+    p.h[i] = 1.2 * dx;
+    for (std::size_t j = 0; j < ns; ++j)
+      p.dust_of(std::size_t(i))[j] = std::asin(std::sqrt(eps(p.x[0][i]) / double(ns)));
+  }
+  Physics phys;
+  phys.dim = 1;
+  phys.fixed_particles = fixed;
+  phys.h_tolerance = 1e-12;
+  phys.dust = std::move(dust);
+  return Sph<1, CubicSpline>(phys, box, std::move(p));
+}
+
+}  // namespace
+
+TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
+  // deps/dt = -(1/rho) div(eps t_s grad P) = t_s c_s^2 (eps eps'' + eps'^2) for uniform rho
+  // (the paper's eq. 23), against the SPH rate (41) divided by the lattice moment M.
+  const double ts = 0.1, eps0 = 0.1, A = 0.5, k = 2 * std::numbers::pi;
+  std::vector<double> ns{32, 64, 128, 256}, errs;
+  for (double n : ns) {
+    auto sph = lattice_with_dust(int(n), [&](double x) { return eps0 * (1 + A * std::cos(k * x)); },
+                                 OneFluidDust{OneFluidDust::Law::kTs, {ts}});
+    sph.initialise();
+    const auto& q = sph.particles();
+    const double M = lattice_moment_1d(1.0 / n, q.m[0], q.h[0], q.rho[0]);
+    double err = 0, scale = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const double x = q.x[0][i], e = eps0 * (1 + A * std::cos(k * x));
+      const double de = -eps0 * A * k * std::sin(k * x), d2e = -eps0 * A * k * k * std::cos(k * x);
+      const double exact = ts * (e * d2e + de * de);
+      const double rate = std::sin(2 * q.dust[i]) * q.ddust[i];  // deps/dt = sin(2 theta) dtheta/dt
+      err = std::max(err, std::abs(rate / M - exact));
+      scale = std::max(scale, std::abs(exact));
+    }
+    errs.push_back(err / scale);
+    std::printf("n = %3d: lattice moment M = %.6f, max |rate/M - exact| / max |exact| = %.3e\n",
+                int(n), M, errs.back());
+  }
+  const double order = test_support::fitted_order(ns, errs);
+  std::printf("fitted order %.3f\n", order);
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(errs.back(), 1e-3);
+}
+
+TEST(OneFluidDust, RatesConserveEachSpeciesDustMassToRoundOff) {
+  // Random particles with varied h, three species with different tau_j (eq. 33 couples them)
+  // and random fractions: sum_a m_a deps_j,a/dt = 0 per species, to round-off of the sum of
+  // |m_a deps_j,a/dt| (the pair terms are antisymmetric).
+  const std::size_t n = 2000, ns = 3;
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Particles<3> p;
+  p.resize(n, false, ns);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) p.x[d][i] = u(rng);
+    p.m[i] = (0.5 + u(rng)) / double(n);
+    p.h[i] = 1.2 * std::cbrt(1.0 / double(n));
+    for (std::size_t j = 0; j < ns; ++j) p.dust_of(i)[j] = std::asin(std::sqrt(0.1 * u(rng)));
+  }
+  for (auto law : {OneFluidDust::Law::kTau, OneFluidDust::Law::kK}) {
+    Physics phys;
+    phys.dim = 3;
+    phys.fixed_particles = true;
+    phys.dust = OneFluidDust{law, {0.01, 0.1, 1.0}};
+    Sph<3, CubicSpline> sph(phys, box, p);
+    sph.initialise();
+    const auto& q = sph.particles();
+    for (std::size_t j = 0; j < ns; ++j) {
+      double total = 0.0, scale = 0.0;
+      for (std::size_t a = 0; a < n; ++a) {
+        const double rate = q.m[a] * std::sin(2 * q.dust_of(a)[j]) * q.ddust[a * ns + j];
+        total += rate;
+        scale += std::abs(rate);
+      }
+      std::printf("law %d species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e\n", int(law), j,
+                  std::abs(total) / scale);
+      EXPECT_GT(scale, 0.0);
+      EXPECT_LT(std::abs(total), 1e-13 * scale);
+    }
+  }
+}
+
+TEST(OneFluidDust, TenEqualSubSpeciesHaveTheOneSpeciesRateToRoundOff) {
+  // physics.md §4: eps_j = eps/N with the same t~_s gives, in (41), sum_j sin(theta_j,a)
+  // sin(theta_j,b) = sqrt(eps_a eps_b): the summed rate equals the one-species rate.
+  const auto eps = [](double x) { return 0.05 * (1 + 0.8 * std::sin(2 * std::numbers::pi * x)); };
+  auto one = lattice_with_dust(64, eps, OneFluidDust{OneFluidDust::Law::kTs, {0.1}});
+  auto ten = lattice_with_dust(64, eps, OneFluidDust{OneFluidDust::Law::kTs, std::vector<double>(10, 0.1)});
+  one.initialise();
+  ten.initialise();
+  const auto &p1 = one.particles(), &p10 = ten.particles();
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t a = 0; a < p1.size(); ++a) {
+    const double r1 = std::sin(2 * p1.dust[a]) * p1.ddust[a];
+    double r10 = 0.0;
+    for (std::size_t j = 0; j < 10; ++j) r10 += std::sin(2 * p10.dust_of(a)[j]) * p10.ddust[a * 10 + j];
+    worst = std::max(worst, std::abs(r10 - r1));
+    scale = std::max(scale, std::abs(r1));
+  }
+  std::printf("max |sum of 10 sub-species rates - one-species rate| = %.2e of %.2e\n", worst, scale);
+  EXPECT_LT(worst, 1e-12 * scale);  // measured 4e-13: sin, asin and sums in another order
+}
+
+TEST(OneFluidDust, TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError) {
+  // Integrated in theta_j (not eps_j), the sub-species and the single species carry different
+  // O(dt^2) truncation errors; their difference must shrink at that order.
+  std::vector<double> diff;
+  for (const char* c : {"0.4", "0.2"}) {
+    const std::map<std::string, std::string> p = {{"dim", "1"}, {"n", "100"}, {"tmax", "0.5"}, {"cdust", c}};
+    auto p10 = p;
+    p10["species"] = "10";
+    const auto one = run_scene("diffusion", p);
+    const auto ten = run_scene("diffusion", p10);
+    ASSERT_EQ(ten.run.final.eps.size(), 10u);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < one.run.final.size(); ++i) {
+      double total = 0.0;
+      for (const auto& e : ten.run.final.eps) total += e[i];
+      worst = std::max(worst, std::abs(total - one.run.final.eps[0][i]));
+    }
+    diff.push_back(worst);
+    std::printf("cdust %s: max |sum of 10 sub-species - one species| = %.3e (eps0 = 0.1)\n", c, worst);
+  }
+  EXPECT_LT(diff[0], 1e-6);
+  EXPECT_GT(diff[0] / diff[1], 3.0);  // 4 for second order
+}
+
+TEST(DustDiffusion, ThreeDimensionalBarenblattToTimeTenWithinPhantomsBound) {
+  // Price & Laibe 2015 / Phantom's test at its resolution (spacing 1/32), to t = 10.
+  const auto o = run_scene("diffusion", {{"threads", "2"}});
+  const auto& e = o.errors.at("eps");
+  const double drift = std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
+                       o.run.totals_initial.dust_mass[0];
+  std::printf("3D diffusion (%zu particles, %ld steps, %.1f s): L1 %.3e, L2 %.3e, Linf %.3e, "
+              "dust mass drift %.2e\n",
+              o.run.final.size(), o.run.steps, o.run.wall_seconds, e.L1, e.L2, e.Linf, drift);
+  EXPECT_LT(e.L2, 2.6e-3);  // Phantom's bound
+  EXPECT_LT(e.L2, 6e-4);    // measured 2.9e-4
+  EXPECT_LT(drift, 2e-4);   // measured 5.1e-5 (time integration of theta)
+}
+
+TEST(DustDiffusion, OneDimensionalBarenblattConvergesWithTheLatticeDiffusivity) {
+  // In 1D the lattice scheme diffuses with eta M (see lattice_moment_1d): against the
+  // Barenblatt solution with that eta the L1 error converges (the profile has a kink at the
+  // front, so at first order or better).
+  std::vector<double> ns{50, 100, 200, 400}, errs, plain;
+  for (double n : ns) {
+    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", std::to_string(int(n))}, {"tmax", "1"}});
+    const auto& f = o.run.final;
+    const double M = lattice_moment_1d(1.25 / n, f.m[0], f.h[0], f.rho[0]);
+    analytic::DiffusionSetup setup;
+    setup.dim = 1;
+    setup.ts = 0.1 * M;
+    const analytic::DustDiffusion exact(setup);
+    std::vector<double> sim = o.run.final.eps[0], ref(sim.size());
+    for (std::size_t i = 0; i < sim.size(); ++i) ref[i] = exact.eps(1.0, std::abs(o.run.final.x[0][i]));
+    errs.push_back(error_norms(sim, ref).L1);
+    plain.push_back(o.errors.at("eps").L1);
+    std::printf("n = %3d: L1 against eta M %.3e, against eta %.3e\n", int(n), errs.back(), plain.back());
+  }
+  const double order = test_support::fitted_order(ns, errs);
+  std::printf("fitted order %.3f\n", order);
+  EXPECT_GT(order, 1.4);  // measured 1.66
+  EXPECT_LT(errs.back(), 2e-5);  // measured 1.2e-5 at n = 400
+}
+
+TEST(DustMass, DriftOfTheThetaIntegrationIsSecondOrderInTheTimeStep) {
+  std::vector<double> drift;
+  for (const char* c : {"0.4", "0.2"}) {
+    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", "100"}, {"tmax", "1"}, {"cdust", c}});
+    drift.push_back(std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
+                    o.run.totals_initial.dust_mass[0]);
+    std::printf("cdust %s: relative dust mass drift %.3e over %ld steps\n", c, drift.back(), o.run.steps);
+  }
+  EXPECT_GT(drift[0] / drift[1], 3.0);  // 4 for second order
+  EXPECT_LT(drift[1], 1e-6);
+}
+
+TEST(OneFluidDust, GasSceneNeverEntersTheDustPass) {
+  const auto o = run_scene("soundwave", {});
+  EXPECT_EQ(o.run.pass_seconds.count("dust"), 0u);
+  EXPECT_TRUE(o.run.final.eps.empty());
+  const auto d = run_scene("diffusion", {{"dim", "1"}, {"n", "50"}, {"tmax", "0.1"}});
+  EXPECT_EQ(d.run.pass_seconds.count("dust"), 1u);
+  EXPECT_EQ(d.run.pass_seconds.count("force"), 0u);  // fixed particles: no force pass either
+}
+
+TEST(OneFluidDust, BadParametersAreClearErrors) {
+  using test_support::parameter_error_message;
+  auto message = [](std::map<std::string, std::string> p) {
+    return parameter_error_message([&] { build_scene("diffusion", p); });
+  };
+  EXPECT_NE(message({{"species", "0"}}).find("--species"), std::string::npos);
+  EXPECT_NE(message({{"eps", "1.5"}}).find("--eps"), std::string::npos);
+  EXPECT_NE(message({{"cdust", "2"}}).find("--cdust"), std::string::npos);
+  EXPECT_NE(message({{"tmax", "100"}}).find("--tmax"), std::string::npos);
+  // Adiabatic gas with one-fluid dust is refused with a message, not run wrongly.
+  Physics phys;
+  phys.gas = Adiabatic{};
+  phys.dust = OneFluidDust{OneFluidDust::Law::kTs, {0.1}};
+  EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"), std::string::npos);
+}
