@@ -2,7 +2,7 @@
 // step, in 3D (cubic lattice, cubic kernel, hfact 1.2: ~58 neighbours within 2h) and 1D, with 1
 // and 2 OpenMP threads. Counters: ns per particle-neighbour pair (pairs within the kernel
 // support, and pairs in the list including its skin) and particles per second.
-// Arguments: particles per side, threads.
+// Arguments: particles per side, threads (and dust species for the one-fluid step).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -16,13 +16,16 @@ namespace {
 using namespace multigrain::solver;
 
 template <int Dim>
-Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false) {
+Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
+                                  std::size_t dust_species = 0) {
   const double dx = 1.0 / per_side;
   const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
                                 {0, 0, 0});
   Box<Dim> box;
   Particles<Dim> p;
-  p.resize(lat.x[0].size(), false);
+  p.resize(lat.x[0].size(), false, dust_species);
+  // One-fluid dust: eps = 0.1 shared by the species, with stopping times spread over a decade.
+  for (auto& theta : p.dust) theta = std::asin(std::sqrt(0.1 / double(dust_species)));
   for (int d = 0; d < Dim; ++d) {
     box.lo[d] = lat.lo[d];
     box.hi[d] = lat.hi[d];
@@ -38,6 +41,12 @@ Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = fa
   phys.dim = Dim;
   phys.threads = threads;
   phys.velocity_gradients = gradients;
+  if (dust_species > 0) {
+    std::vector<double> tau(dust_species);
+    for (std::size_t j = 0; j < dust_species; ++j)
+      tau[j] = 1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
+    phys.dust = OneFluidDust{OneFluidDust::Law::kTau, tau};
+  }
   omp_set_num_threads(threads);
   Sph<Dim, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
@@ -120,6 +129,21 @@ void BM_GasStep(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// A whole one-fluid step (gas step plus the dust pass and theta integration) with
+/// state.range(2) dust species: the cost per species, against BM_GasStep.
+template <int Dim>
+void BM_OneFluidStep(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), false,
+                              std::size_t(state.range(2)));
+  const double pairs = support_pairs(sph);
+  const double dt = 0.5 * sph.timestep();
+  for (auto _ : state) sph.step(dt);
+  report(state, sph, pairs);
+  state.counters["us_per_particle_step"] = benchmark::Counter(
+      double(sph.particles().size()) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void sizes_3d(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
     for (int side : {10, 22, 47, 100}) b->Args({side, threads});
@@ -139,6 +163,10 @@ BENCHMARK_TEMPLATE(BM_GasStep, 3, true)
     ->Name("BM_GasStepWithGradients<3>")
     ->Args({10, 1})
     ->Args({47, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(BM_OneFluidStep, 3)
+    ->ArgsProduct({{10, 47}, {1, 2}, {1, 10}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);
