@@ -78,7 +78,8 @@ double max_h(const std::vector<double>& h) {
 
 template <int Dim>
 void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
-  std::vector<double> tmp(p.size());
+  std::vector<double> tmp;
+  resize_huge(tmp, p.size());  // swapped into the particle arrays below
   const std::size_t n = perm.size();
   auto apply = [&](std::vector<double>& v) {
     if (v.empty()) return;
@@ -99,7 +100,8 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
   apply(p.du);
   if (p.species > 0) {  // particle-major blocks of `species` values
     const std::size_t ns = p.species;
-    std::vector<double> block(p.dust.size());
+    std::vector<double> block;
+    resize_huge(block, p.dust.size());
     for (auto* v : {&p.dust, &p.ddust}) {
 #pragma omp parallel for schedule(static) if (n > 4096)
       for (std::size_t i = 0; i < n; ++i)
@@ -188,8 +190,8 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     buf.clear();
     imgs.clear();
     mir.clear();
-    buf.reserve((end - begin) * 64);
-    imgs.reserve((end - begin) * 64);
+    reserve_huge(buf, (end - begin) * 64);
+    reserve_huge(imgs, (end - begin) * 64);
     std::array<std::vector<int>, Dim> axis_cell, axis_image;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> skin_entries;
     for (std::size_t a = begin; a < end; ++a) {
@@ -310,8 +312,8 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
     list.offsets[a + 1] = list.offsets[a] + (own[a + 1] - own[a]) + extra_core[a] + extra_skin[a];
     list.core_end[a] = list.offsets[a] + own_core[a] + extra_core[a];
   }
-  list.indices.resize(list.offsets[n]);
-  list.images.resize(list.offsets[n]);
+  resize_huge(list.indices, list.offsets[n]);
+  resize_huge(list.images, list.offsets[n]);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
     auto from = std::ptrdiff_t(0);
