@@ -1,5 +1,6 @@
-// `multigrain report`: the validation report. For now a short table of analytic reference
-// results, each computed by the analytic library on built-in defaults.
+// `multigrain report`: the validation report. A short table of analytic reference results,
+// each computed by the analytic library on built-in defaults, then every SPH scene run on its
+// defaults against its exact solution, with run time and conservation.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include "multigrain/analytic/dustybox.hpp"
 #include "multigrain/analytic/dustywave.hpp"
 #include "multigrain/analytic/problem.hpp"
+#include "multigrain/solver/scenes.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -69,11 +71,40 @@ void print_analytic_summary() {
   }
 }
 
+/// Every scene on its defaults: error norms against its exact solution, speed, conservation.
+void print_scene_summary() {
+  fmt::print("\nevery SPH scene on built-in defaults (multigrain run <scene>):\n");
+  fmt::print("  {:<14} {:>9} {:>7} {:>8} {:>12}  {}\n", "scene", "particles", "steps", "wall s",
+             "s/part-step", "errors (L1 / Linf) and conservation");
+  for (const auto& scene : solver::scenes()) {
+    const solver::SceneSetup setup = scene.build(ParamValues::parse(scene.params, {}));
+    solver::RunOptions options;
+    options.tmax = setup.tmax;
+    const solver::RunResult r = solver::run(setup.physics, setup.state, options);
+    std::string cells;
+    if (setup.errors)
+      for (const auto& [name, n] : setup.errors(r.final))
+        if (n.count > 0) cells += fmt::format("{}={:.2e}/{:.2e} ", name, n.L1, n.Linf);
+    const auto& a = r.totals_initial;
+    const auto& b = r.totals_final;
+    cells += fmt::format("mass={:.1e}", std::abs(b.mass - a.mass) / a.mass);
+    for (std::size_t j = 0; j < a.dust_mass.size(); ++j)
+      cells += fmt::format(" dust{}={:.1e}", j + 1,
+                           std::abs(b.dust_mass[j] - a.dust_mass[j]) / a.dust_mass[j]);
+    const double per = r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
+    fmt::print("  {:<14} {:>9} {:>7} {:>8.2f} {:>12.3e}  {}\n", scene.name, r.final.size(), r.steps,
+               r.wall_seconds, per, cells);
+  }
+}
+
 }  // namespace
 
 void add_report_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("report", "validation report (tables of results)");
-  cmd->callback([] { print_analytic_summary(); });
+  cmd->callback([] {
+    print_analytic_summary();
+    print_scene_summary();
+  });
 }
 
 }  // namespace multigrain::cli

@@ -39,4 +39,21 @@ expect_error "--t" analytic dustywave --t -1
 expect_error "--x" analytic dustywave --x 0:1
 expect_error "unknown\|not expected\|extras\|following argument" analytic dustywave --nonsense 3
 expect_error "dustyw\|Subcommand\|subcommand\|problem" analytic notaproblem
+for s in $("$mg" list | awk '/^scenes/{a=1;next} /^[^ ]/{a=0} a&&NF{print $1}'); do
+  "$mg" run "$s" --help | grep -q "default" || { echo "FAIL: run $s --help lacks defaults"; fail=1; }
+done
+# A one-fluid run: the JSON carries the dust mass drift of every species and the dust pass.
+json=$("$mg" run diffusion --dim 1 --n 50 --tmax 0.1 --species 3)
+has() { grep -q -- "$1" <<<"$json" || { echo "FAIL: diffusion JSON lacks $1"; fail=1; }; }
+has '"dust":'
+has '"eps3"'
+has '"neighbour_builds": 1'
+grep -q '"force":' <<<"$json" && { echo "FAIL: fixed particles ran the force pass"; fail=1; }
+drifts=$(tr -d ' \n' <<<"$json" | sed -n 's/.*"dust_mass":\[\([^]]*\)\].*/\1/p')
+[ "$(tr ',' '\n' <<<"$drifts" | grep -c .)" = 3 ] || { echo "FAIL: dust_mass entries: $drifts"; fail=1; }
+expect_error "--species" run diffusion --species 0
+expect_error "--cdust" run diffusion --cdust 2
+expect_error "--tmax" run diffusion --tmax 100
+expect_error "--core-skin" run soundwave --core-skin 0.5
+expect_error "--skin" run soundwave --skin 0
 exit $fail
