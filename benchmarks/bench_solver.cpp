@@ -115,11 +115,9 @@ void BM_Force(benchmark::State& state) {
   report(state, sph, pairs);
 }
 
-/// A whole step; with kGradients the scene also asks for velocity gradients, so the difference
-/// is what that pass costs, and what a scene that does not ask for it never pays.
-template <int Dim, bool kGradients = false>
-void BM_GasStep(benchmark::State& state) {
-  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), kGradients);
+/// Whole steps of a prepared solver, with the per-step counters.
+template <int Dim>
+void time_steps(benchmark::State& state, Sph<Dim, CubicSpline>& sph) {
   const double pairs = support_pairs(sph);
   const double dt = 0.5 * sph.timestep();
   for (auto _ : state) sph.step(dt);
@@ -129,19 +127,21 @@ void BM_GasStep(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+/// A whole step; with kGradients the scene also asks for velocity gradients, so the difference
+/// is what that pass costs, and what a scene that does not ask for it never pays.
+template <int Dim, bool kGradients = false>
+void BM_GasStep(benchmark::State& state) {
+  auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), kGradients);
+  time_steps(state, sph);
+}
+
 /// A whole one-fluid step (gas step plus the dust pass and theta integration) with
 /// state.range(2) dust species: the cost per species, against BM_GasStep.
 template <int Dim>
 void BM_OneFluidStep(benchmark::State& state) {
   auto sph = make_solver<Dim>(int(state.range(0)), int(state.range(1)), false,
                               std::size_t(state.range(2)));
-  const double pairs = support_pairs(sph);
-  const double dt = 0.5 * sph.timestep();
-  for (auto _ : state) sph.step(dt);
-  report(state, sph, pairs);
-  state.counters["us_per_particle_step"] = benchmark::Counter(
-      double(sph.particles().size()) * 1e-6,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  time_steps(state, sph);
 }
 
 void sizes_3d(benchmark::internal::Benchmark* b) {

@@ -15,6 +15,7 @@
 #include "multigrain/analytic/diffusion.hpp"
 #include "multigrain/solver/sph.hpp"
 
+#include "solver/scene_support.hpp"
 #include "test_support.hpp"
 
 using namespace multigrain;
@@ -22,20 +23,8 @@ using namespace multigrain::solver;
 
 namespace {
 
-struct Outcome {
-  RunResult run;
-  std::map<std::string, Norms> errors;
-};
-
-Outcome run_scene(const std::string& scene, const std::map<std::string, std::string>& params) {
-  const SceneSetup setup = build_scene(scene, params);
-  RunOptions opt;
-  opt.tmax = setup.tmax;
-  Outcome o;
-  o.run = run(setup.physics, setup.state, opt);
-  o.errors = setup.errors(o.run.final);
-  return o;
-}
+using test_support::Outcome;
+using test_support::run_scene;
 
 /// Second moment of the SPH Laplacian (Brookshaw 1985) on a 1D lattice of spacing dx, at the
 /// h and density the h-rho iteration gave: sum_b (m/rho) |F_ab(h)| |x_ab| (1 in the continuum),

@@ -10,6 +10,7 @@
 #include "multigrain/common/params.hpp"
 #include "multigrain/solver/scenes.hpp"
 
+#include "solver/scene_support.hpp"
 #include "test_support.hpp"
 
 using namespace multigrain;
@@ -17,20 +18,8 @@ using namespace multigrain::solver;
 
 namespace {
 
-struct Outcome {
-  RunResult run;
-  std::map<std::string, Norms> errors;
-};
-
-Outcome run_scene(const std::string& scene, const std::map<std::string, std::string>& params) {
-  const SceneSetup setup = build_scene(scene, params);
-  RunOptions opt;
-  opt.tmax = setup.tmax;
-  Outcome o;
-  o.run = run(setup.physics, setup.state, opt);
-  o.errors = setup.errors(o.run.final);
-  return o;
-}
+using test_support::Outcome;
+using test_support::run_scene;
 
 using multigrain::test_support::fitted_order;
 

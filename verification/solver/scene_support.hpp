@@ -1,0 +1,27 @@
+// Running a scene by name in a test: its final state and error norms against its exact solution.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "multigrain/solver/scenes.hpp"
+
+namespace multigrain::test_support {
+
+struct Outcome {
+  solver::RunResult run;
+  std::map<std::string, solver::Norms> errors;
+};
+
+inline Outcome run_scene(const std::string& scene,
+                         const std::map<std::string, std::string>& params) {
+  const solver::SceneSetup setup = solver::build_scene(scene, params);
+  solver::RunOptions opt;
+  opt.tmax = setup.tmax;
+  Outcome o;
+  o.run = solver::run(setup.physics, setup.state, opt);
+  o.errors = setup.errors(o.run.final);
+  return o;
+}
+
+}  // namespace multigrain::test_support
