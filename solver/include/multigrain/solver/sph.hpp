@@ -230,46 +230,67 @@ class Sph {
     const std::uint64_t* offsets = list_.offsets.data();
     const std::uint64_t* ends = core_only_ ? list_.core_end.data() : offsets + 1;
     dust_stiffness_.resize(n);
+    const std::uint32_t* idx = list_.indices.data();
+    const std::uint32_t* img = list_.images.data();
+    std::array<const double*, Dim> pos;
+    for (int d = 0; d < Dim; ++d) pos[d] = p_.x[d].data();
+    const double *inv_h = inv_h_.data(), *mass = p_.m.data();
 #pragma omp parallel if (n > kSerialBelow)
     {
-      std::vector<double> rate(ns);
+      std::vector<double> rate(ns), weight;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
         std::fill(rate.begin(), rate.end(), 0.0);
         double stiffness = 0.0;
         const double* sin_a = sin_theta_.data() + a * ns;
-        const double inv_ha = inv_h_[a], gna = gnorm_[a], Pa = P_[a], rho_a = p_.rho[a];
+        const double inv_ha = inv_h[a], gna = gnorm_[a], Pa = P_[a], rho_a = p_.rho[a];
         const double* tts_a = tts_.data() + a * ns;
-        for (std::uint64_t k = offsets[a]; k < ends[a]; ++k) {
-          const std::uint32_t b = list_.indices[k], image = list_.images[k];
+        std::array<double, Dim> xa;
+        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+        const std::uint64_t begin = offsets[a];
+        const std::size_t count = ends[a] - begin;
+        if (weight.size() < count) weight.resize(count);
+        double* const w = weight.data();
+        // Stage 1, vectorised over the neighbours (as in the force loop): m_b Fbar_ab / |r_ab|,
+        // zero outside both supports.
+#pragma omp simd
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = idx[begin + j], image = img[begin + j];
           double r2 = 0.0;
           for (int d = 0; d < Dim; ++d) {
-            const double dx =
-                p_.x[d][a] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
+            const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
             r2 += dx * dx;
           }
-          const double inv_hb = inv_h_[b];
-          if ((r2 * inv_ha * inv_ha >= R2 && r2 * inv_hb * inv_hb >= R2) || r2 == 0.0) continue;
+          const double inv_hb = inv_h[b];
+          // Bitwise, not short-circuit, logic: branch-free, so the loop vectorises.
+          const bool inside = ((r2 * inv_ha * inv_ha < R2) | (r2 * inv_hb * inv_hb < R2)) & (r2 > 0.0);
           const double r = std::sqrt(r2);
           double gnb = knorm * inv_hb;
           for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
           const double Fbar = 0.5 * (gna * Shape::df(r * inv_ha) + gnb * Shape::df(r * inv_hb));
-          const double mF = p_.m[b] * Fbar / r;
+          const double mb = mass[b];  // loaded unconditionally: a masked load stops vectorising
+          w[j] = inside ? mb * Fbar / r : 0.0;
+        }
+        // Stage 2: the species sums.
+        for (std::size_t j = 0; j < count; ++j) {
+          const double mF = w[j];
+          if (mF == 0.0) continue;
+          const std::uint32_t b = idx[begin + j];
           const double c = mF / (rho_a * p_.rho[b]) * (Pa - P_[b]);
           const double* sin_b = sin_theta_.data() + b * ns;
           const double* tts_b = tts_.data() + b * ns;
           double coupling = 0.0;
 #pragma omp simd reduction(+ : coupling)
-          for (std::size_t j = 0; j < ns; ++j) {
-            const double g = sin_b[j] * (tts_a[j] + tts_b[j]);
-            rate[j] += g * c;
-            coupling += sin_a[j] * g;
+          for (std::size_t k = 0; k < ns; ++k) {
+            const double g = sin_b[k] * (tts_a[k] + tts_b[k]);
+            rate[k] += g * c;
+            coupling += sin_a[k] * g;
           }
           stiffness -= mF * coupling;  // Fbar <= 0
         }
         const double* theta = p_.dust_of(a);
-        for (std::size_t j = 0; j < ns; ++j)
-          p_.ddust[a * ns + j] = -rate[j] / (2.0 * std::cos(theta[j]));
+        for (std::size_t k = 0; k < ns; ++k)
+          p_.ddust[a * ns + k] = -rate[k] / (2.0 * std::cos(theta[k]));
         dust_stiffness_[a] = cs_iso_ * cs_iso_ / rho_a * stiffness;
       }
     }
