@@ -257,3 +257,14 @@ TEST(OneFluidDust, BadParametersAreClearErrors) {
   phys.dust = OneFluidDust{OneFluidDust::Law::kTs, {0.1}};
   EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"), std::string::npos);
 }
+
+TEST(OneFluidDust, SameBitsWithOneAndTwoThreads) {
+  // 3D, 24^3 > 4096 particles so the threaded paths run; three sub-species.
+  const std::map<std::string, std::string> p = {{"n", "24"}, {"tmax", "1"}, {"species", "3"}};
+  auto one = p, two = p;
+  one["threads"] = "1";
+  two["threads"] = "2";
+  const auto a = run_scene("diffusion", one), b = run_scene("diffusion", two);
+  ASSERT_EQ(a.run.steps, b.run.steps);
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(a.run.final.eps[j], b.run.final.eps[j]);
+}

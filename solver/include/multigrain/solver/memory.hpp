@@ -1,8 +1,9 @@
 // Large particle and neighbour arrays on transparent huge pages where the kernel offers them
 // (Linux madvise(MADV_HUGEPAGE); the usual "madvise" THP setting ignores memory not asked
 // for). Pair loops gather from arrays of tens of MB: with 4 KiB pages most gathers miss the
-// TLB, and two threads then slow each other in the page walks (measured: a 3D step at 1.1e5
-// particles 10% faster on one thread and 25-30% faster on two with huge pages).
+// TLB, and list builds page-fault on fresh buffers (measured, 3D sound wave with 1.1e5
+// particles, A/B of two binaries: whole run 2-5% faster on one thread, 6-10% on two, list
+// build 35% faster).
 #pragma once
 
 #include <cstddef>
