@@ -1,6 +1,8 @@
 // Cell-grid neighbour search (see neighbours.hpp).
 #include "multigrain/solver/neighbours.hpp"
 
+#include "multigrain/solver/memory.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -78,8 +80,7 @@ double max_h(const std::vector<double>& h) {
 
 template <int Dim>
 void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
-  std::vector<double> tmp;
-  resize_huge(tmp, p.size());  // swapped into the particle arrays below
+  std::vector<double> tmp(p.size());
   const std::size_t n = perm.size();
   auto apply = [&](std::vector<double>& v) {
     if (v.empty()) return;
@@ -100,8 +101,7 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
   apply(p.du);
   if (p.species > 0) {  // particle-major blocks of `species` values
     const std::size_t ns = p.species;
-    std::vector<double> block;
-    resize_huge(block, p.dust.size());
+    std::vector<double> block(p.dust.size());
     for (auto* v : {&p.dust, &p.ddust}) {
 #pragma omp parallel for schedule(static) if (n > 4096)
       for (std::size_t i = 0; i < n; ++i)

@@ -1,9 +1,9 @@
-// Large particle and neighbour arrays on transparent huge pages where the kernel offers them
-// (Linux madvise(MADV_HUGEPAGE); the usual "madvise" THP setting ignores memory not asked
-// for). Pair loops gather from arrays of tens of MB: with 4 KiB pages most gathers miss the
-// TLB, and list builds page-fault on fresh buffers (measured, 3D sound wave with 1.1e5
-// particles, A/B of two binaries: whole run 2-5% faster on one thread, 6-10% on two, list
-// build 35% faster).
+// Neighbour-list buffers on transparent huge pages where the kernel offers them (Linux
+// madvise(MADV_HUGEPAGE); the usual "madvise" THP setting ignores memory not asked for): the
+// list is the largest array (tens of MB) and a build otherwise page-faults through fresh 4 KiB
+// pages (measured, 3D sound wave with 1.1e5 particles, A/B: list build 35-45% faster).
+// Particle arrays are not advised: it gave no measurable gain, and same-index gathers from
+// many 2 MiB-aligned arrays risk cache-set conflicts.
 #pragma once
 
 #include <cstddef>

@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "multigrain/solver/memory.hpp"
-
 namespace multigrain::solver {
 
 template <int Dim>
@@ -35,19 +33,19 @@ struct Particles {
   void resize(std::size_t n, bool with_energy, std::size_t dust_species = 0) {
     species = dust_species;
     for (int d = 0; d < Dim; ++d) {
-      resize_huge(x[d], n);
-      resize_huge(v[d], n);
-      resize_huge(a[d], n);
+      x[d].resize(n);
+      v[d].resize(n);
+      a[d].resize(n);
     }
-    resize_huge(m, n);
-    resize_huge(h, n);
-    resize_huge(rho, n);
-    resize_huge(omega, n, 1.0);
-    resize_huge(u, with_energy ? n : 0);
-    resize_huge(du, with_energy ? n : 0);
-    resize_huge(id, n);
-    resize_huge(dust, n * species);
-    resize_huge(ddust, n * species);
+    m.resize(n);
+    h.resize(n);
+    rho.resize(n);
+    omega.resize(n, 1.0);
+    u.resize(with_energy ? n : 0);
+    du.resize(with_energy ? n : 0);
+    id.resize(n);
+    dust.resize(n * species);
+    ddust.resize(n * species);
     for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
   }
 };

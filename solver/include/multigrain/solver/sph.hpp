@@ -180,12 +180,12 @@ class Sph {
   void eos_pass() {
     PassTimer::Scope s(timer_, "eos");
     const std::size_t n = p_.size();
-    resize_huge(P_, n);
-    resize_huge(cs_, n);
-    resize_huge(pfac_, n);
-    resize_huge(qfac_, n);
-    resize_huge(inv_h_, n);
-    resize_huge(gnorm_, n);
+    P_.resize(n);
+    cs_.resize(n);
+    pfac_.resize(n);
+    qfac_.resize(n);
+    inv_h_.resize(n);
+    gnorm_.resize(n);
     const double adiabatic = phys_.adiabatic();
     const std::size_t ns = p_.species;
     if (ns > 0) dust_state();
@@ -449,7 +449,7 @@ class Sph {
     update_neighbours_pass();
     {
       PassTimer::Scope s(timer_, "integrate");
-      resize_huge(v_half_, Dim * n);
+      v_half_.resize(Dim * n);
       if (energy) u_half_.resize(n);
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
       for (std::size_t a = 0; a < n; ++a) {
@@ -639,7 +639,7 @@ class Sph {
   template <bool kAdiabatic, bool kViscosity, bool kConductivity>
   void force_loop() {
     const std::size_t n = p_.size();
-    resize_huge(vsig_, n);
+    vsig_.resize(n);
     const double alpha = kViscosity ? phys_.viscosity->alpha : 0.0;
     const double beta = kViscosity ? phys_.viscosity->beta : 0.0;
     const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
