@@ -120,16 +120,19 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
   // Defaults: 8 x 8 particles across a 0.5H periodic box at the midplane, layered lattice to
   // 4H (open z), kernels at the top spanning several periodic images.
   const auto o = run_scene("settling-gas", {{"threads", "2"}});
+  const auto& v = o.errors.at("v_g");
   std::printf("3D column (%zu particles), 10 orbits in %.1f s: L1(rho/rho0) = %.3e, "
-              "max |v_z|/cs = %.3e (|z| < 1.5H)\n",
-              o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1,
-              o.errors.at("v_g").Linf);
-  EXPECT_LT(o.errors.at("rho_g").L1, 8e-3);  // measured 4.1e-3
+              "|v_z|/cs: L1 %.3e, L2 %.3e, max %.3e (|z| < 1.5H)\n",
+              o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1, v.L1, v.L2, v.Linf);
+  EXPECT_LT(o.errors.at("rho_g").L1, 8e-3);  // measured 4.1e-3 (release), 4.3e-3 (debug)
   // The column relaxes from the lattice through a decaying transient (max |v_z| 2.8e-2 cs at 2
-  // orbits, 2.4e-3 at 20); at 10 orbits the maximum depends on the phase of that transient and
-  // so on round-off (2.3e-3 to 7.1e-3 measured with different summation orders).
-  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);
-  EXPECT_LT(o.errors.at("v_g").L1, 1e-3);  // measured 2.8e-4
+  // orbits, 2.4e-3 at 20). At 10 orbits the maximum over particles depends on the phase of that
+  // transient and so on round-off: 2.3e-3 to 7.1e-3 with different summation orders, 1.01e-2 in
+  // the debug build (no FMA contraction, other SIMD width). The bounds are therefore on the
+  // particle averages, which are robust, with a looser one on the maximum.
+  EXPECT_LT(v.L1, 1e-3);    // measured 2.4e-4 (release), 3.6e-4 (debug)
+  EXPECT_LT(v.L2, 2e-3);    // measured 3.9e-4 (release), 6.2e-4 (debug)
+  EXPECT_LT(v.Linf, 3e-2);  // below the 2-orbit transient
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
