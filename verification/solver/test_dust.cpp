@@ -39,7 +39,7 @@ double lattice_moment_1d(double dx, double m, double h, double rho) {
 
 /// Particles of a 1D periodic lattice carrying eps(x) in `species` equal parts.
 Sph<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
-                                      OneFluidDust dust, bool fixed = true) {
+                                      OneFluidDust dust) {
   const double dx = 1.0 / n;
   Box<1> box;
   box.lo = {0};
@@ -57,7 +57,7 @@ Sph<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>
   }
   Physics phys;
   phys.dim = 1;
-  phys.fixed_particles = fixed;
+  phys.fixed_particles = true;
   phys.h_tolerance = 1e-12;
   phys.dust = std::move(dust);
   return Sph<1, CubicSpline>(phys, box, std::move(p));

@@ -224,7 +224,6 @@ class Sph {
   void dust_pass() {
     PassTimer::Scope s(timer_, "dust");
     const std::size_t n = p_.size(), ns = p_.species;
-    const double R2 = K::radius * K::radius;
     const double knorm = K::norm();
     const auto period = image_periods(box_);
     const std::uint64_t* offsets = list_.offsets.data();
@@ -255,19 +254,14 @@ class Sph {
         // zero outside both supports.
 #pragma omp simd
         for (std::size_t j = 0; j < count; ++j) {
-          const std::uint32_t b = idx[begin + j], image = img[begin + j];
-          double r2 = 0.0;
-          for (int d = 0; d < Dim; ++d) {
-            const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
-            r2 += dx * dx;
-          }
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          const double r2 = separation(xa, pos, b, img[begin + j], period, dx);
           const double inv_hb = inv_h[b];
-          // Bitwise, not short-circuit, logic: branch-free, so the loop vectorises.
-          const bool inside = ((r2 * inv_ha * inv_ha < R2) | (r2 * inv_hb * inv_hb < R2)) & (r2 > 0.0);
+          const bool inside = in_either_support(r2, inv_ha, inv_hb);
           const double r = std::sqrt(r2);
-          double gnb = knorm * inv_hb;
-          for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
-          const double Fbar = 0.5 * (gna * Shape::df(r * inv_ha) + gnb * Shape::df(r * inv_hb));
+          const double Fbar = 0.5 * (gna * Shape::df(r * inv_ha) +
+                                     gradient_norm(knorm, inv_hb) * Shape::df(r * inv_hb));
           const double mb = mass[b];  // loaded unconditionally: a masked load stops vectorising
           w[j] = inside ? mb * Fbar / r : 0.0;
         }
@@ -328,19 +322,20 @@ class Sph {
     const std::size_t n = p_.size();
     grad_v_.resize(n * Dim * Dim);
     const auto period = image_periods(box_);
+    std::array<const double*, Dim> pos;
+    for (int d = 0; d < Dim; ++d) pos[d] = p_.x[d].data();
 #pragma omp parallel for schedule(guided) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double g[Dim * Dim] = {};
       const double h = p_.h[a], inv_h = 1.0 / h;
       const double gnorm = K::norm() / (K::h_power(h) * h);
       const std::uint64_t end = list_.core_covers(a, h) ? list_.core_end[a] : list_.offsets[a + 1];
+      std::array<double, Dim> xa;
+      for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
       for (std::uint64_t k = list_.offsets[a]; k < end; ++k) {
-        const std::uint32_t b = list_.indices[k], image = list_.images[k];
-        double dx[Dim], r2 = 0.0;
-        for (int d = 0; d < Dim; ++d) {
-          dx[d] = p_.x[d][a] - p_.x[d][b] - NeighbourList::image(image, d) * period[d];
-          r2 += dx[d] * dx[d];
-        }
+        const std::uint32_t b = list_.indices[k];
+        double dx[Dim];
+        const double r2 = separation(xa, pos, b, list_.images[k], period, dx);
         if (r2 >= (K::radius * h) * (K::radius * h) || r2 == 0.0) continue;
         const double r = std::sqrt(r2);
         const double w = p_.m[b] * gnorm * Shape::df(r * inv_h) / r;  // m_b F_ab / |r_ab|
@@ -479,6 +474,35 @@ class Sph {
   }
 
  private:
+  // ---- pair geometry shared by the pair loops (small, inlined into the vectorised stages) ----
+
+  /// r_a - r_b of the list entry (b, image) for a particle at xa, per axis into dx; returns
+  /// |r_ab|^2.
+  static double separation(const std::array<double, Dim>& xa,
+                           const std::array<const double*, Dim>& pos, std::uint32_t b,
+                           std::uint32_t image, const std::array<double, Dim>& period,
+                           double (&dx)[Dim]) {
+    double r2 = 0.0;
+    for (int d = 0; d < Dim; ++d) {
+      dx[d] = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
+      r2 += dx[d] * dx[d];
+    }
+    return r2;
+  }
+  /// Within the support of h_a or of h_b, and not a particle's own entry. Bitwise, not
+  /// short-circuit, logic: branch-free, so the loops using it vectorise.
+  static bool in_either_support(double r2, double inv_ha, double inv_hb) {
+    constexpr double R2 = K::radius * K::radius;
+    return ((r2 * inv_ha * inv_ha < R2) | (r2 * inv_hb * inv_hb < R2)) & (r2 > 0.0);
+  }
+  /// C/h^(nu+1), the factor of F_ab(h) = C/h^(nu+1) f'(r/h), from 1/h (one gather fewer than a
+  /// stored per-particle factor); knorm = K::norm(), hoisted by the caller.
+  static double gradient_norm(double knorm, double inv_h) {
+    double g = knorm * inv_h;
+    for (int d = 0; d < Dim; ++d) g *= inv_h;
+    return g;
+  }
+
   /// Heun (the leapfrog's kick-drift-kick reduced to a first-order system) on theta alone, for
   /// fixed particles: density, h and the neighbour list stay as initialise() left them.
   void dust_only_step(double dt) {
@@ -588,12 +612,9 @@ class Sph {
       for (int d = 0; d < Dim; ++d) pos[d] = p_.x[d].data();
 #pragma omp simd reduction(+ : w_sum, dwdh_sum)
       for (std::uint64_t k = begin; k < end; ++k) {
-        const std::uint32_t b = idx[k], image = img[k];
-        double r2 = 0.0;
-        for (int d = 0; d < Dim; ++d) {
-          const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
-          r2 += dx * dx;
-        }
+        const std::uint32_t b = idx[k];
+        double dx[Dim];
+        const double r2 = separation(xa, pos, b, img[k], period, dx);
         const double q = std::sqrt(r2) * inv_h;
         const double inside = r2 < r2max ? mass[b] : 0.0;
         const double f = Shape::f(q), df = Shape::df(q);
@@ -643,7 +664,6 @@ class Sph {
     const double alpha = kViscosity ? phys_.viscosity->alpha : 0.0;
     const double beta = kViscosity ? phys_.viscosity->beta : 0.0;
     const double alpha_u = kConductivity ? phys_.conductivity->alpha_u : 0.0;
-    const double R2 = K::radius * K::radius;
     // Hoisted: K::norm() is a function-local static, whose guard check inside the pair loop
     // cost a load and a branch per pair and kept pointers from staying in registers.
     const double knorm = K::norm();
@@ -691,21 +711,15 @@ class Sph {
         // out of the scalar stage removes their latency from its dependency chain.
 #pragma omp simd
         for (std::size_t j = 0; j < count; ++j) {
-          const std::uint32_t b = idx[begin + j], image = img[begin + j];
-          double r2 = 0.0;
-          for (int d = 0; d < Dim; ++d) {
-            const double dx = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
-            sep[d][j] = dx;
-            r2 += dx * dx;
-          }
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          const double r2 = separation(xa, pos, b, img[begin + j], period, dx);
+          for (int d = 0; d < Dim; ++d) sep[d][j] = dx[d];
           const double inv_hb = inv_h[b];
           const double r = std::sqrt(r2);
-          const bool inside = (r2 * inv_ha * inv_ha < R2 || r2 * inv_hb * inv_hb < R2) && r2 > 0.0;
-          inv_r_of[j] = inside ? 1.0 / r : 0.0;
-          double gnb = knorm * inv_hb;  // C/h_b^(nu+1), from 1/h_b (one gather fewer)
-          for (int d = 0; d < Dim; ++d) gnb *= inv_hb;
+          inv_r_of[j] = in_either_support(r2, inv_ha, inv_hb) ? 1.0 / r : 0.0;
           Fa_of[j] = gna * Shape::df(r * inv_ha);
-          Fb_of[j] = gnb * Shape::df(r * inv_hb);
+          Fb_of[j] = gradient_norm(knorm, inv_hb) * Shape::df(r * inv_hb);
         }
         // Stage 2, scalar: velocities, pressures, viscosity and the sums.
         for (std::size_t j = 0; j < count; ++j) {
