@@ -301,12 +301,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
   for (int t = 0; t < threads; ++t)
     for (const auto& e : mirrors[t]) ++(e.core ? extra_core : extra_skin)[e.to];
   for (std::size_t a = 0; a < n; ++a) own[a + 1] += own[a];
-  list.kernel_radius = kernel_radius;
-  list.skin = skin;
-  list.core_skin = core_skin;
-  list.drift = 0.0;
-  list.h_built = p.h;
-  list.offsets.assign(n + 1, 0);
+  list.start(kernel_radius, skin, core_skin, p.h);
   list.core_end.resize(n);
   for (std::size_t a = 0; a < n; ++a) {
     list.offsets[a + 1] = list.offsets[a] + (own[a + 1] - own[a]) + extra_core[a] + extra_skin[a];
@@ -354,12 +349,7 @@ void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double
   std::array<int, 3> extent{0, 0, 0};
   for (int d = 0; d < Dim; ++d)
     if (box.periodic[d]) extent[d] = int(reach * max_h(p.h) / period[d]) + 1;
-  list.kernel_radius = kernel_radius;
-  list.skin = skin;
-  list.core_skin = core_skin;
-  list.drift = 0.0;
-  list.h_built = p.h;
-  list.offsets.assign(n + 1, 0);
+  list.start(kernel_radius, skin, core_skin, p.h);
   list.core_end.assign(n, 0);
   list.indices.clear();
   list.images.clear();

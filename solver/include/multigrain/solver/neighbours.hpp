@@ -54,6 +54,15 @@ struct NeighbourList {
            (std::uint32_t(image[2] + 8) << 8);
   }
   [[nodiscard]] std::size_t pairs() const { return indices.size(); }
+  /// The parameters and build-time h of a new list, with no drift yet (both builders start so).
+  void start(double radius, double list_skin, double list_core_skin, const std::vector<double>& h) {
+    kernel_radius = radius;
+    skin = list_skin;
+    core_skin = list_core_skin;
+    drift = 0.0;
+    h_built = h;
+    offsets.assign(h.size() + 1, 0);
+  }
   /// True when the list holds every b with |r_ab| < R h for particle a at smoothing length h
   /// (and, if it holds for every particle, every pair within R max(h_a, h_b)): a pair missing
   /// from the list was at least R (1 + skin) h_built apart at the build, and has closed by at

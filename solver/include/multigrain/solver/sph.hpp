@@ -446,12 +446,14 @@ class Sph {
       PassTimer::Scope s(timer_, "integrate");
       v_half_.resize(Dim * n);
       if (energy) u_half_.resize(n);
+      const std::size_t ns = p_.species;
+      dust_half_.resize(dust_values);
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
       for (std::size_t a = 0; a < n; ++a) {
         for (int d = 0; d < Dim; ++d) v_half_[d * n + a] = p_.a[d][a];
         if (energy) u_half_[a] = p_.du[a];
+        for (std::size_t j = a * ns; j < (a + 1) * ns; ++j) dust_half_[j] = p_.ddust[j];
       }
-      dust_half_.assign(p_.ddust.begin(), p_.ddust.end());
     }
     density_pass();
     if (phys_.velocity_gradients) gradient_pass();
