@@ -405,17 +405,21 @@ class Sph {
       PassTimer::Scope s(timer_, "integrate");
       // The half-step v (and u) are stored in p_.a (and p_.du), so that they travel with the
       // particles through the spatial sort of the neighbour pass; they are moved aside after it.
-#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      double d2max = 0.0;  // largest displacement since the list build; a max: thread-independent
+#pragma omp parallel for schedule(static) reduction(max : d2max) if (n > kSerialBelow)
       for (std::size_t a = 0; a < n; ++a) {
+        double d2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
           const double acc = p_.a[d][a];
           const double vh = p_.v[d][a] + 0.5 * dt * acc;
           // Not wrapped into the box: the list's periodic images stay valid until the next build.
           p_.x[d][a] += dt * vh;
           displacement_[d][a] += dt * vh;
+          d2 += displacement_[d][a] * displacement_[d][a];
           p_.v[d][a] = vh + 0.5 * dt * acc;  // predictor
           p_.a[d][a] = vh;
         }
+        d2max = std::max(d2max, d2);
         if (energy) {
           const double dudt = p_.du[a];
           const double uh = p_.u[a] + 0.5 * dt * dudt;
@@ -428,16 +432,6 @@ class Sph {
         const double half = p_.dust[i] + 0.5 * dt * p_.ddust[i];
         p_.dust[i] = half + 0.5 * dt * p_.ddust[i];
         p_.ddust[i] = half;
-      }
-    }
-    {
-      PassTimer::Scope s(timer_, "integrate");
-      double d2max = 0.0;  // a max: independent of the thread count
-#pragma omp parallel for schedule(static) reduction(max : d2max) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        double d2 = 0.0;
-        for (int d = 0; d < Dim; ++d) d2 += displacement_[d][a] * displacement_[d][a];
-        d2max = std::max(d2max, d2);
       }
       list_.drift = 2.0 * std::sqrt(d2max);
     }
