@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "multigrain/analytic/dustyshock_drag.hpp"
 #include "multigrain/analytic/dustywave.hpp"
 #include "multigrain/analytic/settling.hpp"
 
@@ -94,6 +95,25 @@ void BM_SettlingFront(benchmark::State& state) {
       static_cast<double>(front.disc().species()), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SettlingFront)->Unit(benchmark::kMillisecond);
+
+// The finite-drag dusty shock (physics.md §6) at 400 points across ten relaxation lengths, one
+// and ten species: the run time the drag-shock test used to assert (a timing belongs here).
+void BM_DustyShockDragEvaluate(benchmark::State& state) {
+  const auto species = static_cast<std::size_t>(state.range(0));
+  multigrain::analytic::DustyShockDragSetup setup;
+  setup.rho_d.assign(species, 1.0 / double(species));
+  setup.K.clear();
+  for (std::size_t j = 0; j < species; ++j) setup.K.push_back(1.0 + double(j));
+  std::vector<double> x(400);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 10.0 * double(i) / double(x.size());
+  for (auto _ : state) {
+    const multigrain::analytic::DustyShockDrag shock(setup);
+    benchmark::DoNotOptimize(shock.evaluate(0.0, x));
+  }
+  state.counters["points_per_s"] =
+      benchmark::Counter(double(x.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DustyShockDragEvaluate)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -9,23 +9,35 @@
 #include <cmath>
 
 #include "multigrain/solver/lattice.hpp"
-#include "multigrain/solver/sph.hpp"
+#include "multigrain/solver/solver.hpp"
 
 namespace {
 
 using namespace multigrain::solver;
 
 template <int Dim>
-Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
+Solver<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
                                   std::size_t dust_species = 0) {
   const double dx = 1.0 / per_side;
   const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
                                 {0, 0, 0});
   Box<Dim> box;
-  Particles<Dim> p;
-  p.resize(lat.x[0].size(), false, dust_species);
+  Physics phys;
+  phys.dim = Dim;
+  phys.threads = threads;
+  phys.velocity_gradients = gradients;
+  if (dust_species > 0) {
+    std::vector<double> tau(dust_species);
+    for (std::size_t j = 0; j < dust_species; ++j)
+      tau[j] = 1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
+    phys.dust = OneFluid{ConstTau{tau}};
+  }
+  ParticleSet<Dim> p;
+  register_fields(phys, p);
+  p.resize(lat.x[0].size());
   // One-fluid dust: eps = 0.1 shared by the species, with stopping times spread over a decade.
-  for (auto& theta : p.dust) theta = std::asin(std::sqrt(0.1 / double(dust_species)));
+  if (Field* theta = p.find(kDustTheta))
+    for (auto& value : theta->value) value = std::asin(std::sqrt(0.1 / double(dust_species)));
   for (int d = 0; d < Dim; ++d) {
     box.lo[d] = lat.lo[d];
     box.hi[d] = lat.hi[d];
@@ -37,25 +49,15 @@ Sph<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = fa
   const double m = std::pow(dx, Dim);
   std::fill(p.m.begin(), p.m.end(), m);
   std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
-  Physics phys;
-  phys.dim = Dim;
-  phys.threads = threads;
-  phys.velocity_gradients = gradients;
-  if (dust_species > 0) {
-    std::vector<double> tau(dust_species);
-    for (std::size_t j = 0; j < dust_species; ++j)
-      tau[j] = 1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
-    phys.dust = OneFluidDust{OneFluidDust::Law::kTau, tau};
-  }
   omp_set_num_threads(threads);
-  Sph<Dim, CubicSpline> sph(phys, box, std::move(p));
+  Solver<Dim, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
   return sph;
 }
 
 /// Pairs strictly inside the kernel support max(h_a, h_b) (the "particle-neighbour pairs").
 template <int Dim>
-double support_pairs(const Sph<Dim, CubicSpline>& sph) {
+double support_pairs(const Solver<Dim, CubicSpline>& sph) {
   const auto& p = sph.particles();
   const auto& l = sph.neighbours();
   const auto period = image_periods(sph.box());
@@ -75,7 +77,7 @@ double support_pairs(const Sph<Dim, CubicSpline>& sph) {
 }
 
 template <int Dim>
-void report(benchmark::State& state, const Sph<Dim, CubicSpline>& sph, double pairs_per_iter) {
+void report(benchmark::State& state, const Solver<Dim, CubicSpline>& sph, double pairs_per_iter) {
   const double n = double(sph.particles().size());
   state.counters["particles"] = n;
   state.counters["neighbours_per_particle"] = pairs_per_iter / n;
@@ -117,7 +119,7 @@ void BM_Force(benchmark::State& state) {
 
 /// Whole steps of a prepared solver, with the per-step counters.
 template <int Dim>
-void time_steps(benchmark::State& state, Sph<Dim, CubicSpline>& sph) {
+void time_steps(benchmark::State& state, Solver<Dim, CubicSpline>& sph) {
   const double pairs = support_pairs(sph);
   const double dt = 0.5 * sph.timestep();
   for (auto _ : state) sph.step(dt);

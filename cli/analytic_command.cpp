@@ -6,7 +6,7 @@
 #include "commands.hpp"
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/table.hpp"
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 namespace multigrain::cli {
 
@@ -85,7 +85,7 @@ void add_list_command(CLI::App& app) {
     fmt::print("analytic problems (multigrain analytic <problem> --help):\n");
     for (const auto& p : analytic::problems()) fmt::print("  {:<18} {}\n", p.name, p.summary);
     fmt::print("\nscenes (multigrain run <scene> --help):\n");
-    for (const auto& s : solver::scenes()) fmt::print("  {:<18} {}\n", s.name, s.summary);
+    for (const auto& s : scenes::scenes()) fmt::print("  {:<18} {}\n", s.name, s.summary);
   });
 }
 

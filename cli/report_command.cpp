@@ -12,7 +12,7 @@
 #include "multigrain/analytic/dustybox.hpp"
 #include "multigrain/analytic/dustywave.hpp"
 #include "multigrain/analytic/problem.hpp"
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -76,8 +76,8 @@ void print_scene_summary() {
   fmt::print("\nevery SPH scene on built-in defaults (multigrain run <scene>):\n");
   fmt::print("  {:<14} {:>9} {:>7} {:>8} {:>12}  {}\n", "scene", "particles", "steps", "wall s",
              "s/part-step", "errors (L1 / Linf) and conservation");
-  for (const auto& scene : solver::scenes()) {
-    const solver::SceneSetup setup = scene.build(ParamValues::parse(scene.params, {}));
+  for (const auto& scene : scenes::scenes()) {
+    const scenes::SceneSetup setup = scene.build(ParamValues::parse(scene.params, {}));
     solver::RunOptions options;
     options.tmax = setup.tmax;
     const solver::RunResult r = solver::run(setup.physics, setup.state, options);

@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -18,7 +18,7 @@ struct RunCliOptions {
 };
 
 nlohmann::json summary(const std::string& scene, const ParamValues& values,
-                       const solver::SceneSetup& setup, const solver::RunResult& r) {
+                       const scenes::SceneSetup& setup, const solver::RunResult& r) {
   nlohmann::json j;
   j["scene"] = scene;
   nlohmann::json params = nlohmann::json::object();
@@ -65,9 +65,9 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   return j;
 }
 
-void run_scene(const solver::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
+void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
   const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
-  const solver::SceneSetup setup = scene.build(values);
+  const scenes::SceneSetup setup = scene.build(values);
   solver::RunOptions ro;
   ro.tmax = setup.tmax;
   const auto result = solver::run(setup.physics, setup.state, ro);
@@ -88,7 +88,7 @@ void run_scene(const solver::SceneInfo& scene, const CLI::App& sub, const RunCli
 void add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "run an SPH scene and print its JSON summary");
   cmd->require_subcommand(1);
-  for (const auto& scene : solver::scenes()) {
+  for (const auto& scene : scenes::scenes()) {
     auto* sub = cmd->add_subcommand(scene.name, scene.summary);
     auto opts = std::make_shared<RunCliOptions>();
     add_param_options(*sub, scene.params, opts->params);

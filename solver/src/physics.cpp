@@ -33,23 +33,56 @@ void Physics::validate() const {
   require(courant > 0 && courant <= 1, "parameter --ccour must be in (0, 1]");
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
   require(dust_factor > 0 && dust_factor <= 1, "parameter --cdust must be in (0, 1]");
-  if (dust) {
+  if (const auto* one = one_fluid()) {
     require(!adiabatic(), "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "
                           "the thermal energy is not implemented)");
-    require(dust->species() >= 1 && dust->species() <= 100,
-            fmt::format("parameter --species: {} is outside the allowed range [1, 100]",
-                        dust->species()));
-    for (double value : dust->value)
-      require(value > 0 && std::isfinite(value),
-              fmt::format("dust stopping time / drag coefficient {} must be in (0, inf)", value));
+    one->validate();
   }
-  require(!fixed_particles || dust, "fixed particles need dust (nothing would evolve)");
+  if (const auto* two = std::get_if<TwoFluid>(&dust)) two->validate();
+  require(dust_mass_tolerance > 0 && dust_mass_tolerance <= 1,
+          "parameter --dust-mass-tol must be in (0, 1]");
+  require(theta_margin > 0 && theta_margin <= 1, "dust theta margin must be in (0, 1]");
+  require(!fixed_particles || one_fluid(),
+          "fixed particles need one-fluid dust (nothing else would evolve)");
   require(neighbour_skin > 0 && neighbour_skin <= 1, "parameter --skin must be in (0, 1]");
   require(neighbour_core_skin >= 0 && neighbour_core_skin <= neighbour_skin,
           fmt::format("parameter --core-skin: {} is outside the allowed range [0, {}] (at most "
                       "--skin)",
                       neighbour_core_skin, neighbour_skin));
   require(threads >= 0 && threads <= 1024, "parameter --threads must be in [0, 1024]");
+}
+
+const std::vector<double>& law_values(const StoppingLaw& law) {
+  return std::visit([](const auto& l) -> const std::vector<double>& { return l.value; }, law);
+}
+
+const char* law_parameter(const StoppingLaw& law) {
+  if (std::holds_alternative<ConstTs>(law)) return "ts";
+  if (std::holds_alternative<ConstTau>(law)) return "tau";
+  return "K";
+}
+
+namespace {
+void require_positive_values(const StoppingLaw& law, const char* what) {
+  for (double value : law_values(law))
+    if (!(value > 0 && std::isfinite(value)))
+      throw ParameterError(fmt::format("parameter --{}: {} {} must be in (0, inf)",
+                                       law_parameter(law), what, value));
+}
+}  // namespace
+
+void OneFluid::validate() const {
+  if (species() < 1 || species() > 100)
+    throw ParameterError(fmt::format(
+        "parameter --species: {} is outside the allowed range [1, 100]", species()));
+  require_positive_values(law, "stopping time / drag coefficient");
+}
+
+void TwoFluid::validate() const {
+  if (phases() < 1 || phases() > 100)
+    throw ParameterError(fmt::format(
+        "parameter --species: {} dust phases is outside the allowed range [1, 100]", phases()));
+  require_positive_values(drag, "drag parameter");
 }
 
 KernelKind kernel_from_name(const std::string& name) {

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "multigrain/solver/sph.hpp"
+#include "multigrain/solver/solver.hpp"
 
 namespace multigrain::solver {
 namespace {
 
 template <int Dim>
-Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, long step) {
+Snapshot snapshot_of(const ParticleSet<Dim>& p, const Box<Dim>& box, double t, long step) {
   // Original particle order, so that snapshots compare across runs and thread counts; positions
   // wrapped into the box (the solver leaves them unwrapped between neighbour builds).
   Snapshot s;
@@ -26,8 +26,11 @@ Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, lon
   s.m.resize(n);
   s.h.resize(n);
   s.rho.resize(n);
-  s.u.resize(p.u.empty() ? 0 : n);
-  s.eps.assign(p.species, std::vector<double>(n));
+  const Field* u = p.find(kThermalEnergy);
+  const Field* theta = p.find(kDustTheta);
+  const std::size_t species = theta ? theta->components : 0;
+  s.u.resize(u ? n : 0);
+  s.eps.assign(species, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a) {
     const std::size_t i = p.id[a];
     for (int d = 0; d < Dim; ++d) {
@@ -37,9 +40,9 @@ Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, lon
     s.m[i] = p.m[a];
     s.h[i] = p.h[a];
     s.rho[i] = p.rho[a];
-    if (!p.u.empty()) s.u[i] = p.u[a];
-    for (std::size_t j = 0; j < p.species; ++j) {
-      const double sn = std::sin(p.dust_of(a)[j]);
+    if (u) s.u[i] = u->value[a];
+    for (std::size_t j = 0; j < species; ++j) {
+      const double sn = std::sin(theta->of(a)[j]);
       s.eps[j][i] = sn * sn;  // eps_j = sin^2 theta_j (the paper's eq. 36)
     }
   }
@@ -49,14 +52,15 @@ Snapshot snapshot_of(const Particles<Dim>& p, const Box<Dim>& box, double t, lon
 template <int Dim, class Shape>
 RunResult run_with(const Physics& physics, const InitialState& init, const RunOptions& opt) {
   Box<Dim> box;
-  Particles<Dim> p;
+  ParticleSet<Dim> p;
   const std::size_t n = init.size();
-  const std::size_t species = physics.dust ? physics.dust->species() : 0;
+  const std::size_t species = physics.dust_species();
   if (init.eps.size() != species)
     throw std::invalid_argument("initial state: " + std::to_string(init.eps.size()) +
                                 " dust fractions given for " + std::to_string(species) +
                                 " species");
-  p.resize(n, physics.adiabatic(), species);
+  register_fields(physics, p);
+  p.resize(n);
   for (std::size_t j = 0; j < species; ++j) {
     if (init.eps[j].size() != n)
       throw std::invalid_argument("initial state: dust fractions must be given per particle");
@@ -64,7 +68,7 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
       const double e = init.eps[j][a];
       if (!(e >= 0.0 && e < 1.0))
         throw std::invalid_argument("initial state: dust fractions must be in [0, 1)");
-      p.dust_of(a)[j] = std::asin(std::sqrt(e));  // theta_j (the paper's eq. 36)
+      p.field(kDustTheta).of(a)[j] = std::asin(std::sqrt(e));  // theta_j (the paper's eq. 36)
     }
   }
   for (int d = 0; d < Dim; ++d) {
@@ -76,13 +80,17 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   }
   p.m = init.m;
   p.h = init.h;
-  if (physics.adiabatic()) p.u = init.u;
+  if (physics.adiabatic()) {
+    if (init.u.size() != n)
+      throw std::invalid_argument("initial state: adiabatic gas needs u for every particle");
+    p.field(kThermalEnergy).value = init.u;
+  }
   for (std::size_t a = 0; a < n; ++a)
     if (!(p.h[a] > 0) || !(p.m[a] > 0))
       throw std::invalid_argument("initial state: particle masses and h must be positive");
 
   const auto start = std::chrono::steady_clock::now();
-  Sph<Dim, Shape> sph(physics, box, std::move(p));
+  Solver<Dim, Shape> sph(physics, box, std::move(p));
   sph.initialise();
   RunResult result;
   result.initial = snapshot_of(sph.particles(), sph.box(), 0.0, 0);

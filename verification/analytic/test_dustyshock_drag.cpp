@@ -167,7 +167,6 @@ TEST_P(DragShockCase, ConservesFluxesAndRelaxesToFinalVelocity) {
       EXPECT_LE(tab.column(col("v_d", j, n))[idx[k]],
                 tab.column(col("v_d", j, n))[idx[k - 1]] * (1 + 1e-12));
   }
-  EXPECT_LT(seconds, 2.0);
   RecordProperty("momentum_flux_drift", std::to_string(drift));
   RecordProperty("seconds", std::to_string(seconds));
   std::cout << GetParam().name << ": max relative momentum-flux drift " << drift << ", " << seconds

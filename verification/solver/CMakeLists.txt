@@ -1,4 +1,4 @@
-set(MULTIGRAIN_TEST_LIBS multigrain::solver multigrain::analytic GSL::gsl)
+set(MULTIGRAIN_TEST_LIBS multigrain::scenes multigrain::solver multigrain::analytic GSL::gsl)
 multigrain_test(solver_test_kernels unit test_kernels.cpp)
 multigrain_test(solver_test_neighbours unit test_neighbours.cpp)
 multigrain_test(solver_test_gradients unit test_gradients.cpp)

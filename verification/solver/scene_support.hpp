@@ -4,18 +4,18 @@
 #include <map>
 #include <string>
 
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 namespace multigrain::test_support {
 
 struct Outcome {
   solver::RunResult run;
-  std::map<std::string, solver::Norms> errors;
+  std::map<std::string, scenes::Norms> errors;
 };
 
 inline Outcome run_scene(const std::string& scene,
                          const std::map<std::string, std::string>& params) {
-  const solver::SceneSetup setup = solver::build_scene(scene, params);
+  const scenes::SceneSetup setup = scenes::build_scene(scene, params);
   solver::RunOptions opt;
   opt.tmax = setup.tmax;
   Outcome o;

@@ -11,15 +11,16 @@
 #include <random>
 
 #include "multigrain/common/params.hpp"
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 #include "multigrain/analytic/diffusion.hpp"
-#include "multigrain/solver/sph.hpp"
+#include "multigrain/solver/solver.hpp"
 
 #include "solver/scene_support.hpp"
 #include "test_support.hpp"
 
 using namespace multigrain;
 using namespace multigrain::solver;
+using namespace multigrain::scenes;
 
 namespace {
 
@@ -38,29 +39,30 @@ double lattice_moment_1d(double dx, double m, double h, double rho) {
 }
 
 /// Particles of a 1D periodic lattice carrying eps(x) in `species` equal parts.
-Sph<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
-                                      OneFluidDust dust) {
+Solver<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
+                                         OneFluid dust) {
   const double dx = 1.0 / n;
   Box<1> box;
   box.lo = {0};
   box.hi = {1};
   box.periodic = {true};
   const std::size_t ns = dust.species();
-  Particles<1> p;
-  p.resize(std::size_t(n), false, ns);
-  for (int i = 0; i < n; ++i) {
-    p.x[0][i] = (i + 0.5) * dx;
-    p.m[i] = dx;
-    p.h[i] = 1.2 * dx;
-    for (std::size_t j = 0; j < ns; ++j)
-      p.dust_of(std::size_t(i))[j] = std::asin(std::sqrt(eps(p.x[0][i]) / double(ns)));
-  }
   Physics phys;
   phys.dim = 1;
   phys.fixed_particles = true;
   phys.h_tolerance = 1e-12;
   phys.dust = std::move(dust);
-  return Sph<1, CubicSpline>(phys, box, std::move(p));
+  ParticleSet<1> p;
+  register_fields(phys, p);
+  p.resize(std::size_t(n));
+  for (int i = 0; i < n; ++i) {
+    p.x[0][i] = (i + 0.5) * dx;
+    p.m[i] = dx;
+    p.h[i] = 1.2 * dx;
+    for (std::size_t j = 0; j < ns; ++j)
+      p.field(kDustTheta).of(std::size_t(i))[j] = std::asin(std::sqrt(eps(p.x[0][i]) / double(ns)));
+  }
+  return Solver<1, CubicSpline>(phys, box, std::move(p));
 }
 
 }  // namespace
@@ -72,7 +74,7 @@ TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
   std::vector<double> ns{32, 64, 128, 256}, errs;
   for (double n : ns) {
     auto sph = lattice_with_dust(int(n), [&](double x) { return eps0 * (1 + A * std::cos(k * x)); },
-                                 OneFluidDust{OneFluidDust::Law::kTs, {ts}});
+                                 OneFluid{ConstTs{{ts}}});
     sph.initialise();
     const auto& q = sph.particles();
     const double M = lattice_moment_1d(1.0 / n, q.m[0], q.h[0], q.rho[0]);
@@ -81,7 +83,8 @@ TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
       const double x = q.x[0][i], e = eps0 * (1 + A * std::cos(k * x));
       const double de = -eps0 * A * k * std::sin(k * x), d2e = -eps0 * A * k * k * std::cos(k * x);
       const double exact = ts * (e * d2e + de * de);
-      const double rate = std::sin(2 * q.dust[i]) * q.ddust[i];  // deps/dt = sin(2 theta) dtheta/dt
+      const Field& theta = q.field(kDustTheta);
+      const double rate = std::sin(2 * theta.value[i]) * theta.rate[i];  // deps/dt = sin(2 theta) dtheta/dt
       err = std::max(err, std::abs(rate / M - exact));
       scale = std::max(scale, std::abs(exact));
     }
@@ -106,80 +109,167 @@ TEST(OneFluidDust, RatesConserveEachSpeciesDustMassToRoundOff) {
   box.periodic = {true, true, true};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Particles<3> p;
-  p.resize(n, false, ns);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < 3; ++d) p.x[d][i] = u(rng);
-    p.m[i] = (0.5 + u(rng)) / double(n);
-    p.h[i] = 1.2 * std::cbrt(1.0 / double(n));
-    for (std::size_t j = 0; j < ns; ++j) p.dust_of(i)[j] = std::asin(std::sqrt(0.1 * u(rng)));
-  }
-  for (auto law : {OneFluidDust::Law::kTau, OneFluidDust::Law::kK}) {
+  for (const StoppingLaw& law : {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}},
+                                 StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
     Physics phys;
     phys.dim = 3;
     phys.fixed_particles = true;
-    phys.dust = OneFluidDust{law, {0.01, 0.1, 1.0}};
-    Sph<3, CubicSpline> sph(phys, box, p);
+    phys.dust = OneFluid{law};
+    ParticleSet<3> p;
+    register_fields(phys, p);
+    p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < 3; ++d) p.x[d][i] = u(rng);
+      p.m[i] = (0.5 + u(rng)) / double(n);
+      p.h[i] = 1.2 * std::cbrt(1.0 / double(n));
+      for (std::size_t j = 0; j < ns; ++j)
+        p.field(kDustTheta).of(i)[j] = std::asin(std::sqrt(0.1 * u(rng)));
+    }
+    Solver<3, CubicSpline> sph(phys, box, p);
     sph.initialise();
     const auto& q = sph.particles();
+    const Field& theta = q.field(kDustTheta);
     for (std::size_t j = 0; j < ns; ++j) {
       double total = 0.0, scale = 0.0;
       for (std::size_t a = 0; a < n; ++a) {
-        const double rate = q.m[a] * std::sin(2 * q.dust_of(a)[j]) * q.ddust[a * ns + j];
+        const double rate = q.m[a] * std::sin(2 * theta.of(a)[j]) * theta.rate[a * ns + j];
         total += rate;
         scale += std::abs(rate);
       }
-      std::printf("law %d species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e\n", int(law), j,
-                  std::abs(total) / scale);
+      std::printf("law %s species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e\n",
+                  law_parameter(law), j, std::abs(total) / scale);
       EXPECT_GT(scale, 0.0);
       EXPECT_LT(std::abs(total), 1e-13 * scale);
     }
   }
 }
 
-TEST(OneFluidDust, TenEqualSubSpeciesHaveTheOneSpeciesRateToRoundOff) {
-  // physics.md §4: eps_j = eps/N with the same t~_s gives, in (41), sum_j sin(theta_j,a)
-  // sin(theta_j,b) = sqrt(eps_a eps_b): the summed rate equals the one-species rate.
-  const auto eps = [](double x) { return 0.05 * (1 + 0.8 * std::sin(2 * std::numbers::pi * x)); };
-  auto one = lattice_with_dust(64, eps, OneFluidDust{OneFluidDust::Law::kTs, {0.1}});
-  auto ten = lattice_with_dust(64, eps, OneFluidDust{OneFluidDust::Law::kTs, std::vector<double>(10, 0.1)});
-  one.initialise();
-  ten.initialise();
-  const auto &p1 = one.particles(), &p10 = ten.particles();
-  double worst = 0.0, scale = 0.0;
-  for (std::size_t a = 0; a < p1.size(); ++a) {
-    const double r1 = std::sin(2 * p1.dust[a]) * p1.ddust[a];
-    double r10 = 0.0;
-    for (std::size_t j = 0; j < 10; ++j) r10 += std::sin(2 * p10.dust_of(a)[j]) * p10.ddust[a * 10 + j];
-    worst = std::max(worst, std::abs(r10 - r1));
-    scale = std::max(scale, std::abs(r1));
+namespace {
+
+/// The stopping-time coefficients t~_s,j of the state pass for one particle of density rho with
+/// dust fractions eps_j.
+std::vector<double> coefficients(const StoppingLaw& law, double rho, const std::vector<double>& eps) {
+  ParticleSet<1> p;
+  p.add_field(kDustTheta, eps.size());
+  p.resize(1);
+  p.m[0] = 1.0;
+  p.rho[0] = rho;
+  for (std::size_t j = 0; j < eps.size(); ++j) p.field(kDustTheta).value[j] = std::asin(std::sqrt(eps[j]));
+  OneFluidStatePass<1> state(OneFluid{law}, 1e-3, 0.5);
+  PassTimer timer;
+  state.run(p, true, timer);
+  return state.tts;
+}
+
+}  // namespace
+
+TEST(StoppingTimeLaws, EqualSubSpeciesOfOneGrainHaveTheMixtureStoppingTime) {
+  // physics.md §4: one species of dust (rho_d, drag K) split into N equal sub-species of the
+  // same grains, rho_d,j = rho_d/N and K_j = K/N, must give t~_s,j = t_s = rho_d rho_g/(K rho)
+  // (eq. 7) for every j; so must tau_j = rho_d/K (a grain property, the same for every j).
+  const double rho_g = 1.3, rho_d = 0.7, rho = rho_g + rho_d, K = 2.5;
+  const double ts = rho_d * rho_g / (K * rho);  // eq. 7
+  for (std::size_t N : {1, 3, 10}) {
+    const std::vector<double> eps(N, rho_d / rho / double(N));
+    const auto by_K = coefficients(ConstK{std::vector<double>(N, K / double(N))}, rho, eps);
+    const auto by_tau = coefficients(ConstTau{std::vector<double>(N, rho_d / K)}, rho, eps);
+    for (std::size_t j = 0; j < N; ++j) {
+      EXPECT_NEAR(by_K[j], ts, 1e-14 * ts) << "K law, N = " << N << ", species " << j;
+      EXPECT_NEAR(by_tau[j], ts, 1e-14 * ts) << "tau law, N = " << N << ", species " << j;
+    }
   }
-  std::printf("max |sum of 10 sub-species rates - one-species rate| = %.2e of %.2e\n", worst, scale);
-  EXPECT_LT(worst, 1e-12 * scale);  // measured 4e-13: sin, asin and sums in another order
+}
+
+TEST(StoppingTimeLaws, DifferentGrainsFollowEquation33) {
+  // Two species with different K_j: t~_s,j = eps_j t_j - sum_k eps_k^2 t_k with t_j = rho/K_j
+  // (eq. 32-33, the form written with t_j; the pass uses the tau form).
+  const double rho = 2.0;
+  const std::vector<double> eps{0.4, 0.05}, Kj{0.5, 20.0};
+  const auto got = coefficients(ConstK{Kj}, rho, eps);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < 2; ++k) sum += eps[k] * eps[k] * rho / Kj[k];
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double expected = eps[j] * rho / Kj[j] - sum;
+    EXPECT_NEAR(got[j], expected, 1e-14 * std::abs(expected)) << "species " << j;
+  }
+  // tau_1 = 0.005 is below the mean sum_k eps_k tau_k = 0.64: the well-coupled species drifts
+  // against the pressure gradient with the gas, t~_s,1 < 0.
+  EXPECT_LT(got[1], 0.0);
+}
+
+namespace {
+
+/// One dust species on a 1D lattice, and the same dust split into ten sub-species of the same
+/// grains, under each stopping-time law: ten sub-species with t~_s, with tau (a grain property),
+/// or with K_j = K/10.
+struct SplitCase {
+  const char* name;
+  StoppingLaw one, ten;
+};
+const SplitCase kSplitCases[] = {
+    {"ts", ConstTs{{0.1}}, ConstTs{std::vector<double>(10, 0.1)}},
+    {"tau", ConstTau{{0.1}}, ConstTau{std::vector<double>(10, 0.1)}},
+    {"K", ConstK{{2.0}}, ConstK{std::vector<double>(10, 0.2)}},
+};
+
+}  // namespace
+
+TEST(OneFluidDust, TenEqualSubSpeciesHaveTheOneSpeciesRateToRoundOff) {
+  // physics.md §4: eps_j = eps/N of the same grains gives t~_s,j = t~_s (eq. 33), and in (41)
+  // sum_j sin(theta_j,a) sin(theta_j,b) = sqrt(eps_a eps_b): the summed rate equals the
+  // one-species rate, under every stopping-time law.
+  const auto eps = [](double x) { return 0.05 * (1 + 0.8 * std::sin(2 * std::numbers::pi * x)); };
+  for (const auto& c : kSplitCases) {
+    auto one = lattice_with_dust(64, eps, OneFluid{c.one});
+    auto ten = lattice_with_dust(64, eps, OneFluid{c.ten});
+    one.initialise();
+    ten.initialise();
+    const Field &t1 = one.particles().field(kDustTheta), &t10 = ten.particles().field(kDustTheta);
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t a = 0; a < one.particles().size(); ++a) {
+      const double r1 = std::sin(2 * t1.value[a]) * t1.rate[a];
+      double r10 = 0.0;
+      for (std::size_t j = 0; j < 10; ++j) r10 += std::sin(2 * t10.of(a)[j]) * t10.rate[a * 10 + j];
+      worst = std::max(worst, std::abs(r10 - r1));
+      scale = std::max(scale, std::abs(r1));
+    }
+    std::printf("law %s: max |sum of 10 sub-species rates - one-species rate| = %.2e of %.2e\n",
+                c.name, worst, scale);
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LT(worst, 1e-12 * scale) << c.name;  // measured 6e-15: sums in another order
+  }
 }
 
 TEST(OneFluidDust, TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError) {
   // Integrated in theta_j (not eps_j), the sub-species and the single species carry different
-  // O(dt^2) truncation errors; their difference must shrink at that order.
-  std::vector<double> diff;
-  for (const char* c : {"0.4", "0.2"}) {
-    const std::map<std::string, std::string> p = {{"dim", "1"}, {"n", "100"}, {"tmax", "0.5"}, {"cdust", c}};
-    auto p10 = p;
-    p10["species"] = "10";
-    const auto one = run_scene("diffusion", p);
-    const auto ten = run_scene("diffusion", p10);
-    ASSERT_EQ(ten.run.final.eps.size(), 10u);
-    double worst = 0.0;
-    for (std::size_t i = 0; i < one.run.final.size(); ++i) {
-      double total = 0.0;
-      for (const auto& e : ten.run.final.eps) total += e[i];
-      worst = std::max(worst, std::abs(total - one.run.final.eps[0][i]));
+  // O(dt^2) truncation errors; their difference must shrink at that order, under every law.
+  const auto eps = [](double x) { return 0.1 * (1 + 0.8 * std::sin(2 * std::numbers::pi * x)); };
+  for (const auto& c : kSplitCases) {
+    std::vector<double> diff;
+    for (double dt : {1e-3, 5e-4}) {
+      auto one = lattice_with_dust(100, eps, OneFluid{c.one});
+      auto ten = lattice_with_dust(100, eps, OneFluid{c.ten});
+      one.initialise();
+      ten.initialise();
+      ASSERT_LT(dt, one.timestep());
+      for (int s = 0; s < int(std::lround(0.5 / dt)); ++s) {
+        one.step(dt);
+        ten.step(dt);
+      }
+      const Field &t1 = one.particles().field(kDustTheta), &t10 = ten.particles().field(kDustTheta);
+      double worst = 0.0;
+      for (std::size_t a = 0; a < one.particles().size(); ++a) {
+        double total = 0.0;
+        for (std::size_t j = 0; j < 10; ++j) total += std::pow(std::sin(t10.of(a)[j]), 2);
+        worst = std::max(worst, std::abs(total - std::pow(std::sin(t1.value[a]), 2)));
+      }
+      diff.push_back(worst);
+      std::printf("law %s, dt %.0e: max |sum of 10 sub-species - one species| = %.3e\n", c.name,
+                  dt, worst);
     }
-    diff.push_back(worst);
-    std::printf("cdust %s: max |sum of 10 sub-species - one species| = %.3e (eps0 = 0.1)\n", c, worst);
+    EXPECT_LT(diff[0], 1e-6) << c.name;
+    EXPECT_GT(diff[0] / diff[1], 3.0) << c.name;  // 4 for second order
   }
-  EXPECT_LT(diff[0], 1e-6);
-  EXPECT_GT(diff[0] / diff[1], 3.0);  // 4 for second order
 }
 
 TEST(DustDiffusion, ThreeDimensionalBarenblattToTimeTenWithinPhantomsBound) {
@@ -254,7 +344,7 @@ TEST(OneFluidDust, BadParametersAreClearErrors) {
   // Adiabatic gas with one-fluid dust is refused with a message, not run wrongly.
   Physics phys;
   phys.gas = Adiabatic{};
-  phys.dust = OneFluidDust{OneFluidDust::Law::kTs, {0.1}};
+  phys.dust = OneFluid{ConstTs{{0.1}}};
   EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"), std::string::npos);
 }
 

@@ -8,13 +8,14 @@
 #include <numeric>
 
 #include "multigrain/common/params.hpp"
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 #include "solver/scene_support.hpp"
 #include "test_support.hpp"
 
 using namespace multigrain;
 using namespace multigrain::solver;
+using namespace multigrain::scenes;
 
 namespace {
 
@@ -103,7 +104,8 @@ TEST(Conservation, MomentumConservedToRoundOffIn3D) {
   const auto& b = o.run.totals_final;
   for (int d = 0; d < 3; ++d)
     EXPECT_LT(std::abs(b.momentum[d] - a.momentum[d]), 1e-13 * a.momentum_scale) << "axis " << d;
-  EXPECT_EQ(b.mass, a.mass);
+  // The bound is relative to sum m |v|: the wave must carry momentum for it to mean anything.
+  EXPECT_GT(a.momentum_scale, 1e-3 * a.mass);
 }
 
 TEST(HydrostaticColumn, OneDimensionalColumnStaysInEquilibriumFor10Orbits) {

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "multigrain/solver/lattice.hpp"
-#include "multigrain/solver/sph.hpp"
+#include "multigrain/solver/solver.hpp"
 
 #include "test_support.hpp"
 
@@ -26,15 +26,15 @@ double exact_gradient(int i, int j, double x, double y, double z) {
   return 0.0;
 }
 
-Sph<3, CubicSpline> lattice_solver(int n, bool gradients) {
+Solver<3, CubicSpline> lattice_solver(int n, bool gradients) {
   const double dx = 1.0 / n;
   const auto lat = make_lattice(3, LatticeKind::kCubic, {n, n, n}, dx, {0, 0, 0});
   Box<3> box;
   box.lo = lat.lo;
   box.hi = lat.hi;
   box.periodic = {true, true, true};
-  Particles<3> p;
-  p.resize(lat.x[0].size(), false);
+  ParticleSet<3> p;
+  p.resize(lat.x[0].size());
   for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
   const double A = 0.01;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -49,12 +49,12 @@ Sph<3, CubicSpline> lattice_solver(int n, bool gradients) {
   phys.dim = 3;
   phys.velocity_gradients = gradients;
   phys.h_tolerance = 1e-10;
-  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  Solver<3, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
   return sph;
 }
 
-double max_gradient_error(const Sph<3, CubicSpline>& sph) {
+double max_gradient_error(const Solver<3, CubicSpline>& sph) {
   const auto& p = sph.particles();
   double err = 0.0;
   for (std::size_t a = 0; a < p.size(); ++a) {
@@ -84,7 +84,7 @@ TEST(VelocityGradients, MatchExactDerivativesAtSecondOrder) {
 
 TEST(VelocityGradients, PassIsSkippedUnlessAskedFor) {
   const auto without = lattice_solver(8, false);
-  auto& timer_without = const_cast<Sph<3, CubicSpline>&>(without).timer();
+  auto& timer_without = const_cast<Solver<3, CubicSpline>&>(without).timer();
   EXPECT_EQ(timer_without.seconds.count("gradients"), 0u);
   EXPECT_EQ(timer_without.seconds.count("density"), 1u);
   auto with = lattice_solver(8, true);
@@ -102,8 +102,8 @@ TEST_P(DensityStress, RandomParticlesConvergeFromAPoorGuess) {
   box.lo = {0, 0, 0};
   box.hi = {1, 1, 1};
   box.periodic = {true, true, true};
-  Particles<3> p;
-  p.resize(n, false);
+  ParticleSet<3> p;
+  p.resize(n);
   std::uint64_t state = 12345;
   auto uniform = [&] {  // deterministic LCG: the test does not depend on the library's RNG
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -117,7 +117,7 @@ TEST_P(DensityStress, RandomParticlesConvergeFromAPoorGuess) {
   Physics phys;
   phys.dim = 3;
   phys.h_tolerance = 1e-8;
-  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  Solver<3, CubicSpline> sph(phys, box, std::move(p));
   ASSERT_NO_THROW(sph.initialise());
   const auto& q = sph.particles();
   double worst = 0.0;

@@ -3,9 +3,10 @@
 
 #include <cmath>
 
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 using namespace multigrain::solver;
+using namespace multigrain::scenes;
 
 TEST(LongSoundWave1D, VelocityConvergesAtSecondOrderTo512) {
   std::vector<double> errs;

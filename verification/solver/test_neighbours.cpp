@@ -6,18 +6,19 @@
 #include <random>
 
 #include "multigrain/solver/lattice.hpp"
-#include "multigrain/solver/neighbours.hpp"
-#include "multigrain/solver/sph.hpp"
+#include "multigrain/solver/lists/neighbour_list.hpp"
+#include "multigrain/solver/lists/cross_list.hpp"
+#include "multigrain/solver/solver.hpp"
 
 using namespace multigrain::solver;
 
 namespace {
 
 template <int Dim>
-Particles<Dim> random_particles(std::size_t n, const Box<Dim>& box, unsigned seed) {
+ParticleSet<Dim> random_particles(std::size_t n, const Box<Dim>& box, unsigned seed) {
   std::mt19937_64 rng(seed);
-  Particles<Dim> p;
-  p.resize(n, false);
+  ParticleSet<Dim> p;
+  p.resize(n);
   for (int d = 0; d < Dim; ++d) {
     std::uniform_real_distribution<double> u(box.lo[d], box.hi[d]);
     for (auto& x : p.x[d]) x = u(rng);
@@ -28,7 +29,7 @@ Particles<Dim> random_particles(std::size_t n, const Box<Dim>& box, unsigned see
 }
 
 template <int Dim>
-void expect_same_lists(const Particles<Dim>& p, const Box<Dim>& box, bool skin_populated = true) {
+void expect_same_lists(const ParticleSet<Dim>& p, const Box<Dim>& box, bool skin_populated = true) {
   NeighbourList fast, slow;
   const double core_skin = 0.03;
   build_neighbours(p, box, 2.0, 0.1, fast, core_skin);
@@ -79,8 +80,8 @@ TEST_P(Neighbours3D, LatticeParticlesEqualBruteForce) {
   box.lo = lat.lo;
   box.hi = lat.hi;
   box.periodic = GetParam();
-  Particles<3> p;
-  p.resize(lat.x[0].size(), false);
+  ParticleSet<3> p;
+  p.resize(lat.x[0].size());
   for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
   std::fill(p.h.begin(), p.h.end(), 1.2 * 0.08);
   expect_same_lists(p, box, false);
@@ -146,7 +147,7 @@ TEST(VerletList, ReusedListHoldsEveryPairInTheSupportWhileParticlesMove) {
   std::fill(p.m.begin(), p.m.end(), 1.0 / double(n));
   Physics phys;
   phys.dim = 3;
-  Sph<3, CubicSpline> sph(phys, box, std::move(p));
+  Solver<3, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
   const int steps = 40;
   int core_steps = 0;

@@ -1,5 +1,6 @@
-// What a scene asks of the solver: dimension, kernel, gas law and the optional physics. The
-// solver turns this into the passes it runs; anything not asked for is never entered.
+// What a scene asks of the solver: dimension, kernel, gas law and the optional physics, each a
+// small struct with its own parameters. The solver turns this into the passes it runs; anything
+// not asked for is never entered.
 #pragma once
 
 #include <optional>
@@ -12,7 +13,7 @@
 namespace multigrain::solver {
 
 struct Isothermal {
-  double cs = 1.0;  // P = cs^2 rho
+  double cs = 1.0;  // P = cs^2 rho_g
 };
 struct Adiabatic {
   double gamma = 5.0 / 3.0;  // P = (gamma - 1) rho u, with the energy equation (39)
@@ -34,21 +35,62 @@ struct VerticalGravity {
   double omega = 1.0;
 };
 
+// ---- stopping-time laws (physics.md, "stopping-time conventions"), one value per species ----
+// A runtime choice evaluated per particle before the pair loops (OneFluidStatePass), so the laws
+// never multiply template instantiations.
+
+/// The coefficient t~_s,j of eq. 28 itself, constant (for one species the t_s of eq. 7).
+struct ConstTs {
+  std::vector<double> value;
+};
+/// The physical stopping time tau_j = rho_d,j / K_j, constant; t~_s,j = tau_j - sum_k eps_k
+/// tau_k (eq. 33 in the tau form).
+struct ConstTau {
+  std::vector<double> value;
+};
+/// Constant drag coefficients K_j: tau_j = eps_j rho / K_j (eq. 32-33).
+struct ConstK {
+  std::vector<double> value;
+};
+using StoppingLaw = std::variant<ConstTs, ConstTau, ConstK>;
+
+/// Values of a law (one per species or phase).
+const std::vector<double>& law_values(const StoppingLaw& law);
+/// "ts", "tau" or "K": the command-line name of the law's parameter.
+const char* law_parameter(const StoppingLaw& law);
+
+// ---- the dust model: one choice per run ---------------------------------------------------
+
+struct NoDust {
+  void validate() const {}
+};
+
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
 /// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as
 /// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36). Isothermal gas only for now: with an
 /// adiabatic gas the thermal energy needs its own diffusion term (Price & Laibe 2015).
-struct OneFluidDust {
-  /// How the stopping times are given, per species (see physics.md, "stopping-time
-  /// conventions"): kTs: the coefficient t~_s,j of eq. 28 itself (constant; for one species
-  /// the t_s of eq. 7); kTau: the physical stopping time tau_j = rho_d,j / K_j (constant),
-  /// t~_s,j = tau_j - sum_k eps_k tau_k (eq. 33); kK: constant drag coefficients K_j,
-  /// tau_j = eps_j rho / K_j.
-  enum class Law { kTs, kTau, kK };
-  Law law = Law::kTs;
-  std::vector<double> value;  // t~_s,j, tau_j or K_j, one per species
-  [[nodiscard]] std::size_t species() const { return value.size(); }
+struct OneFluid {
+  StoppingLaw law = ConstTs{};
+  [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
+  /// Throws ParameterError naming the offending setting.
+  void validate() const;
 };
+
+enum class Reconstruction { kOff, kLinear, kMc };
+enum class DragIntegration { kExplicit, kImplicit };
+
+/// Two-fluid dust: gas and one particle set per dust phase, coupled by drag (the paper's eqs.
+/// 9-12, with the velocity reconstruction 44-47 of Price & Laibe 2020). Parameters only: the
+/// drag pass that uses them comes with the two-fluid issue; a run asking for it is refused.
+struct TwoFluid {
+  StoppingLaw drag = ConstK{{1.0}};  // one value per dust phase
+  Reconstruction reconstruct = Reconstruction::kMc;
+  DragIntegration integration = DragIntegration::kImplicit;
+  [[nodiscard]] std::size_t phases() const { return law_values(drag).size(); }
+  void validate() const;
+};
+
+using DustModel = std::variant<NoDust, OneFluid, TwoFluid>;
 
 struct Physics {
   int dim = 1;
@@ -58,7 +100,7 @@ struct Physics {
   std::optional<Viscosity> viscosity = Viscosity{};
   std::optional<Conductivity> conductivity;
   std::optional<VerticalGravity> gravity;
-  std::optional<OneFluidDust> dust;
+  DustModel dust = NoDust{};
   /// Particles held fixed (no forces, no motion): only the dust variables evolve, as in the
   /// dust-diffusion test of Price & Laibe 2015, MNRAS 451, 813, §4.2.
   bool fixed_particles = false;
@@ -66,8 +108,8 @@ struct Physics {
   int h_max_iterations = 50;
   double courant = 0.3;       // C_cour
   double force_factor = 0.25; // C_force
-  /// Dust diffusion: dt <= dust_factor / (row sum of the rate matrix); <= 1 is stable (see
-  /// Sph::dust_pass).
+  /// Dust diffusion: the fraction of the integrator's stability limit used by the time step
+  /// (see OneFluidDustPass); 1 is the limit itself.
   double dust_factor = 0.5;
   /// Verlet skins of the neighbour list, relative to the kernel support (see NeighbourList):
   /// the list is reused across steps until the skin is used up by particle motion and growth
@@ -77,9 +119,19 @@ struct Physics {
   /// Velocity gradients (the paper's eq. 47), for passes that need them (velocity reconstruction,
   /// switches). Off unless asked for: the pass is then never entered.
   bool velocity_gradients = false;
+  /// Bounds on the dust state that stop a run with a message (see OneFluidStatePass): the
+  /// relative drift of any species' dust mass, and the angle theta_j may reach before it is
+  /// taken as wandering (theta = asin sqrt(eps) lies in [0, pi/2]; the update may overshoot a
+  /// little near eps = 0 or 1, but not by this much).
+  double dust_mass_tolerance = 1e-3;
+  double theta_margin = 0.5;
   int threads = 0;  // 0 = OpenMP default
 
   [[nodiscard]] bool adiabatic() const { return std::holds_alternative<Adiabatic>(gas); }
+  [[nodiscard]] const OneFluid* one_fluid() const { return std::get_if<OneFluid>(&dust); }
+  [[nodiscard]] std::size_t dust_species() const {
+    return one_fluid() ? one_fluid()->species() : 0;
+  }
   /// Throws ParameterError naming the offending setting.
   void validate() const;
 };

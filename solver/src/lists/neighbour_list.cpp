@@ -1,6 +1,7 @@
 // Cell-grid neighbour search (see neighbours.hpp).
-#include "multigrain/solver/neighbours.hpp"
+#include "multigrain/solver/lists/neighbour_list.hpp"
 
+#include "grid.hpp"
 #include "multigrain/solver/memory.hpp"
 
 #include <omp.h>
@@ -14,63 +15,9 @@
 namespace multigrain::solver {
 namespace {
 
-template <int Dim>
-struct Grid {
-  std::array<int, Dim> n{};
-  std::array<double, Dim> lo{};
-  std::array<double, Dim> width{};
-  std::size_t total = 1;
-
-  Grid(const Particles<Dim>& p, const Box<Dim>& box, double cell_size) {
-    for (int d = 0; d < Dim; ++d) {
-      double a = box.lo[d], b = box.hi[d];
-      if (!box.periodic[d]) {
-        const auto [mn, mx] = std::minmax_element(p.x[d].begin(), p.x[d].end());
-        a = *mn;
-        b = *mx + 1e-12 * (1.0 + std::abs(*mx));
-      }
-      const double L = std::max(b - a, 1e-300);
-      const double cells = std::clamp(std::floor(L / cell_size), 1.0, double(1 << 20));
-      n[d] = int(cells);
-      lo[d] = a;
-      width[d] = L / cells;
-      total *= std::size_t(n[d]);
-    }
-  }
-  [[nodiscard]] int coord(int d, double x) const {
-    return std::clamp(int((x - lo[d]) / width[d]), 0, n[d] - 1);
-  }
-  [[nodiscard]] std::size_t index(const std::array<int, Dim>& c) const {
-    std::size_t i = 0;
-    for (int d = 0; d < Dim; ++d) i = i * std::size_t(n[d]) + std::size_t(c[d]);
-    return i;
-  }
-};
-
-/// A grid of cells of at least `cell_size`, made coarser while there would be far more cells
-/// than particles (a sparse open axis).
-template <int Dim>
-Grid<Dim> make_grid(const Particles<Dim>& p, const Box<Dim>& box, double cell_size) {
-  Grid<Dim> g(p, box, cell_size);
-  while (g.total > 4 * p.size() + 64) {
-    cell_size *= 1.5;
-    g = Grid<Dim>(p, box, cell_size);
-  }
-  return g;
-}
-
-template <int Dim>
-std::vector<std::size_t> cell_of(const Particles<Dim>& p, const Grid<Dim>& g) {
-  const std::size_t n = p.size();
-  std::vector<std::size_t> c(n);
-#pragma omp parallel for schedule(static) if (n > 4096)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::array<int, Dim> cc;
-    for (int d = 0; d < Dim; ++d) cc[d] = g.coord(d, p.x[d][i]);
-    c[i] = g.index(cc);
-  }
-  return c;
-}
+using detail::Grid;
+using detail::make_grid;
+using detail::cell_of;
 
 double max_h(const std::vector<double>& h) {
   return h.empty() ? 0.0 : *std::max_element(h.begin(), h.end());
@@ -79,7 +26,7 @@ double max_h(const std::vector<double>& h) {
 }  // namespace
 
 template <int Dim>
-void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
+void permute(ParticleSet<Dim>& p, const std::vector<std::uint32_t>& perm) {
   std::vector<double> tmp(p.size());
   const std::size_t n = perm.size();
   auto apply = [&](std::vector<double>& v) {
@@ -97,15 +44,19 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
   apply(p.h);
   apply(p.rho);
   apply(p.omega);
-  apply(p.u);
-  apply(p.du);
-  if (p.species > 0) {  // particle-major blocks of `species` values
-    const std::size_t ns = p.species;
-    std::vector<double> block(p.dust.size());
-    for (auto* v : {&p.dust, &p.ddust}) {
+  std::vector<double> block;
+  for (auto& f : p.fields) {
+    const std::size_t nc = f.components;
+    if (nc == 1) {
+      apply(f.value);
+      apply(f.rate);
+      continue;
+    }
+    block.resize(f.value.size());  // particle-major blocks of `components` values
+    for (auto* v : {&f.value, &f.rate}) {
 #pragma omp parallel for schedule(static) if (n > 4096)
       for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = 0; j < ns; ++j) block[i * ns + j] = (*v)[perm[i] * ns + j];
+        for (std::size_t j = 0; j < nc; ++j) block[i * nc + j] = (*v)[perm[i] * nc + j];
       v->swap(block);
     }
   }
@@ -115,7 +66,7 @@ void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm) {
 }
 
 template <int Dim>
-std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box,
+std::vector<std::uint32_t> sort_by_cell(ParticleSet<Dim>& p, const Box<Dim>& box,
                                         double cell_size) {
   const Grid<Dim> g = make_grid(p, box, cell_size);
   const auto cells = cell_of(p, g);
@@ -130,7 +81,7 @@ std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box,
 }
 
 template <int Dim>
-double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double skin) {
+double neighbour_cell_size(const ParticleSet<Dim>& p, double kernel_radius, double skin) {
   // The median h sets the cell size: with strongly varying h (a disc column's low-density top)
   // a cell sized on the largest h would put most particles in a few cells.
   if (p.size() == 0) return 1.0;
@@ -141,7 +92,7 @@ double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double
 }
 
 template <int Dim>
-void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
+void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double kernel_radius,
                       double skin, NeighbourList& list, double core_skin) {
   if (!(core_skin >= 0.0 && core_skin <= skin))
     throw std::invalid_argument("neighbour search: core_skin must be in [0, skin]");
@@ -339,7 +290,7 @@ void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kerne
 }
 
 template <int Dim>
-void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
+void brute_force_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double kernel_radius,
                             double skin, NeighbourList& list, double core_skin) {
   const std::size_t n = p.size();
   const double reach = kernel_radius * (1.0 + skin);
@@ -387,12 +338,12 @@ void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double
 }
 
 #define MULTIGRAIN_INSTANTIATE(D)                                                              \
-  template void permute<D>(Particles<D>&, const std::vector<std::uint32_t>&);                  \
-  template std::vector<std::uint32_t> sort_by_cell<D>(Particles<D>&, const Box<D>&, double);   \
-  template void build_neighbours<D>(const Particles<D>&, const Box<D>&, double, double,        \
+  template void permute<D>(ParticleSet<D>&, const std::vector<std::uint32_t>&);                  \
+  template std::vector<std::uint32_t> sort_by_cell<D>(ParticleSet<D>&, const Box<D>&, double);   \
+  template void build_neighbours<D>(const ParticleSet<D>&, const Box<D>&, double, double,        \
                                     NeighbourList&, double);                                   \
-  template double neighbour_cell_size<D>(const Particles<D>&, double, double);                 \
-  template void brute_force_neighbours<D>(const Particles<D>&, const Box<D>&, double, double, \
+  template double neighbour_cell_size<D>(const ParticleSet<D>&, double, double);                 \
+  template void brute_force_neighbours<D>(const ParticleSet<D>&, const Box<D>&, double, double, \
                                           NeighbourList&, double);
 MULTIGRAIN_INSTANTIATE(1)
 MULTIGRAIN_INSTANTIATE(2)

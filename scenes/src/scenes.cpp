@@ -1,5 +1,5 @@
 // Built-in scenes: soundwave (1D/3D), sod (1D), settling-gas hydrostatic column (1D/3D).
-#include "multigrain/solver/scenes.hpp"
+#include "multigrain/scenes/scenes.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,10 @@
 #include "multigrain/analytic/soundwave.hpp"
 #include "multigrain/solver/lattice.hpp"
 
-namespace multigrain::solver {
+namespace multigrain::scenes {
+
+using namespace multigrain::solver;
+
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -31,8 +34,13 @@ std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
              true),
       number("ccour", "0.3", "", "Courant factor", 0.0, 1.0, true, false),
       number("cforce", "0.25", "", "force time-step factor", 0.0, 1.0, true, false),
-      number("cdust", "0.5", "", "dust-diffusion time-step factor (<= 1 is stable)", 0.0, 1.0,
-             true, false),
+      number("cdust", "0.5", "",
+             "dust-diffusion time step, as a fraction of the integrator's stability limit (<= 1 "
+             "is stable)",
+             0.0, 1.0, true, false),
+      number("dust-mass-tol", "1e-3", "",
+             "one-fluid dust: stop when a species' dust mass drifts by more than this (relative)",
+             0.0, 1.0, true, false),
       number("skin", "0.1", "", "neighbour-list skin, relative to the kernel support", 0.0, 1.0,
              true, false),
       number("core-skin", "0.01", "", "inner (core) skin of the neighbour list, at most --skin",
@@ -53,6 +61,7 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   phys.courant = v.number("ccour");
   phys.force_factor = v.number("cforce");
   phys.dust_factor = v.number("cdust");
+  phys.dust_mass_tolerance = v.number("dust-mass-tol");
   phys.neighbour_skin = v.number("skin");
   phys.neighbour_core_skin = v.number("core-skin");
   phys.threads = int(v.integer("threads"));
@@ -363,7 +372,7 @@ SceneSetup diffusion(const ParamValues& v) {
   phys.viscosity.reset();  // nothing moves
   phys.fixed_particles = true;
   const auto species = std::size_t(v.integer("species"));
-  phys.dust = OneFluidDust{OneFluidDust::Law::kTs, std::vector<double>(species, exact_setup.ts)};
+  phys.dust = OneFluid{ConstTs{std::vector<double>(species, exact_setup.ts)}};
   const double L = v.number("L");
   s.tmax = v.number("tmax");
   if (exact.front(s.tmax) >= 0.5 * L)
@@ -453,4 +462,4 @@ SceneSetup build_scene(const std::string& name, const std::map<std::string, std:
   return scene.build(ParamValues::parse(scene.params, params));
 }
 
-}  // namespace multigrain::solver
+}  // namespace multigrain::scenes

@@ -1,5 +1,7 @@
 // Scenes: named initial conditions with built-in defaults. A scene declares the physics it
-// needs, places particles, and knows how to compare a snapshot with its exact solution.
+// needs, places particles, and knows how to compare a snapshot with its exact solution. The one
+// layer that joins the SPH library (multigrain::solver) and the exact solutions
+// (multigrain::analytic).
 #pragma once
 
 #include <functional>
@@ -11,7 +13,11 @@
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/run.hpp"
 
-namespace multigrain::solver {
+namespace multigrain::scenes {
+
+using solver::InitialState;
+using solver::Physics;
+using solver::Snapshot;
 
 struct Norms {
   double L1 = 0.0, L2 = 0.0, Linf = 0.0;
@@ -42,4 +48,4 @@ const SceneInfo& find_scene(const std::string& name);
 /// Builds a scene from parameter text (defaults for anything not given).
 SceneSetup build_scene(const std::string& name, const std::map<std::string, std::string>& params);
 
-}  // namespace multigrain::solver
+}  // namespace multigrain::scenes

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "multigrain/solver/box.hpp"
-#include "multigrain/solver/particles.hpp"
+#include "multigrain/solver/sets/particle_set.hpp"
 
 namespace multigrain::solver {
 
@@ -88,26 +88,26 @@ std::array<double, Dim> image_periods(const Box<Dim>& box) {
 /// Reorders particles by cell (cells in lexicographic order) so that neighbours are close in
 /// memory. Returns the permutation applied (new index -> old index).
 template <int Dim>
-std::vector<std::uint32_t> sort_by_cell(Particles<Dim>& p, const Box<Dim>& box, double cell_size);
+std::vector<std::uint32_t> sort_by_cell(ParticleSet<Dim>& p, const Box<Dim>& box, double cell_size);
 
 /// Cell size used by the search (and the spatial sort): the reach of the median h.
 template <int Dim>
-double neighbour_cell_size(const Particles<Dim>& p, double kernel_radius, double skin);
+double neighbour_cell_size(const ParticleSet<Dim>& p, double kernel_radius, double skin);
 
 /// Builds the list: gathers within each particle's own reach, then adds mirror entries. Entries
 /// of a are ordered core first (see NeighbourList). Positions must lie in the box on periodic
 /// axes.
 template <int Dim>
-void build_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
+void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double kernel_radius,
                       double skin, NeighbourList& list, double core_skin = 0.0);
 
 /// Slow O(N^2 images) oracle with the same criteria, core and skin (for tests).
 template <int Dim>
-void brute_force_neighbours(const Particles<Dim>& p, const Box<Dim>& box, double kernel_radius,
+void brute_force_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double kernel_radius,
                             double skin, NeighbourList& list, double core_skin = 0.0);
 
 /// Applies `perm` (new -> old) to every per-particle array.
 template <int Dim>
-void permute(Particles<Dim>& p, const std::vector<std::uint32_t>& perm);
+void permute(ParticleSet<Dim>& p, const std::vector<std::uint32_t>& perm);
 
 }  // namespace multigrain::solver

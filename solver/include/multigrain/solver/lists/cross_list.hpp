@@ -1,0 +1,58 @@
+// Neighbour list between two particle sets (gas-dust pairs of the two-fluid method): for each
+// particle a of set A, every particle b of set B with |r_ab| < R (1 + skin) max(h_a, h_b), with
+// its periodic image, as in NeighbourList (r_ab = r_a - r_b - image * L). The same Verlet logic:
+// the list stays valid while the drift of both sets since the build and the growth of either
+// set's h stay within the skin. Entries of a are in a fixed order (by b, then image), so pair
+// sums do not depend on the thread count; the B-side list is the transpose.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "multigrain/solver/box.hpp"
+#include "multigrain/solver/lists/neighbour_list.hpp"
+#include "multigrain/solver/sets/particle_set.hpp"
+
+namespace multigrain::solver {
+
+struct CrossList {
+  std::vector<std::uint64_t> offsets;  // entries of a: [offsets[a], offsets[a+1])
+  std::vector<std::uint32_t> indices;  // the particle b of the other set
+  std::vector<std::uint32_t> images;   // its periodic image, packed (NeighbourList::pack)
+  double kernel_radius = 2.0;
+  double skin = 0.0;
+  std::vector<double> h_built_a, h_built_b;  // h of both sets at the build
+  /// Bound on |displacement_a| + |displacement_b| of any cross pair since the build (the
+  /// largest displacement in A plus the largest in B); kept up to date by whoever moves them.
+  double drift = 0.0;
+
+  [[nodiscard]] std::size_t pairs() const { return indices.size(); }
+  /// The list holds every pair within R max(h_a, h_b) while, for every a and every b, these
+  /// hold: a missing pair was at least R (1 + skin) max(h_built) apart and has closed by at
+  /// most `drift` since.
+  [[nodiscard]] bool covers_a(std::size_t a, double h) const {
+    return kernel_radius * h + drift <= kernel_radius * (1.0 + skin) * h_built_a[a];
+  }
+  [[nodiscard]] bool covers_b(std::size_t b, double h) const {
+    return kernel_radius * h + drift <= kernel_radius * (1.0 + skin) * h_built_b[b];
+  }
+};
+
+/// Builds the A -> B list with the cell grid of B: each a gathers the b within its own reach,
+/// each b the a within its reach that a did not gather; entries of each a are then sorted.
+/// Positions must lie in the box on periodic axes.
+template <int Dim>
+void build_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
+                            const Box<Dim>& box, double kernel_radius, double skin,
+                            CrossList& list);
+
+/// Slow O(N_A N_B images) oracle with the same criterion (for tests).
+template <int Dim>
+void brute_force_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
+                                  const Box<Dim>& box, double kernel_radius, double skin,
+                                  CrossList& list);
+
+/// The B -> A list of the same pairs (image negated), entries of each b ordered by a.
+CrossList transpose(const CrossList& ab, std::size_t b_count);
+
+}  // namespace multigrain::solver

@@ -1,0 +1,47 @@
+// Pair physics of one-fluid (MULTIGRAIN) dust: the paper's update (41) for theta_j = asin
+// sqrt(eps_j) (Hutchison, Price & Laibe 2018, MNRAS 476, 2186, eq. 43 in their notation) and the
+// stiffness of its explicit integration. Pure functions of scalars.
+#pragma once
+
+namespace multigrain::solver::pairs {
+
+/// The geometric weight of a pair in eq. 41: m_b Fbar_ab/(|r_ab| rho_a rho_b), from mF = m_b
+/// Fbar_ab/|r_ab| (Fbar = (F_ab(h_a) + F_ab(h_b))/2 <= 0). Symmetric in a <-> b (with m_b ->
+/// m_a).
+inline double dust_pair_weight(double mF, double rho_a, double rho_b) {
+  return mF / (rho_a * rho_b);
+}
+/// The pair factor of eq. 41 common to every species: weight (P_a - P_b).
+inline double dust_pair_factor(double weight, double Pa, double Pb) { return weight * (Pa - Pb); }
+
+/// The sum in eq. 41 for species j, one pair: sin(theta_j,b) (t~_j,a + t~_j,b) times the pair
+/// factor. With the prefactor -1/(2 cos theta_j,a) = -sin(theta_j,a)/sin(2 theta_j,a) (the
+/// regular form of eq. 41) it gives dtheta_j,a/dt; m_a deps_j,a/dt = m_a sin(2 theta) dtheta/dt
+/// = -m_a sin(theta_j,a) (this sum) is antisymmetric in a <-> b, so each species' dust mass is
+/// conserved by the rates to round-off.
+inline double dust_species_term(double sin_b, double tts_a, double tts_b, double pair_factor) {
+  return sin_b * (tts_a + tts_b) * pair_factor;
+}
+/// dtheta_j,a/dt from the summed species terms (eq. 41).
+inline double dust_theta_rate(double species_sum, double cos_a) {
+  return -species_sum / (2.0 * cos_a);
+}
+
+/// The coupling of total eps through the pair: g_ab = sum_j sin(theta_j,a) sin(theta_j,b)
+/// (t~_j,a + t~_j,b), one species' share (symmetric in a <-> b).
+inline double dust_coupling_term(double sin_a, double sin_b, double tts_a, double tts_b) {
+  return sin_a * (sin_b * (tts_a + tts_b));
+}
+
+/// The pair's share of the Gershgorin bound of the rate matrix of the total eps. From eq. 41,
+/// deps_a/dt = sum_b |w_ab| g_ab (P_a - P_b) with w the pair weight; with P = c_s^2 (1 - eps)
+/// rho (eq. 24, isothermal) the Jacobian d(deps_a/dt)/d(eps) has the diagonal -c_s^2 rho_a
+/// sum_b |w_ab| g_ab and the off-diagonal entries c_s^2 rho_b |w_ab| g_ab, so every eigenvalue
+/// lies within c_s^2 sum_b |w_ab| g_ab (rho_a + rho_b) of zero (Gershgorin: centre plus radius;
+/// the diagonal carries rho_a, the row sum rho_b, and they differ where density varies across
+/// a kernel). Returns that pair's term without c_s^2 (weight <= 0, so the result is >= 0).
+inline double dust_stiffness_term(double weight, double rho_a, double rho_b, double coupling) {
+  return -weight * (rho_a + rho_b) * coupling;
+}
+
+}  // namespace multigrain::solver::pairs

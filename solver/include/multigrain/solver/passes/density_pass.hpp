@@ -1,0 +1,166 @@
+// Density and smoothing length together: Newton-Raphson on rho_sum(h) = m (hfact/h)^nu (the
+// paper's eq. 37; Price 2012, JCP 231, 759, eqs. 9-11), safeguarded by a bracket, with the
+// grad-h term Omega. Rebuilds the neighbour list when an h outgrows it.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "multigrain/solver/kernels.hpp"
+#include "multigrain/solver/pairs/geometry.hpp"
+#include "multigrain/solver/passes/neighbour_pass.hpp"
+
+namespace multigrain::solver {
+
+template <int Dim, class Shape>
+class DensityPass {
+ public:
+  using K = Kernel<Shape, Dim>;
+  static PassInfo info() {
+    return {"density", {"x", "m", "h", "neighbours.list"}, {"h", "rho", "omega"}};
+  }
+
+  DensityPass(double hfact, double tolerance, int max_iterations)
+      : hfact_(hfact), tolerance_(tolerance), max_iterations_(max_iterations) {}
+
+  /// Solves for every h and rho; throws std::runtime_error naming the particle if the iteration
+  /// does not converge. Leaves the neighbour pass's core decision for the pair loops.
+  double run(ParticleSet<Dim>& p, const Box<Dim>& box, NeighbourPass<Dim>& nb, PassTimer& timer) {
+    PassTimer::Scope s(timer, "density");
+    const std::size_t n = p.size();
+    outgrown_.assign(n, 0);
+    todo_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) todo_[a] = a;
+    for (int rebuild = 0; rebuild < 20; ++rebuild) {
+      bool any_outgrown = false;
+      long failed = -1;
+      const NeighbourList& list = nb.list();
+#pragma omp parallel for schedule(guided) reduction(|| : any_outgrown) if (n > kSerialBelow)
+      for (std::size_t k = 0; k < todo_.size(); ++k) {
+        const std::size_t a = todo_[k];
+        const int status = iterate_h(p, box, list, a);
+        if (status == 1) {
+          outgrown_[a] = 1;
+          any_outgrown = true;
+        } else if (status == 2) {
+#pragma omp critical
+          failed = std::max(failed, long(a));
+        }
+      }
+      if (failed >= 0) {
+        const auto a = std::size_t(failed);
+        std::string where;
+        for (int d = 0; d < Dim; ++d) where += (d ? ", " : "") + std::to_string(p.x[d][a]);
+        throw std::runtime_error("density: h-rho iteration did not converge for particle " +
+                                 std::to_string(p.id[a]) + " at (" + where + "), h = " +
+                                 std::to_string(p.h[a]));
+      }
+      if (!any_outgrown) {
+        nb.decide_core(p);
+        return kNoBound;
+      }
+      // Grow the outgrown h and rebuild the list, then redo only the outgrown particles.
+      todo_.clear();
+      for (std::size_t a = 0; a < n; ++a)
+        if (outgrown_[a]) {
+          p.h[a] *= 1.0 + nb.skin();
+          todo_.push_back(a);
+        }
+      nb.rebuild_in_place(p, box, timer);
+      std::fill(outgrown_.begin(), outgrown_.end(), 0);
+    }
+    throw std::runtime_error("density: neighbour list rebuilt 20 times without covering h");
+  }
+
+  [[nodiscard]] double hfact() const { return hfact_; }
+
+ private:
+  /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
+  int iterate_h(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourList& list,
+                std::size_t a) const {
+    const double ma = p.m[a];
+    double h = p.h[a];
+    double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // bracket of the root
+    const std::uint64_t begin = list.offsets[a];
+    const auto period = image_periods(box);
+    std::array<double, Dim> xa;
+    for (int d = 0; d < Dim; ++d) xa[d] = p.x[d][a];
+    for (int it = 0; it < max_iterations_; ++it) {
+      if (!list.covers(a, h)) {
+        p.h[a] = h;
+        return 1;
+      }
+      // The core alone while it covers h (see NeighbourList).
+      const std::uint64_t end = list.core_covers(a, h) ? list.core_end[a] : list.offsets[a + 1];
+      const double inv_h = 1.0 / h;
+      const double r2max = (K::radius * h) * (K::radius * h);
+      double w_sum = Shape::f(0.0) * ma;  // self contribution
+      double dwdh_sum = -Dim * Shape::f(0.0) * ma;
+      // Raw pointers and a SIMD reduction: the sum order is fixed by the build (vector width),
+      // never by the thread count.
+      const std::uint32_t* idx = list.indices.data();
+      const std::uint32_t* img = list.images.data();
+      const double* mass = p.m.data();
+      std::array<const double*, Dim> pos;
+      for (int d = 0; d < Dim; ++d) pos[d] = p.x[d].data();
+#pragma omp simd reduction(+ : w_sum, dwdh_sum)
+      for (std::uint64_t k = begin; k < end; ++k) {
+        const std::uint32_t b = idx[k];
+        double dx[Dim];
+        const double r2 = pairs::separation<Dim>(xa, pos, b, img[k], period, dx);
+        const double q = std::sqrt(r2) * inv_h;
+        const double inside = r2 < r2max ? mass[b] : 0.0;
+        const double f = Shape::f(q), df = Shape::df(q);
+        w_sum += inside * f;
+        dwdh_sum += -inside * (Dim * f + q * df);
+      }
+      const double norm = K::norm() / K::h_power(h);
+      const double rho_sum = norm * w_sum;
+      const double drho_dh = norm * inv_h * dwdh_sum;
+      const double rho_h = ma * K::h_power(hfact_ * inv_h);  // integer power: libm pow cost 10%
+      const double fun = rho_h - rho_sum;
+      const double dfun = -Dim * rho_h * inv_h - drho_dh;
+      // Safeguarded Newton: rho_sum h^nu never decreases with h (f(q) is non-increasing), so
+      // fun > 0 means h is below the unique root; keep a bracket and bisect whenever Newton would
+      // leave it (or jump by more than 2x), and expand towards the root while one side is open.
+      if (fun > 0) lo = std::max(lo, h);
+      else hi = std::min(hi, h);
+      double h_new = h - fun / dfun;
+      if (!(std::isfinite(h_new) && h_new > lo && h_new < hi && h_new > 0.5 * h &&
+            h_new < 2.0 * h)) {
+        if (lo > 0.0 && std::isfinite(hi)) h_new = 0.5 * (lo + hi);
+        else h_new = fun > 0 ? 1.3 * h : h / 1.3;
+      }
+      if (!std::isfinite(h_new) || !(h_new > 0.0)) return 2;
+      const bool converged = std::abs(h_new - h) < tolerance_ * h;
+      h = h_new;
+      if (converged) {
+        if (!list.covers(a, h)) {
+          p.h[a] = h;
+          return 1;
+        }
+        // Density consistent with h (eq. 37), Omega from the last sums (Price 2012, eq. 10).
+        p.h[a] = h;
+        p.rho[a] = ma * K::h_power(hfact_ / h);
+        p.omega[a] = 1.0 + h / (Dim * rho_sum) * drho_dh;
+        return 0;
+      }
+    }
+    p.h[a] = h;
+    return 2;
+  }
+
+  double hfact_, tolerance_;
+  int max_iterations_;
+  // Scratch kept between passes: fresh allocations here page-faulted on every pass.
+  std::vector<char> outgrown_;
+  std::vector<std::size_t> todo_;
+};
+
+}  // namespace multigrain::solver

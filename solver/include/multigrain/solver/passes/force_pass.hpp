@@ -1,0 +1,183 @@
+// Hydrodynamic accelerations (the paper's eq. 38) with artificial viscosity (40), and du/dt (39)
+// with artificial conductivity for an adiabatic gas, from the pair terms of pairs/hydro.hpp;
+// also the signal speeds and the Courant bound C_cour h/v_sig. The options are template flags
+// resolved once per pass, so the pair loop carries no branch for absent physics.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include "multigrain/solver/kernels.hpp"
+#include "multigrain/solver/pairs/geometry.hpp"
+#include "multigrain/solver/pairs/hydro.hpp"
+#include "multigrain/solver/passes/eos_pass.hpp"
+#include "multigrain/solver/passes/neighbour_pass.hpp"
+#include "multigrain/solver/physics.hpp"
+
+namespace multigrain::solver {
+
+template <int Dim, class Shape>
+class ForcePass {
+ public:
+  using K = Kernel<Shape, Dim>;
+  static PassInfo info() {
+    return {"force",
+            {"x", "v", "m", "rho", "omega", "u", "eos.P", "eos.cs", "eos.pfac", "eos.qfac",
+             "eos.inv_h", "eos.gnorm", "neighbours.list"},
+            {"a", "u.rate", "force.vsig"}};
+  }
+
+  ForcePass(const Physics& phys)
+      : adiabatic_(phys.adiabatic()), courant_(phys.courant),
+        visc_(phys.viscosity && (phys.viscosity->alpha > 0 || phys.viscosity->beta > 0)),
+        cond_(phys.adiabatic() && phys.conductivity && phys.conductivity->alpha_u > 0),
+        alpha_(visc_ ? phys.viscosity->alpha : 0.0), beta_(visc_ ? phys.viscosity->beta : 0.0),
+        alpha_u_(cond_ ? phys.conductivity->alpha_u : 0.0) {}
+
+  /// Writes a (overwriting it) and du/dt; returns the Courant bound.
+  double run(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
+             const EosPass<Dim, Shape>& eos, PassTimer& timer) {
+    PassTimer::Scope s(timer, "force");
+    if (adiabatic_) {
+      if (visc_ && cond_) loop<true, true, true>(p, box, nb, eos);
+      else if (visc_) loop<true, true, false>(p, box, nb, eos);
+      else if (cond_) loop<true, false, true>(p, box, nb, eos);
+      else loop<true, false, false>(p, box, nb, eos);
+    } else {
+      if (visc_) loop<false, true, false>(p, box, nb, eos);
+      else loop<false, false, false>(p, box, nb, eos);
+    }
+    double dt = kNoBound;
+    const std::size_t n = p.size();
+#pragma omp parallel for schedule(static) reduction(min : dt) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) dt = std::min(dt, courant_ * p.h[a] / vsig_[a]);
+    return dt;
+  }
+
+  /// The signal speed of the last evaluation, per particle.
+  [[nodiscard]] const std::vector<double>& signal_speed() const { return vsig_; }
+
+ private:
+  template <bool kAdiabatic, bool kViscosity, bool kConductivity>
+  void loop(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
+            const EosPass<Dim, Shape>& eos) {
+    const std::size_t n = p.size();
+    vsig_.resize(n);
+    const double alpha = alpha_, beta = beta_, alpha_u = alpha_u_;
+    // Hoisted: K::norm() is a function-local static, whose guard check inside the pair loop
+    // cost a load and a branch per pair and kept pointers from staying in registers.
+    const double knorm = K::norm();
+    const auto period = image_periods(box);
+    const NeighbourList& list = nb.list();
+    // Raw pointers and scalar accumulators keep the loop's state in registers (an accumulator
+    // array is kept in memory by GCC, chaining every iteration through a store and a load).
+    const std::uint32_t* idx = list.indices.data();
+    const std::uint32_t* img = list.images.data();
+    std::array<const double*, Dim> pos, vel;
+    for (int d = 0; d < Dim; ++d) {
+      pos[d] = p.x[d].data();
+      vel[d] = p.v[d].data();
+    }
+    Field* energy = kAdiabatic ? &p.field(kThermalEnergy) : nullptr;
+    const double *mass = p.m.data(), *inv_h = eos.inv_h.data(), *gnorm = eos.gnorm.data(),
+                 *pfac = eos.pfac.data(), *qfac = eos.qfac.data(), *cs = eos.cs.data(),
+                 *rho = p.rho.data(), *omega = p.omega.data(), *press = eos.P.data(),
+                 *u = kAdiabatic ? energy->value.data() : nullptr;
+    double* du_dt = kAdiabatic ? energy->rate.data() : nullptr;
+    const std::uint64_t* offsets = list.offsets.data();
+    // Every pair within the support of max(h_a, h_b) is in the core if the core covers every h.
+    const std::uint64_t* ends = nb.ends();
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      // Per-thread scratch for the geometry of one particle's neighbours (see stage 1).
+      std::vector<double> scratch;
+#pragma omp for schedule(guided)
+      for (std::size_t a = 0; a < n; ++a) {
+        double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
+        double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
+        const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
+        const double ca = cs[a];
+        std::array<double, Dim> xa, va;
+        for (int d = 0; d < Dim; ++d) {
+          xa[d] = pos[d][a];
+          va[d] = vel[d][a];
+        }
+        const std::uint64_t begin = offsets[a];
+        const std::size_t count = ends[a] - begin;
+        if (scratch.size() < (Dim + 3) * count) scratch.resize((Dim + 3) * count);
+        std::array<double*, Dim> sep;
+        for (int d = 0; d < Dim; ++d) sep[d] = scratch.data() + d * count;
+        double* const inv_r_of = scratch.data() + Dim * count;
+        double* const Fa_of = inv_r_of + count;
+        double* const Fb_of = Fa_of + count;
+        // Stage 1, vectorised over the neighbours: separations, 1/r (0 outside both supports)
+        // and the kernel gradients F_ab(h_a), F_ab(h_b). Taking the square root and division
+        // out of the scalar stage removes their latency from its dependency chain.
+#pragma omp simd
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
+          for (int d = 0; d < Dim; ++d) sep[d][j] = dx[d];
+          const double inv_hb = inv_h[b];
+          const double r = std::sqrt(r2);
+          inv_r_of[j] = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
+          Fa_of[j] = gna * Shape::df(r * inv_ha);
+          Fb_of[j] = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
+        }
+        // Stage 2, scalar: velocities, pressures, viscosity and the sums.
+        for (std::size_t j = 0; j < count; ++j) {
+          const double inv_r = inv_r_of[j];
+          if (inv_r == 0.0) continue;
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          for (int d = 0; d < Dim; ++d) dx[d] = sep[d][j];
+          double vdotr = 0.0;
+          for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+          vdotr *= inv_r;
+          const double Fa = Fa_of[j], Fb = Fb_of[j];
+          double ta = pfa, tb = pfac[b];
+          if constexpr (kViscosity) {
+            const double approach = std::min(vdotr, 0.0);
+            ta = pairs::pressure_term(pfa, qfa, pairs::signal_speed(alpha, beta, ca, approach),
+                                      approach);
+            tb = pairs::pressure_term(pfac[b], qfac[b],
+                                      pairs::signal_speed(alpha, beta, cs[b], approach), approach);
+            min_approach = std::min(min_approach, approach);
+          } else {
+            min_approach = std::min(min_approach, vdotr);
+          }
+          const double mb = mass[b];
+          const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
+          acc0 -= fscalar * dx[0];
+          if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
+          if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
+          if constexpr (kAdiabatic) {
+            du += pairs::energy_rate(mb, ta, vdotr, Fa);
+            if constexpr (kConductivity)
+              du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
+                                             u[a], u[b], Fa / omega[a], Fb / omega[b]);
+          }
+        }
+        const double acc[3] = {acc0, acc1, acc2};
+        for (int d = 0; d < Dim; ++d) p.a[d][a] = acc[d];
+        if constexpr (kAdiabatic) du_dt[a] = du;
+        // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
+        // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
+        if constexpr (kViscosity) vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+        else vsig_[a] = ca - 2.0 * min_approach;
+      }
+    }
+  }
+
+  bool adiabatic_;
+  double courant_;
+  bool visc_, cond_;
+  double alpha_, beta_, alpha_u_;
+  std::vector<double> vsig_;  // scratch, with the Courant bound
+};
+
+}  // namespace multigrain::solver

@@ -1,0 +1,154 @@
+// One-fluid dust state per particle, before the pair loops: eps = sum_j sin^2 theta_j, sin
+// theta_j, and the diffusion coefficients t~_s,j of the stopping-time law (eq. 33), evaluated
+// once per particle so the pair loop never sees the law. Also the run's guard on the dust
+// variables: stops with a message naming the particle when the dust fractions leave [0, 1),
+// theta wanders far outside [0, pi/2], or a species' dust mass drifts beyond its tolerance.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "multigrain/solver/passes/pass.hpp"
+#include "multigrain/solver/physics.hpp"
+#include "multigrain/solver/sets/particle_set.hpp"
+
+namespace multigrain::solver {
+
+template <int Dim>
+class OneFluidStatePass {
+ public:
+  static PassInfo info() {
+    return {"dust_state",
+            {"theta", "rho", "m"},
+            {"one_fluid.eps", "one_fluid.sin_theta", "one_fluid.tts"}};
+  }
+
+  OneFluidStatePass(OneFluid model, double mass_tolerance, double theta_margin)
+      : model_(std::move(model)), mass_tolerance_(mass_tolerance), theta_margin_(theta_margin) {}
+
+  /// accepted: the state is one the integrator keeps (not an intermediate predictor), so the
+  /// dust-mass tolerance applies to it.
+  double run(const ParticleSet<Dim>& p, bool accepted, PassTimer& timer) {
+    PassTimer::Scope s(timer, "dust_state");
+    const std::size_t n = p.size(), ns = model_.species();
+    const Field& theta_field = p.field(kDustTheta);
+    eps.resize(n);
+    sin_theta.resize(n * ns);
+    tts.resize(n * ns);
+    long bad = -1, wandering = -1;
+    const double theta_lo = -theta_margin_, theta_hi = 0.5 * std::numbers::pi + theta_margin_;
+#pragma omp parallel for schedule(static) reduction(max : bad, wandering) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double* theta = theta_field.of(a);
+      double* sn = sin_theta.data() + a * ns;
+      double e = 0.0;
+      for (std::size_t j = 0; j < ns; ++j) {
+        sn[j] = std::sin(theta[j]);
+        e += sn[j] * sn[j];
+        if (!(theta[j] >= theta_lo && theta[j] <= theta_hi)) wandering = std::max(wandering, long(a));
+      }
+      if (!(e < 1.0)) bad = std::max(bad, long(a));
+      eps[a] = e;
+    }
+    if (bad >= 0)
+      throw std::runtime_error(fmt::format(
+          "dust: the dust fraction of particle {} left [0, 1) (sum of sin^2 theta_j = {:.6g})",
+          p.id[std::size_t(bad)], eps[std::size_t(bad)]));
+    if (wandering >= 0) {
+      const auto a = std::size_t(wandering);
+      std::size_t j = 0;
+      while (j + 1 < ns && theta_field.of(a)[j] >= theta_lo && theta_field.of(a)[j] <= theta_hi) ++j;
+      throw std::runtime_error(fmt::format(
+          "dust: theta of species {} at particle {} is {:.6g}, outside [{:.3g}, {:.3g}] (theta = "
+          "asin sqrt(eps) lies in [0, pi/2]): the dust update is unstable (time step above its "
+          "bound?)",
+          j + 1, p.id[a], theta_field.of(a)[j], theta_lo, theta_hi));
+    }
+    std::visit([&](const auto& law) { stopping_times(p, law); }, model_.law);
+    if (accepted) check_dust_mass(p);
+    return kNoBound;
+  }
+
+  // Outputs, read by the EOS and dust passes.
+  std::vector<double> eps;        // total dust fraction per particle
+  std::vector<double> sin_theta;  // sin theta_j, particle-major
+  std::vector<double> tts;        // t~_s,j, particle-major
+
+ private:
+  // Stopping times (physics.md, "stopping-time conventions"; eq. 33 in the tau form).
+  void stopping_times(const ParticleSet<Dim>& p, const ConstTs& law) {
+    const std::size_t n = p.size(), ns = law.value.size();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t j = 0; j < ns; ++j) tts[a * ns + j] = law.value[j];
+  }
+  void stopping_times(const ParticleSet<Dim>& p, const ConstTau& law) {
+    tau_law(p, law.value, [&](std::size_t, std::size_t j, double) { return law.value[j]; });
+  }
+  void stopping_times(const ParticleSet<Dim>& p, const ConstK& law) {
+    // tau_j = rho_d,j / K_j = eps_j rho / K_j (eq. 32: t_j = rho/K_j, tau_j = eps_j t_j).
+    tau_law(p, law.value, [&](std::size_t a, std::size_t j, double eps_j) {
+      return eps_j * p.rho[a] / law.value[j];
+    });
+  }
+  /// t~_s,j = tau_j - sum_k eps_k tau_k.
+  template <class Tau>
+  void tau_law(const ParticleSet<Dim>& p, const std::vector<double>& values, Tau tau) {
+    const std::size_t n = p.size(), ns = values.size();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double* sn = sin_theta.data() + a * ns;
+      double* tt = tts.data() + a * ns;
+      double mean_tau = 0.0;  // sum_k eps_k tau_k
+      for (std::size_t j = 0; j < ns; ++j) {
+        const double eps_j = sn[j] * sn[j];
+        tt[j] = tau(a, j, eps_j);
+        mean_tau += eps_j * tt[j];
+      }
+      for (std::size_t j = 0; j < ns; ++j) tt[j] -= mean_tau;
+    }
+  }
+  /// Sum of m eps_j per species against its value at the first accepted evaluation.
+  void check_dust_mass(const ParticleSet<Dim>& p) {
+    const std::size_t n = p.size(), ns = model_.species();
+    std::vector<double> mass(ns, 0.0);
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t j = 0; j < ns; ++j) {
+        const double sn = sin_theta[a * ns + j];
+        mass[j] += p.m[a] * (sn * sn);
+      }
+    if (initial_mass_.empty()) {
+      initial_mass_ = mass;
+      return;
+    }
+    for (std::size_t j = 0; j < ns; ++j) {
+      const double scale = initial_mass_[j] > 0 ? initial_mass_[j] : 1.0;
+      const double drift = std::abs(mass[j] - initial_mass_[j]) / scale;
+      if (!(drift <= mass_tolerance_)) {
+        // Name the particle whose eps_j is largest: where a runaway shows first.
+        std::size_t worst = 0;
+        for (std::size_t a = 1; a < n; ++a)
+          if (sin_theta[a * ns + j] * sin_theta[a * ns + j] >
+              sin_theta[worst * ns + j] * sin_theta[worst * ns + j])
+            worst = a;
+        throw std::runtime_error(fmt::format(
+            "dust: the dust mass of species {} drifted by {:.3g} (relative; the tolerance is "
+            "{:.3g}); largest eps_{} = {:.6g} at particle {}",
+            j + 1, drift, mass_tolerance_, j + 1,
+            sin_theta[worst * ns + j] * sin_theta[worst * ns + j], p.id[worst]));
+      }
+    }
+  }
+
+  OneFluid model_;
+  double mass_tolerance_, theta_margin_;
+  std::vector<double> initial_mass_;
+};
+
+}  // namespace multigrain::solver

@@ -1,0 +1,90 @@
+// A generic SPH particle set as a structure of arrays: what every SPH particle has (position,
+// velocity, acceleration, mass, h, density, grad-h term) plus the evolved fields its physics
+// registers (thermal energy, dust variables, ...), each with its rate. Persistent state only:
+// what the integrator needs from one step to the next. Scratch of a pass lives with the pass.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace multigrain::solver {
+
+/// Names of the fields the built-in physics registers.
+inline constexpr std::string_view kThermalEnergy = "u";  // specific thermal energy, adiabatic gas
+inline constexpr std::string_view kDustTheta = "theta";  // one-fluid theta_j = asin sqrt(eps_j)
+
+/// An evolved per-particle field and its time derivative, `components` values per particle,
+/// particle-major (component j of particle a at a * components + j, so a pair visits one run).
+struct Field {
+  std::string name;
+  std::size_t components = 1;
+  std::vector<double> value;
+  std::vector<double> rate;
+  [[nodiscard]] double* of(std::size_t a) { return value.data() + a * components; }
+  [[nodiscard]] const double* of(std::size_t a) const { return value.data() + a * components; }
+};
+
+template <int Dim>
+struct ParticleSet {
+  std::array<std::vector<double>, Dim> x;   // position
+  std::array<std::vector<double>, Dim> v;   // velocity
+  std::array<std::vector<double>, Dim> a;   // acceleration (last evaluation)
+  std::vector<double> m;                    // mass
+  std::vector<double> h;                    // smoothing length
+  std::vector<double> rho;                  // density (from the h-rho iteration)
+  std::vector<double> omega;                // grad-h term Omega (Price 2012, eq. 9)
+  std::vector<std::uint32_t> id;            // original index, kept through spatial sorting
+  std::vector<Field> fields;                // registered by the physics
+
+  [[nodiscard]] std::size_t size() const { return m.size(); }
+
+  /// Sizes the common arrays for n particles (ids 0..n-1) and every registered field.
+  void resize(std::size_t n) {
+    for (int d = 0; d < Dim; ++d) {
+      x[d].resize(n);
+      v[d].resize(n);
+      a[d].resize(n);
+    }
+    m.resize(n);
+    h.resize(n);
+    rho.resize(n);
+    omega.resize(n, 1.0);
+    id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+    for (auto& f : fields) {
+      f.value.resize(n * f.components);
+      f.rate.resize(n * f.components);
+    }
+  }
+  /// Registers an evolved field (sized to the current particle count); returns it.
+  Field& add_field(std::string_view name, std::size_t components) {
+    if (find(name)) throw std::logic_error("field '" + std::string(name) + "' registered twice");
+    fields.push_back({std::string(name), components, std::vector<double>(size() * components),
+                      std::vector<double>(size() * components)});
+    return fields.back();
+  }
+  [[nodiscard]] Field* find(std::string_view name) {
+    for (auto& f : fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  }
+  [[nodiscard]] const Field* find(std::string_view name) const {
+    for (const auto& f : fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  }
+  [[nodiscard]] Field& field(std::string_view name) {
+    if (Field* f = find(name)) return *f;
+    throw std::logic_error("particle set has no field '" + std::string(name) + "'");
+  }
+  [[nodiscard]] const Field& field(std::string_view name) const {
+    if (const Field* f = find(name)) return *f;
+    throw std::logic_error("particle set has no field '" + std::string(name) + "'");
+  }
+};
+
+}  // namespace multigrain::solver

@@ -1,0 +1,211 @@
+// The SPH solver for one dimension and kernel: it owns a particle set, the box and the passes a
+// scene's physics asks for, and only orders them (see solver/README.md for the picture):
+//
+//   neighbours -> density -> [gradients] -> [dust_state] -> eos -> [force] -> [gravity] -> [dust]
+//
+// and the integrator: leapfrog for moving particles, Heun for fixed ones. A pass the physics
+// does not ask for is never constructed, so never entered. The time step is the minimum of the
+// bounds returned by the passes that ran (and the integrator's force condition).
+#pragma once
+
+#include <omp.h>
+
+#include <cmath>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "multigrain/solver/box.hpp"
+#include "multigrain/solver/integrate/heun.hpp"
+#include "multigrain/solver/integrate/leapfrog.hpp"
+#include "multigrain/solver/kernels.hpp"
+#include "multigrain/solver/passes/density_pass.hpp"
+#include "multigrain/solver/passes/eos_pass.hpp"
+#include "multigrain/solver/passes/force_pass.hpp"
+#include "multigrain/solver/passes/gradient_pass.hpp"
+#include "multigrain/solver/passes/gravity_pass.hpp"
+#include "multigrain/solver/passes/neighbour_pass.hpp"
+#include "multigrain/solver/passes/one_fluid_dust_pass.hpp"
+#include "multigrain/solver/passes/one_fluid_state_pass.hpp"
+#include "multigrain/solver/passes/pass.hpp"
+#include "multigrain/solver/physics.hpp"
+#include "multigrain/solver/sets/particle_set.hpp"
+
+namespace multigrain::solver {
+
+/// Throws std::logic_error if a pass reads the output ("<pass>.<name>") of a pass that runs
+/// later in `order` (reads of passes absent from the order are optional inputs).
+void check_pass_order(const std::vector<PassInfo>& order);
+
+/// Registers on `set` the evolved fields `physics` needs (u for adiabatic gas, theta_j for
+/// one-fluid dust) and sizes them; existing fields are kept.
+template <int Dim>
+void register_fields(const Physics& physics, ParticleSet<Dim>& set) {
+  if (physics.adiabatic() && !set.find(kThermalEnergy)) set.add_field(kThermalEnergy, 1);
+  if (const std::size_t ns = physics.dust_species(); ns > 0 && !set.find(kDustTheta))
+    set.add_field(kDustTheta, ns);
+}
+
+template <int Dim, class Shape>
+class Solver {
+ public:
+  using K = Kernel<Shape, Dim>;
+
+  /// `particles` must carry the fields of register_fields(physics, ...), filled.
+  Solver(Physics physics, Box<Dim> box, ParticleSet<Dim> particles)
+      : phys_(std::move(physics)), box_(box), p_(std::move(particles)),
+        neighbours_(K::radius, phys_.neighbour_skin, phys_.neighbour_core_skin),
+        density_(phys_.hfact > 0 ? phys_.hfact : Shape::default_hfact, phys_.h_tolerance,
+                 phys_.h_max_iterations),
+        eos_(phys_.gas), leapfrog_(phys_.force_factor) {
+    phys_.validate();
+    if (std::holds_alternative<TwoFluid>(phys_.dust))
+      throw std::invalid_argument(
+          "two-fluid dust: the gas-dust drag pass is not available yet (only the one-fluid "
+          "method runs); use --method onefluid");
+    if (phys_.threads > 0) omp_set_num_threads(phys_.threads);
+    const std::size_t species = phys_.dust_species();
+    const Field* theta = p_.find(kDustTheta);
+    const std::size_t carried = theta ? theta->components : 0;
+    if (carried != species)
+      throw std::invalid_argument("particles carry " + std::to_string(carried) +
+                                  " dust species, the physics asks for " +
+                                  std::to_string(species));
+    if (phys_.adiabatic() && !p_.find(kThermalEnergy))
+      throw std::invalid_argument("adiabatic gas needs initial thermal energies u");
+    for (const auto& f : p_.fields)
+      if (f.value.size() != p_.size() * f.components || f.rate.size() != f.value.size())
+        throw std::invalid_argument("field '" + f.name + "' is not sized for the particles");
+    if (phys_.velocity_gradients) gradients_.emplace();
+    if (const OneFluid* dust = phys_.one_fluid()) {
+      dust_state_.emplace(*dust, phys_.dust_mass_tolerance, phys_.theta_margin);
+      const double span =
+          phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
+      dust_.emplace(std::get<Isothermal>(phys_.gas).cs, phys_.dust_factor, span);
+    }
+    if (!phys_.fixed_particles) force_.emplace(phys_);
+    if (phys_.gravity && !phys_.fixed_particles) gravity_.emplace(*phys_.gravity);
+    check_pass_order(pass_order());
+  }
+
+  ParticleSet<Dim>& particles() { return p_; }
+  const ParticleSet<Dim>& particles() const { return p_; }
+  const Box<Dim>& box() const { return box_; }
+  const NeighbourList& neighbours() const { return neighbours_.list(); }
+  const Physics& physics() const { return phys_; }
+  PassTimer& timer() { return timer_; }
+  double hfact() const { return density_.hfact(); }
+  double time() const { return t_; }
+  long steps() const { return steps_; }
+  [[nodiscard]] long neighbour_builds() const { return neighbours_.builds(); }
+  /// Whether the last density pass left the pair loops to the list's core.
+  [[nodiscard]] bool core_only() const { return neighbours_.core_only(); }
+  /// The gradients of the last gradient pass (physics.velocity_gradients only).
+  [[nodiscard]] const double* velocity_gradient(std::size_t a) const { return gradients_->of(a); }
+  /// The time-step bound of every pass that ran in the last evaluation, by pass name.
+  [[nodiscard]] const std::map<std::string, double>& bounds() const { return bounds_; }
+
+  /// The passes this solver runs, in order, with what each reads and writes.
+  [[nodiscard]] std::vector<PassInfo> pass_order() const {
+    std::vector<PassInfo> order{NeighbourPass<Dim>::info(), DensityPass<Dim, Shape>::info()};
+    if (gradients_) order.push_back(GradientPass<Dim, Shape>::info());
+    if (dust_state_) order.push_back(OneFluidStatePass<Dim>::info());
+    order.push_back(EosPass<Dim, Shape>::info());
+    if (force_) order.push_back(ForcePass<Dim, Shape>::info());
+    if (gravity_) order.push_back(GravityPass<Dim>::info());
+    if (dust_) order.push_back(OneFluidDustPass<Dim, Shape>::info());
+    return order;
+  }
+
+  // ---- the passes, one call each (also for benchmarks and tests) ---------------------------
+
+  void build_neighbours_pass() { neighbours_.build(p_, box_, timer_); }
+  void density_pass() { bounds_["density"] = density_.run(p_, box_, neighbours_, timer_); }
+  /// accepted: see OneFluidStatePass::run.
+  void eos_pass(bool accepted = true) {
+    if (dust_state_) bounds_["dust_state"] = dust_state_->run(p_, accepted, timer_);
+    bounds_["eos"] = eos_.run(p_, dust_state_ ? dust_state_->eps.data() : nullptr, timer_);
+  }
+  void force_pass() {
+    if (force_) bounds_["force"] = force_->run(p_, box_, neighbours_, eos_, timer_);
+    if (gravity_) bounds_["gravity"] = gravity_->run(p_, timer_);
+  }
+  void dust_pass() {
+    if (dust_) bounds_["dust"] = dust_->run(p_, box_, neighbours_, eos_, *dust_state_, timer_);
+  }
+
+  /// Global time step: the minimum of the bounds of the passes that ran, and the integrator's
+  /// force condition for moving particles.
+  [[nodiscard]] double timestep() const {
+    double dt = phys_.fixed_particles ? kNoBound : leapfrog_.bound(p_);
+    for (const auto& [name, bound] : bounds_) dt = std::min(dt, bound);
+    return dt;
+  }
+
+  /// Builds the list and evaluates every derivative at the initial state.
+  void initialise() {
+    build_neighbours_pass();
+    evaluate();
+  }
+
+  /// One step of size dt. A runtime failure of a pass is reported with the time it happened.
+  void step(double dt) {
+    try {
+      if (phys_.fixed_particles) {
+        heun_.step(p_, dt, [this](bool accepted) { evaluate_fields(accepted); }, timer_);
+      } else {
+        leapfrog_.drift(p_, neighbours_, dt, timer_);
+        neighbours_.update(p_, box_, timer_);
+        leapfrog_.stash(p_, timer_);
+        evaluate();
+        leapfrog_.kick(p_, dt, timer_);
+      }
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (in the step from t = " +
+                               std::to_string(t_) + " to " + std::to_string(t_ + dt) + ")");
+    }
+    t_ += dt;
+    ++steps_;
+  }
+
+ private:
+  /// Every derivative pass at the current positions, velocities and fields (the list exists).
+  /// The leapfrog evaluates only at its predicted state, which differs from the kept one by
+  /// O(dt^2): its dust-mass check is made there.
+  void evaluate() {
+    density_pass();
+    if (gradients_) bounds_["gradients"] = gradients_->run(p_, box_, neighbours_, timer_);
+    eos_pass();
+    force_pass();
+    dust_pass();
+  }
+  /// The passes that refill the first-order fields' rates of fixed particles.
+  void evaluate_fields(bool accepted) {
+    eos_pass(accepted);
+    dust_pass();
+  }
+
+  Physics phys_;
+  Box<Dim> box_;
+  ParticleSet<Dim> p_;
+  PassTimer timer_;
+  double t_ = 0.0;
+  long steps_ = 0;
+  std::map<std::string, double> bounds_;
+  // The passes, in their order; optional ones exist only when the physics asks for them.
+  NeighbourPass<Dim> neighbours_;
+  DensityPass<Dim, Shape> density_;
+  std::optional<GradientPass<Dim, Shape>> gradients_;
+  std::optional<OneFluidStatePass<Dim>> dust_state_;
+  EosPass<Dim, Shape> eos_;
+  std::optional<ForcePass<Dim, Shape>> force_;
+  std::optional<GravityPass<Dim>> gravity_;
+  std::optional<OneFluidDustPass<Dim, Shape>> dust_;
+  // The integrators.
+  Leapfrog<Dim> leapfrog_;
+  Heun<Dim> heun_;
+};
+
+}  // namespace multigrain::solver
