@@ -5,6 +5,7 @@
 // gas-only scene never enters the dust pass; clear errors for bad dust parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -13,6 +14,7 @@
 #include "multigrain/common/params.hpp"
 #include "multigrain/scenes/scenes.hpp"
 #include "multigrain/analytic/diffusion.hpp"
+#include "multigrain/analytic/soundwave.hpp"
 #include "multigrain/solver/solver.hpp"
 
 #include "solver/scene_support.hpp"
@@ -321,6 +323,61 @@ TEST(DustMass, DriftOfTheThetaIntegrationIsSecondOrderInTheTimeStep) {
   }
   EXPECT_GT(drift[0] / drift[1], 3.0);  // 4 for second order
   EXPECT_LT(drift[1], 1e-6);
+}
+
+TEST(DustDiffusion, StableForEveryCdustUpToTheStatedLimitOfOne) {
+  // The case that exposed the old update (1D, n = 200, t = 4): its first half-kick reused the
+  // previous predicted rate, stable only to --cdust 0.5 although 1 was claimed (0.55 gave a
+  // dust-mass drift of 17.8). Heun with the rate at theta^n is stable to 1: the dust mass holds
+  // and eps stays within [0, eps0] (a diffusion has no new extrema) across the whole range.
+  for (const char* c : {"0.25", "0.5", "0.75", "1"}) {
+    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", "200"}, {"tmax", "4"}, {"cdust", c}});
+    const auto& eps = o.run.final.eps[0];
+    const auto [lo, hi] = std::minmax_element(eps.begin(), eps.end());
+    const double drift = std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
+                         o.run.totals_initial.dust_mass[0];
+    std::printf("cdust %-4s: %5ld steps, dust mass drift %.2e, eps in [%.3g, %.6f], L1 %.3e\n", c,
+                o.run.steps, drift, *lo, *hi, o.errors.at("eps").L1);
+    EXPECT_LT(drift, 1e-5) << "cdust " << c;
+    EXPECT_GE(*lo, 0.0);
+    EXPECT_LE(*hi, 0.1 * (1 + 1e-9)) << "cdust " << c;
+    EXPECT_LT(o.errors.at("eps").L1, 1e-3) << "cdust " << c;
+  }
+}
+
+TEST(OneFluidDust, MovingMixtureCarriesSoundAtTheModifiedSpeed) {
+  // One-fluid dust with moving particles (the leapfrog path): a linear wave in a uniform mixture
+  // with eps = 1/2 and a short stopping time travels at c~_s = c_s (1 - eps)^(1/2) = c_s/sqrt 2
+  // (physics.md eq. 8; P = c_s^2 (1 - eps) rho, eq. 24), not at c_s. After one period L/c~_s
+  // the velocities match the exact wave at c~_s and miss the one at c_s by far: the gas feels
+  // the dust's inertia (backreaction).
+  const double eps = 0.5, cs = 1.0, ct = cs * std::sqrt(1.0 - eps), amp = 1e-4, ts = 1e-4;
+  for (const StoppingLaw& law : {StoppingLaw{ConstTs{{ts}}}, StoppingLaw{ConstK{{eps * (1 - eps) / ts}}}}) {
+    scenes::SceneSetup setup = build_scene("soundwave", {{"n", "128"}, {"amp", "1e-4"}});
+    setup.physics.dust = OneFluid{law};
+    auto& st = setup.state;
+    st.eps.assign(1, std::vector<double>(st.size(), eps));
+    for (auto& v : st.v[0]) v *= ct / cs;  // the right-going wave at c~_s
+    RunOptions opt;
+    opt.tmax = 1.0 / ct;
+    const RunResult r = run(setup.physics, st, opt);
+    auto wave_error = [&](double speed) {
+      analytic::SoundWaveSetup w;
+      w.cs = speed;
+      w.amp = amp;
+      const auto exact = analytic::SoundWave(w).evaluate(r.final.t, r.final.x[0]);
+      return error_norms(r.final.v[0], exact.column("v_g")).L2;
+    };
+    const double at_ct = wave_error(ct), at_cs = wave_error(cs);
+    double eps_dev = 0.0;
+    for (double e : r.final.eps[0]) eps_dev = std::max(eps_dev, std::abs(e - eps));
+    std::printf("law %s: %ld steps; L2(v) against the wave at c~_s %.3e, at c_s %.3e "
+                "(amplitude %.1e); max |eps - 1/2| = %.2e\n",
+                law_parameter(law), r.steps, at_ct, at_cs, amp * ct, eps_dev);
+    EXPECT_LT(at_ct, 0.02 * amp * ct);  // second-order SPH error at 128 per wavelength
+    EXPECT_GT(at_cs, 20 * at_ct);
+    EXPECT_LT(eps_dev, 1e-6);  // dust drifts only at O(amp t_s)
+  }
 }
 
 TEST(OneFluidDust, GasSceneNeverEntersTheDustPass) {

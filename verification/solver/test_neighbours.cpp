@@ -185,3 +185,132 @@ TEST(VerletList, ReusedListHoldsEveryPairInTheSupportWhileParticlesMove) {
   EXPECT_LT(sph.neighbour_builds(), steps);
   EXPECT_GT(core_steps, 0);
 }
+
+// ---- the cross-set list (gas-dust pairs) --------------------------------------------------
+
+namespace {
+
+template <int Dim>
+std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entry_sets(const CrossList& l) {
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> e(l.offsets.size() - 1);
+  for (std::size_t a = 0; a + 1 < l.offsets.size(); ++a) {
+    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) e[a].emplace_back(l.indices[k], l.images[k]);
+    std::sort(e[a].begin(), e[a].end());
+  }
+  return e;
+}
+
+/// The cell-grid cross list of A and B equals brute force, with the B -> A transpose equal to
+/// brute force from B's side.
+template <int Dim>
+void expect_same_cross_lists(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B, const Box<Dim>& box) {
+  CrossList fast, slow, reverse;
+  build_cross_neighbours(A, B, box, 2.0, 0.1, fast);
+  brute_force_cross_neighbours(A, B, box, 2.0, 0.1, slow);
+  ASSERT_EQ(fast.offsets, slow.offsets);
+  EXPECT_EQ(fast.indices, slow.indices);  // same order too: entries of a sorted by (b, image)
+  EXPECT_EQ(fast.images, slow.images);
+  EXPECT_GT(fast.pairs(), A.size());      // not vacuous
+  brute_force_cross_neighbours(B, A, box, 2.0, 0.1, reverse);
+  EXPECT_EQ(entry_sets<Dim>(transpose(fast, B.size())), entry_sets<Dim>(reverse));
+}
+
+}  // namespace
+
+TEST_P(Neighbours3D, CrossListBetweenTwoSetsEqualsBruteForce) {
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 0.8, 0.6};
+  box.periodic = GetParam();
+  // Gas and dust with different h ranges, so max(h_a, h_b) comes from either side.
+  const auto gas = random_particles<3>(1500, box, 17);
+  auto dust = random_particles<3>(700, box, 19);
+  for (auto& h : dust.h) h *= 1.5;
+  expect_same_cross_lists(gas, dust, box);
+}
+
+TEST(Neighbours1D, CrossListPeriodicAndOpenEqualBruteForce) {
+  for (bool periodic : {true, false}) {
+    Box<1> box;
+    box.lo = {0};
+    box.hi = {1};
+    box.periodic = {periodic};
+    expect_same_cross_lists(random_particles<1>(300, box, 5), random_particles<1>(200, box, 6), box);
+  }
+}
+
+TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
+  // The sets stream through each other (opposite mean velocities, with noise), so pairs close
+  // in by the skin within a few steps; while the list covers every h of both sets with the
+  // summed drift bound, every pair within R max(h_a, h_b) at the current positions (brute force) is listed;
+  // when it does not, it is rebuilt. All three outcomes must occur.
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  auto gas = random_particles<3>(400, box, 21);
+  auto dust = random_particles<3>(300, box, 22);
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> step(0.0, 0.0001);
+  std::uniform_real_distribution<double> grow(0.999, 1.0015);
+  CrossList list;
+  build_cross_neighbours(gas, dust, box, 2.0, 0.1, list);
+  std::array<std::vector<double>, 3> moved_gas, moved_dust;
+  for (int d = 0; d < 3; ++d) {
+    moved_gas[d].assign(gas.size(), 0.0);
+    moved_dust[d].assign(dust.size(), 0.0);
+  }
+  int reused = 0, rebuilt = 0;
+  for (int s = 0; s < 60; ++s) {
+    auto move = [&](ParticleSet<3>& p, std::array<std::vector<double>, 3>& moved, double stream) {
+      double worst = 0.0;
+      for (std::size_t a = 0; a < p.size(); ++a) {
+        double d2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          const double dx = step(rng) + (d == 0 ? stream : 0.0);
+          p.x[d][a] += dx;  // unwrapped between builds, as the integrator does
+          moved[d][a] += dx;
+          d2 += moved[d][a] * moved[d][a];
+        }
+        p.h[a] *= grow(rng);
+        worst = std::max(worst, std::sqrt(d2));
+      }
+      return worst;
+    };
+    list.drift = move(gas, moved_gas, 6e-4) + move(dust, moved_dust, -6e-4);
+    bool covered = true;
+    for (std::size_t a = 0; a < gas.size(); ++a) covered = covered && list.covers_a(a, gas.h[a]);
+    for (std::size_t b = 0; b < dust.size(); ++b) covered = covered && list.covers_b(b, dust.h[b]);
+    if (!covered) {
+      for (auto* p : {&gas, &dust})
+        for (int d = 0; d < 3; ++d)
+          for (auto& x : p->x[d]) x = box.wrap(d, x);
+      build_cross_neighbours(gas, dust, box, 2.0, 0.1, list);
+      for (int d = 0; d < 3; ++d) {
+        moved_gas[d].assign(gas.size(), 0.0);
+        moved_dust[d].assign(dust.size(), 0.0);
+      }
+      ++rebuilt;
+      continue;
+    }
+    ++reused;
+    // Every pair in the support now (27 nearest images) must be an entry of the old list.
+    const auto listed = entry_sets<3>(list);
+    for (std::size_t a = 0; a < gas.size(); ++a)
+      for (std::size_t b = 0; b < dust.size(); ++b)
+        for (int i = -1; i <= 1; ++i)
+          for (int j = -1; j <= 1; ++j)
+            for (int k = -1; k <= 1; ++k) {
+              const double dx = gas.x[0][a] - dust.x[0][b] - i, dy = gas.x[1][a] - dust.x[1][b] - j,
+                           dz = gas.x[2][a] - dust.x[2][b] - k;
+              const double R = 2.0 * std::max(gas.h[a], dust.h[b]);
+              if (dx * dx + dy * dy + dz * dz >= R * R) continue;
+              const std::pair<std::uint32_t, std::uint32_t> e{std::uint32_t(b), NeighbourList::pack({i, j, k})};
+              ASSERT_TRUE(std::binary_search(listed[a].begin(), listed[a].end(), e))
+                  << "step " << s << ": pair (" << a << ", " << b << ") missing";
+            }
+  }
+  std::printf("cross list: %d steps reused the list, %d rebuilt it\n", reused, rebuilt);
+  EXPECT_GT(reused, 5);
+  EXPECT_GT(rebuilt, 1);
+}
