@@ -39,7 +39,10 @@ void BM_DustyWaveEvaluate(benchmark::State& state) {
   state.counters["points_per_s"] =
       benchmark::Counter(double(points), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_DustyWaveEvaluate)->Args({1000000, 1})->Args({1000000, 10})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DustyWaveEvaluate)
+    ->Args({1000000, 1})
+    ->Args({1000000, 10})
+    ->Unit(benchmark::kMillisecond);
 
 // The same with the output table reused across times (a study evaluating at every output time):
 // a new solution (matrix exponential) per iteration, no new memory.
@@ -79,9 +82,9 @@ void BM_SettlingPde(benchmark::State& state) {
     benchmark::DoNotOptimize(column.dust_mass(9));
   }
   state.counters["steps"] = static_cast<double>(steps);
-  state.counters["cell_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(steps * species) * static_cast<double>(state.range(0)),
-      benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["cell_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps * species) * static_cast<double>(state.range(0)),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SettlingPde)->Arg(400)->Unit(benchmark::kMillisecond)->Iterations(3);
 

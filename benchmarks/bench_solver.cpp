@@ -17,10 +17,10 @@ using namespace multigrain::solver;
 
 template <int Dim>
 Solver<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
-                                  std::size_t dust_species = 0) {
+                                     std::size_t dust_species = 0) {
   const double dx = 1.0 / per_side;
-  const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
-                                {0, 0, 0});
+  const auto lat =
+      make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx, {0, 0, 0});
   Box<Dim> box;
   Physics phys;
   phys.dim = Dim;
@@ -29,7 +29,8 @@ Solver<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients =
   if (dust_species > 0) {
     std::vector<double> tau(dust_species);
     for (std::size_t j = 0; j < dust_species; ++j)
-      tau[j] = 1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
+      tau[j] =
+          1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
     phys.dust = OneFluid{ConstTau{tau}};
   }
   ParticleSet<Dim> p;
@@ -81,9 +82,9 @@ void report(benchmark::State& state, const Solver<Dim, CubicSpline>& sph, double
   const double n = double(sph.particles().size());
   state.counters["particles"] = n;
   state.counters["neighbours_per_particle"] = pairs_per_iter / n;
-  state.counters["ns_per_pair"] = benchmark::Counter(
-      pairs_per_iter * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
-                                 benchmark::Counter::kInvert);
+  state.counters["ns_per_pair"] =
+      benchmark::Counter(pairs_per_iter * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                                    benchmark::Counter::kInvert);
   state.counters["ns_per_listed_pair"] = benchmark::Counter(
       double(sph.neighbours().pairs()) * 1e-9,
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);

@@ -72,9 +72,9 @@ void add_analytic_command(CLI::App& app) {
     sub->add_option("--t", opts->t,
                     fmt::format("time(s): a value, comma list or start:stop:count [default: {}]",
                                 problem.default_t));
-    sub->add_option("--x", opts->x,
-                    fmt::format("positions: comma list or start:stop:count [default: {}]",
-                                problem.default_x));
+    sub->add_option(
+        "--x", opts->x,
+        fmt::format("positions: comma list or start:stop:count [default: {}]", problem.default_x));
     sub->callback([&problem, sub, opts] { run_problem(problem, *sub, *opts); });
   }
 }

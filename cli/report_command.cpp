@@ -47,8 +47,8 @@ void print_analytic_summary() {
 
   // Dust diffusion: front radius at t = 10 (3D).
   analytic::DustDiffusion diff{analytic::DiffusionSetup{}};
-  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: support radius at t=10",
-             diff.front(10.0), "");
+  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: support radius at t=10", diff.front(10.0),
+             "");
   fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: eps(r=0) at t=10", diff.eps(10.0, 0.0),
              "");
 
@@ -91,7 +91,8 @@ void print_scene_summary() {
     for (std::size_t j = 0; j < a.dust_mass.size(); ++j)
       cells += fmt::format(" dust{}={:.1e}", j + 1,
                            std::abs(b.dust_mass[j] - a.dust_mass[j]) / a.dust_mass[j]);
-    const double per = r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
+    const double per =
+        r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
     fmt::print("  {:<14} {:>9} {:>7} {:>8.2f} {:>12.3e}  {}\n", scene.name, r.final.size(), r.steps,
                r.wall_seconds, per, cells);
   }

@@ -54,8 +54,10 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   nlohmann::json cons;
   cons["mass"] = std::abs(b.mass - a.mass) / a.mass;
   cons["momentum"] = dp / pscale;  // relative to sum m|v| at t = 0
-  if (setup.physics.adiabatic()) cons["energy"] = std::abs(b.energy - a.energy) / std::abs(a.energy);
-  else cons["energy"] = nullptr;  // isothermal gas: total energy is not conserved
+  if (setup.physics.adiabatic())
+    cons["energy"] = std::abs(b.energy - a.energy) / std::abs(a.energy);
+  else
+    cons["energy"] = nullptr;  // isothermal gas: total energy is not conserved
   cons["dust_mass"] = nlohmann::json::array();
   for (std::size_t s = 0; s < a.dust_mass.size(); ++s)  // relative drift per species
     cons["dust_mass"].push_back(a.dust_mass[s] > 0
@@ -79,8 +81,10 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
     solver::write_hdf5(opts.out, result.final, meta);
   }
   const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
-  if (opts.json.empty()) std::cout << text;
-  else write_text_atomically(opts.json, text);
+  if (opts.json.empty())
+    std::cout << text;
+  else
+    write_text_atomically(opts.json, text);
 }
 
 }  // namespace

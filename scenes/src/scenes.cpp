@@ -55,8 +55,10 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   if (phys.hfact != 0.0 && phys.hfact < 0.8)
     throw ParameterError("parameter --hfact must be 0 (default) or in [0.8, 3]");
   const double alpha = v.number("alpha"), beta = v.number("beta");
-  if (alpha > 0 || beta > 0) phys.viscosity = Viscosity{alpha, beta};
-  else phys.viscosity.reset();
+  if (alpha > 0 || beta > 0)
+    phys.viscosity = Viscosity{alpha, beta};
+  else
+    phys.viscosity.reset();
   phys.h_tolerance = v.number("htol");
   phys.courant = v.number("ccour");
   phys.force_factor = v.number("cforce");
@@ -91,8 +93,10 @@ SceneSetup soundwave(const ParamValues& v) {
   wave.gamma = v.number("gamma");
   wave.L = v.number("L");
   wave.amp = v.number("amp");
-  if (wave.adiabatic) phys.gas = Adiabatic{wave.gamma};
-  else phys.gas = Isothermal{wave.cs};
+  if (wave.adiabatic)
+    phys.gas = Adiabatic{wave.gamma};
+  else
+    phys.gas = Isothermal{wave.cs};
   const int n = int(v.integer("n"));
   const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
   const double dx = wave.L / n;
@@ -201,12 +205,14 @@ SceneSetup sod(const ParamValues& v) {
   }
   s.tmax = v.number("tmax");
   if (s.tmax > 0.28 * std::sqrt(1.4 / gamma))
-    throw ParameterError("parameter --tmax: must be <= 0.28 (waves from the periodic image "
-                         "reach the measured region later)");
-  std::map<std::string, std::string> exact_params = {
-      {"gamma", fmt::format("{}", gamma)}, {"rhoL", fmt::format("{}", rhoL)},
-      {"rhoR", fmt::format("{}", rhoR)},   {"PL", fmt::format("{}", PL)},
-      {"PR", fmt::format("{}", PR)}};
+    throw ParameterError(
+        "parameter --tmax: must be <= 0.28 (waves from the periodic image "
+        "reach the measured region later)");
+  std::map<std::string, std::string> exact_params = {{"gamma", fmt::format("{}", gamma)},
+                                                     {"rhoL", fmt::format("{}", rhoL)},
+                                                     {"rhoR", fmt::format("{}", rhoR)},
+                                                     {"PL", fmt::format("{}", PL)},
+                                                     {"PR", fmt::format("{}", PR)}};
   s.errors = [exact_params](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("sod");
     const auto values = ParamValues::parse(problem.params, exact_params);
@@ -260,8 +266,8 @@ SceneSetup settling_gas(const ParamValues& v) {
   st.dim = phys.dim;
   // Gaussian column rho = rho0 exp(-z^2/2H^2) (the paper's eq. 43) on [-zmax, zmax].
   auto cumulative = [&](double z) {
-    return rho0 * H * std::sqrt(kPi / 2) * (std::erf(z / (std::sqrt(2.0) * H)) +
-                                            std::erf(zmax / (std::sqrt(2.0) * H)));
+    return rho0 * H * std::sqrt(kPi / 2) *
+           (std::erf(z / (std::sqrt(2.0) * H)) + std::erf(zmax / (std::sqrt(2.0) * H)));
   };
   auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
   const double column_mass = cumulative(zmax);  // per unit area
@@ -316,7 +322,8 @@ SceneSetup settling_gas(const ParamValues& v) {
 
 std::vector<ParamSpec> settling_gas_params() {
   std::vector<ParamSpec> p = {
-      integer("n", "8", "3D: particles across x and y at the midplane; 1D: particles in the column", 1, 10000000),
+      integer("n", "8", "3D: particles across x and y at the midplane; 1D: particles in the column",
+              1, 10000000),
       integer("dim", "3", "dimensions (1 or 3)", 1, 3),
       positive("cs", "1", "velocity", "isothermal sound speed"),
       positive("Omega", "1", "1/time", "vertical oscillation frequency (g = -Omega^2 z)"),
@@ -382,8 +389,8 @@ SceneSetup diffusion(const ParamValues& v) {
         exact.front(s.tmax), 0.5 * L, s.tmax));
   const int n = int(v.integer("n"));
   const double dx = L / n;
-  const auto lattice = make_lattice(phys.dim, LatticeKind::kCubic, {n, n, n}, dx,
-                                    {-0.5 * L, -0.5 * L, -0.5 * L});
+  const auto lattice =
+      make_lattice(phys.dim, LatticeKind::kCubic, {n, n, n}, dx, {-0.5 * L, -0.5 * L, -0.5 * L});
   InitialState& st = s.state;
   st.dim = phys.dim;
   st.lo = lattice.lo;
@@ -445,7 +452,8 @@ const std::vector<SceneInfo>& scenes() {
        soundwave_params(), soundwave},
       {"sod", "Sod shock tube (1D, adiabatic, periodic pair of tubes); error against exact Riemann",
        sod_params(), sod},
-      {"settling-gas", "hydrostatic gas column in vertical gravity (open z); must stay in equilibrium",
+      {"settling-gas",
+       "hydrostatic gas column in vertical gravity (open z); must stay in equilibrium",
        settling_gas_params(), settling_gas},
       {"diffusion", "one-fluid dust diffusion, fixed particles (1D-3D); error against Barenblatt",
        diffusion_params(), diffusion},

@@ -13,7 +13,8 @@ void Physics::validate() const {
   auto require = [](bool ok, const std::string& msg) {
     if (!ok) throw ParameterError(msg);
   };
-  require(dim == 1 || dim == 2 || dim == 3, fmt::format("parameter --dim: {} is not 1, 2 or 3", dim));
+  require(dim == 1 || dim == 2 || dim == 3,
+          fmt::format("parameter --dim: {} is not 1, 2 or 3", dim));
   require(hfact == 0.0 || (hfact >= 0.8 && hfact <= 3.0),
           fmt::format("parameter --hfact: {} is outside the allowed range [0.8, 3]", hfact));
   if (const auto* iso = std::get_if<Isothermal>(&gas))
@@ -34,8 +35,9 @@ void Physics::validate() const {
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
   require(dust_factor > 0 && dust_factor <= 1, "parameter --cdust must be in (0, 1]");
   if (const auto* one = one_fluid()) {
-    require(!adiabatic(), "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "
-                          "the thermal energy is not implemented)");
+    require(!adiabatic(),
+            "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "
+            "the thermal energy is not implemented)");
     one->validate();
   }
   if (const auto* two = std::get_if<TwoFluid>(&dust)) two->validate();
@@ -73,8 +75,8 @@ void require_positive_values(const StoppingLaw& law, const char* what) {
 
 void OneFluid::validate() const {
   if (species() < 1 || species() > 100)
-    throw ParameterError(fmt::format(
-        "parameter --species: {} is outside the allowed range [1, 100]", species()));
+    throw ParameterError(
+        fmt::format("parameter --species: {} is outside the allowed range [1, 100]", species()));
   require_positive_values(law, "stopping time / drag coefficient");
 }
 
@@ -96,20 +98,28 @@ KernelKind kernel_from_name(const std::string& name) {
 
 std::string kernel_name(KernelKind k) {
   switch (k) {
-    case KernelKind::kCubic: return std::string(CubicSpline::name);
-    case KernelKind::kQuintic: return std::string(QuinticSpline::name);
-    case KernelKind::kWendlandC2: return std::string(WendlandC2::name);
-    case KernelKind::kWendlandC4: return std::string(WendlandC4::name);
+    case KernelKind::kCubic:
+      return std::string(CubicSpline::name);
+    case KernelKind::kQuintic:
+      return std::string(QuinticSpline::name);
+    case KernelKind::kWendlandC2:
+      return std::string(WendlandC2::name);
+    case KernelKind::kWendlandC4:
+      return std::string(WendlandC4::name);
   }
   return "unknown";
 }
 
 double default_hfact(KernelKind k) {
   switch (k) {
-    case KernelKind::kCubic: return CubicSpline::default_hfact;
-    case KernelKind::kQuintic: return QuinticSpline::default_hfact;
-    case KernelKind::kWendlandC2: return WendlandC2::default_hfact;
-    case KernelKind::kWendlandC4: return WendlandC4::default_hfact;
+    case KernelKind::kCubic:
+      return CubicSpline::default_hfact;
+    case KernelKind::kQuintic:
+      return QuinticSpline::default_hfact;
+    case KernelKind::kWendlandC2:
+      return WendlandC2::default_hfact;
+    case KernelKind::kWendlandC4:
+      return WendlandC4::default_hfact;
   }
   return 1.2;
 }

@@ -101,17 +101,20 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
     double dt = sph.timestep();
     if (!(dt > 0) || !std::isfinite(dt))
-      throw std::runtime_error("time step is not positive and finite (dt = " +
-                               std::to_string(dt) + ") at t = " + std::to_string(sph.time()));
+      throw std::runtime_error("time step is not positive and finite (dt = " + std::to_string(dt) +
+                               ") at t = " + std::to_string(sph.time()));
     // Land exactly on tmax (and output times) without a tiny final step.
     const double remaining = std::min(opt.tmax, next_output) - sph.time();
-    if (dt >= remaining) dt = remaining;
-    else if (dt > 0.5 * remaining) dt = 0.5 * remaining;
+    if (dt >= remaining)
+      dt = remaining;
+    else if (dt > 0.5 * remaining)
+      dt = 0.5 * remaining;
     result.dt_min = std::min(result.dt_min, dt);
     result.dt_max = std::max(result.dt_max, dt);
     sph.step(dt);
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
-      if (opt.on_snapshot) opt.on_snapshot(snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps()));
+      if (opt.on_snapshot)
+        opt.on_snapshot(snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps()));
       next_output += opt.output_every;
     }
   }
@@ -130,10 +133,14 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
 template <int Dim>
 RunResult run_dim(const Physics& physics, const InitialState& init, const RunOptions& opt) {
   switch (physics.kernel) {
-    case KernelKind::kCubic: return run_with<Dim, CubicSpline>(physics, init, opt);
-    case KernelKind::kQuintic: return run_with<Dim, QuinticSpline>(physics, init, opt);
-    case KernelKind::kWendlandC2: return run_with<Dim, WendlandC2>(physics, init, opt);
-    case KernelKind::kWendlandC4: return run_with<Dim, WendlandC4>(physics, init, opt);
+    case KernelKind::kCubic:
+      return run_with<Dim, CubicSpline>(physics, init, opt);
+    case KernelKind::kQuintic:
+      return run_with<Dim, QuinticSpline>(physics, init, opt);
+    case KernelKind::kWendlandC2:
+      return run_with<Dim, WendlandC2>(physics, init, opt);
+    case KernelKind::kWendlandC4:
+      return run_with<Dim, WendlandC4>(physics, init, opt);
   }
   throw std::logic_error("unknown kernel");
 }
@@ -166,10 +173,14 @@ RunResult run(const Physics& physics, const InitialState& initial, const RunOpti
   physics.validate();
   if (initial.dim != physics.dim) throw std::invalid_argument("initial state dimension mismatch");
   switch (physics.dim) {
-    case 1: return run_dim<1>(physics, initial, options);
-    case 2: return run_dim<2>(physics, initial, options);
-    case 3: return run_dim<3>(physics, initial, options);
-    default: throw std::invalid_argument("dimension must be 1, 2 or 3");
+    case 1:
+      return run_dim<1>(physics, initial, options);
+    case 2:
+      return run_dim<2>(physics, initial, options);
+    case 3:
+      return run_dim<3>(physics, initial, options);
+    default:
+      throw std::invalid_argument("dimension must be 1, 2 or 3");
   }
 }
 

@@ -11,10 +11,10 @@
 #include <numbers>
 #include <random>
 
-#include "multigrain/common/params.hpp"
-#include "multigrain/scenes/scenes.hpp"
 #include "multigrain/analytic/diffusion.hpp"
 #include "multigrain/analytic/soundwave.hpp"
+#include "multigrain/common/params.hpp"
+#include "multigrain/scenes/scenes.hpp"
 #include "multigrain/solver/solver.hpp"
 
 #include "solver/scene_support.hpp"
@@ -75,8 +75,9 @@ TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
   const double ts = 0.1, eps0 = 0.1, A = 0.5, k = 2 * std::numbers::pi;
   std::vector<double> ns{32, 64, 128, 256}, errs;
   for (double n : ns) {
-    auto sph = lattice_with_dust(int(n), [&](double x) { return eps0 * (1 + A * std::cos(k * x)); },
-                                 OneFluid{ConstTs{{ts}}});
+    auto sph = lattice_with_dust(
+        int(n), [&](double x) { return eps0 * (1 + A * std::cos(k * x)); },
+        OneFluid{ConstTs{{ts}}});
     sph.initialise();
     const auto& q = sph.particles();
     const double M = lattice_moment_1d(1.0 / n, q.m[0], q.h[0], q.rho[0]);
@@ -86,7 +87,8 @@ TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
       const double de = -eps0 * A * k * std::sin(k * x), d2e = -eps0 * A * k * k * std::cos(k * x);
       const double exact = ts * (e * d2e + de * de);
       const Field& theta = q.field(kDustTheta);
-      const double rate = std::sin(2 * theta.value[i]) * theta.rate[i];  // deps/dt = sin(2 theta) dtheta/dt
+      const double rate =
+          std::sin(2 * theta.value[i]) * theta.rate[i];  // deps/dt = sin(2 theta) dtheta/dt
       err = std::max(err, std::abs(rate / M - exact));
       scale = std::max(scale, std::abs(exact));
     }
@@ -111,8 +113,8 @@ TEST(OneFluidDust, RatesConserveEachSpeciesDustMassToRoundOff) {
   box.periodic = {true, true, true};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const StoppingLaw& law : {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}},
-                                 StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
+  for (const StoppingLaw& law :
+       {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}}, StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
     Physics phys;
     phys.dim = 3;
     phys.fixed_particles = true;
@@ -150,13 +152,15 @@ namespace {
 
 /// The stopping-time coefficients t~_s,j of the state pass for one particle of density rho with
 /// dust fractions eps_j.
-std::vector<double> coefficients(const StoppingLaw& law, double rho, const std::vector<double>& eps) {
+std::vector<double> coefficients(const StoppingLaw& law, double rho,
+                                 const std::vector<double>& eps) {
   ParticleSet<1> p;
   p.add_field(kDustTheta, eps.size());
   p.resize(1);
   p.m[0] = 1.0;
   p.rho[0] = rho;
-  for (std::size_t j = 0; j < eps.size(); ++j) p.field(kDustTheta).value[j] = std::asin(std::sqrt(eps[j]));
+  for (std::size_t j = 0; j < eps.size(); ++j)
+    p.field(kDustTheta).value[j] = std::asin(std::sqrt(eps[j]));
   OneFluidStatePass<1> state(OneFluid{law}, 1e-3, 0.5);
   PassTimer timer;
   state.run(p, true, timer);
@@ -266,8 +270,8 @@ TEST(OneFluidDust, TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError) {
         worst = std::max(worst, std::abs(total - std::pow(std::sin(t1.value[a]), 2)));
       }
       diff.push_back(worst);
-      std::printf("law %s, dt %.0e: max |sum of 10 sub-species - one species| = %.3e\n", c.name,
-                  dt, worst);
+      std::printf("law %s, dt %.0e: max |sum of 10 sub-species - one species| = %.3e\n", c.name, dt,
+                  worst);
     }
     EXPECT_LT(diff[0], 1e-6) << c.name;
     EXPECT_GT(diff[0] / diff[1], 3.0) << c.name;  // 4 for second order
@@ -278,11 +282,13 @@ TEST(DustDiffusion, ThreeDimensionalBarenblattToTimeTenWithinPhantomsBound) {
   // Price & Laibe 2015 / Phantom's test at its resolution (spacing 1/32), to t = 10.
   const auto o = run_scene("diffusion", {{"threads", "2"}});
   const auto& e = o.errors.at("eps");
-  const double drift = std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
-                       o.run.totals_initial.dust_mass[0];
-  std::printf("3D diffusion (%zu particles, %ld steps, %.1f s): L1 %.3e, L2 %.3e, Linf %.3e, "
-              "dust mass drift %.2e\n",
-              o.run.final.size(), o.run.steps, o.run.wall_seconds, e.L1, e.L2, e.Linf, drift);
+  const double drift =
+      std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
+      o.run.totals_initial.dust_mass[0];
+  std::printf(
+      "3D diffusion (%zu particles, %ld steps, %.1f s): L1 %.3e, L2 %.3e, Linf %.3e, "
+      "dust mass drift %.2e\n",
+      o.run.final.size(), o.run.steps, o.run.wall_seconds, e.L1, e.L2, e.Linf, drift);
   EXPECT_LT(e.L2, 2.6e-3);  // Phantom's bound
   EXPECT_LT(e.L2, 6e-4);    // measured 2.9e-4
   EXPECT_LT(drift, 2e-4);   // measured 5.1e-5 (time integration of theta)
@@ -294,7 +300,8 @@ TEST(DustDiffusion, OneDimensionalBarenblattConvergesWithTheLatticeDiffusivity) 
   // front, so at first order or better).
   std::vector<double> ns{50, 100, 200, 400}, errs, plain;
   for (double n : ns) {
-    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", std::to_string(int(n))}, {"tmax", "1"}});
+    const auto o =
+        run_scene("diffusion", {{"dim", "1"}, {"n", std::to_string(int(n))}, {"tmax", "1"}});
     const auto& f = o.run.final;
     const double M = lattice_moment_1d(1.25 / n, f.m[0], f.h[0], f.rho[0]);
     analytic::DiffusionSetup setup;
@@ -302,24 +309,28 @@ TEST(DustDiffusion, OneDimensionalBarenblattConvergesWithTheLatticeDiffusivity) 
     setup.ts = 0.1 * M;
     const analytic::DustDiffusion exact(setup);
     std::vector<double> sim = o.run.final.eps[0], ref(sim.size());
-    for (std::size_t i = 0; i < sim.size(); ++i) ref[i] = exact.eps(1.0, std::abs(o.run.final.x[0][i]));
+    for (std::size_t i = 0; i < sim.size(); ++i)
+      ref[i] = exact.eps(1.0, std::abs(o.run.final.x[0][i]));
     errs.push_back(error_norms(sim, ref).L1);
     plain.push_back(o.errors.at("eps").L1);
-    std::printf("n = %3d: L1 against eta M %.3e, against eta %.3e\n", int(n), errs.back(), plain.back());
+    std::printf("n = %3d: L1 against eta M %.3e, against eta %.3e\n", int(n), errs.back(),
+                plain.back());
   }
   const double order = test_support::fitted_order(ns, errs);
   std::printf("fitted order %.3f\n", order);
-  EXPECT_GT(order, 1.4);  // measured 1.66
+  EXPECT_GT(order, 1.4);         // measured 1.66
   EXPECT_LT(errs.back(), 2e-5);  // measured 1.2e-5 at n = 400
 }
 
 TEST(DustMass, DriftOfTheThetaIntegrationIsSecondOrderInTheTimeStep) {
   std::vector<double> drift;
   for (const char* c : {"0.4", "0.2"}) {
-    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", "100"}, {"tmax", "1"}, {"cdust", c}});
+    const auto o =
+        run_scene("diffusion", {{"dim", "1"}, {"n", "100"}, {"tmax", "1"}, {"cdust", c}});
     drift.push_back(std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
                     o.run.totals_initial.dust_mass[0]);
-    std::printf("cdust %s: relative dust mass drift %.3e over %ld steps\n", c, drift.back(), o.run.steps);
+    std::printf("cdust %s: relative dust mass drift %.3e over %ld steps\n", c, drift.back(),
+                o.run.steps);
   }
   EXPECT_GT(drift[0] / drift[1], 3.0);  // 4 for second order
   EXPECT_LT(drift[1], 1e-6);
@@ -331,11 +342,13 @@ TEST(DustDiffusion, StableForEveryCdustUpToTheStatedLimitOfOne) {
   // dust-mass drift of 17.8). Heun with the rate at theta^n is stable to 1: the dust mass holds
   // and eps stays within [0, eps0] (a diffusion has no new extrema) across the whole range.
   for (const char* c : {"0.25", "0.5", "0.75", "1"}) {
-    const auto o = run_scene("diffusion", {{"dim", "1"}, {"n", "200"}, {"tmax", "4"}, {"cdust", c}});
+    const auto o =
+        run_scene("diffusion", {{"dim", "1"}, {"n", "200"}, {"tmax", "4"}, {"cdust", c}});
     const auto& eps = o.run.final.eps[0];
     const auto [lo, hi] = std::minmax_element(eps.begin(), eps.end());
-    const double drift = std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
-                         o.run.totals_initial.dust_mass[0];
+    const double drift =
+        std::abs(o.run.totals_final.dust_mass[0] - o.run.totals_initial.dust_mass[0]) /
+        o.run.totals_initial.dust_mass[0];
     std::printf("cdust %-4s: %5ld steps, dust mass drift %.2e, eps in [%.3g, %.6f], L1 %.3e\n", c,
                 o.run.steps, drift, *lo, *hi, o.errors.at("eps").L1);
     EXPECT_LT(drift, 1e-5) << "cdust " << c;
@@ -352,7 +365,8 @@ TEST(OneFluidDust, MovingMixtureCarriesSoundAtTheModifiedSpeed) {
   // the velocities match the exact wave at c~_s and miss the one at c_s by far: the gas feels
   // the dust's inertia (backreaction).
   const double eps = 0.5, cs = 1.0, ct = cs * std::sqrt(1.0 - eps), amp = 1e-4, ts = 1e-4;
-  for (const StoppingLaw& law : {StoppingLaw{ConstTs{{ts}}}, StoppingLaw{ConstK{{eps * (1 - eps) / ts}}}}) {
+  for (const StoppingLaw& law :
+       {StoppingLaw{ConstTs{{ts}}}, StoppingLaw{ConstK{{eps * (1 - eps) / ts}}}}) {
     scenes::SceneSetup setup = build_scene("soundwave", {{"n", "128"}, {"amp", "1e-4"}});
     setup.physics.dust = OneFluid{law};
     auto& st = setup.state;
@@ -371,9 +385,10 @@ TEST(OneFluidDust, MovingMixtureCarriesSoundAtTheModifiedSpeed) {
     const double at_ct = wave_error(ct), at_cs = wave_error(cs);
     double eps_dev = 0.0;
     for (double e : r.final.eps[0]) eps_dev = std::max(eps_dev, std::abs(e - eps));
-    std::printf("law %s: %ld steps; L2(v) against the wave at c~_s %.3e, at c_s %.3e "
-                "(amplitude %.1e); max |eps - 1/2| = %.2e\n",
-                law_parameter(law), r.steps, at_ct, at_cs, amp * ct, eps_dev);
+    std::printf(
+        "law %s: %ld steps; L2(v) against the wave at c~_s %.3e, at c_s %.3e "
+        "(amplitude %.1e); max |eps - 1/2| = %.2e\n",
+        law_parameter(law), r.steps, at_ct, at_cs, amp * ct, eps_dev);
     EXPECT_LT(at_ct, 0.02 * amp * ct);  // second-order SPH error at 128 per wavelength
     EXPECT_GT(at_cs, 20 * at_ct);
     EXPECT_LT(eps_dev, 1e-6);  // dust drifts only at O(amp t_s)
@@ -402,7 +417,8 @@ TEST(OneFluidDust, BadParametersAreClearErrors) {
   Physics phys;
   phys.gas = Adiabatic{};
   phys.dust = OneFluid{ConstTs{{0.1}}};
-  EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"), std::string::npos);
+  EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"),
+            std::string::npos);
 }
 
 TEST(OneFluidDust, SameBitsWithOneAndTwoThreads) {

@@ -59,8 +59,8 @@ TEST(SoundWave3D, MatchesOneDimensionalWave) {
 
 TEST(SoundWave3D, ClosePackedLatticeMatchesOneDimensionalWave) {
   const auto one = run_scene("soundwave", {{"n", "32"}, {"htol", "1e-10"}});
-  const auto close = run_scene(
-      "soundwave", {{"n", "32"}, {"dim", "3"}, {"lattice", "close"}, {"htol", "1e-10"}});
+  const auto close =
+      run_scene("soundwave", {{"n", "32"}, {"dim", "3"}, {"lattice", "close"}, {"htol", "1e-10"}});
   const double e1 = one.errors.at("v_g").L1, e3 = close.errors.at("v_g").L1;
   std::printf("L1(v) against exact: 1D %.4e, 3D close-packed %.4e\n", e1, e3);
   EXPECT_LT(e3, 1.5 * e1 + 1e-3 * 1e-4);
@@ -87,8 +87,12 @@ TEST(Conservation, EnergyConservedToSecondOrderInTimeStep) {
   // Adiabatic, no viscosity or conductivity: energy error of KDK leapfrog scales as dt^2.
   std::vector<double> drift;
   for (const char* c : {"0.2", "0.1"}) {
-    const auto o = run_scene("soundwave", {{"n", "64"}, {"eos", "adiabatic"}, {"amp", "0.05"},
-                                           {"ccour", c}, {"cforce", c}, {"htol", "1e-12"}});
+    const auto o = run_scene("soundwave", {{"n", "64"},
+                                           {"eos", "adiabatic"},
+                                           {"amp", "0.05"},
+                                           {"ccour", c},
+                                           {"cforce", c},
+                                           {"htol", "1e-12"}});
     drift.push_back(std::abs(o.run.totals_final.energy - o.run.totals_initial.energy) /
                     o.run.totals_initial.energy);
     std::printf("ccour %s: relative energy error %.3e\n", c, drift.back());
@@ -98,8 +102,9 @@ TEST(Conservation, EnergyConservedToSecondOrderInTimeStep) {
 }
 
 TEST(Conservation, MomentumConservedToRoundOffIn3D) {
-  const auto o = run_scene("soundwave", {{"n", "16"}, {"dim", "3"}, {"amp", "0.1"},
-                                         {"alpha", "1"}, {"beta", "2"}, {"tmax", "0.3"}});
+  const auto o = run_scene(
+      "soundwave",
+      {{"n", "16"}, {"dim", "3"}, {"amp", "0.1"}, {"alpha", "1"}, {"beta", "2"}, {"tmax", "0.3"}});
   const auto& a = o.run.totals_initial;
   const auto& b = o.run.totals_final;
   for (int d = 0; d < 3; ++d)
@@ -115,7 +120,7 @@ TEST(HydrostaticColumn, OneDimensionalColumnStaysInEquilibriumFor10Orbits) {
   std::printf("1D column, 10 orbits: L1(rho/rho0) = %.3e, max |v|/cs = %.3e (|z| < 1.5H)\n",
               o.errors.at("rho_g").L1, o.errors.at("v_g").Linf);
   EXPECT_LT(o.errors.at("rho_g").L1, 5e-3);  // measured 2.1e-3
-  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);   // measured 3.9e-3
+  EXPECT_LT(o.errors.at("v_g").Linf, 1e-2);  // measured 3.9e-3
 }
 
 TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
@@ -123,9 +128,10 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
   // 4H (open z), kernels at the top spanning several periodic images.
   const auto o = run_scene("settling-gas", {{"threads", "2"}});
   const auto& v = o.errors.at("v_g");
-  std::printf("3D column (%zu particles), 10 orbits in %.1f s: L1(rho/rho0) = %.3e, "
-              "|v_z|/cs: L1 %.3e, L2 %.3e, max %.3e (|z| < 1.5H)\n",
-              o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1, v.L1, v.L2, v.Linf);
+  std::printf(
+      "3D column (%zu particles), 10 orbits in %.1f s: L1(rho/rho0) = %.3e, "
+      "|v_z|/cs: L1 %.3e, L2 %.3e, max %.3e (|z| < 1.5H)\n",
+      o.run.final.size(), o.run.wall_seconds, o.errors.at("rho_g").L1, v.L1, v.L2, v.Linf);
   EXPECT_LT(o.errors.at("rho_g").L1, 8e-3);  // measured 4.1e-3 (release), 4.3e-3 (debug)
   // The column relaxes from the lattice through a decaying transient (max |v_z| 2.8e-2 cs at 2
   // orbits, 2.4e-3 at 20). At 10 orbits the maximum over particles depends on the phase of that
@@ -139,7 +145,7 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
   // 3D wave with 32 x 12 x 12 > 4096 particles, so the threaded code paths are used.
-  std::map<std::string, std::string> p = {{"n", "32"}, {"dim", "3"}, {"ny", "12"},
+  std::map<std::string, std::string> p = {{"n", "32"},     {"dim", "3"},   {"ny", "12"},
                                           {"amp", "0.01"}, {"alpha", "1"}, {"tmax", "0.1"}};
   p["threads"] = "1";
   const auto one = run_scene("soundwave", p);

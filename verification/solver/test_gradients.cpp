@@ -61,8 +61,8 @@ double max_gradient_error(const Solver<3, CubicSpline>& sph) {
     const double* g = sph.velocity_gradient(a);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
-        err = std::max(err, std::abs(g[i * 3 + j] -
-                                     exact_gradient(i, j, p.x[0][a], p.x[1][a], p.x[2][a])));
+        err = std::max(
+            err, std::abs(g[i * 3 + j] - exact_gradient(i, j, p.x[0][a], p.x[1][a], p.x[2][a])));
   }
   return err;
 }
@@ -74,8 +74,8 @@ TEST(VelocityGradients, MatchExactDerivativesAtSecondOrder) {
   for (double n : ns) {
     const auto sph = lattice_solver(int(n), true);
     errs.push_back(max_gradient_error(sph));
-    std::printf("n = %d: max |grad v - exact| = %.3e (scale 2 pi A = %.3e)\n", int(n),
-                errs.back(), kTwoPi * 0.01);
+    std::printf("n = %d: max |grad v - exact| = %.3e (scale 2 pi A = %.3e)\n", int(n), errs.back(),
+                kTwoPi * 0.01);
   }
   // Error ~ (k h)^2 / 10 of the gradient scale: 1.4% measured at n = 24 (h k = 0.31).
   EXPECT_LT(errs.back(), 2.5e-2 * kTwoPi * 0.01);

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "multigrain/solver/lattice.hpp"
-#include "multigrain/solver/lists/neighbour_list.hpp"
 #include "multigrain/solver/lists/cross_list.hpp"
+#include "multigrain/solver/lists/neighbour_list.hpp"
 #include "multigrain/solver/solver.hpp"
 
 using namespace multigrain::solver;
@@ -170,8 +170,8 @@ TEST(VerletList, ReusedListHoldsEveryPairInTheSupportWhileParticlesMove) {
                            dz = q.x[2][a] - q.x[2][b] - k;
               const double R = 2.0 * std::max(q.h[a], q.h[b]);
               if (dx * dx + dy * dy + dz * dz >= R * R) continue;
-              const std::pair<std::uint32_t, std::uint32_t> entry{
-                  std::uint32_t(b), NeighbourList::pack({i, j, k})};
+              const std::pair<std::uint32_t, std::uint32_t> entry{std::uint32_t(b),
+                                                                  NeighbourList::pack({i, j, k})};
               ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), entry))
                   << "step " << step << ": pair (" << q.id[a] << ", " << q.id[b] << ") missing";
             }
@@ -194,7 +194,8 @@ template <int Dim>
 std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entry_sets(const CrossList& l) {
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> e(l.offsets.size() - 1);
   for (std::size_t a = 0; a + 1 < l.offsets.size(); ++a) {
-    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) e[a].emplace_back(l.indices[k], l.images[k]);
+    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k)
+      e[a].emplace_back(l.indices[k], l.images[k]);
     std::sort(e[a].begin(), e[a].end());
   }
   return e;
@@ -203,14 +204,15 @@ std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> entry_sets(con
 /// The cell-grid cross list of A and B equals brute force, with the B -> A transpose equal to
 /// brute force from B's side.
 template <int Dim>
-void expect_same_cross_lists(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B, const Box<Dim>& box) {
+void expect_same_cross_lists(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
+                             const Box<Dim>& box) {
   CrossList fast, slow, reverse;
   build_cross_neighbours(A, B, box, 2.0, 0.1, fast);
   brute_force_cross_neighbours(A, B, box, 2.0, 0.1, slow);
   ASSERT_EQ(fast.offsets, slow.offsets);
   EXPECT_EQ(fast.indices, slow.indices);  // same order too: entries of a sorted by (b, image)
   EXPECT_EQ(fast.images, slow.images);
-  EXPECT_GT(fast.pairs(), A.size());      // not vacuous
+  EXPECT_GT(fast.pairs(), A.size());  // not vacuous
   brute_force_cross_neighbours(B, A, box, 2.0, 0.1, reverse);
   EXPECT_EQ(entry_sets<Dim>(transpose(fast, B.size())), entry_sets<Dim>(reverse));
 }
@@ -235,15 +237,16 @@ TEST(Neighbours1D, CrossListPeriodicAndOpenEqualBruteForce) {
     box.lo = {0};
     box.hi = {1};
     box.periodic = {periodic};
-    expect_same_cross_lists(random_particles<1>(300, box, 5), random_particles<1>(200, box, 6), box);
+    expect_same_cross_lists(random_particles<1>(300, box, 5), random_particles<1>(200, box, 6),
+                            box);
   }
 }
 
 TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
   // The sets stream through each other (opposite mean velocities, with noise), so pairs close
   // in by the skin within a few steps; while the list covers every h of both sets with the
-  // summed drift bound, every pair within R max(h_a, h_b) at the current positions (brute force) is listed;
-  // when it does not, it is rebuilt. All three outcomes must occur.
+  // summed drift bound, every pair within R max(h_a, h_b) at the current positions (brute force) is
+  // listed; when it does not, it is rebuilt. All three outcomes must occur.
   Box<3> box;
   box.lo = {0, 0, 0};
   box.hi = {1, 1, 1};
@@ -305,7 +308,8 @@ TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
                            dz = gas.x[2][a] - dust.x[2][b] - k;
               const double R = 2.0 * std::max(gas.h[a], dust.h[b]);
               if (dx * dx + dy * dy + dz * dz >= R * R) continue;
-              const std::pair<std::uint32_t, std::uint32_t> e{std::uint32_t(b), NeighbourList::pack({i, j, k})};
+              const std::pair<std::uint32_t, std::uint32_t> e{std::uint32_t(b),
+                                                              NeighbourList::pack({i, j, k})};
               ASSERT_TRUE(std::binary_search(listed[a].begin(), listed[a].end(), e))
                   << "step " << s << ": pair (" << a << ", " << b << ") missing";
             }

@@ -23,11 +23,15 @@ struct Side {
 class PairCases : public ::testing::Test {
  protected:
   std::mt19937_64 rng{42};
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+  double uniform(double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
   Side side() {
     const double rho = std::exp(uniform(-3, 3));
-    return {std::exp(uniform(-2, 2)), rho, uniform(0.7, 1.3), std::exp(uniform(-3, 3)),
-            std::exp(uniform(-1, 1)), std::exp(uniform(-1, 0)), std::exp(uniform(-2, 2))};
+    return {std::exp(uniform(-2, 2)), rho,
+            uniform(0.7, 1.3),        std::exp(uniform(-3, 3)),
+            std::exp(uniform(-1, 1)), std::exp(uniform(-1, 0)),
+            std::exp(uniform(-2, 2))};
   }
 };
 
@@ -58,18 +62,21 @@ TEST_F(PairCases, ForceIsTheSumOfItsOneSidedTermsAndConservesMomentumAndEnergy) 
     // dv_a/dt|_b = -f_ab r_ab, dv_b/dt|_a = -f_ba r_ba = +f_ba r_ab.
     const double f_ab = force_scalar(b.m, ta, Fa, tb, Fb, inv_r);
     const double f_ba = force_scalar(a.m, tb, Fb, ta, Fa, inv_r);
-    const double one_sided = force_scalar(b.m, ta, Fa, 0.0, 0.0, inv_r) +
-                             force_scalar(b.m, 0.0, 0.0, tb, Fb, inv_r);
+    const double one_sided =
+        force_scalar(b.m, ta, Fa, 0.0, 0.0, inv_r) + force_scalar(b.m, 0.0, 0.0, tb, Fb, inv_r);
     EXPECT_NEAR(f_ab, one_sided, 1e-14 * std::abs(f_ab));
     const double momentum = a.m * f_ab - b.m * f_ba;  // m_a dv_a + m_b dv_b, along r_ab
     EXPECT_LE(std::abs(momentum), 1e-14 * std::abs(a.m * f_ab));
     // Energy: d/dt(kinetic) = -m_a f_ab (v_ab . r_ab) is returned as m_a du_a + m_b du_b (eq. 39).
     const double kinetic = -a.m * f_ab * vdotr * r;
-    const double thermal = a.m * energy_rate(b.m, ta, vdotr, Fa) + b.m * energy_rate(a.m, tb, vdotr, Fb);
+    const double thermal =
+        a.m * energy_rate(b.m, ta, vdotr, Fa) + b.m * energy_rate(a.m, tb, vdotr, Fb);
     EXPECT_NEAR(kinetic + thermal, 0.0, 1e-13 * std::abs(kinetic) + 1e-300);
     // Conductivity exchanges thermal energy: antisymmetric.
-    const double ca = conductivity_rate(b.m, 1.0, a.P, b.P, a.rho, b.rho, a.u, b.u, Fa / a.omega, Fb / b.omega);
-    const double cb = conductivity_rate(a.m, 1.0, b.P, a.P, b.rho, a.rho, b.u, a.u, Fb / b.omega, Fa / a.omega);
+    const double ca =
+        conductivity_rate(b.m, 1.0, a.P, b.P, a.rho, b.rho, a.u, b.u, Fa / a.omega, Fb / b.omega);
+    const double cb =
+        conductivity_rate(a.m, 1.0, b.P, a.P, b.rho, a.rho, b.u, a.u, Fb / b.omega, Fa / a.omega);
     EXPECT_NEAR(a.m * ca + b.m * cb, 0.0, 1e-14 * std::abs(a.m * ca));
   }
 }
@@ -89,12 +96,14 @@ TEST_F(PairCases, OneFluidDustExchangesEachSpeciesDustMass) {
     const double ts_a = uniform(-0.1, 1), ts_b = uniform(-0.1, 1);
     const double w_ab = dust_pair_weight(b.m * Fbar / r, a.rho, b.rho);
     const double w_ba = dust_pair_weight(a.m * Fbar / r, b.rho, a.rho);
-    const double rate_a = -sin_a * dust_species_term(sin_b, ts_a, ts_b, dust_pair_factor(w_ab, a.P, b.P));
-    const double rate_b = -sin_b * dust_species_term(sin_a, ts_b, ts_a, dust_pair_factor(w_ba, b.P, a.P));
+    const double rate_a =
+        -sin_a * dust_species_term(sin_b, ts_a, ts_b, dust_pair_factor(w_ab, a.P, b.P));
+    const double rate_b =
+        -sin_b * dust_species_term(sin_a, ts_b, ts_a, dust_pair_factor(w_ba, b.P, a.P));
     EXPECT_NEAR(a.m * rate_a + b.m * rate_b, 0.0, 1e-14 * std::abs(a.m * rate_a) + 1e-300);
     // The coupling and the stiffness term are symmetric, and the stiffness is never negative.
-    EXPECT_NEAR(dust_coupling_term(sin_a, sin_b, ts_a, ts_b), dust_coupling_term(sin_b, sin_a, ts_b, ts_a),
-                1e-15);
+    EXPECT_NEAR(dust_coupling_term(sin_a, sin_b, ts_a, ts_b),
+                dust_coupling_term(sin_b, sin_a, ts_b, ts_a), 1e-15);
     const double g = dust_coupling_term(sin_a, sin_b, ts_a, ts_b);
     EXPECT_NEAR(a.m * dust_stiffness_term(w_ab, a.rho, b.rho, g),
                 b.m * dust_stiffness_term(w_ba, b.rho, a.rho, g),

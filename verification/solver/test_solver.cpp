@@ -50,7 +50,8 @@ Solver<1, CubicSpline> dusty_line(int n, double contrast, double ts, bool fixed,
                    : 1.0 + (contrast - 1.0) * 0.5 * (1 + std::sin(2 * std::numbers::pi * 3 * x))) /
              n;
     p.h[i] = 1.2 / n;
-    p.field(kDustTheta).value[i] = std::asin(std::sqrt(eps0 * (1 + 0.5 * std::cos(2 * std::numbers::pi * x))));
+    p.field(kDustTheta).value[i] =
+        std::asin(std::sqrt(eps0 * (1 + 0.5 * std::cos(2 * std::numbers::pi * x))));
   }
   return Solver<1, CubicSpline>(phys, box, std::move(p));
 }
@@ -85,10 +86,12 @@ TEST(PassOrder, EachPhysicsRunsOnlyThePassesItNeeds) {
   Physics column = gas;
   column.gravity = VerticalGravity{};
   column.velocity_gradients = true;
-  EXPECT_EQ(order_of(column, true), (V{"neighbours", "density", "gradients", "eos", "force", "gravity"}));
+  EXPECT_EQ(order_of(column, true),
+            (V{"neighbours", "density", "gradients", "eos", "force", "gravity"}));
   Physics dusty = gas;
   dusty.dust = OneFluid{ConstTau{{0.1, 0.2}}};
-  EXPECT_EQ(order_of(dusty, false), (V{"neighbours", "density", "dust_state", "eos", "force", "dust"}));
+  EXPECT_EQ(order_of(dusty, false),
+            (V{"neighbours", "density", "dust_state", "eos", "force", "dust"}));
   dusty.fixed_particles = true;
   EXPECT_EQ(order_of(dusty, false), (V{"neighbours", "density", "dust_state", "eos", "dust"}));
 }
@@ -161,13 +164,15 @@ TEST(DustBound, GershgorinBoundHoldsWhereDensityVariesAcrossAKernel) {
         if (r == 0.0) continue;
         using K1 = Kernel<CubicSpline, 1>;
         const double Fbar = 0.5 * (K1::F(r, p.h[a]) + K1::F(r, p.h[b]));
-        w += p.m[b] * std::abs(Fbar) / r * std::sin(theta.value[a]) * std::sin(theta.value[b]) * 2 * ts;
+        w += p.m[b] * std::abs(Fbar) / r * std::sin(theta.value[a]) * std::sin(theta.value[b]) * 2 *
+             ts;
       }
     old_bound = std::max(old_bound, 2.0 * w / p.rho[a]);
   }
-  std::printf("max |eigenvalue| %.6g, Lambda %.6g (ratio %.3f), twice the largest row sum %.6g "
-              "(ratio %.3f), largest real part %.3g\n",
-              largest, lambda, largest / lambda, old_bound, largest / old_bound, most_positive);
+  std::printf(
+      "max |eigenvalue| %.6g, Lambda %.6g (ratio %.3f), twice the largest row sum %.6g "
+      "(ratio %.3f), largest real part %.3g\n",
+      largest, lambda, largest / lambda, old_bound, largest / old_bound, most_positive);
   EXPECT_LE(largest, lambda);
   EXPECT_GT(largest, 0.5 * lambda);  // and not loose by far
   EXPECT_LT(most_positive, 1e-6 * largest);
@@ -182,14 +187,17 @@ TEST(DustBound, MovingParticlesStayStableAtTheStatedLimitAndNotAtTwiceIt) {
     sph.initialise();
     double mass0 = 0.0, mass = 0.0;
     const auto& p = sph.particles();
-    for (std::size_t a = 0; a < p.size(); ++a) mass0 += p.m[a] * std::pow(std::sin(p.field(kDustTheta).value[a]), 2);
+    for (std::size_t a = 0; a < p.size(); ++a)
+      mass0 += p.m[a] * std::pow(std::sin(p.field(kDustTheta).value[a]), 2);
     for (int s = 0; s < 400; ++s) {
       const auto& b = sph.bounds();
       ASSERT_LT(b.at("dust"), b.at("force")) << "the dust bound must set the step";
       ASSERT_NO_THROW(sph.step(sph.timestep())) << "cdust " << factor << ", step " << s;
     }
-    for (std::size_t a = 0; a < p.size(); ++a) mass += p.m[a] * std::pow(std::sin(p.field(kDustTheta).value[a]), 2);
-    std::printf("cdust %.2f: dust mass drift %.3e over 400 steps\n", factor, std::abs(mass - mass0) / mass0);
+    for (std::size_t a = 0; a < p.size(); ++a)
+      mass += p.m[a] * std::pow(std::sin(p.field(kDustTheta).value[a]), 2);
+    std::printf("cdust %.2f: dust mass drift %.3e over 400 steps\n", factor,
+                std::abs(mass - mass0) / mass0);
     EXPECT_LT(std::abs(mass - mass0) / mass0, 1e-6);
   }
   auto sph = dusty_line(100, 1.0, 0.2, false, 1.0);

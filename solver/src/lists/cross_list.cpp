@@ -151,7 +151,8 @@ void build_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B
     return !(r2 < ra * ra);
   });
   for (std::size_t b = 0; b < B.size(); ++b)
-    for (const auto& [a, code] : from_b[b]) entries[a].emplace_back(std::uint32_t(b), negated(code));
+    for (const auto& [a, code] : from_b[b])
+      entries[a].emplace_back(std::uint32_t(b), negated(code));
   fill(entries, A, B, kernel_radius, skin, list);
 }
 
@@ -207,10 +208,10 @@ CrossList transpose(const CrossList& ab, std::size_t b_count) {
   return ba;
 }
 
-#define MULTIGRAIN_INSTANTIATE(D)                                                               \
-  template void build_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&,        \
-                                          const Box<D>&, double, double, CrossList&);          \
-  template void brute_force_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&,  \
+#define MULTIGRAIN_INSTANTIATE(D)                                                             \
+  template void build_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&,       \
+                                          const Box<D>&, double, double, CrossList&);         \
+  template void brute_force_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&, \
                                                 const Box<D>&, double, double, CrossList&);
 MULTIGRAIN_INSTANTIATE(1)
 MULTIGRAIN_INSTANTIATE(2)

@@ -15,9 +15,9 @@
 namespace multigrain::solver {
 namespace {
 
+using detail::cell_of;
 using detail::Grid;
 using detail::make_grid;
-using detail::cell_of;
 
 double max_h(const std::vector<double>& h) {
   return h.empty() ? 0.0 : *std::max_element(h.begin(), h.end());
@@ -266,7 +266,8 @@ void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double ker
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(threads);
     auto copy = [&](std::uint64_t count, std::uint64_t at) {
       const auto c = std::ptrdiff_t(count), to = std::ptrdiff_t(at);
-      std::copy(buffers[t].begin() + from, buffers[t].begin() + from + c, list.indices.begin() + to);
+      std::copy(buffers[t].begin() + from, buffers[t].begin() + from + c,
+                list.indices.begin() + to);
       std::copy(image_buffers[t].begin() + from, image_buffers[t].begin() + from + c,
                 list.images.begin() + to);
       from += c;
@@ -337,12 +338,12 @@ void brute_force_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, doub
   }
 }
 
-#define MULTIGRAIN_INSTANTIATE(D)                                                              \
-  template void permute<D>(ParticleSet<D>&, const std::vector<std::uint32_t>&);                  \
-  template std::vector<std::uint32_t> sort_by_cell<D>(ParticleSet<D>&, const Box<D>&, double);   \
-  template void build_neighbours<D>(const ParticleSet<D>&, const Box<D>&, double, double,        \
-                                    NeighbourList&, double);                                   \
-  template double neighbour_cell_size<D>(const ParticleSet<D>&, double, double);                 \
+#define MULTIGRAIN_INSTANTIATE(D)                                                               \
+  template void permute<D>(ParticleSet<D>&, const std::vector<std::uint32_t>&);                 \
+  template std::vector<std::uint32_t> sort_by_cell<D>(ParticleSet<D>&, const Box<D>&, double);  \
+  template void build_neighbours<D>(const ParticleSet<D>&, const Box<D>&, double, double,       \
+                                    NeighbourList&, double);                                    \
+  template double neighbour_cell_size<D>(const ParticleSet<D>&, double, double);                \
   template void brute_force_neighbours<D>(const ParticleSet<D>&, const Box<D>&, double, double, \
                                           NeighbourList&, double);
 MULTIGRAIN_INSTANTIATE(1)

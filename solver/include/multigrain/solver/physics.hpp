@@ -106,8 +106,8 @@ struct Physics {
   bool fixed_particles = false;
   double h_tolerance = 1e-4;  // relative tolerance of the h-rho Newton-Raphson iteration
   int h_max_iterations = 50;
-  double courant = 0.3;       // C_cour
-  double force_factor = 0.25; // C_force
+  double courant = 0.3;        // C_cour
+  double force_factor = 0.25;  // C_force
   /// Dust diffusion: the fraction of the integrator's stability limit used by the time step
   /// (see OneFluidDustPass); 1 is the limit itself.
   double dust_factor = 0.5;

@@ -55,11 +55,14 @@ class Solver {
 
   /// `particles` must carry the fields of register_fields(physics, ...), filled.
   Solver(Physics physics, Box<Dim> box, ParticleSet<Dim> particles)
-      : phys_(std::move(physics)), box_(box), p_(std::move(particles)),
+      : phys_(std::move(physics)),
+        box_(box),
+        p_(std::move(particles)),
         neighbours_(K::radius, phys_.neighbour_skin, phys_.neighbour_core_skin),
         density_(phys_.hfact > 0 ? phys_.hfact : Shape::default_hfact, phys_.h_tolerance,
                  phys_.h_max_iterations),
-        eos_(phys_.gas), leapfrog_(phys_.force_factor) {
+        eos_(phys_.gas),
+        leapfrog_(phys_.force_factor) {
     phys_.validate();
     if (std::holds_alternative<TwoFluid>(phys_.dust))
       throw std::invalid_argument(
@@ -71,8 +74,7 @@ class Solver {
     const std::size_t carried = theta ? theta->components : 0;
     if (carried != species)
       throw std::invalid_argument("particles carry " + std::to_string(carried) +
-                                  " dust species, the physics asks for " +
-                                  std::to_string(species));
+                                  " dust species, the physics asks for " + std::to_string(species));
     if (phys_.adiabatic() && !p_.find(kThermalEnergy))
       throw std::invalid_argument("adiabatic gas needs initial thermal energies u");
     for (const auto& f : p_.fields)
@@ -154,7 +156,8 @@ class Solver {
   void step(double dt) {
     try {
       if (phys_.fixed_particles) {
-        heun_.step(p_, dt, [this](bool accepted) { evaluate_fields(accepted); }, timer_);
+        heun_.step(
+            p_, dt, [this](bool accepted) { evaluate_fields(accepted); }, timer_);
       } else {
         leapfrog_.drift(p_, neighbours_, dt, timer_);
         neighbours_.update(p_, box_, timer_);

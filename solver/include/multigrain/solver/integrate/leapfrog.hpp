@@ -67,7 +67,8 @@ class Leapfrog {
     const std::size_t n = p.size();
     v_half_.resize(Dim * n);
     field_half_.resize(p.fields.size());
-    for (std::size_t k = 0; k < p.fields.size(); ++k) field_half_[k].resize(p.fields[k].rate.size());
+    for (std::size_t k = 0; k < p.fields.size(); ++k)
+      field_half_[k].resize(p.fields[k].rate.size());
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       for (int d = 0; d < Dim; ++d) v_half_[d * n + a] = p.a[d][a];

@@ -22,10 +22,10 @@
 namespace multigrain::solver {
 
 struct NeighbourList {
-  std::vector<std::uint64_t> offsets;  // entries of a: [offsets[a], offsets[a+1])
-  std::vector<std::uint32_t> indices;  // the neighbour b
-  std::vector<std::uint32_t> images;   // its periodic image, packed (see image())
-  std::vector<std::uint64_t> core_end; // core entries of a: [offsets[a], core_end[a])
+  std::vector<std::uint64_t> offsets;   // entries of a: [offsets[a], offsets[a+1])
+  std::vector<std::uint32_t> indices;   // the neighbour b
+  std::vector<std::uint32_t> images;    // its periodic image, packed (see image())
+  std::vector<std::uint64_t> core_end;  // core entries of a: [offsets[a], core_end[a])
   double kernel_radius = 2.0;
   double skin = 0.0;
   double core_skin = 0.0;
@@ -46,9 +46,7 @@ struct NeighbourList {
 
   static constexpr int kMaxImage = 7;  // |image| per axis, 4 bits each
   /// Image index along `axis` of a packed code.
-  static int image(std::uint32_t code, int axis) {
-    return int((code >> (4 * axis)) & 15u) - 8;
-  }
+  static int image(std::uint32_t code, int axis) { return int((code >> (4 * axis)) & 15u) - 8; }
   static std::uint32_t pack(const std::array<int, 3>& image) {
     return std::uint32_t(image[0] + 8) | (std::uint32_t(image[1] + 8) << 4) |
            (std::uint32_t(image[2] + 8) << 8);

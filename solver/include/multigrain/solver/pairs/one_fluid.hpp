@@ -12,7 +12,9 @@ inline double dust_pair_weight(double mF, double rho_a, double rho_b) {
   return mF / (rho_a * rho_b);
 }
 /// The pair factor of eq. 41 common to every species: weight (P_a - P_b).
-inline double dust_pair_factor(double weight, double Pa, double Pb) { return weight * (Pa - Pb); }
+inline double dust_pair_factor(double weight, double Pa, double Pb) {
+  return weight * (Pa - Pb);
+}
 
 /// The sum in eq. 41 for species j, one pair: sin(theta_j,b) (t~_j,a + t~_j,b) times the pair
 /// factor. With the prefactor -1/(2 cos theta_j,a) = -sin(theta_j,a)/sin(2 theta_j,a) (the

@@ -58,8 +58,8 @@ class DensityPass {
         std::string where;
         for (int d = 0; d < Dim; ++d) where += (d ? ", " : "") + std::to_string(p.x[d][a]);
         throw std::runtime_error("density: h-rho iteration did not converge for particle " +
-                                 std::to_string(p.id[a]) + " at (" + where + "), h = " +
-                                 std::to_string(p.h[a]));
+                                 std::to_string(p.id[a]) + " at (" + where +
+                                 "), h = " + std::to_string(p.h[a]));
       }
       if (!any_outgrown) {
         nb.decide_core(p);
@@ -78,7 +78,9 @@ class DensityPass {
     throw std::runtime_error("density: neighbour list rebuilt 20 times without covering h");
   }
 
-  [[nodiscard]] double hfact() const { return hfact_; }
+  [[nodiscard]] double hfact() const {
+    return hfact_;
+  }
 
  private:
   /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
@@ -129,13 +131,17 @@ class DensityPass {
       // Safeguarded Newton: rho_sum h^nu never decreases with h (f(q) is non-increasing), so
       // fun > 0 means h is below the unique root; keep a bracket and bisect whenever Newton would
       // leave it (or jump by more than 2x), and expand towards the root while one side is open.
-      if (fun > 0) lo = std::max(lo, h);
-      else hi = std::min(hi, h);
+      if (fun > 0)
+        lo = std::max(lo, h);
+      else
+        hi = std::min(hi, h);
       double h_new = h - fun / dfun;
       if (!(std::isfinite(h_new) && h_new > lo && h_new < hi && h_new > 0.5 * h &&
             h_new < 2.0 * h)) {
-        if (lo > 0.0 && std::isfinite(hi)) h_new = 0.5 * (lo + hi);
-        else h_new = fun > 0 ? 1.3 * h : h / 1.3;
+        if (lo > 0.0 && std::isfinite(hi))
+          h_new = 0.5 * (lo + hi);
+        else
+          h_new = fun > 0 ? 1.3 * h : h / 1.3;
       }
       if (!std::isfinite(h_new) || !(h_new > 0.0)) return 2;
       const bool converged = std::abs(h_new - h) < tolerance_ * h;

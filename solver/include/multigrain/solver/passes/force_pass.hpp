@@ -31,10 +31,12 @@ class ForcePass {
   }
 
   ForcePass(const Physics& phys)
-      : adiabatic_(phys.adiabatic()), courant_(phys.courant),
+      : adiabatic_(phys.adiabatic()),
+        courant_(phys.courant),
         visc_(phys.viscosity && (phys.viscosity->alpha > 0 || phys.viscosity->beta > 0)),
         cond_(phys.adiabatic() && phys.conductivity && phys.conductivity->alpha_u > 0),
-        alpha_(visc_ ? phys.viscosity->alpha : 0.0), beta_(visc_ ? phys.viscosity->beta : 0.0),
+        alpha_(visc_ ? phys.viscosity->alpha : 0.0),
+        beta_(visc_ ? phys.viscosity->beta : 0.0),
         alpha_u_(cond_ ? phys.conductivity->alpha_u : 0.0) {}
 
   /// Writes a (overwriting it) and du/dt; returns the Courant bound.
@@ -42,13 +44,19 @@ class ForcePass {
              const EosPass<Dim, Shape>& eos, PassTimer& timer) {
     PassTimer::Scope s(timer, "force");
     if (adiabatic_) {
-      if (visc_ && cond_) loop<true, true, true>(p, box, nb, eos);
-      else if (visc_) loop<true, true, false>(p, box, nb, eos);
-      else if (cond_) loop<true, false, true>(p, box, nb, eos);
-      else loop<true, false, false>(p, box, nb, eos);
+      if (visc_ && cond_)
+        loop<true, true, true>(p, box, nb, eos);
+      else if (visc_)
+        loop<true, true, false>(p, box, nb, eos);
+      else if (cond_)
+        loop<true, false, true>(p, box, nb, eos);
+      else
+        loop<true, false, false>(p, box, nb, eos);
     } else {
-      if (visc_) loop<false, true, false>(p, box, nb, eos);
-      else loop<false, false, false>(p, box, nb, eos);
+      if (visc_)
+        loop<false, true, false>(p, box, nb, eos);
+      else
+        loop<false, false, false>(p, box, nb, eos);
     }
     double dt = kNoBound;
     const std::size_t n = p.size();
@@ -58,7 +66,9 @@ class ForcePass {
   }
 
   /// The signal speed of the last evaluation, per particle.
-  [[nodiscard]] const std::vector<double>& signal_speed() const { return vsig_; }
+  [[nodiscard]] const std::vector<double>& signal_speed() const {
+    return vsig_;
+  }
 
  private:
   template <bool kAdiabatic, bool kViscosity, bool kConductivity>
@@ -158,8 +168,8 @@ class ForcePass {
           if constexpr (kAdiabatic) {
             du += pairs::energy_rate(mb, ta, vdotr, Fa);
             if constexpr (kConductivity)
-              du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
-                                             u[a], u[b], Fa / omega[a], Fb / omega[b]);
+              du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b], u[a],
+                                             u[b], Fa / omega[a], Fb / omega[b]);
           }
         }
         const double acc[3] = {acc0, acc1, acc2};
@@ -167,8 +177,10 @@ class ForcePass {
         if constexpr (kAdiabatic) du_dt[a] = du;
         // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
         // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
-        if constexpr (kViscosity) vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
-        else vsig_[a] = ca - 2.0 * min_approach;
+        if constexpr (kViscosity)
+          vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+        else
+          vsig_[a] = ca - 2.0 * min_approach;
       }
     }
   }

@@ -18,8 +18,8 @@ class GradientPass {
  public:
   using K = Kernel<Shape, Dim>;
   static PassInfo info() {
-    return {"gradients", {"x", "v", "m", "h", "rho", "omega", "neighbours.list"},
-            {"gradients.grad_v"}};
+    return {
+        "gradients", {"x", "v", "m", "h", "rho", "omega", "neighbours.list"}, {"gradients.grad_v"}};
   }
 
   double run(const ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
@@ -58,7 +58,9 @@ class GradientPass {
   }
 
   /// Row-major per particle: of(a)[alpha * Dim + beta] = dv^alpha/dx^beta.
-  [[nodiscard]] const double* of(std::size_t a) const { return grad_v_.data() + a * Dim * Dim; }
+  [[nodiscard]] const double* of(std::size_t a) const {
+    return grad_v_.data() + a * Dim * Dim;
+  }
 
  private:
   std::vector<double> grad_v_;

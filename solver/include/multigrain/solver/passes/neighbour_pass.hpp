@@ -67,12 +67,24 @@ class NeighbourPass {
 
   /// Displacement since the build, per axis (the integrator adds each drift to it and sets the
   /// list's drift bound from it).
-  std::array<std::vector<double>, Dim>& displacement() { return displacement_; }
-  NeighbourList& list() { return list_; }
-  [[nodiscard]] const NeighbourList& list() const { return list_; }
-  [[nodiscard]] bool core_only() const { return core_only_; }
-  [[nodiscard]] long builds() const { return builds_; }
-  [[nodiscard]] double skin() const { return skin_; }
+  std::array<std::vector<double>, Dim>& displacement() {
+    return displacement_;
+  }
+  NeighbourList& list() {
+    return list_;
+  }
+  [[nodiscard]] const NeighbourList& list() const {
+    return list_;
+  }
+  [[nodiscard]] bool core_only() const {
+    return core_only_;
+  }
+  [[nodiscard]] long builds() const {
+    return builds_;
+  }
+  [[nodiscard]] double skin() const {
+    return skin_;
+  }
   /// End of the entries a pair loop visits for particle a.
   [[nodiscard]] const std::uint64_t* ends() const {
     return core_only_ ? list_.core_end.data() : list_.offsets.data() + 1;

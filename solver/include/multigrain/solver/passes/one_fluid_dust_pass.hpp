@@ -88,8 +88,9 @@ class OneFluidDustPass {
           const double inv_hb = inv_h[b];
           const bool inside = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius);
           const double r = std::sqrt(r2);
-          const double Fbar = 0.5 * (gna * Shape::df(r * inv_ha) +
-                                     pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
+          const double Fbar =
+              0.5 * (gna * Shape::df(r * inv_ha) +
+                     pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
           const double mb = mass[b];  // loaded unconditionally: a masked load stops vectorising
           w[j] = inside ? mb * Fbar / r : 0.0;
         }

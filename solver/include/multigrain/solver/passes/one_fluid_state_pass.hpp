@@ -51,7 +51,8 @@ class OneFluidStatePass {
       for (std::size_t j = 0; j < ns; ++j) {
         sn[j] = std::sin(theta[j]);
         e += sn[j] * sn[j];
-        if (!(theta[j] >= theta_lo && theta[j] <= theta_hi)) wandering = std::max(wandering, long(a));
+        if (!(theta[j] >= theta_lo && theta[j] <= theta_hi))
+          wandering = std::max(wandering, long(a));
       }
       if (!(e < 1.0)) bad = std::max(bad, long(a));
       eps[a] = e;
@@ -63,7 +64,8 @@ class OneFluidStatePass {
     if (wandering >= 0) {
       const auto a = std::size_t(wandering);
       std::size_t j = 0;
-      while (j + 1 < ns && theta_field.of(a)[j] >= theta_lo && theta_field.of(a)[j] <= theta_hi) ++j;
+      while (j + 1 < ns && theta_field.of(a)[j] >= theta_lo && theta_field.of(a)[j] <= theta_hi)
+        ++j;
       throw std::runtime_error(fmt::format(
           "dust: theta of species {} at particle {} is {:.6g}, outside [{:.3g}, {:.3g}] (theta = "
           "asin sqrt(eps) lies in [0, pi/2]): the dust update is unstable (time step above its "

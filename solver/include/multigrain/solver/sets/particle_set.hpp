@@ -30,15 +30,15 @@ struct Field {
 
 template <int Dim>
 struct ParticleSet {
-  std::array<std::vector<double>, Dim> x;   // position
-  std::array<std::vector<double>, Dim> v;   // velocity
-  std::array<std::vector<double>, Dim> a;   // acceleration (last evaluation)
-  std::vector<double> m;                    // mass
-  std::vector<double> h;                    // smoothing length
-  std::vector<double> rho;                  // density (from the h-rho iteration)
-  std::vector<double> omega;                // grad-h term Omega (Price 2012, eq. 9)
-  std::vector<std::uint32_t> id;            // original index, kept through spatial sorting
-  std::vector<Field> fields;                // registered by the physics
+  std::array<std::vector<double>, Dim> x;  // position
+  std::array<std::vector<double>, Dim> v;  // velocity
+  std::array<std::vector<double>, Dim> a;  // acceleration (last evaluation)
+  std::vector<double> m;                   // mass
+  std::vector<double> h;                   // smoothing length
+  std::vector<double> rho;                 // density (from the h-rho iteration)
+  std::vector<double> omega;               // grad-h term Omega (Price 2012, eq. 9)
+  std::vector<std::uint32_t> id;           // original index, kept through spatial sorting
+  std::vector<Field> fields;               // registered by the physics
 
   [[nodiscard]] std::size_t size() const { return m.size(); }
 
