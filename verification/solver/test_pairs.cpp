@@ -96,15 +96,14 @@ TEST_F(PairCases, OneFluidDustExchangesEachSpeciesDustMass) {
     const double ts_a = uniform(-0.1, 1), ts_b = uniform(-0.1, 1);
     const double w_ab = dust_pair_weight(b.m * Fbar / r, a.rho, b.rho);
     const double w_ba = dust_pair_weight(a.m * Fbar / r, b.rho, a.rho);
-    const double rate_a =
-        -sin_a * dust_species_term(sin_b, ts_a, ts_b, dust_pair_factor(w_ab, a.P, b.P));
-    const double rate_b =
-        -sin_b * dust_species_term(sin_a, ts_b, ts_a, dust_pair_factor(w_ba, b.P, a.P));
+    const double rate_a = -sin_a * dust_species_term(dust_species_factor(sin_b, ts_a, ts_b),
+                                                     dust_pair_factor(w_ab, a.P, b.P));
+    const double rate_b = -sin_b * dust_species_term(dust_species_factor(sin_a, ts_b, ts_a),
+                                                     dust_pair_factor(w_ba, b.P, a.P));
     EXPECT_NEAR(a.m * rate_a + b.m * rate_b, 0.0, 1e-14 * std::abs(a.m * rate_a) + 1e-300);
     // The coupling and the stiffness term are symmetric, and the stiffness is never negative.
-    EXPECT_NEAR(dust_coupling_term(sin_a, sin_b, ts_a, ts_b),
-                dust_coupling_term(sin_b, sin_a, ts_b, ts_a), 1e-15);
-    const double g = dust_coupling_term(sin_a, sin_b, ts_a, ts_b);
+    const double g = dust_coupling_term(sin_a, dust_species_factor(sin_b, ts_a, ts_b));
+    EXPECT_NEAR(g, dust_coupling_term(sin_b, dust_species_factor(sin_a, ts_b, ts_a)), 1e-15);
     EXPECT_NEAR(a.m * dust_stiffness_term(w_ab, a.rho, b.rho, g),
                 b.m * dust_stiffness_term(w_ba, b.rho, a.rho, g),
                 1e-14 * std::abs(a.m * dust_stiffness_term(w_ab, a.rho, b.rho, g)) + 1e-300);

@@ -51,22 +51,9 @@ std::vector<std::vector<Entry>> gather(const ParticleSet<Dim>& Q, const Particle
     const double rq = reach * Q.h[q], rq2 = rq * rq;
     std::array<std::vector<int>, 3> cell, image;
     bool too_wide = false;
-    for (int d = 0; d < Dim; ++d) {
-      const int c = g.coord(d, Q.x[d][q]);
-      const int span = int(std::ceil(rq / g.width[d] - 1e-12));
-      for (int off = -span; off <= span; ++off) {
-        const int raw = c + off;
-        if (box.periodic[d]) {
-          const int im = raw >= 0 ? raw / g.n[d] : -((-raw + g.n[d] - 1) / g.n[d]);
-          too_wide |= std::abs(im) > NeighbourList::kMaxImage;
-          cell[d].push_back(raw - im * g.n[d]);
-          image[d].push_back(im);
-        } else if (raw >= 0 && raw < g.n[d]) {
-          cell[d].push_back(raw);
-          image[d].push_back(0);
-        }
-      }
-    }
+    for (int d = 0; d < Dim; ++d)
+      too_wide |= !detail::axis_cells(g, box, d, Q.x[d][q], rq, NeighbourList::kMaxImage, cell[d],
+                                      image[d]);
     for (int d = Dim; d < 3; ++d) {
       cell[d] = {0};
       image[d] = {0};

@@ -70,4 +70,32 @@ inline std::vector<std::size_t> cell_of(const ParticleSet<Dim>& p, const Grid<Di
   return c;
 }
 
+/// The cells a reach around coordinate x spans along `axis`, with the periodic image of each
+/// (through the infinite tiling of the box on a periodic axis; up to the edges on an open one),
+/// appended to cells and images (cleared first). Returns false if an image index exceeds
+/// max_image.
+template <int Dim>
+inline bool axis_cells(const Grid<Dim>& g, const Box<Dim>& box, int axis, double x, double reach,
+                       int max_image, std::vector<int>& cells, std::vector<int>& images) {
+  cells.clear();
+  images.clear();
+  bool ok = true;
+  const int n = g.n[axis];
+  const int c = g.coord(axis, x);
+  const int span = int(std::ceil(reach / g.width[axis] - 1e-12));
+  for (int off = -span; off <= span; ++off) {
+    const int raw = c + off;
+    if (box.periodic[axis]) {
+      const int image = raw >= 0 ? raw / n : -((-raw + n - 1) / n);
+      ok &= std::abs(image) <= max_image;
+      cells.push_back(raw - image * n);
+      images.push_back(image);
+    } else if (raw >= 0 && raw < n) {
+      cells.push_back(raw);
+      images.push_back(0);
+    }
+  }
+  return ok;
+}
+
 }  // namespace multigrain::solver::detail

@@ -148,24 +148,9 @@ void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double ker
     for (std::size_t a = begin; a < end; ++a) {
       const double ha = p.h[a], ra = reach * ha, ra2 = ra * ra;
       bool too_wide = false;
-      for (int d = 0; d < Dim; ++d) {
-        axis_cell[d].clear();
-        axis_image[d].clear();
-        const int c = g.coord(d, p.x[d][a]);
-        const int span = int(std::ceil(ra / g.width[d] - 1e-12));
-        for (int off = -span; off <= span; ++off) {
-          const int raw = c + off;
-          if (box.periodic[d]) {
-            const int image = raw >= 0 ? raw / g.n[d] : -((-raw + g.n[d] - 1) / g.n[d]);
-            too_wide |= std::abs(image) > NeighbourList::kMaxImage;
-            axis_cell[d].push_back(raw - image * g.n[d]);
-            axis_image[d].push_back(image);
-          } else if (raw >= 0 && raw < g.n[d]) {
-            axis_cell[d].push_back(raw);
-            axis_image[d].push_back(0);
-          }
-        }
-      }
+      for (int d = 0; d < Dim; ++d)
+        too_wide |= !detail::axis_cells(g, box, d, p.x[d][a], ra, NeighbourList::kMaxImage,
+                                        axis_cell[d], axis_image[d]);
       if (too_wide) {
 #pragma omp critical
         error = "neighbour search: the kernel support of particle " + std::to_string(p.id[a]) +

@@ -16,13 +16,17 @@ inline double dust_pair_factor(double weight, double Pa, double Pb) {
   return weight * (Pa - Pb);
 }
 
-/// The sum in eq. 41 for species j, one pair: sin(theta_j,b) (t~_j,a + t~_j,b) times the pair
-/// factor. With the prefactor -1/(2 cos theta_j,a) = -sin(theta_j,a)/sin(2 theta_j,a) (the
-/// regular form of eq. 41) it gives dtheta_j,a/dt; m_a deps_j,a/dt = m_a sin(2 theta) dtheta/dt
-/// = -m_a sin(theta_j,a) (this sum) is antisymmetric in a <-> b, so each species' dust mass is
+/// The species factor of one pair in eq. 41: sin(theta_j,b) (t~_j,a + t~_j,b).
+inline double dust_species_factor(double sin_b, double tts_a, double tts_b) {
+  return sin_b * (tts_a + tts_b);
+}
+/// The sum in eq. 41 for species j, one pair: the species factor times the pair factor. With
+/// the prefactor -1/(2 cos theta_j,a) = -sin(theta_j,a)/sin(2 theta_j,a) (the regular form of
+/// eq. 41) it gives dtheta_j,a/dt; m_a deps_j,a/dt = m_a sin(2 theta) dtheta/dt = -m_a
+/// sin(theta_j,a) (this sum) is antisymmetric in a <-> b, so each species' dust mass is
 /// conserved by the rates to round-off.
-inline double dust_species_term(double sin_b, double tts_a, double tts_b, double pair_factor) {
-  return sin_b * (tts_a + tts_b) * pair_factor;
+inline double dust_species_term(double species_factor, double pair_factor) {
+  return species_factor * pair_factor;
 }
 /// dtheta_j,a/dt from the summed species terms (eq. 41).
 inline double dust_theta_rate(double species_sum, double cos_a) {
@@ -30,9 +34,9 @@ inline double dust_theta_rate(double species_sum, double cos_a) {
 }
 
 /// The coupling of total eps through the pair: g_ab = sum_j sin(theta_j,a) sin(theta_j,b)
-/// (t~_j,a + t~_j,b), one species' share (symmetric in a <-> b).
-inline double dust_coupling_term(double sin_a, double sin_b, double tts_a, double tts_b) {
-  return sin_a * (sin_b * (tts_a + tts_b));
+/// (t~_j,a + t~_j,b), one species' share, from its species factor (symmetric in a <-> b).
+inline double dust_coupling_term(double sin_a, double species_factor) {
+  return sin_a * species_factor;
 }
 
 /// The pair's share of the Gershgorin bound of the rate matrix of the total eps. From eq. 41,

@@ -97,6 +97,9 @@ class ForcePass {
                  *rho = p.rho.data(), *omega = p.omega.data(), *press = eos.P.data(),
                  *u = kAdiabatic ? energy->value.data() : nullptr;
     double* du_dt = kAdiabatic ? energy->rate.data() : nullptr;
+    double* const vsig = vsig_.data();
+    std::array<double*, Dim> accel;
+    for (int d = 0; d < Dim; ++d) accel[d] = p.a[d].data();
     const std::uint64_t* offsets = list.offsets.data();
     // Every pair within the support of max(h_a, h_b) is in the core if the core covers every h.
     const std::uint64_t* ends = nb.ends();
@@ -152,10 +155,10 @@ class ForcePass {
           double ta = pfa, tb = pfac[b];
           if constexpr (kViscosity) {
             const double approach = std::min(vdotr, 0.0);
-            ta = pairs::pressure_term(pfa, qfa, pairs::signal_speed(alpha, beta, ca, approach),
-                                      approach);
-            tb = pairs::pressure_term(pfac[b], qfac[b],
-                                      pairs::signal_speed(alpha, beta, cs[b], approach), approach);
+            const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
+            const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
+            ta = pairs::pressure_term(ta, qfa, vsa, approach);
+            tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
             min_approach = std::min(min_approach, approach);
           } else {
             min_approach = std::min(min_approach, vdotr);
@@ -173,14 +176,14 @@ class ForcePass {
           }
         }
         const double acc[3] = {acc0, acc1, acc2};
-        for (int d = 0; d < Dim; ++d) p.a[d][a] = acc[d];
+        for (int d = 0; d < Dim; ++d) accel[d][a] = acc[d];
         if constexpr (kAdiabatic) du_dt[a] = du;
         // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
         // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
         if constexpr (kViscosity)
-          vsig_[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+          vsig[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
         else
-          vsig_[a] = ca - 2.0 * min_approach;
+          vsig[a] = ca - 2.0 * min_approach;
       }
     }
   }

@@ -107,8 +107,9 @@ class OneFluidDustPass {
           double coupling = 0.0;
 #pragma omp simd reduction(+ : coupling)
           for (std::size_t k = 0; k < ns; ++k) {
-            rate[k] += pairs::dust_species_term(sin_b[k], tts_a[k], tts_b[k], c);
-            coupling += pairs::dust_coupling_term(sin_a[k], sin_b[k], tts_a[k], tts_b[k]);
+            const double g = pairs::dust_species_factor(sin_b[k], tts_a[k], tts_b[k]);
+            rate[k] += pairs::dust_species_term(g, c);
+            coupling += pairs::dust_coupling_term(sin_a[k], g);
           }
           stiffness += pairs::dust_stiffness_term(pair_weight, rho_a, rho_b, coupling);
         }

@@ -1,5 +1,5 @@
-// Built-in scenes: soundwave (1D/3D), sod (1D), settling-gas hydrostatic column (1D/3D).
-#include "multigrain/scenes/scenes.hpp"
+// Gas scenes: soundwave (1D/3D), sod (1D), settling-gas hydrostatic column (1D/3D).
+#include "scene_support.hpp"
 
 #include <fmt/format.h>
 
@@ -7,76 +7,13 @@
 #include <cmath>
 #include <numbers>
 
-#include "multigrain/analytic/diffusion.hpp"
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/analytic/soundwave.hpp"
 #include "multigrain/solver/lattice.hpp"
 
-namespace multigrain::scenes {
+namespace multigrain::scenes::detail {
 
 using namespace multigrain::solver;
-
-namespace {
-
-constexpr double kPi = std::numbers::pi;
-
-/// Parameters every scene shares (numerics, not physics).
-std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
-                                       const std::string& default_beta) {
-  return {
-      choice("kernel", "cubic", {"cubic", "quintic", "wendland-c2", "wendland-c4"},
-             "smoothing kernel"),
-      number("hfact", "0", "", "h = hfact (m/rho)^(1/dim); 0 = kernel default (1.2 cubic)", 0.0,
-             3.0),
-      number("alpha", default_alpha, "", "artificial viscosity alpha (0 = off)", 0.0, 10.0),
-      number("beta", default_beta, "", "artificial viscosity beta", 0.0, 20.0),
-      number("htol", "1e-4", "", "relative tolerance of the h-rho iteration", 1e-14, 0.1, false,
-             true),
-      number("ccour", "0.3", "", "Courant factor", 0.0, 1.0, true, false),
-      number("cforce", "0.25", "", "force time-step factor", 0.0, 1.0, true, false),
-      number("cdust", "0.5", "",
-             "dust-diffusion time step, as a fraction of the integrator's stability limit (<= 1 "
-             "is stable)",
-             0.0, 1.0, true, false),
-      number("dust-mass-tol", "1e-3", "",
-             "one-fluid dust: stop when a species' dust mass drifts by more than this (relative)",
-             0.0, 1.0, true, false),
-      number("skin", "0.1", "", "neighbour-list skin, relative to the kernel support", 0.0, 1.0,
-             true, false),
-      number("core-skin", "0.01", "", "inner (core) skin of the neighbour list, at most --skin",
-             0.0, 1.0),
-      integer("threads", "0", "OpenMP threads (0 = default)", 0, 1024),
-  };
-}
-
-void apply_numerics(const ParamValues& v, Physics& phys) {
-  phys.kernel = kernel_from_name(v.choice("kernel"));
-  phys.hfact = v.number("hfact");
-  if (phys.hfact != 0.0 && phys.hfact < 0.8)
-    throw ParameterError("parameter --hfact must be 0 (default) or in [0.8, 3]");
-  const double alpha = v.number("alpha"), beta = v.number("beta");
-  if (alpha > 0 || beta > 0)
-    phys.viscosity = Viscosity{alpha, beta};
-  else
-    phys.viscosity.reset();
-  phys.h_tolerance = v.number("htol");
-  phys.courant = v.number("ccour");
-  phys.force_factor = v.number("cforce");
-  phys.dust_factor = v.number("cdust");
-  phys.dust_mass_tolerance = v.number("dust-mass-tol");
-  phys.neighbour_skin = v.number("skin");
-  phys.neighbour_core_skin = v.number("core-skin");
-  phys.threads = int(v.integer("threads"));
-}
-
-void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from) {
-  for (auto& s : from) to.push_back(std::move(s));
-}
-
-double initial_h(const Physics& phys, double m, double rho) {
-  const double hf = phys.hfact > 0 ? phys.hfact : default_hfact(phys.kernel);
-  return hf * std::pow(m / rho, 1.0 / phys.dim);
-}
 
 // ---- soundwave ------------------------------------------------------------------------------
 
@@ -337,137 +274,4 @@ std::vector<ParamSpec> settling_gas_params() {
   return p;
 }
 
-}  // namespace
-
-Norms error_norms(const std::vector<double>& simulated, const std::vector<double>& exact) {
-  Norms nrm;
-  nrm.count = simulated.size();
-  for (std::size_t i = 0; i < simulated.size(); ++i) {
-    const double e = std::abs(simulated[i] - exact[i]);
-    nrm.L1 += e;
-    nrm.L2 += e * e;
-    nrm.Linf = std::max(nrm.Linf, e);
-  }
-  if (nrm.count > 0) {
-    nrm.L1 /= double(nrm.count);
-    nrm.L2 = std::sqrt(nrm.L2 / double(nrm.count));
-  }
-  return nrm;
-}
-
-// ---- diffusion ------------------------------------------------------------------------------
-
-/// Dust diffusion with one-fluid dust (Price & Laibe 2015, MNRAS 451, 813, §4.2; Phantom's
-/// test): particles held fixed on a cubic lattice of uniform density, isothermal gas, constant
-/// t_s, eps(r, 0) = eps0 (1 - r^2/r_c^2)_+ about the box centre; the exact solution is the
-/// Barenblatt profile of the analytic problem of the same name. With --species N the dust is
-/// split into N equal sub-species with the same t~_s each (physics.md §4: the sum must then
-/// equal the one-species result).
-SceneSetup diffusion(const ParamValues& v) {
-  SceneSetup s;
-  Physics& phys = s.physics;
-  phys.dim = int(v.integer("dim"));
-  apply_numerics(v, phys);
-  analytic::DiffusionSetup exact_setup;
-  exact_setup.dim = phys.dim;
-  exact_setup.eps0 = v.number("eps");
-  exact_setup.rc = v.number("rc");
-  exact_setup.ts = v.number("ts");
-  exact_setup.cs = v.number("cs");
-  const analytic::DustDiffusion exact(exact_setup);
-  phys.gas = Isothermal{exact_setup.cs};
-  phys.viscosity.reset();  // nothing moves
-  phys.fixed_particles = true;
-  const auto species = std::size_t(v.integer("species"));
-  phys.dust = OneFluid{ConstTs{std::vector<double>(species, exact_setup.ts)}};
-  const double L = v.number("L");
-  s.tmax = v.number("tmax");
-  if (exact.front(s.tmax) >= 0.5 * L)
-    throw ParameterError(fmt::format(
-        "parameter --tmax: the dusty region reaches the box edge (radius {:.3g} >= L/2 = {:.3g}) "
-        "before t = {}; use a larger --L or a smaller --tmax",
-        exact.front(s.tmax), 0.5 * L, s.tmax));
-  const int n = int(v.integer("n"));
-  const double dx = L / n;
-  const auto lattice =
-      make_lattice(phys.dim, LatticeKind::kCubic, {n, n, n}, dx, {-0.5 * L, -0.5 * L, -0.5 * L});
-  InitialState& st = s.state;
-  st.dim = phys.dim;
-  st.lo = lattice.lo;
-  st.hi = lattice.hi;
-  st.periodic = {true, true, true};
-  st.x = lattice.x;
-  const std::size_t np = st.x[0].size();
-  const double rho0 = 1.0;
-  st.m.assign(np, rho0 * std::pow(dx, phys.dim));
-  st.h.assign(np, initial_h(phys, st.m[0], rho0));
-  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
-  st.eps.assign(species, std::vector<double>(np));
-  for (std::size_t i = 0; i < np; ++i) {
-    double r2 = 0.0;
-    for (int d = 0; d < phys.dim; ++d) r2 += st.x[d][i] * st.x[d][i];
-    const double eps = exact.eps(0.0, std::sqrt(r2));
-    for (std::size_t j = 0; j < species; ++j) st.eps[j][i] = eps / double(species);
-  }
-  s.errors = [exact, species](const Snapshot& snap) {
-    std::vector<double> total(snap.size(), 0.0), reference(snap.size());
-    for (std::size_t i = 0; i < snap.size(); ++i) {
-      double r2 = 0.0;
-      for (int d = 0; d < snap.dim; ++d) r2 += snap.x[d][i] * snap.x[d][i];
-      reference[i] = exact.eps(snap.t, std::sqrt(r2));
-      for (std::size_t j = 0; j < species; ++j) total[i] += snap.eps[j][i];
-    }
-    std::map<std::string, Norms> e;
-    e["eps"] = error_norms(total, reference);
-    if (species > 1) {
-      std::vector<double> share(reference);
-      for (double& x : share) x /= double(species);
-      for (std::size_t j = 0; j < species; ++j)
-        e["eps" + std::to_string(j + 1)] = error_norms(snap.eps[j], share);
-    }
-    return e;
-  };
-  return s;
-}
-
-std::vector<ParamSpec> diffusion_params() {
-  std::vector<ParamSpec> p = {
-      integer("n", "40", "particles per box side", 8, 100000),
-      integer("dim", "3", "dimensions", 1, 3),
-      positive("L", "1.25", "length", "box side (the box is centred on the dusty region)"),
-      number("eps", "0.1", "", "central dust fraction eps0 at t = 0", 0.0, 1.0, true, true),
-      positive("rc", "0.25", "length", "initial radius of the dusty region"),
-      positive("ts", "0.1", "time", "stopping time t_s (constant)"),
-      positive("cs", "1", "velocity", "sound speed"),
-      integer("species", "1", "number of equal dust sub-species sharing eps", 1, 100),
-      positive("tmax", "10", "time", "end time"),
-  };
-  append(p, numerics_params("0", "0"));
-  return p;
-}
-
-const std::vector<SceneInfo>& scenes() {
-  static const std::vector<SceneInfo> all = {
-      {"soundwave", "linear gas sound wave, periodic (1D or 3D); error against the exact wave",
-       soundwave_params(), soundwave},
-      {"sod", "Sod shock tube (1D, adiabatic, periodic pair of tubes); error against exact Riemann",
-       sod_params(), sod},
-      {"settling-gas",
-       "hydrostatic gas column in vertical gravity (open z); must stay in equilibrium",
-       settling_gas_params(), settling_gas},
-      {"diffusion", "one-fluid dust diffusion, fixed particles (1D-3D); error against Barenblatt",
-       diffusion_params(), diffusion},
-  };
-  return all;
-}
-
-const SceneInfo& find_scene(const std::string& name) {
-  return find_by_name(scenes(), name, "scene");
-}
-
-SceneSetup build_scene(const std::string& name, const std::map<std::string, std::string>& params) {
-  const SceneInfo& scene = find_scene(name);
-  return scene.build(ParamValues::parse(scene.params, params));
-}
-
-}  // namespace multigrain::scenes
+}  // namespace multigrain::scenes::detail

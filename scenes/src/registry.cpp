@@ -1,0 +1,32 @@
+// The scenes by name.
+#include "scene_support.hpp"
+
+namespace multigrain::scenes {
+
+using namespace detail;
+
+const std::vector<SceneInfo>& scenes() {
+  static const std::vector<SceneInfo> all = {
+      {"soundwave", "linear gas sound wave, periodic (1D or 3D); error against the exact wave",
+       soundwave_params(), soundwave},
+      {"sod", "Sod shock tube (1D, adiabatic, periodic pair of tubes); error against exact Riemann",
+       sod_params(), sod},
+      {"settling-gas",
+       "hydrostatic gas column in vertical gravity (open z); must stay in equilibrium",
+       settling_gas_params(), settling_gas},
+      {"diffusion", "one-fluid dust diffusion, fixed particles (1D-3D); error against Barenblatt",
+       diffusion_params(), diffusion},
+  };
+  return all;
+}
+
+const SceneInfo& find_scene(const std::string& name) {
+  return find_by_name(scenes(), name, "scene");
+}
+
+SceneSetup build_scene(const std::string& name, const std::map<std::string, std::string>& params) {
+  const SceneInfo& scene = find_scene(name);
+  return scene.build(ParamValues::parse(scene.params, params));
+}
+
+}  // namespace multigrain::scenes

@@ -1,0 +1,32 @@
+// Internal to the scenes library: the numerics parameters every scene shares, and the scene
+// builders the registry lists (one file per family of scenes).
+#pragma once
+
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "multigrain/scenes/scenes.hpp"
+
+namespace multigrain::scenes::detail {
+
+inline constexpr double kPi = std::numbers::pi;
+
+/// Parameters every scene shares (numerics, not physics), with the scene's default viscosity.
+std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
+                                       const std::string& default_beta);
+void apply_numerics(const ParamValues& v, solver::Physics& phys);
+void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
+/// h = hfact (m/rho)^(1/dim) for the physics' kernel.
+double initial_h(const solver::Physics& phys, double m, double rho);
+
+SceneSetup soundwave(const ParamValues& v);
+std::vector<ParamSpec> soundwave_params();
+SceneSetup sod(const ParamValues& v);
+std::vector<ParamSpec> sod_params();
+SceneSetup settling_gas(const ParamValues& v);
+std::vector<ParamSpec> settling_gas_params();
+SceneSetup diffusion(const ParamValues& v);
+std::vector<ParamSpec> diffusion_params();
+
+}  // namespace multigrain::scenes::detail
