@@ -16,6 +16,9 @@ const std::vector<SceneInfo>& scenes() {
        settling_gas_params(), settling_gas},
       {"diffusion", "one-fluid dust diffusion, fixed particles (1D-3D); error against Barenblatt",
        diffusion_params(), diffusion},
+      {"dustybox",
+       "two-fluid uniform gas + dust phases relaxing by drag (1D/3D); error against exp(Mt)",
+       dustybox_params(), dustybox},
   };
   return all;
 }

@@ -27,6 +27,8 @@ std::vector<ParamSpec> sod_params();
 SceneSetup settling_gas(const ParamValues& v);
 std::vector<ParamSpec> settling_gas_params();
 SceneSetup diffusion(const ParamValues& v);
+SceneSetup dustybox(const ParamValues& v);
+std::vector<ParamSpec> dustybox_params();
 std::vector<ParamSpec> diffusion_params();
 
 }  // namespace multigrain::scenes::detail

@@ -34,6 +34,7 @@ void Physics::validate() const {
   require(courant > 0 && courant <= 1, "parameter --ccour must be in (0, 1]");
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
   require(dust_factor > 0 && dust_factor <= 1, "parameter --cdust must be in (0, 1]");
+  require(drag_factor > 0 && drag_factor <= 1, "parameter --cdrag must be in (0, 1]");
   if (const auto* one = one_fluid()) {
     require(!adiabatic(),
             "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "

@@ -49,6 +49,23 @@ Snapshot snapshot_of(const ParticleSet<Dim>& p, const Box<Dim>& box, double t, l
   return s;
 }
 
+/// The snapshot of a solver's gas (or mixture) set with its two-fluid dust phases.
+template <int Dim, class Solver>
+Snapshot snapshot_of(const Solver& sph) {
+  Snapshot s = snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps());
+  for (std::size_t j = 0; j < sph.dust_phases(); ++j) {
+    const Snapshot d = snapshot_of(sph.dust_phase(j), sph.box(), sph.time(), sph.steps());
+    Snapshot::Phase phase;
+    phase.x = d.x;
+    phase.v = d.v;
+    phase.m = d.m;
+    phase.h = d.h;
+    phase.rho = d.rho;
+    s.dust_phases.push_back(std::move(phase));
+  }
+  return s;
+}
+
 template <int Dim, class Shape>
 RunResult run_with(const Physics& physics, const InitialState& init, const RunOptions& opt) {
   Box<Dim> box;
@@ -89,11 +106,26 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     if (!(p.h[a] > 0) || !(p.m[a] > 0))
       throw std::invalid_argument("initial state: particle masses and h must be positive");
 
+  std::vector<ParticleSet<Dim>> dust;
+  for (const auto& phase : init.dust_phases) {
+    ParticleSet<Dim> d;
+    d.resize(phase.size());
+    for (int k = 0; k < Dim; ++k) {
+      d.x[k] = phase.x[k];
+      d.v[k] = phase.v[k];
+    }
+    d.m = phase.m;
+    d.h = phase.h;
+    for (std::size_t a = 0; a < d.size(); ++a)
+      if (!(d.h[a] > 0) || !(d.m[a] > 0))
+        throw std::invalid_argument("initial state: dust masses and h must be positive");
+    dust.push_back(std::move(d));
+  }
   const auto start = std::chrono::steady_clock::now();
-  Solver<Dim, Shape> sph(physics, box, std::move(p));
+  Solver<Dim, Shape> sph(physics, box, std::move(p), std::move(dust));
   sph.initialise();
   RunResult result;
-  result.initial = snapshot_of(sph.particles(), sph.box(), 0.0, 0);
+  result.initial = snapshot_of<Dim>(sph);
   result.totals_initial = totals(result.initial, physics);
   if (opt.on_snapshot) opt.on_snapshot(result.initial);
   double next_output = opt.output_every > 0 ? opt.output_every : INFINITY;
@@ -113,12 +145,11 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     result.dt_max = std::max(result.dt_max, dt);
     sph.step(dt);
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
-      if (opt.on_snapshot)
-        opt.on_snapshot(snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps()));
+      if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));
       next_output += opt.output_every;
     }
   }
-  result.final = snapshot_of(sph.particles(), sph.box(), sph.time(), sph.steps());
+  result.final = snapshot_of<Dim>(sph);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.totals_final = totals(result.final, physics);
@@ -163,6 +194,19 @@ Totals totals(const Snapshot& s, const Physics& physics) {
     if (!s.u.empty()) t.energy += m * s.u[a];
     if (w2 > 0) t.energy += 0.5 * m * w2 * s.x[s.dim - 1][a] * s.x[s.dim - 1][a];
   }
+  for (const auto& phase : s.dust_phases)  // two-fluid dust: its mass, momentum and kinetic energy
+    for (std::size_t a = 0; a < phase.size(); ++a) {
+      const double m = phase.m[a];
+      t.mass += m;
+      double v2 = 0.0;
+      for (int d = 0; d < s.dim; ++d) {
+        t.momentum[d] += m * phase.v[d][a];
+        v2 += phase.v[d][a] * phase.v[d][a];
+      }
+      t.momentum_scale += m * std::sqrt(v2);
+      t.energy += 0.5 * m * v2;
+      if (w2 > 0) t.energy += 0.5 * m * w2 * phase.x[s.dim - 1][a] * phase.x[s.dim - 1][a];
+    }
   t.dust_mass.assign(s.eps.size(), 0.0);
   for (std::size_t j = 0; j < s.eps.size(); ++j)
     for (std::size_t a = 0; a < s.size(); ++a) t.dust_mass[j] += s.m[a] * s.eps[j][a];

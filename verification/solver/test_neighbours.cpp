@@ -231,6 +231,25 @@ TEST_P(Neighbours3D, CrossListBetweenTwoSetsEqualsBruteForce) {
   expect_same_cross_lists(gas, dust, box);
 }
 
+TEST(Neighbours3D, CrossListOfUnwrappedPositionsRefersToThePositionsAsTheyAre) {
+  // Each set's own list keeps positions unwrapped between its builds: shift some particles by
+  // whole box lengths; the cross list must still hold every pair, with images that give the
+  // true separations (the brute force works on the shifted positions).
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  auto gas = random_particles<3>(600, box, 31);
+  auto dust = random_particles<3>(400, box, 32);
+  for (std::size_t a = 0; a < gas.size(); a += 3) gas.x[0][a] += 1.0;
+  for (std::size_t b = 0; b < dust.size(); b += 4) dust.x[2][b] -= 1.0;
+  CrossList fast, slow;
+  build_cross_neighbours(gas, dust, box, 2.0, 0.1, fast);
+  brute_force_cross_neighbours(gas, dust, box, 2.0, 0.1, slow);
+  EXPECT_EQ(entry_sets<3>(fast), entry_sets<3>(slow));
+  EXPECT_GT(fast.pairs(), gas.size());
+}
+
 TEST(Neighbours1D, CrossListPeriodicAndOpenEqualBruteForce) {
   for (bool periodic : {true, false}) {
     Box<1> box;

@@ -124,23 +124,53 @@ void fill(std::vector<std::vector<Entry>>& entries, const ParticleSet<Dim>& A,
 
 }  // namespace
 
+/// The positions, h, masses and ids of `p` with positions wrapped into the box, and the
+/// number of box lengths each was shifted by per axis (for the images of the final entries).
 template <int Dim>
-void build_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
+ParticleSet<Dim> wrapped(const ParticleSet<Dim>& p, const Box<Dim>& box,
+                         std::vector<std::array<int, 3>>& shift) {
+  ParticleSet<Dim> w;
+  w.x = p.x;
+  w.h = p.h;
+  w.m = p.m;
+  w.id = p.id;
+  shift.assign(p.size(), {0, 0, 0});
+  for (int d = 0; d < Dim; ++d) {
+    if (!box.periodic[d]) continue;
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      w.x[d][a] = box.wrap(d, p.x[d][a]);
+      shift[a][d] = int(std::lround((p.x[d][a] - w.x[d][a]) / box.length(d)));
+    }
+  }
+  return w;
+}
+
+template <int Dim>
+void build_cross_neighbours(const ParticleSet<Dim>& A_in, const ParticleSet<Dim>& B_in,
                             const Box<Dim>& box, double kernel_radius, double skin,
                             CrossList& list) {
+  // The sets' positions may be unwrapped (their own lists keep them so between builds): search
+  // with wrapped copies, then shift each entry's image back to the positions as they are.
+  std::vector<std::array<int, 3>> shift_a, shift_b;
+  const ParticleSet<Dim> A = wrapped(A_in, box, shift_a), B = wrapped(B_in, box, shift_b);
   const double reach = kernel_radius * (1.0 + skin);
   // Pairs within a's reach, gathered by a; then pairs within b's reach but outside a's,
   // gathered by b and handed to a (image negated). Together: r < reach max(h_a, h_b).
   auto entries = gather(A, B, box, reach, [](std::size_t, std::size_t, double) { return true; });
-  const auto from_b = gather(B, A, box, reach, [&](std::size_t b, std::size_t a, double r2) {
+  const auto from_b = gather(B, A, box, reach, [&](std::size_t, std::size_t a, double r2) {
     const double ra = reach * A.h[a];
-    (void)b;
     return !(r2 < ra * ra);
   });
   for (std::size_t b = 0; b < B.size(); ++b)
     for (const auto& [a, code] : from_b[b])
       entries[a].emplace_back(std::uint32_t(b), negated(code));
-  fill(entries, A, B, kernel_radius, skin, list);
+  for (std::size_t a = 0; a < A.size(); ++a)
+    for (auto& [b, code] : entries[a]) {
+      auto s = unpack(code);
+      for (int d = 0; d < Dim; ++d) s[d] += shift_a[a][d] - shift_b[b][d];
+      code = NeighbourList::pack(s);
+    }
+  fill(entries, A_in, B_in, kernel_radius, skin, list);
 }
 
 template <int Dim>
@@ -151,8 +181,17 @@ void brute_force_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<D
   const auto period = image_periods(box);
   std::array<int, 3> extent{0, 0, 0};
   const double hmax = std::max(max_of(A.h), max_of(B.h));
-  for (int d = 0; d < Dim; ++d)
-    if (box.periodic[d]) extent[d] = int(reach * hmax / period[d]) + 1;
+  for (int d = 0; d < Dim; ++d) {
+    if (!box.periodic[d]) continue;
+    // Positions may be unwrapped: cover their whole spread as well as the reach.
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto* p : {&A, &B})
+      for (double x : p->x[d]) {
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    extent[d] = int(std::ceil((hi - lo + reach * hmax) / period[d])) + 1;
+  }
   std::vector<std::vector<Entry>> entries(A.size());
   for (std::size_t a = 0; a < A.size(); ++a)
     for (std::size_t b = 0; b < B.size(); ++b) {

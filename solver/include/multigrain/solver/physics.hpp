@@ -111,6 +111,8 @@ struct Physics {
   /// Dust diffusion: the fraction of the integrator's stability limit used by the time step
   /// (see OneFluidDustPass); 1 is the limit itself.
   double dust_factor = 0.5;
+  /// Explicit two-fluid drag: dt <= drag_factor min t_s (Phantom's 0.9).
+  double drag_factor = 0.9;
   /// Verlet skins of the neighbour list, relative to the kernel support (see NeighbourList):
   /// the list is reused across steps until the skin is used up by particle motion and growth
   /// of h; pair loops visit only the core while the core margin suffices.

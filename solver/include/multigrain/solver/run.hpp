@@ -21,6 +21,13 @@ struct InitialState {
   std::vector<double> m, h, u;  // u only for adiabatic gas
   /// One-fluid dust fractions eps_j per species (species-major: eps[j][a]); empty without dust.
   std::vector<std::vector<double>> eps;
+  /// Two-fluid dust: the particles of each dust phase (positions, velocities, masses, h).
+  struct Phase {
+    std::array<std::vector<double>, 3> x, v;
+    std::vector<double> m, h;
+    [[nodiscard]] std::size_t size() const { return m.size(); }
+  };
+  std::vector<Phase> dust_phases;
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 

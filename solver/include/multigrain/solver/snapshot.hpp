@@ -17,6 +17,13 @@ struct Snapshot {
   std::array<std::vector<double>, 3> x, v;  // only the first `dim` are filled
   std::vector<double> m, h, rho, u;         // u empty when isothermal
   std::vector<std::vector<double>> eps;     // one-fluid dust fraction per species (or none)
+  /// Two-fluid dust phases, each in its original particle order (empty otherwise).
+  struct Phase {
+    std::array<std::vector<double>, 3> x, v;
+    std::vector<double> m, h, rho;
+    [[nodiscard]] std::size_t size() const { return m.size(); }
+  };
+  std::vector<Phase> dust_phases;
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 

@@ -32,6 +32,7 @@
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
+#include "multigrain/solver/two_fluid.hpp"
 
 namespace multigrain::solver {
 
@@ -53,8 +54,10 @@ class Solver {
  public:
   using K = Kernel<Shape, Dim>;
 
-  /// `particles` must carry the fields of register_fields(physics, ...), filled.
-  Solver(Physics physics, Box<Dim> box, ParticleSet<Dim> particles)
+  /// `particles` (the gas, or the mixture) must carry the fields of register_fields(physics,
+  /// ...), filled; `dust` holds one particle set per phase of a two-fluid run.
+  Solver(Physics physics, Box<Dim> box, ParticleSet<Dim> particles,
+         std::vector<ParticleSet<Dim>> dust = {})
       : phys_(std::move(physics)),
         box_(box),
         p_(std::move(particles)),
@@ -64,10 +67,14 @@ class Solver {
         eos_(phys_.gas),
         leapfrog_(phys_.force_factor) {
     phys_.validate();
-    if (std::holds_alternative<TwoFluid>(phys_.dust))
-      throw std::invalid_argument(
-          "two-fluid dust: the gas-dust drag pass is not available yet (only the one-fluid "
-          "method runs); use --method onefluid");
+    if (const auto* two = std::get_if<TwoFluid>(&phys_.dust)) {
+      if (phys_.fixed_particles)
+        throw std::invalid_argument("two-fluid dust needs moving particles");
+      two_fluid_.emplace(phys_, *two, std::move(dust), density_.hfact());
+      if (two->reconstruct != Reconstruction::kOff) gradients_.emplace();
+    } else if (!dust.empty()) {
+      throw std::invalid_argument("dust particle sets given, but the physics is not two-fluid");
+    }
     if (phys_.threads > 0) omp_set_num_threads(phys_.threads);
     const std::size_t species = phys_.dust_species();
     const Field* theta = p_.find(kDustTheta);
@@ -81,8 +88,8 @@ class Solver {
       if (f.value.size() != p_.size() * f.components || f.rate.size() != f.value.size())
         throw std::invalid_argument("field '" + f.name + "' is not sized for the particles");
     if (phys_.velocity_gradients) gradients_.emplace();
-    if (const OneFluid* dust = phys_.one_fluid()) {
-      dust_state_.emplace(*dust, phys_.dust_mass_tolerance, phys_.theta_margin);
+    if (const OneFluid* one = phys_.one_fluid()) {
+      dust_state_.emplace(*one, phys_.dust_mass_tolerance, phys_.theta_margin);
       const double span =
           phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
       dust_.emplace(std::get<Isothermal>(phys_.gas).cs, phys_.dust_factor, span);
@@ -106,6 +113,14 @@ class Solver {
   [[nodiscard]] bool core_only() const { return neighbours_.core_only(); }
   /// The gradients of the last gradient pass (physics.velocity_gradients only).
   [[nodiscard]] const double* velocity_gradient(std::size_t a) const { return gradients_->of(a); }
+  /// The dust phases of a two-fluid run (empty otherwise).
+  [[nodiscard]] std::size_t dust_phases() const {
+    return two_fluid_ ? two_fluid_->phases().size() : 0;
+  }
+  [[nodiscard]] const ParticleSet<Dim>& dust_phase(std::size_t j) const {
+    return two_fluid_->phases()[j].set;
+  }
+  [[nodiscard]] long cross_builds() const { return two_fluid_ ? two_fluid_->cross_builds() : 0; }
   /// The time-step bound of every pass that ran in the last evaluation, by pass name.
   [[nodiscard]] const std::map<std::string, double>& bounds() const { return bounds_; }
 
@@ -117,6 +132,7 @@ class Solver {
     order.push_back(EosPass<Dim, Shape>::info());
     if (force_) order.push_back(ForcePass<Dim, Shape>::info());
     if (gravity_) order.push_back(GravityPass<Dim>::info());
+    if (two_fluid_) order.push_back(DragPass<Dim, Shape>::info());
     if (dust_) order.push_back(OneFluidDustPass<Dim, Shape>::info());
     return order;
   }
@@ -142,6 +158,7 @@ class Solver {
   /// force condition for moving particles.
   [[nodiscard]] double timestep() const {
     double dt = phys_.fixed_particles ? kNoBound : leapfrog_.bound(p_);
+    if (two_fluid_) dt = std::min(dt, two_fluid_->bound());
     for (const auto& [name, bound] : bounds_) dt = std::min(dt, bound);
     return dt;
   }
@@ -149,6 +166,7 @@ class Solver {
   /// Builds the list and evaluates every derivative at the initial state.
   void initialise() {
     build_neighbours_pass();
+    if (two_fluid_) two_fluid_->build(box_, timer_);
     evaluate();
   }
 
@@ -159,11 +177,19 @@ class Solver {
         heun_.step(
             p_, dt, [this](bool accepted) { evaluate_fields(accepted); }, timer_);
       } else {
+        // Two-fluid with implicit drag: Strang splitting, drag over dt/2 either side of the
+        // hydrodynamic kick-drift-kick (second order; the drag update is stable for any dt).
+        const bool split = two_fluid_ && two_fluid_->implicit();
+        if (split) relax_drag(0.5 * dt);
         leapfrog_.drift(p_, neighbours_, dt, timer_);
+        if (two_fluid_) two_fluid_->drift(p_, dt, timer_);
         neighbours_.update(p_, box_, timer_);
         leapfrog_.stash(p_, timer_);
+        if (two_fluid_) two_fluid_->update_neighbours(box_, timer_);
         evaluate();
         leapfrog_.kick(p_, dt, timer_);
+        if (two_fluid_) two_fluid_->kick(dt, timer_);
+        if (split) relax_drag(0.5 * dt);
       }
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string(e.what()) + " (in the step from t = " +
@@ -180,9 +206,18 @@ class Solver {
   void evaluate() {
     density_pass();
     if (gradients_) bounds_["gradients"] = gradients_->run(p_, box_, neighbours_, timer_);
+    if (two_fluid_) two_fluid_->evaluate_phases(p_, neighbours_, box_, timer_);
     eos_pass();
     force_pass();
+    if (two_fluid_)
+      bounds_["drag"] =
+          two_fluid_->forces(p_, p_.find(kThermalEnergy), gas_gradients(), box_, timer_);
     dust_pass();
+  }
+  /// The gas velocity gradients of the last evaluation, for the drag reconstruction.
+  const double* gas_gradients() const { return gradients_ ? gradients_->of(0) : nullptr; }
+  void relax_drag(double tau) {
+    two_fluid_->relax(p_, p_.find(kThermalEnergy), gas_gradients(), box_, tau, timer_);
   }
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
@@ -206,6 +241,7 @@ class Solver {
   std::optional<ForcePass<Dim, Shape>> force_;
   std::optional<GravityPass<Dim>> gravity_;
   std::optional<OneFluidDustPass<Dim, Shape>> dust_;
+  std::optional<TwoFluidPhases<Dim, Shape>> two_fluid_;  // dust phases, cross lists, drag
   // The integrators.
   Leapfrog<Dim> leapfrog_;
   Heun<Dim> heun_;

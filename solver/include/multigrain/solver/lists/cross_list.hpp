@@ -40,7 +40,8 @@ struct CrossList {
 
 /// Builds the A -> B list with the cell grid of B: each a gathers the b within its own reach,
 /// each b the a within its reach that a did not gather; entries of each a are then sorted.
-/// Positions must lie in the box on periodic axes.
+/// Positions need not lie in the box (each set's own list keeps them unwrapped between its
+/// builds): the images refer to the positions as they are.
 template <int Dim>
 void build_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
                             const Box<Dim>& box, double kernel_radius, double skin,

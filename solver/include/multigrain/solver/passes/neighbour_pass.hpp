@@ -31,6 +31,7 @@ class NeighbourPass {
     }
     PassTimer::Scope b(timer, "neighbours.build");
     rebuild(p, box);
+    ++sorts_;
   }
 
   /// Rebuilds only when some particle's h and the drift since the last build have used up the
@@ -82,6 +83,10 @@ class NeighbourPass {
   [[nodiscard]] long builds() const {
     return builds_;
   }
+  /// Builds that re-sorted the set (its particle order changed: lists into it are stale).
+  [[nodiscard]] long sorts() const {
+    return sorts_;
+  }
   [[nodiscard]] double skin() const {
     return skin_;
   }
@@ -111,6 +116,7 @@ class NeighbourPass {
   std::array<std::vector<double>, Dim> displacement_;
   bool core_only_ = false;
   long builds_ = 0;
+  long sorts_ = 0;
 };
 
 }  // namespace multigrain::solver

@@ -1,0 +1,123 @@
+// Two-fluid dust scenes: dustybox (1D/3D, one or several dust phases) against the exact
+// N-species relaxation of the analytic library.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "multigrain/analytic/problem.hpp"
+#include "multigrain/solver/lattice.hpp"
+#include "scene_support.hpp"
+
+namespace multigrain::scenes::detail {
+
+using namespace multigrain::solver;
+
+/// DUSTYBOX (Laibe & Price 2011, MNRAS 418, 1491; Phantom's test: 24 per side, rho_g = rho_d =
+/// 1, K = 0.35, v_d = 1, v_g = 0): a uniform periodic gas lattice and one lattice per dust phase,
+/// offset by half a spacing along every axis (--offset 0 puts them on the gas particles; both
+/// work: D vanishes at r = 0 and the lattice sums of D agree to 0.1 %), each phase moving at
+/// its own velocity and relaxing by drag. Errors of v_g and every v_d,j against the exact
+/// exp(M t) of the analytic problem of the same name, over every particle.
+SceneSetup dustybox(const ParamValues& v) {
+  SceneSetup s;
+  Physics& phys = s.physics;
+  phys.dim = int(v.integer("dim"));
+  if (phys.dim == 2) throw ParameterError("parameter --dim: dustybox supports 1 or 3");
+  apply_numerics(v, phys);
+  phys.gas = Isothermal{v.number("cs")};
+  phys.drag_factor = v.number("cdrag");
+  const double rho_g = v.number("rhog");
+  const std::size_t phases = species_count(v, {"rhod", "vd", "K"});
+  const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases),
+             K = species_list(v, "K", phases);
+  for (double k : K)
+    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
+  TwoFluid model;
+  model.drag = ConstK{K};
+  model.reconstruct = Reconstruction::kOff;  // uniform velocities: nothing to reconstruct
+  model.integration =
+      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  phys.dust = model;
+  const int n = int(v.integer("n"));
+  const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
+  auto lattice = [&](double offset) {
+    return make_lattice(phys.dim, LatticeKind::kCubic, {n, n, n}, dx, {offset, offset, offset});
+  };
+  const auto gas = lattice(0.0);
+  InitialState& st = s.state;
+  st.dim = phys.dim;
+  st.lo = gas.lo;
+  st.hi = gas.hi;
+  st.periodic = {true, true, true};
+  st.x = gas.x;
+  const std::size_t np = st.x[0].size();
+  const double volume = std::pow(dx, phys.dim);
+  st.m.assign(np, rho_g * volume);
+  st.h.assign(np, initial_h(phys, rho_g * volume, rho_g));
+  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, d == 0 ? v.number("vg") : 0.0);
+  for (std::size_t j = 0; j < phases; ++j) {
+    const auto lat = lattice(shift);
+    InitialState::Phase phase;
+    phase.x = lat.x;
+    for (int d = 0; d < phys.dim; ++d)
+      for (auto& x : phase.x[d]) x = x >= gas.hi[d] ? x - (gas.hi[d] - gas.lo[d]) : x;
+    const std::size_t nd = phase.x[0].size();
+    phase.m.assign(nd, rho_d[j] * volume);
+    phase.h.assign(nd, initial_h(phys, rho_d[j] * volume, rho_d[j]));
+    for (int d = 0; d < phys.dim; ++d) phase.v[d].assign(nd, d == 0 ? v_d[j] : 0.0);
+    st.dust_phases.push_back(std::move(phase));
+  }
+  s.tmax = v.number("tmax");
+  if (model.integration == DragIntegration::kExplicit) {
+    // The explicit step is below cdrag t_s: refuse a run that would take millions of steps.
+    double ts_min = INFINITY;
+    for (std::size_t j = 0; j < phases; ++j)
+      ts_min = std::min(ts_min, rho_g * rho_d[j] / (K[j] * (rho_g + rho_d[j])));
+    const double steps = s.tmax / (phys.drag_factor * ts_min);
+    if (steps > 1e6)
+      throw ParameterError(fmt::format(
+          "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps to "
+          "t = {}; use --drag implicit (stable at any dt/t_s)",
+          phys.drag_factor, phys.drag_factor * ts_min, steps, s.tmax));
+  }
+  std::map<std::string, std::string> exact_params;
+  const auto text = v.as_text();
+  for (const char* name : {"rhog", "rhod", "vg", "vd", "K"}) exact_params[name] = text.at(name);
+  s.errors = [exact_params, phases](const Snapshot& snap) {
+    const auto& problem = analytic::find_problem("dustybox");
+    const auto values = ParamValues::parse(problem.params, exact_params);
+    const auto exact = problem.evaluate(values, snap.t, {0.0});
+    std::map<std::string, Norms> e;
+    e["v_g"] = error_norms(snap.v[0], std::vector<double>(snap.size(), exact.column("v_g")[0]));
+    for (std::size_t j = 0; j < phases; ++j) {
+      const std::string col = phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1);
+      const auto& phase = snap.dust_phases[j];
+      e[col] = error_norms(phase.v[0], std::vector<double>(phase.size(), exact.column(col)[0]));
+    }
+    return e;
+  };
+  return s;
+}
+
+std::vector<ParamSpec> dustybox_params() {
+  std::vector<ParamSpec> p = {
+      integer("n", "24", "particles per box side (gas; each dust phase the same)", 4, 100000),
+      integer("dim", "3", "dimensions (1 or 3)", 1, 3),
+      choice("method", "twofluid", {"twofluid"}, "dust method (the one-fluid box is not built)"),
+      positive("rhog", "1", "density", "gas density"),
+      list(positive("rhod", "1", "density", "dust density per phase")),
+      number("vg", "0", "velocity", "initial gas velocity (x)", -1e30, 1e30),
+      list(number("vd", "1", "velocity", "initial dust velocity (x) per phase", -1e30, 1e30)),
+      list(positive("K", "0.35", "density/time", "drag coefficient per phase")),
+      positive("cs", "1", "velocity", "isothermal sound speed"),
+      choice("drag", "implicit", {"implicit", "explicit"},
+             "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
+      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
+      integer("offset", "1", "dust lattices offset by half a spacing (1) or on the gas (0)", 0, 1),
+      positive("tmax", "1", "time", "end time"),
+  };
+  append(p, numerics_params("0", "0"));
+  return p;
+}
+
+}  // namespace multigrain::scenes::detail
