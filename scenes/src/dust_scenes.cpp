@@ -120,4 +120,135 @@ std::vector<ParamSpec> dustybox_params() {
   return p;
 }
 
+/// DUSTYWAVE with two fluids (Laibe & Price 2011; the paper's Fig. 4): a linear sound wave in
+/// gas and N dust phases, 1D periodic, every phase starting with rho = rho0 (1 + A sin kx) and
+/// v = A c_s sin kx; errors of rho_g, v_g, rho_d,j, v_d,j against the exact exp(A t) of the
+/// analytic problem. Each set has equal-mass particles placed by the mass coordinate; the dust
+/// lattices start half a spacing from the gas (--offset 0: on it).
+SceneSetup dustywave(const ParamValues& v) {
+  SceneSetup s;
+  Physics& phys = s.physics;
+  phys.dim = 1;
+  apply_numerics(v, phys);
+  const double cs = v.number("cs"), A = v.number("amp"), L = v.number("L");
+  phys.gas = Isothermal{cs};
+  phys.drag_factor = v.number("cdrag");
+  const double rho_g = v.number("rhog");
+  const std::size_t phases = species_count(v, {"rhod", "K"});
+  const auto rho_d = species_list(v, "rhod", phases), K = species_list(v, "K", phases);
+  for (double k : K)
+    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
+  TwoFluid model;
+  model.drag = ConstK{K};
+  const std::string rec = v.choice("reconstruct");
+  model.reconstruct = rec == "off"      ? Reconstruction::kOff
+                      : rec == "linear" ? Reconstruction::kLinear
+                                        : Reconstruction::kMc;
+  model.integration =
+      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  phys.dust = model;
+  const int n = int(v.integer("n"));
+  const double dx = L / n, k = 2 * kPi / L;
+  // One set of n equal-mass particles of background density rho0, perturbed by the mass
+  // coordinate M(x) = rho0 (x + A (1 - cos kx)/k).
+  auto place = [&](double rho0, double shift, std::array<std::vector<double>, 3>& x,
+                   std::array<std::vector<double>, 3>& vel, std::vector<double>& m,
+                   std::vector<double>& h) {
+    x[0].resize(std::size_t(n));
+    for (int i = 0; i < n; ++i) x[0][i] = (i + 0.5) * dx + shift;
+    const auto mass_to = [&](double y) { return rho0 * (y + A * (1 - std::cos(k * y)) / k); };
+    stretch_map(
+        x[0], shift, L + shift, [&](double y) { return mass_to(y) - mass_to(shift); },
+        [&](double y) { return rho0 * (1 + A * std::sin(k * y)); });
+    for (auto& y : x[0]) y = y >= L ? y - L : y;
+    m.assign(std::size_t(n), rho0 * dx);
+    vel[0].resize(std::size_t(n));
+    h.resize(std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const double sn = A * std::sin(k * x[0][i]);
+      vel[0][i] = cs * sn;
+      h[i] = initial_h(phys, m[i], rho0 * (1 + sn));
+    }
+  };
+  InitialState& st = s.state;
+  st.dim = 1;
+  st.lo = {0, 0, 0};
+  st.hi = {L, 0, 0};
+  st.periodic = {true, false, false};
+  place(rho_g, 0.0, st.x, st.v, st.m, st.h);
+  for (std::size_t j = 0; j < phases; ++j) {
+    InitialState::Phase phase;
+    place(rho_d[j], v.integer("offset") ? 0.5 * dx : 0.0, phase.x, phase.v, phase.m, phase.h);
+    st.dust_phases.push_back(std::move(phase));
+  }
+  s.tmax = v.number("tmax");
+  if (model.integration == DragIntegration::kExplicit) {
+    double ts_min = INFINITY;
+    for (std::size_t j = 0; j < phases; ++j)
+      ts_min = std::min(ts_min, rho_g * rho_d[j] / (K[j] * (rho_g + rho_d[j])));
+    const double steps = s.tmax / (phys.drag_factor * ts_min);
+    if (steps > 1e6)
+      throw ParameterError(fmt::format(
+          "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps to "
+          "t = {}; use --drag implicit (stable at any dt/t_s)",
+          phys.drag_factor, phys.drag_factor * ts_min, steps, s.tmax));
+  }
+  std::map<std::string, std::string> exact_params;
+  const auto text = v.as_text();
+  for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L"})
+    exact_params[name] = text.at(name);
+  // Density errors are of the perturbation: the SPH density of a lattice carries a constant
+  // bias of its background (0.18 % in 1D at hfact 1.2, far above A), removed as the particle
+  // mean of the difference; velocities are compared as they are.
+  const auto unbiased = [](const std::vector<double>& sim, const std::vector<double>& exact) {
+    double bias = 0.0;
+    for (std::size_t i = 0; i < sim.size(); ++i) bias += sim[i] - exact[i];
+    bias /= double(std::max<std::size_t>(sim.size(), 1));
+    std::vector<double> shifted(sim);
+    for (double& x : shifted) x -= bias;
+    return error_norms(shifted, exact);
+  };
+  s.errors = [exact_params, phases, unbiased](const Snapshot& snap) {
+    const auto& problem = analytic::find_problem("dustywave");
+    const auto values = ParamValues::parse(problem.params, exact_params);
+    std::map<std::string, Norms> e;
+    const auto gas = problem.evaluate(values, snap.t, snap.x[0]);
+    e["rho_g"] = unbiased(snap.rho, gas.column("rho_g"));
+    e["v_g"] = error_norms(snap.v[0], gas.column("v_g"));
+    for (std::size_t j = 0; j < phases; ++j) {
+      const auto& phase = snap.dust_phases[j];
+      const auto dust = problem.evaluate(values, snap.t, phase.x[0]);
+      const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
+      e["rho_d" + suffix] = unbiased(phase.rho, dust.column("rho_d" + suffix));
+      e["v_d" + suffix] = error_norms(phase.v[0], dust.column("v_d" + suffix));
+    }
+    return e;
+  };
+  return s;
+}
+
+std::vector<ParamSpec> dustywave_params() {
+  std::vector<ParamSpec> p = {
+      integer("n", "100", "particles per wavelength (gas; each dust phase the same)", 8, 10000000),
+      choice("method", "twofluid", {"twofluid"},
+             "dust method (the one-fluid wave comes with the MULTIGRAIN scenes)"),
+      positive("rhog", "1", "density", "background gas density"),
+      list(positive("rhod", "1", "density", "background dust density per phase")),
+      list(positive("K", "1000", "density/time", "drag coefficient per phase")),
+      positive("cs", "1", "velocity", "isothermal sound speed"),
+      number("amp", "1e-4", "", "relative density amplitude", 0.0, 0.1, false, true),
+      positive("L", "1", "length", "wavelength = box length"),
+      choice("reconstruct", "mc", {"off", "linear", "mc"},
+             "drag velocity reconstruction (Price & Laibe 2020): none, unlimited, MC-limited"),
+      choice("drag", "implicit", {"implicit", "explicit"},
+             "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
+      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
+      integer("offset", "1", "dust particles offset by half a spacing (1) or on the gas (0)", 0, 1),
+      positive("tmax", "1.4142135623730951", "time",
+               "end time (default: one mixture period sqrt(2) L/c_s for rho_d = rho_g)"),
+  };
+  append(p, numerics_params("0", "0"));
+  return p;
+}
+
 }  // namespace multigrain::scenes::detail

@@ -19,6 +19,9 @@ const std::vector<SceneInfo>& scenes() {
       {"dustybox",
        "two-fluid uniform gas + dust phases relaxing by drag (1D/3D); error against exp(Mt)",
        dustybox_params(), dustybox},
+      {"dustywave",
+       "two-fluid linear sound wave in gas + dust phases (1D); error against exp(At)",
+       dustywave_params(), dustywave},
   };
   return all;
 }

@@ -29,6 +29,8 @@ std::vector<ParamSpec> settling_gas_params();
 SceneSetup diffusion(const ParamValues& v);
 SceneSetup dustybox(const ParamValues& v);
 std::vector<ParamSpec> dustybox_params();
+SceneSetup dustywave(const ParamValues& v);
+std::vector<ParamSpec> dustywave_params();
 std::vector<ParamSpec> diffusion_params();
 
 }  // namespace multigrain::scenes::detail

@@ -83,3 +83,59 @@ TEST(StiffDrag, ExplicitDragThatWouldTakeMillionsOfStepsIsRefused) {
   EXPECT_NE(message.find("--drag"), std::string::npos) << message;
   EXPECT_NE(message.find("implicit"), std::string::npos) << message;
 }
+
+TEST(DustyWave, OverDampingOfTheRawDragIsCuredByReconstructionAtSecondOrder) {
+  // DUSTYWAVE, K = 1000, rho_d = rho_g, 1D, to one mixture period (t = sqrt 2 L/c_s), with
+  // 25-400 particles per wavelength (the paper's Fig. 4; Price & Laibe 2020). Raw drag (off)
+  // damps the wave unless h < c_s t_s; reconstructed to the pair midpoint (linear, MC) it
+  // matches the exact solution, converging at second order. Errors relative to A.
+  const std::vector<double> ns{25, 50, 100, 200, 400};
+  std::map<std::string, std::vector<double>> err;
+  for (const char* rec : {"off", "linear", "mc"})
+    for (double n : ns) {
+      const auto o = run_scene("dustywave", {{"n", std::to_string(int(n))}, {"reconstruct", rec}});
+      err[std::string(rec) + "_v"].push_back(o.errors.at("v_g").L1 / 1e-4);
+      err[std::string(rec) + "_vinf"].push_back(o.errors.at("v_g").Linf / 1e-4);
+      err[std::string(rec) + "_rho"].push_back(o.errors.at("rho_d").L1 / 1e-4);
+      std::printf("%-6s n = %3d: v_g L1 %.4f Linf %.4f, rho_d L1 %.4f (of A)\n", rec, int(n),
+                  err[std::string(rec) + "_v"].back(), err[std::string(rec) + "_vinf"].back(),
+                  err[std::string(rec) + "_rho"].back());
+    }
+  const std::size_t at100 = 2;
+  EXPECT_GT(err["off_v"][at100], 0.2);  // measured 0.26 (Linf 0.40): over-damped
+  EXPECT_LT(err["mc_v"][at100], 0.02);  // measured 0.012
+  EXPECT_LT(err["mc_vinf"][at100], 0.025);
+  EXPECT_LT(err["mc_rho"][at100], 0.025);  // measured 0.017
+  EXPECT_LT(err["linear_v"][at100], 0.02);
+  const double order = test_support::fitted_order(ns, err["mc_v"]);
+  std::printf("mc fitted order %.2f, off %.2f\n", order,
+              test_support::fitted_order(ns, err["off_v"]));
+  EXPECT_GT(order, 1.5);  // measured 1.8
+  for (std::size_t i = 0; i < ns.size(); ++i) EXPECT_LT(err["mc_v"][i], err["off_v"][i]);
+}
+
+TEST(DustyWave, StiffDragAtTheGasTimeStepGivesTheMixtureWave) {
+  // K = 1e6 (t_s = 5e-7) with the stiff-safe update at the gas step: the wave at c~_s of the
+  // exact solution, momentum kept; an explicit run is refused (3e6 steps).
+  const auto o = run_scene("dustywave", {{"K", "1e6"}});
+  std::printf("K = 1e6: %ld steps, dt/t_s up to %.2g, v_g L1 %.4f A\n", o.run.steps,
+              o.run.dt_max / 5e-7, o.errors.at("v_g").L1 / 1e-4);
+  EXPECT_GT(o.run.dt_max / 5e-7, 1e3);
+  EXPECT_LT(o.errors.at("v_g").L1, 0.03e-4);  // measured 0.016 A
+  EXPECT_LT(momentum_drift(o), 1e-9);
+  const auto message = test_support::parameter_error_message([] {
+    scenes::build_scene("dustywave", {{"K", "1e6"}, {"drag", "explicit"}});
+  });
+  EXPECT_NE(message.find("--drag"), std::string::npos) << message;
+}
+
+TEST(DustyWave, FourPhasesAgainstTheNSpeciesSolution) {
+  // Four phases of different drag (K = 1, 3, 10, 30, rho_d,j = 1/4): every field within 1 % of A.
+  const auto o = run_scene("dustywave",
+                           {{"K", "1,3,10,30"}, {"rhod", "0.25,0.25,0.25,0.25"}, {"tmax", "0.5"}});
+  double worst = 0.0;
+  for (const auto& [name, n] : o.errors) worst = std::max(worst, n.L1 / 1e-4);
+  std::printf("four phases: worst L1 %.4f A over %zu fields\n", worst, o.errors.size());
+  EXPECT_EQ(o.errors.size(), 10u);
+  EXPECT_LT(worst, 0.01);  // measured 0.0076
+}
