@@ -147,6 +147,59 @@ void BM_OneFluidStep(benchmark::State& state) {
   time_steps(state, sph);
 }
 
+/// A whole two-fluid step: gas and one dust phase on interleaved 3D lattices (per_side^3 each,
+/// K = 1000, smooth velocities), with the drag reconstructed by MC (state.range(2) = 1) or not
+/// (0), stiff-safe (state.range(3) = 1) or explicit drag. ns_per_pair counts gas-dust pairs of
+/// the cross list; particles_per_s counts gas and dust.
+void BM_TwoFluidStep(benchmark::State& state) {
+  const int per_side = int(state.range(0)), threads = int(state.range(1));
+  const double dx = 1.0 / per_side;
+  Box<3> box;
+  for (int d = 0; d < 3; ++d) {
+    box.lo[d] = 0;
+    box.hi[d] = 1;
+    box.periodic[d] = true;
+  }
+  auto lattice_set = [&](double shift) {
+    const auto lat = make_lattice(3, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
+                                  {shift, shift, shift});
+    ParticleSet<3> p;
+    p.resize(lat.x[0].size());
+    for (int d = 0; d < 3; ++d) {
+      p.x[d] = lat.x[d];
+      for (auto& x : p.x[d]) x = box.wrap(d, x);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        p.v[d][i] = 0.01 * std::sin(2 * M_PI * p.x[(d + 1) % 3][i]);
+    }
+    std::fill(p.m.begin(), p.m.end(), dx * dx * dx);
+    std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
+    return p;
+  };
+  Physics phys;
+  phys.dim = 3;
+  phys.threads = threads;
+  phys.viscosity.reset();
+  TwoFluid model;
+  model.drag = ConstK{{1000.0}};
+  model.reconstruct = state.range(2) ? Reconstruction::kMc : Reconstruction::kOff;
+  model.integration = state.range(3) ? DragIntegration::kImplicit : DragIntegration::kExplicit;
+  phys.dust = model;
+  omp_set_num_threads(threads);
+  std::vector<ParticleSet<3>> dust;
+  dust.push_back(lattice_set(0.5 * dx));
+  Solver<3, CubicSpline> sph(phys, box, lattice_set(0.0), std::move(dust));
+  sph.initialise();
+  const double dt = 0.5 * sph.timestep();
+  for (auto _ : state) sph.step(dt);
+  const double n = double(sph.particles().size() + sph.dust_phase(0).size());
+  state.counters["particles"] = n;
+  state.counters["particles_per_s"] =
+      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["us_per_particle_step"] = benchmark::Counter(
+      n * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["cross_builds"] = double(sph.cross_builds());
+}
+
 void sizes_3d(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
     for (int side : {10, 22, 47, 100}) b->Args({side, threads});
@@ -170,6 +223,10 @@ BENCHMARK_TEMPLATE(BM_GasStep, 3, true)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_OneFluidStep, 3)
     ->ArgsProduct({{10, 47}, {1, 2}, {1, 10}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_TwoFluidStep)
+    ->ArgsProduct({{10, 32}, {1, 2}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);

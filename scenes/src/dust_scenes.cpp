@@ -131,7 +131,12 @@ SceneSetup dustywave(const ParamValues& v) {
   phys.dim = 1;
   apply_numerics(v, phys);
   const double cs = v.number("cs"), A = v.number("amp"), L = v.number("L");
-  phys.gas = Isothermal{cs};
+  const bool adiabatic = v.choice("eos") == "adiabatic";
+  const double gamma = v.number("gamma");
+  if (adiabatic)
+    phys.gas = Adiabatic{gamma};
+  else
+    phys.gas = Isothermal{cs};
   phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
   const std::size_t phases = species_count(v, {"rhod", "K"});
@@ -176,6 +181,14 @@ SceneSetup dustywave(const ParamValues& v) {
   st.hi = {L, 0, 0};
   st.periodic = {true, false, false};
   place(rho_g, 0.0, st.x, st.v, st.m, st.h);
+  if (adiabatic) {
+    // Isentropic start, as the analytic problem: c_s^2 = gamma P/rho_g, du = (gamma - 1) u0 A sin
+    // kx.
+    const double u0 = cs * cs / (gamma * (gamma - 1.0));
+    st.u.resize(st.size());
+    for (std::size_t i = 0; i < st.size(); ++i)
+      st.u[i] = u0 * (1 + (gamma - 1) * A * std::sin(k * st.x[0][i]));
+  }
   for (std::size_t j = 0; j < phases; ++j) {
     InitialState::Phase phase;
     place(rho_d[j], v.integer("offset") ? 0.5 * dx : 0.0, phase.x, phase.v, phase.m, phase.h);
@@ -235,7 +248,10 @@ std::vector<ParamSpec> dustywave_params() {
       positive("rhog", "1", "density", "background gas density"),
       list(positive("rhod", "1", "density", "background dust density per phase")),
       list(positive("K", "1000", "density/time", "drag coefficient per phase")),
-      positive("cs", "1", "velocity", "isothermal sound speed"),
+      positive("cs", "1", "velocity", "sound speed (adiabatic: sqrt(gamma P/rho_g))"),
+      choice("eos", "isothermal", {"isothermal", "adiabatic"},
+             "gas equation of state (adiabatic: drag heats the gas, eq. 11)"),
+      number("gamma", "1.6666666666666667", "", "adiabatic index", 1.0, 1e3, true, false),
       number("amp", "1e-4", "", "relative density amplitude", 0.0, 0.1, false, true),
       positive("L", "1", "length", "wavelength = box length"),
       choice("reconstruct", "mc", {"off", "linear", "mc"},

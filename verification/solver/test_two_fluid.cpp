@@ -139,3 +139,24 @@ TEST(DustyWave, FourPhasesAgainstTheNSpeciesSolution) {
   EXPECT_EQ(o.errors.size(), 10u);
   EXPECT_LT(worst, 0.01);  // measured 0.0076
 }
+
+TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
+  // eq. 11: the kinetic energy the drag removes heats the gas. Against the adiabatic exact
+  // solution, K = 1 and 100, both drag updates: the wave within 2 % of A, momentum to
+  // round-off, and the total energy (kinetic of both phases + thermal) kept: to round-off in
+  // the explicit runs; with the split stiff-safe update the first half-kick of du/dt predates
+  // the drag sub-step, which leaves an O(dt) exchange error (measured 4e-10 of the total, a
+  // few per cent of the wave's energy at K = 100; see the note).
+  for (const char* drag : {"explicit", "implicit"})
+    for (const char* K : {"1", "100"}) {
+      const auto o = run_scene("dustywave", {{"eos", "adiabatic"}, {"K", K}, {"drag", drag}});
+      const auto &a = o.run.totals_initial, &b = o.run.totals_final;
+      const double energy = std::abs(b.energy - a.energy) / std::abs(a.energy);
+      std::printf("adiabatic, %s, K = %s: v_g L1 %.4f A, rho_d L1 %.4f A, energy drift %.1e\n",
+                  drag, K, o.errors.at("v_g").L1 / 1e-4, o.errors.at("rho_d").L1 / 1e-4, energy);
+      EXPECT_LT(o.errors.at("v_g").L1, 0.02e-4);
+      EXPECT_LT(o.errors.at("rho_d").L1, 0.02e-4);
+      EXPECT_LT(momentum_drift(o), 1e-10);
+      EXPECT_LT(energy, std::string(drag) == "explicit" ? 1e-12 : 2e-9);
+    }
+}
