@@ -22,6 +22,9 @@ const std::vector<SceneInfo>& scenes() {
       {"dustywave",
        "two-fluid linear sound wave in gas + dust phases (1D); error against exp(At)",
        dustywave_params(), dustywave},
+      {"dustyshock",
+       "two-fluid shock tube, dust-to-gas ratio 1 (1D); error against the coupled Riemann solution",
+       dustyshock_params(), dustyshock},
   };
   return all;
 }

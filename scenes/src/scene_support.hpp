@@ -31,6 +31,8 @@ SceneSetup dustybox(const ParamValues& v);
 std::vector<ParamSpec> dustybox_params();
 SceneSetup dustywave(const ParamValues& v);
 std::vector<ParamSpec> dustywave_params();
+SceneSetup dustyshock(const ParamValues& v);
+std::vector<ParamSpec> dustyshock_params();
 std::vector<ParamSpec> diffusion_params();
 
 }  // namespace multigrain::scenes::detail

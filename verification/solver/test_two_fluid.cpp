@@ -4,7 +4,10 @@
 // conservation, and a clear refusal of an explicit run the drag would make endless.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "multigrain/analytic/problem.hpp"
 
 #include "solver/scene_support.hpp"
 #include "test_support.hpp"
@@ -159,4 +162,51 @@ TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
       EXPECT_LT(momentum_drift(o), 1e-10);
       EXPECT_LT(energy, std::string(drag) == "explicit" ? 1e-12 : 2e-9);
     }
+}
+
+namespace {
+
+/// Total variation of v along x over |x| < 0.5, minus that of the exact solution at the same
+/// points: the variation the scheme adds (oscillations), relative to the exact one.
+double excess_variation(const solver::Snapshot& s, bool dust) {
+  const auto& x = dust ? s.dust_phases[0].x[0] : s.x[0];
+  const auto& v = dust ? s.dust_phases[0].v[0] : s.v[0];
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::abs(x[i]) < 0.5) pts.emplace_back(x[i], v[i]);
+  std::sort(pts.begin(), pts.end());
+  std::vector<double> xs;
+  for (const auto& p : pts) xs.push_back(p.first);
+  const auto& problem = analytic::find_problem("dustyshock");
+  const auto exact = problem.evaluate(ParamValues::parse(problem.params, {}), s.t, xs);
+  const auto& ve = exact.column(dust ? "v_d" : "v_g");
+  double tv = 0.0, tv_exact = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    tv += std::abs(pts[i].second - pts[i - 1].second);
+    tv_exact += std::abs(ve[i] - ve[i - 1]);
+  }
+  return (tv - tv_exact) / tv_exact;
+}
+
+}  // namespace
+
+TEST(DustyShock, LimitedReconstructionAddsNoOscillationsAndMatchesTheCoupledShock) {
+  // Dust-to-gas ratio 1, K = 1000 (t_s = 2.5e-4 at the right state): the unlimited slope
+  // (linear) lets the reconstruction overshoot at the shock and contact, the MC limit does not
+  // (physics.md §2); both within a few per cent of the perfect-coupling solution in L1.
+  std::map<std::string, double> tv;
+  for (const char* rec : {"linear", "mc"}) {
+    const auto o = run_scene("dustyshock", {{"reconstruct", rec}});
+    tv[rec] = excess_variation(o.run.final, false);
+    const double tv_dust = excess_variation(o.run.final, true);
+    std::printf(
+        "%-6s: v_g L1 %.4f, v_d L1 %.4f, rho_g L1 %.4f; excess variation gas %.3f dust "
+        "%.3f\n",
+        rec, o.errors.at("v_g").L1, o.errors.at("v_d").L1, o.errors.at("rho_g").L1, tv[rec],
+        tv_dust);
+    EXPECT_LT(o.errors.at("v_g").L1, 0.03);
+    EXPECT_LT(o.errors.at("v_d").L1, 0.03);
+    EXPECT_LT(o.errors.at("rho_g").L1, 0.02);
+  }
+  EXPECT_LT(tv["mc"], 0.5 * tv["linear"]);  // measured 0.086 against 0.26
 }
