@@ -30,13 +30,8 @@ SceneSetup dustybox(const ParamValues& v) {
   const std::size_t phases = species_count(v, {"rhod", "vd", "K"});
   const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases),
              K = species_list(v, "K", phases);
-  for (double k : K)
-    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
-  TwoFluid model;
-  model.drag = ConstK{K};
-  model.reconstruct = Reconstruction::kOff;  // uniform velocities: nothing to reconstruct
-  model.integration =
-      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
+  const TwoFluid model = two_fluid_model(v, K);
   phys.dust = model;
   const int n = int(v.integer("n"));
   const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
@@ -68,18 +63,10 @@ SceneSetup dustybox(const ParamValues& v) {
     st.dust_phases.push_back(std::move(phase));
   }
   s.tmax = v.number("tmax");
-  if (model.integration == DragIntegration::kExplicit) {
-    // The explicit step is below cdrag t_s: refuse a run that would take millions of steps.
-    double ts_min = INFINITY;
-    for (std::size_t j = 0; j < phases; ++j)
-      ts_min = std::min(ts_min, rho_g * rho_d[j] / (K[j] * (rho_g + rho_d[j])));
-    const double steps = s.tmax / (phys.drag_factor * ts_min);
-    if (steps > 1e6)
-      throw ParameterError(fmt::format(
-          "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps to "
-          "t = {}; use --drag implicit (stable at any dt/t_s)",
-          phys.drag_factor, phys.drag_factor * ts_min, steps, s.tmax));
-  }
+  double ts_min = INFINITY;
+  for (std::size_t j = 0; j < phases; ++j)
+    ts_min = std::min(ts_min, mixture_stopping_time(rho_g, rho_d[j], K[j]));
+  refuse_endless_explicit_drag(phys, ts_min, s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "vg", "vd", "K"}) exact_params[name] = text.at(name);
@@ -141,16 +128,7 @@ SceneSetup dustywave(const ParamValues& v) {
   const double rho_g = v.number("rhog");
   const std::size_t phases = species_count(v, {"rhod", "K"});
   const auto rho_d = species_list(v, "rhod", phases), K = species_list(v, "K", phases);
-  for (double k : K)
-    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
-  TwoFluid model;
-  model.drag = ConstK{K};
-  const std::string rec = v.choice("reconstruct");
-  model.reconstruct = rec == "off"      ? Reconstruction::kOff
-                      : rec == "linear" ? Reconstruction::kLinear
-                                        : Reconstruction::kMc;
-  model.integration =
-      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  const TwoFluid model = two_fluid_model(v, K);
   phys.dust = model;
   const int n = int(v.integer("n"));
   const double dx = L / n, k = 2 * kPi / L;
@@ -195,17 +173,10 @@ SceneSetup dustywave(const ParamValues& v) {
     st.dust_phases.push_back(std::move(phase));
   }
   s.tmax = v.number("tmax");
-  if (model.integration == DragIntegration::kExplicit) {
-    double ts_min = INFINITY;
-    for (std::size_t j = 0; j < phases; ++j)
-      ts_min = std::min(ts_min, rho_g * rho_d[j] / (K[j] * (rho_g + rho_d[j])));
-    const double steps = s.tmax / (phys.drag_factor * ts_min);
-    if (steps > 1e6)
-      throw ParameterError(fmt::format(
-          "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps to "
-          "t = {}; use --drag implicit (stable at any dt/t_s)",
-          phys.drag_factor, phys.drag_factor * ts_min, steps, s.tmax));
-  }
+  double ts_min = INFINITY;
+  for (std::size_t j = 0; j < phases; ++j)
+    ts_min = std::min(ts_min, mixture_stopping_time(rho_g, rho_d[j], K[j]));
+  refuse_endless_explicit_drag(phys, ts_min, s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L"})

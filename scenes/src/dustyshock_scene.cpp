@@ -27,14 +27,7 @@ SceneSetup dustyshock(const ParamValues& v) {
   phys.drag_factor = v.number("cdrag");
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), PL = v.number("PL"),
                PR = v.number("PR"), dtg = v.number("dtg"), K = v.number("K");
-  TwoFluid model;
-  model.drag = ConstK{{K}};
-  const std::string rec = v.choice("reconstruct");
-  model.reconstruct = rec == "off"      ? Reconstruction::kOff
-                      : rec == "linear" ? Reconstruction::kLinear
-                                        : Reconstruction::kMc;
-  model.integration =
-      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  const TwoFluid model = two_fluid_model(v, {K});
   phys.dust = model;
   const int n = int(v.integer("n"));
   const double dxL = 1.0 / n, m = rhoL * dxL, dxR = m / rhoR;

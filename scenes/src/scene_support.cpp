@@ -71,6 +71,34 @@ double initial_h(const Physics& phys, double m, double rho) {
   return hf * std::pow(m / rho, 1.0 / phys.dim);
 }
 
+TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
+  for (double k : K)
+    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
+  TwoFluid model;
+  model.drag = ConstK{std::move(K)};
+  model.reconstruct = Reconstruction::kOff;
+  if (v.has("reconstruct")) {
+    const std::string rec = v.choice("reconstruct");
+    model.reconstruct = rec == "off"      ? Reconstruction::kOff
+                        : rec == "linear" ? Reconstruction::kLinear
+                                          : Reconstruction::kMc;
+  }
+  model.integration =
+      v.choice("drag") == "explicit" ? DragIntegration::kExplicit : DragIntegration::kImplicit;
+  return model;
+}
+
+void refuse_endless_explicit_drag(const Physics& phys, double ts_min, double tmax) {
+  const auto* model = std::get_if<TwoFluid>(&phys.dust);
+  if (!model || model->integration != DragIntegration::kExplicit) return;
+  const double steps = tmax / (phys.drag_factor * ts_min);
+  if (steps > 1e6)
+    throw ParameterError(fmt::format(
+        "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps to "
+        "t = {}; use --drag implicit (stable at any dt/t_s)",
+        phys.drag_factor, phys.drag_factor * ts_min, steps, tmax));
+}
+
 }  // namespace detail
 
 Norms error_norms(const std::vector<double>& simulated, const std::vector<double>& exact) {

@@ -20,6 +20,17 @@ void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
 /// h = hfact (m/rho)^(1/dim) for the physics' kernel.
 double initial_h(const solver::Physics& phys, double m, double rho);
 
+/// The two-fluid model of a scene: constant-K drag per phase, --drag and (where the scene has
+/// it) --reconstruct.
+solver::TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K);
+/// Refuses an explicit-drag run whose drag-limited steps (dt <= cdrag t_s_min) would exceed a
+/// million before tmax, with a message naming --drag.
+void refuse_endless_explicit_drag(const solver::Physics& phys, double ts_min, double tmax);
+/// The mixture stopping time of eq. 7 for gas density rho_g, dust density rho_d and drag K.
+inline double mixture_stopping_time(double rho_g, double rho_d, double K) {
+  return rho_g * rho_d / (K * (rho_g + rho_d));
+}
+
 SceneSetup soundwave(const ParamValues& v);
 std::vector<ParamSpec> soundwave_params();
 SceneSetup sod(const ParamValues& v);

@@ -181,32 +181,26 @@ RunResult run_dim(const Physics& physics, const InitialState& init, const RunOpt
 Totals totals(const Snapshot& s, const Physics& physics) {
   Totals t;
   const double w2 = physics.gravity ? physics.gravity->omega * physics.gravity->omega : 0.0;
-  for (std::size_t a = 0; a < s.size(); ++a) {
-    const double m = s.m[a];
-    t.mass += m;
-    double v2 = 0.0;
-    for (int d = 0; d < s.dim; ++d) {
-      t.momentum[d] += m * s.v[d][a];
-      v2 += s.v[d][a] * s.v[d][a];
-    }
-    t.momentum_scale += m * std::sqrt(v2);
-    t.energy += 0.5 * m * v2;
-    if (!s.u.empty()) t.energy += m * s.u[a];
-    if (w2 > 0) t.energy += 0.5 * m * w2 * s.x[s.dim - 1][a] * s.x[s.dim - 1][a];
-  }
-  for (const auto& phase : s.dust_phases)  // two-fluid dust: its mass, momentum and kinetic energy
-    for (std::size_t a = 0; a < phase.size(); ++a) {
-      const double m = phase.m[a];
+  // One set's mass, momentum, kinetic and potential energy, and thermal energy if it has u.
+  auto add = [&](const std::array<std::vector<double>, 3>& x,
+                 const std::array<std::vector<double>, 3>& v, const std::vector<double>& mass,
+                 const std::vector<double>& u) {
+    for (std::size_t a = 0; a < mass.size(); ++a) {
+      const double m = mass[a];
       t.mass += m;
       double v2 = 0.0;
       for (int d = 0; d < s.dim; ++d) {
-        t.momentum[d] += m * phase.v[d][a];
-        v2 += phase.v[d][a] * phase.v[d][a];
+        t.momentum[d] += m * v[d][a];
+        v2 += v[d][a] * v[d][a];
       }
       t.momentum_scale += m * std::sqrt(v2);
       t.energy += 0.5 * m * v2;
-      if (w2 > 0) t.energy += 0.5 * m * w2 * phase.x[s.dim - 1][a] * phase.x[s.dim - 1][a];
+      if (!u.empty()) t.energy += m * u[a];
+      if (w2 > 0) t.energy += 0.5 * m * w2 * x[s.dim - 1][a] * x[s.dim - 1][a];
     }
+  };
+  add(s.x, s.v, s.m, s.u);
+  for (const auto& phase : s.dust_phases) add(phase.x, phase.v, phase.m, {});  // two-fluid dust
   t.dust_mass.assign(s.eps.size(), 0.0);
   for (std::size_t j = 0; j < s.eps.size(); ++j)
     for (std::size_t a = 0; a < s.size(); ++a) t.dust_mass[j] += s.m[a] * s.eps[j][a];
