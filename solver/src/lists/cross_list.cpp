@@ -183,14 +183,11 @@ void brute_force_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<D
   const double hmax = std::max(max_of(A.h), max_of(B.h));
   for (int d = 0; d < Dim; ++d) {
     if (!box.periodic[d]) continue;
-    // Positions may be unwrapped: cover their whole spread as well as the reach.
-    double lo = INFINITY, hi = -INFINITY;
+    // Positions may be unwrapped: reach further by how far any lies outside the box.
+    double excess = 0.0;
     for (const auto* p : {&A, &B})
-      for (double x : p->x[d]) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
-    extent[d] = int(std::ceil((hi - lo + reach * hmax) / period[d])) + 1;
+      for (double x : p->x[d]) excess = std::max({excess, x - box.hi[d], box.lo[d] - x});
+    extent[d] = int((reach * hmax + 2.0 * excess) / period[d]) + 1;
   }
   std::vector<std::vector<Entry>> entries(A.size());
   for (std::size_t a = 0; a < A.size(); ++a)
