@@ -179,7 +179,7 @@ SceneSetup dustywave(const ParamValues& v) {
   refuse_endless_explicit_drag(phys, ts_min, s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
-  for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L"})
+  for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L", "eos", "gamma"})
     exact_params[name] = text.at(name);
   // Density errors are of the perturbation: the SPH density of a lattice carries a constant
   // bias of its background (0.18 % in 1D at hfact 1.2, far above A), removed as the particle
