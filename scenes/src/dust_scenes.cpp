@@ -31,8 +31,7 @@ SceneSetup dustybox(const ParamValues& v) {
   const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases),
              K = species_list(v, "K", phases);
   // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
-  const TwoFluid model = two_fluid_model(v, K);
-  phys.dust = model;
+  phys.dust = two_fluid_model(v, K);
   const int n = int(v.integer("n"));
   const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
   auto lattice = [&](double offset) {
@@ -63,10 +62,7 @@ SceneSetup dustybox(const ParamValues& v) {
     st.dust_phases.push_back(std::move(phase));
   }
   s.tmax = v.number("tmax");
-  double ts_min = INFINITY;
-  for (std::size_t j = 0; j < phases; ++j)
-    ts_min = std::min(ts_min, mixture_stopping_time(rho_g, rho_d[j], K[j]));
-  refuse_endless_explicit_drag(phys, ts_min, s.tmax);
+  refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "vg", "vd", "K"}) exact_params[name] = text.at(name);
@@ -128,8 +124,7 @@ SceneSetup dustywave(const ParamValues& v) {
   const double rho_g = v.number("rhog");
   const std::size_t phases = species_count(v, {"rhod", "K"});
   const auto rho_d = species_list(v, "rhod", phases), K = species_list(v, "K", phases);
-  const TwoFluid model = two_fluid_model(v, K);
-  phys.dust = model;
+  phys.dust = two_fluid_model(v, K);
   const int n = int(v.integer("n"));
   const double dx = L / n, k = 2 * kPi / L;
   // One set of n equal-mass particles of background density rho0, perturbed by the mass
@@ -173,10 +168,7 @@ SceneSetup dustywave(const ParamValues& v) {
     st.dust_phases.push_back(std::move(phase));
   }
   s.tmax = v.number("tmax");
-  double ts_min = INFINITY;
-  for (std::size_t j = 0; j < phases; ++j)
-    ts_min = std::min(ts_min, mixture_stopping_time(rho_g, rho_d[j], K[j]));
-  refuse_endless_explicit_drag(phys, ts_min, s.tmax);
+  refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L", "eos", "gamma"})

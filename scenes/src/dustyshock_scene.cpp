@@ -25,62 +25,22 @@ SceneSetup dustyshock(const ParamValues& v) {
   phys.gas = Adiabatic{gamma};
   if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
   phys.drag_factor = v.number("cdrag");
-  const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), PL = v.number("PL"),
-               PR = v.number("PR"), dtg = v.number("dtg"), K = v.number("K");
-  const TwoFluid model = two_fluid_model(v, {K});
-  phys.dust = model;
-  const int n = int(v.integer("n"));
-  const double dxL = 1.0 / n, m = rhoL * dxL, dxR = m / rhoR;
-  const int nR = int(std::lround(1.0 / dxR));
-  if (std::abs(nR * dxR - 1.0) > 1e-9)
-    throw ParameterError(fmt::format(
-        "parameter --n: {} gives a non-integer number of right-state particles ({}); choose n "
-        "a multiple of rhoL/rhoR = {}",
-        n, 1.0 / dxR, rhoL / rhoR));
+  const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), dtg = v.number("dtg"),
+               K = v.number("K");
+  phys.dust = two_fluid_model(v, {K});
   InitialState& st = s.state;
-  st.dim = 1;
-  st.lo = {-1, 0, 0};
-  st.hi = {1, 0, 0};
-  st.periodic = {true, false, false};
+  shock_tube_gas(v, phys, st);
+  // The dust at the dust-to-gas ratio of each state, half a spacing from the gas.
   InitialState::Phase dust;
-  for (int i = 0; i < n; ++i) {
-    st.x[0].push_back(-1.0 + (i + 0.5) * dxL);
-    dust.x[0].push_back(-1.0 + (i + 1.0) * dxL - (i + 1 == n ? 0.5 * dxL : 0.0));
-  }
-  for (int i = 0; i < nR; ++i) {
-    st.x[0].push_back((i + 0.5) * dxR);
-    dust.x[0].push_back((i + 1.0) * dxR - (i + 1 == nR ? 0.5 * dxR : 0.0));
-  }
-  const std::size_t np = st.x[0].size();
-  st.m.assign(np, m);
-  st.v[0].assign(np, 0.0);
-  st.h.resize(np);
-  st.u.resize(np);
-  dust.m.assign(np, dtg * m);
-  dust.v[0].assign(np, 0.0);
-  dust.h.resize(np);
-  for (std::size_t i = 0; i < np; ++i) {
-    const bool left = st.x[0][i] < 0;
-    const double rho = left ? rhoL : rhoR, P = left ? PL : PR;
-    st.h[i] = initial_h(phys, m, rho);
-    st.u[i] = P / ((gamma - 1) * rho);
-    dust.h[i] = st.h[i];
-  }
+  dust.x[0] = shock_tube_positions(int(v.integer("n")), rhoL, rhoR, 0.5);
+  dust.m.assign(st.size(), dtg * st.m[0]);
+  dust.v[0].assign(st.size(), 0.0);
+  dust.h = st.h;
   st.dust_phases.push_back(std::move(dust));
   s.tmax = v.number("tmax");
-  if (s.tmax > 0.28 * std::sqrt(1.4 / gamma))
-    throw ParameterError(
-        "parameter --tmax: must be <= 0.28 (waves from the periodic image reach the measured "
-        "region later)");
-  if (model.integration == DragIntegration::kExplicit) {
-    const double ts = std::min(rhoR, rhoL) * dtg / (K * (1 + dtg));
-    const double steps = s.tmax / (phys.drag_factor * ts);
-    if (steps > 1e6)
-      throw ParameterError(fmt::format(
-          "parameter --drag: explicit drag needs dt <= {} t_s = {:.3g}, about {:.2g} steps; use "
-          "--drag implicit",
-          phys.drag_factor, phys.drag_factor * ts, steps));
-  }
+  check_shock_tube_tmax(s.tmax, gamma);
+  const double rho_min = std::min(rhoL, rhoR);
+  refuse_endless_explicit_drag(phys, mixture_stopping_time(rho_min, dtg * rho_min, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})

@@ -112,39 +112,9 @@ SceneSetup sod(const ParamValues& v) {
   if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
   const double PL = v.number("PL"), PR = v.number("PR");
-  const int n = int(v.integer("n"));
-  // Periodic [-1, 1): left state on [-1, 0), right state on [0, 1). The second interface at
-  // x = +-1 launches its waves away from |x| < 0.5, where errors are measured, until t ~ 0.28.
-  const double dxL = 1.0 / n, m = rhoL * dxL, dxR = m / rhoR;
-  InitialState& st = s.state;
-  st.dim = 1;
-  st.lo = {-1, 0, 0};
-  st.hi = {1, 0, 0};
-  st.periodic = {true, false, false};
-  const int nL = n, nR = int(std::lround(1.0 / dxR));
-  if (std::abs(nR * dxR - 1.0) > 1e-9)
-    throw ParameterError(fmt::format(
-        "parameter --n: {} gives a non-integer number of right-state particles ({}); choose n "
-        "a multiple of rhoL/rhoR = {}",
-        n, 1.0 / dxR, rhoL / rhoR));
-  for (int i = 0; i < nL; ++i) st.x[0].push_back(-1.0 + (i + 0.5) * dxL);
-  for (int i = 0; i < nR; ++i) st.x[0].push_back((i + 0.5) * dxR);
-  const std::size_t np = st.x[0].size();
-  st.m.assign(np, m);
-  st.v[0].assign(np, 0.0);
-  st.h.resize(np);
-  st.u.resize(np);
-  for (std::size_t i = 0; i < np; ++i) {
-    const bool left = st.x[0][i] < 0;
-    const double rho = left ? rhoL : rhoR, P = left ? PL : PR;
-    st.h[i] = initial_h(phys, m, rho);
-    st.u[i] = P / ((gamma - 1) * rho);
-  }
+  shock_tube_gas(v, phys, s.state);
   s.tmax = v.number("tmax");
-  if (s.tmax > 0.28 * std::sqrt(1.4 / gamma))
-    throw ParameterError(
-        "parameter --tmax: must be <= 0.28 (waves from the periodic image "
-        "reach the measured region later)");
+  check_shock_tube_tmax(s.tmax, gamma);
   std::map<std::string, std::string> exact_params = {{"gamma", fmt::format("{}", gamma)},
                                                      {"rhoL", fmt::format("{}", rhoL)},
                                                      {"rhoR", fmt::format("{}", rhoR)},

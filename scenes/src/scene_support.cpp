@@ -71,6 +71,60 @@ double initial_h(const Physics& phys, double m, double rho) {
   return hf * std::pow(m / rho, 1.0 / phys.dim);
 }
 
+std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double shift) {
+  // Periodic [-1, 1): left state on [-1, 0), right state on [0, 1). The second interface at
+  // x = +-1 launches its waves away from |x| < 0.5, where errors are measured, until t ~ 0.28.
+  const double dxL = 1.0 / n, m = rhoL * dxL, dxR = m / rhoR;
+  const int nR = int(std::lround(1.0 / dxR));
+  if (std::abs(nR * dxR - 1.0) > 1e-9)
+    throw ParameterError(fmt::format(
+        "parameter --n: {} gives a non-integer number of right-state particles ({}); choose n "
+        "a multiple of rhoL/rhoR = {}",
+        n, 1.0 / dxR, rhoL / rhoR));
+  std::vector<double> x;
+  for (int i = 0; i < n; ++i) x.push_back(-1.0 + (i + 0.5 + (i + 1 < n ? shift : 0.0)) * dxL);
+  for (int i = 0; i < nR; ++i) x.push_back((i + 0.5 + (i + 1 < nR ? shift : 0.0)) * dxR);
+  return x;
+}
+
+void shock_tube_gas(const ParamValues& v, const Physics& phys, InitialState& st) {
+  const double gamma = v.number("gamma"), rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
+  const double PL = v.number("PL"), PR = v.number("PR");
+  const int n = int(v.integer("n"));
+  const double m = rhoL * (1.0 / n);
+  st.dim = 1;
+  st.lo = {-1, 0, 0};
+  st.hi = {1, 0, 0};
+  st.periodic = {true, false, false};
+  st.x[0] = shock_tube_positions(n, rhoL, rhoR, 0.0);
+  const std::size_t np = st.x[0].size();
+  st.m.assign(np, m);
+  st.v[0].assign(np, 0.0);
+  st.h.resize(np);
+  st.u.resize(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const bool left = st.x[0][i] < 0;
+    const double rho = left ? rhoL : rhoR, P = left ? PL : PR;
+    st.h[i] = initial_h(phys, m, rho);
+    st.u[i] = P / ((gamma - 1) * rho);
+  }
+}
+
+void check_shock_tube_tmax(double tmax, double gamma) {
+  if (tmax > 0.28 * std::sqrt(1.4 / gamma))
+    throw ParameterError(
+        "parameter --tmax: must be <= 0.28 (waves from the periodic image "
+        "reach the measured region later)");
+}
+
+double min_stopping_time(double rho_g, const std::vector<double>& rho_d,
+                         const std::vector<double>& K) {
+  double ts = INFINITY;
+  for (std::size_t j = 0; j < rho_d.size(); ++j)
+    ts = std::min(ts, mixture_stopping_time(rho_g, rho_d[j], K[j]));
+  return ts;
+}
+
 TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
   for (double k : K)
     if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");

@@ -20,6 +20,20 @@ void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
 /// h = hfact (m/rho)^(1/dim) for the physics' kernel.
 double initial_h(const solver::Physics& phys, double m, double rho);
 
+/// The periodic pair of shock tubes of the sod and dustyshock scenes on [-1, 1): equal-mass
+/// particles (mass rhoL/n) on [-1, 0) at the left density and on [0, 1) at the right, at (i +
+/// 1/2 + shift) spacings, the last of each state at i + 1/2 so that none crosses an interface.
+/// Throws ParameterError when n gives no whole number of right-state particles.
+std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double shift);
+/// The tube's gas at rest in st (box, positions, mass, h and u of each state), from --n,
+/// --rhoL, --rhoR, --PL, --PR and --gamma.
+void shock_tube_gas(const ParamValues& v, const solver::Physics& phys, InitialState& st);
+/// --tmax of a tube: at most 0.28 (for gamma 1.4), before the periodic image's waves reach
+/// |x| < 0.5.
+void check_shock_tube_tmax(double tmax, double gamma);
+/// The smallest mixture stopping time (eq. 7) over dust phases of densities rho_d and drags K.
+double min_stopping_time(double rho_g, const std::vector<double>& rho_d,
+                         const std::vector<double>& K);
 /// The two-fluid model of a scene: constant-K drag per phase, --drag and (where the scene has
 /// it) --reconstruct.
 solver::TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K);
