@@ -152,6 +152,7 @@ class DragPass {
   struct Pair {
     double dx[Dim];
     double r, k, u, u_star;
+    double rate, rho_sum;  // 1/((rho_a + rho_i) t_s^ai) and rho_a + rho_i
   };
   template <bool kGasSide, class Law>
   bool pair(const ParticleSet<Dim>& self, const ParticleSet<Dim>& other, std::size_t a,
@@ -168,7 +169,9 @@ class DragPass {
     out.r = std::sqrt(r2);
     const double rho_gas = kGasSide ? self.rho[a] : other.rho[b];
     const double rho_dust = kGasSide ? other.rho[b] : self.rho[a];
-    out.k = Dim * K::D(out.r, h) * pairs::drag_rate_factor(law, value, rho_gas, rho_dust);
+    out.rate = pairs::drag_rate_factor(law, value, rho_gas, rho_dust);
+    out.rho_sum = rho_gas + rho_dust;
+    out.k = Dim * K::D(out.r, h) * out.rate;
     // u = (v_a - v_b) . r_hat_ab is the same number seen from either side.
     double u = 0.0;
     for (int d = 0; d < Dim; ++d) u += (self.v[d][a] - other.v[d][b]) * out.dx[d];
@@ -212,10 +215,7 @@ class DragPass {
         const double f = other.m[b] * p.k * p.u_star / p.r;
         for (int d = 0; d < Dim; ++d) acc[d] -= f * p.dx[d];
         if (energy) du += other.m[b] * p.k * p.u_star * p.u;
-        const double rho_gas = kGasSide ? self.rho[a] : other.rho[b];
-        const double rho_dust = kGasSide ? other.rho[b] : self.rho[a];
-        const double ts =
-            1.0 / ((rho_gas + rho_dust) * pairs::drag_rate_factor(law, value, rho_gas, rho_dust));
+        const double ts = 1.0 / (p.rho_sum * p.rate);  // t_s^ai (eq. 12)
         ts_min = std::min(ts_min, ts);
       }
       for (int d = 0; d < Dim; ++d) self.a[d][a] += acc[d];
