@@ -126,11 +126,10 @@ class TwoFluidPhases {
     record(gas, gas_moved_, dt);
   }
   void update_neighbours(const Box<Dim>& box, PassTimer& timer) {
+    // A re-sort makes the cross lists stale; evaluate_phases sees it (sorts()) and rebuilds
+    // them, resetting the displacements recorded since.
     for (auto& ph : phases_) {
-      const long before = ph.neighbours.sorts();
       ph.neighbours.update(ph.set, box, timer);
-      if (ph.neighbours.sorts() != before)  // the order changed: the cross list is rebuilt
-        for (auto& m : ph.moved) m.assign(ph.set.size(), 0.0);
       ph.leapfrog.stash(ph.set, timer);
     }
   }
