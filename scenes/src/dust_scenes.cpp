@@ -27,9 +27,9 @@ SceneSetup dustybox(const ParamValues& v) {
   phys.gas = Isothermal{v.number("cs")};
   phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
-  const std::size_t phases = species_count(v, {"rhod", "vd", "K"});
-  const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases),
-             K = species_list(v, "K", phases);
+  const std::size_t phases = phase_count(v, {"rhod", "vd", "K", "tau"});
+  const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases);
+  const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
   // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
   phys.dust = two_fluid_model(v, K);
   const int n = int(v.integer("n"));
@@ -65,7 +65,8 @@ SceneSetup dustybox(const ParamValues& v) {
   refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
-  for (const char* name : {"rhog", "rhod", "vg", "vd", "K"}) exact_params[name] = text.at(name);
+  for (const char* name : {"rhog", "rhod", "vg", "vd"}) exact_params[name] = text.at(name);
+  exact_params["K"] = join_numbers(K);
   s.errors = [exact_params, phases](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustybox");
     const auto values = ParamValues::parse(problem.params, exact_params);
@@ -91,7 +92,10 @@ std::vector<ParamSpec> dustybox_params() {
       list(positive("rhod", "1", "density", "dust density per phase")),
       number("vg", "0", "velocity", "initial gas velocity (x)", -1e30, 1e30),
       list(number("vd", "1", "velocity", "initial dust velocity (x) per phase", -1e30, 1e30)),
-      list(positive("K", "0.35", "density/time", "drag coefficient per phase")),
+      integer("species", "0",
+              "number of dust phases (0: from the longest per-phase list; lists of one value "
+              "are used for every phase)",
+              0, 100),
       positive("cs", "1", "velocity", "isothermal sound speed"),
       choice("drag", "implicit", {"implicit", "explicit"},
              "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
@@ -99,19 +103,23 @@ std::vector<ParamSpec> dustybox_params() {
       integer("offset", "1", "dust lattices offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1", "time", "end time"),
   };
+  append(p, analytic::drag_param_specs("0.35"));
   append(p, numerics_params("0", "0"));
   return p;
 }
 
 /// DUSTYWAVE with two fluids (Laibe & Price 2011; the paper's Fig. 4): a linear sound wave in
-/// gas and N dust phases, 1D periodic, every phase starting with rho = rho0 (1 + A sin kx) and
+/// gas and N dust phases, periodic, every phase starting with rho = rho0 (1 + A sin kx) and
 /// v = A c_s sin kx; errors of rho_g, v_g, rho_d,j, v_d,j against the exact exp(A t) of the
-/// analytic problem. Each set has equal-mass particles placed by the mass coordinate; the dust
-/// lattices start half a spacing from the gas (--offset 0: on it).
+/// analytic problem. Each set has equal-mass particles placed by the mass coordinate. 1D: a line
+/// of n per wavelength. 3D: a thin periodic slab as Phantom's (close-packed, n per wavelength
+/// along x, --ny rows and layers across). The dust lattices start half a spacing along x from
+/// the gas (--offset 0: on it, as Phantom).
 SceneSetup dustywave(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = 1;
+  phys.dim = int(v.integer("dim"));
+  if (phys.dim == 2) throw ParameterError("parameter --dim: dustywave supports 1 or 3");
   apply_numerics(v, phys);
   const double cs = v.number("cs"), A = v.number("amp"), L = v.number("L");
   const bool adiabatic = v.choice("eos") == "adiabatic";
@@ -122,37 +130,61 @@ SceneSetup dustywave(const ParamValues& v) {
     phys.gas = Isothermal{cs};
   phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
-  const std::size_t phases = species_count(v, {"rhod", "K"});
-  const auto rho_d = species_list(v, "rhod", phases), K = species_list(v, "K", phases);
+  const std::size_t phases = phase_count(v, {"rhod", "K", "tau"});
+  const auto rho_d = species_list(v, "rhod", phases);
+  const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
   phys.dust = two_fluid_model(v, K);
-  const int n = int(v.integer("n"));
+  int n = int(v.integer("n"));
+  if (n == 0) n = phys.dim == 1 ? 100 : 64;
+  if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));
   const double dx = L / n, k = 2 * kPi / L;
-  // One set of n equal-mass particles of background density rho0, perturbed by the mass
-  // coordinate M(x) = rho0 (x + A (1 - cos kx)/k).
+  const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
+  const LatticeKind kind =
+      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
+  if (phys.dim == 3 && kind == LatticeKind::kClosePacked && ny % 2 != 0)
+    throw ParameterError(fmt::format(
+        "parameter --ny: {} rows do not tile a periodic close-packed slab; give an even number",
+        ny));
+  // Close-packed layers stack ABC: a multiple of 3 layers (at least ny) in z.
+  const int nz = phys.dim == 3 && kind == LatticeKind::kClosePacked ? 3 * ((ny + 2) / 3) : ny;
+  const auto lattice = make_lattice(phys.dim, kind, {n, ny, nz}, dx, {0, 0, 0});
+  double cross_section = 1.0;
+  for (int d = 1; d < phys.dim; ++d) cross_section *= lattice.hi[d] - lattice.lo[d];
+  // One set of equal-mass particles of background density rho0, perturbed by the mass
+  // coordinate M(x) = rho0 (x + A (1 - cos kx)/k) along x, starting `shift` along x.
   auto place = [&](double rho0, double shift, std::array<std::vector<double>, 3>& x,
                    std::array<std::vector<double>, 3>& vel, std::vector<double>& m,
                    std::vector<double>& h) {
-    x[0].resize(std::size_t(n));
-    for (int i = 0; i < n; ++i) x[0][i] = (i + 0.5) * dx + shift;
+    if (phys.dim == 1) {
+      x[0].resize(std::size_t(n));
+      for (int i = 0; i < n; ++i) x[0][i] = (i + 0.5) * dx + shift;
+    } else {
+      x = lattice.x;
+      for (auto& y : x[0]) {
+        y += shift;
+        if (y >= L + shift) y -= L;
+      }
+    }
     const auto mass_to = [&](double y) { return rho0 * (y + A * (1 - std::cos(k * y)) / k); };
     stretch_map(
         x[0], shift, L + shift, [&](double y) { return mass_to(y) - mass_to(shift); },
         [&](double y) { return rho0 * (1 + A * std::sin(k * y)); });
     for (auto& y : x[0]) y = y >= L ? y - L : y;
-    m.assign(std::size_t(n), rho0 * dx);
-    vel[0].resize(std::size_t(n));
-    h.resize(std::size_t(n));
-    for (int i = 0; i < n; ++i) {
+    const std::size_t np = x[0].size();
+    m.assign(np, rho0 * L * cross_section / double(np));
+    for (int d = 0; d < phys.dim; ++d) vel[d].assign(np, 0.0);
+    h.resize(np);
+    for (std::size_t i = 0; i < np; ++i) {
       const double sn = A * std::sin(k * x[0][i]);
       vel[0][i] = cs * sn;
       h[i] = initial_h(phys, m[i], rho0 * (1 + sn));
     }
   };
   InitialState& st = s.state;
-  st.dim = 1;
-  st.lo = {0, 0, 0};
-  st.hi = {L, 0, 0};
-  st.periodic = {true, false, false};
+  st.dim = phys.dim;
+  st.lo = {0, lattice.lo[1], lattice.lo[2]};
+  st.hi = {L, lattice.hi[1], lattice.hi[2]};
+  st.periodic = {true, true, true};
   place(rho_g, 0.0, st.x, st.v, st.m, st.h);
   if (adiabatic) {
     // Isentropic start, as the analytic problem: c_s^2 = gamma P/rho_g, du = (gamma - 1) u0 A sin
@@ -171,8 +203,9 @@ SceneSetup dustywave(const ParamValues& v) {
   refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
-  for (const char* name : {"rhog", "rhod", "cs", "amp", "K", "L", "eos", "gamma"})
+  for (const char* name : {"rhog", "rhod", "cs", "amp", "L", "eos", "gamma"})
     exact_params[name] = text.at(name);
+  exact_params["K"] = join_numbers(K);
   // Density errors are of the perturbation: the SPH density of a lattice carries a constant
   // bias of its background (0.18 % in 1D at hfact 1.2, far above A), removed as the particle
   // mean of the difference; velocities are compared as they are.
@@ -205,12 +238,22 @@ SceneSetup dustywave(const ParamValues& v) {
 
 std::vector<ParamSpec> dustywave_params() {
   std::vector<ParamSpec> p = {
-      integer("n", "100", "particles per wavelength (gas; each dust phase the same)", 8, 10000000),
+      integer("n", "0",
+              "particles per wavelength along x, gas and each dust phase (0: 100 in 1D, 64 in 3D "
+              "as Phantom; else at least 8)",
+              0, 10000000),
+      integer("dim", "1", "dimensions (1, or 3: a thin periodic slab as Phantom's)", 1, 3),
+      integer("ny", "12", "3D: particle rows and layers across the slab (Phantom: 12)", 6, 1000),
+      choice("lattice", "close", {"close", "cubic"},
+             "3D lattice: close-packed (fcc, as Phantom; needs even --ny) or cubic"),
       choice("method", "twofluid", {"twofluid"},
              "dust method (the one-fluid wave comes with the MULTIGRAIN scenes)"),
+      integer("species", "0",
+              "number of dust phases (0: from the longest per-phase list; lists of one value "
+              "are used for every phase)",
+              0, 100),
       positive("rhog", "1", "density", "background gas density"),
       list(positive("rhod", "1", "density", "background dust density per phase")),
-      list(positive("K", "1000", "density/time", "drag coefficient per phase")),
       positive("cs", "1", "velocity", "sound speed (adiabatic: sqrt(gamma P/rho_g))"),
       choice("eos", "isothermal", {"isothermal", "adiabatic"},
              "gas equation of state (adiabatic: drag heats the gas, eq. 11)"),
@@ -226,6 +269,7 @@ std::vector<ParamSpec> dustywave_params() {
       positive("tmax", "1.4142135623730951", "time",
                "end time (default: one mixture period sqrt(2) L/c_s for rho_d = rho_g)"),
   };
+  append(p, analytic::drag_param_specs("1000"));
   append(p, numerics_params("0", "0"));
   return p;
 }

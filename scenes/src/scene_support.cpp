@@ -125,6 +125,26 @@ double min_stopping_time(double rho_g, const std::vector<double>& rho_d,
   return ts;
 }
 
+std::size_t phase_count(const ParamValues& v, const std::vector<std::string>& lists) {
+  const std::size_t from_lists = species_count(v, lists);
+  if (!v.has("species") || v.integer("species") == 0) return from_lists;
+  const auto n = std::size_t(v.integer("species"));
+  for (const auto& name : lists)
+    if (v.has(name) && v.list(name).size() != 1 && v.list(name).size() != n)
+      throw ParameterError(fmt::format(
+          "parameter --{} has {} values, but --species is {} (give one value per phase, or one "
+          "for all)",
+          name, v.list(name).size(), n));
+  return n;
+}
+
+std::string join_numbers(const std::vector<double>& values) {
+  std::string text;
+  for (std::size_t j = 0; j < values.size(); ++j)
+    text += fmt::format("{}{:.17g}", j ? "," : "", values[j]);
+  return text;
+}
+
 TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
   for (double k : K)
     if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");

@@ -34,6 +34,11 @@ void check_shock_tube_tmax(double tmax, double gamma);
 /// The smallest mixture stopping time (eq. 7) over dust phases of densities rho_d and drags K.
 double min_stopping_time(double rho_g, const std::vector<double>& rho_d,
                          const std::vector<double>& K);
+/// The number of dust phases (or species): --species when given (> 0), each per-phase list then
+/// of that length or one value; else the length of the longest per-phase list.
+std::size_t phase_count(const ParamValues& v, const std::vector<std::string>& lists);
+/// Numbers as a comma list at full precision (a per-species parameter's text).
+std::string join_numbers(const std::vector<double>& values);
 /// The two-fluid model of a scene: constant-K drag per phase, --drag and (where the scene has
 /// it) --reconstruct.
 solver::TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K);

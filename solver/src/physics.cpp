@@ -62,6 +62,7 @@ const std::vector<double>& law_values(const StoppingLaw& law) {
 const char* law_parameter(const StoppingLaw& law) {
   if (std::holds_alternative<ConstTs>(law)) return "ts";
   if (std::holds_alternative<ConstTau>(law)) return "tau";
+  if (std::holds_alternative<Epstein>(law)) return "sizes";
   return "K";
 }
 
@@ -71,6 +72,10 @@ void require_positive_values(const StoppingLaw& law, const char* what) {
     if (!(value > 0 && std::isfinite(value)))
       throw ParameterError(fmt::format("parameter --{}: {} {} must be in (0, inf)",
                                        law_parameter(law), what, value));
+  if (const auto* epstein = std::get_if<Epstein>(&law))
+    if (!(epstein->grain_density > 0 && std::isfinite(epstein->grain_density)))
+      throw ParameterError(fmt::format("parameter --graindens: {} must be in (0, inf)",
+                                       epstein->grain_density));
 }
 }  // namespace
 

@@ -196,3 +196,37 @@ TEST(DustyWave, EvaluateIntoReusedTableEqualsFreshEvaluation) {
   wave.evaluate_into(1.1, x, other);
   EXPECT_EQ(other.columns, fresh.columns);
 }
+
+TEST(DustyWave, FourSpeciesModeOfBenitezLlambay2019) {
+  // Benitez-Llambay, Krapp & Pessah 2019 (ApJS 241, 25), Table 2: gas and four dust species,
+  // rho_g = c_s = 1, k = 2 pi, rho_d = (0.1, 0.233333, 0.366667, 0.5) and stopping times
+  // tau = (0.1, 0.215443, 0.464159, 1); their eigenmode has the growth-free frequency
+  // 0.912414 - 5.493800 i (damping rate 0.912414, angular frequency 5.493800) and, normalised to
+  // delta rho_g = 1, delta v_g = -0.874365 - 0.145215 i. The published digits are 6-place.
+  DustyWaveSetup s;
+  s.rho_d = {0.1, 0.233333, 0.366667, 0.5};
+  const double tau[] = {0.1, 0.215443, 0.464159, 1.0};
+  s.K.clear();
+  for (std::size_t j = 0; j < 4; ++j) s.K.push_back(s.rho_d[j] / tau[j]);
+  DustyWave wave(s);
+  // Our perturbations go as exp(i(kx - omega t)): omega = +-5.493800 - 0.912414 i.
+  const Eigen::VectorXcd omega = wave.frequencies();
+  double best = INFINITY;
+  for (Eigen::Index i = 0; i < omega.size(); ++i)
+    best = std::min(best, std::abs(std::complex<double>(std::abs(omega(i).real()), omega(i).imag()) -
+                                   std::complex<double>(5.493800, -0.912414)));
+  EXPECT_LT(best, 2e-6);
+  // The eigenvector of that mode: delta v_g / delta rho_g, in magnitude (the sign of its phase
+  // depends on the travelling direction and the e^{+-i omega t} convention).
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(wave.matrix());
+  double ratio_error = INFINITY;
+  for (Eigen::Index i = 0; i < eig.eigenvalues().size(); ++i) {
+    const auto lambda = eig.eigenvalues()(i);
+    if (std::abs(std::abs(lambda.imag()) - 5.493800) > 1e-4) continue;
+    const auto vec = eig.eigenvectors().col(i);
+    const auto ratio = vec(wave.v_g_index()) / vec(wave.rho_g_index());
+    ratio_error = std::min(ratio_error, std::abs(std::abs(ratio) -
+                                                 std::abs(std::complex<double>(-0.874365, -0.145215))));
+  }
+  EXPECT_LT(ratio_error, 2e-6);
+}

@@ -27,6 +27,7 @@ struct Mixture {
   ParticleSet<Dim> gas;
   std::vector<ParticleSet<Dim>> dust;
   std::vector<CrossList> gd, dg;
+  std::vector<double> cs;  // the gas sound speed (1) seen by the drag pass
   PassTimer timer;
 
   Mixture(int n, double rho_g, const std::vector<double>& rho_d, bool offset) {
@@ -58,11 +59,27 @@ struct Mixture {
       build_cross_neighbours(gas, d, box, 2.0, 0.1, gd.back());
       dg.push_back(transpose(gd.back(), d.size()));
     }
+    cs.assign(gas.size(), 1.0);
   }
   std::vector<typename DragPass<Dim, CubicSpline>::Phase> phases(const double* grad = nullptr) {
     std::vector<typename DragPass<Dim, CubicSpline>::Phase> ph;
     for (std::size_t j = 0; j < dust.size(); ++j) ph.push_back({&dust[j], &gd[j], &dg[j], grad});
     return ph;
+  }
+  /// The drag pass's pairs at these positions, then its stiff-safe update over tau.
+  template <class Drag>
+  void relax(Drag& drag, Field* u, double tau, const double* grad = nullptr) {
+    const typename Drag::Gas g{&gas, u, grad, cs.data()};
+    drag.prepare(g, phases(grad), box, timer);
+    drag.relax(g, phases(grad), tau, timer);
+  }
+  /// The explicit rates; returns the pass's time-step bound.
+  template <class Drag>
+  double accelerate(Drag& drag, Field* u, const double* grad = nullptr) {
+    const typename Drag::Gas g{&gas, u, grad, cs.data()};
+    const double bound = drag.prepare(g, phases(grad), box, timer);
+    drag.accelerate(g, phases(grad), timer);
+    return bound;
   }
   [[nodiscard]] std::array<double, Dim> momentum() const {
     std::array<double, Dim> P{};
@@ -85,10 +102,12 @@ struct Mixture {
   }
 };
 
-TwoFluid constant_k(std::vector<double> K, Reconstruction r = Reconstruction::kOff) {
+TwoFluid constant_k(std::vector<double> K, Reconstruction r = Reconstruction::kOff,
+                    DragIntegration i = DragIntegration::kImplicit) {
   TwoFluid t;
   t.drag = ConstK{std::move(K)};
   t.reconstruct = r;
+  t.integration = i;
   return t;
 }
 
@@ -114,8 +133,8 @@ void uniform_box_relaxes_at_the_stopping_time(bool offset) {
     Mixture<Dim> mix(Dim == 1 ? 64 : 12, rho_g, {rho_d}, offset);
     for (auto& v : mix.dust[0].v[0]) v = 1.0;
     const auto P0 = mix.momentum();
-    DragPass<Dim, CubicSpline> drag(constant_k({K}), 0.9);
-    drag.relax({&mix.gas, nullptr, nullptr}, mix.phases(), mix.box, tau_over_ts * ts, mix.timer);
+    DragPass<Dim, CubicSpline> drag(constant_k({K}), 0.9, 1.0);
+    mix.relax(drag, nullptr, tau_over_ts * ts);
     const double exact = std::exp(-tau_over_ts);
     const double vbar = rho_d / (rho_g + rho_d);  // barycentric velocity (conserved)
     double worst = 0.0;
@@ -159,8 +178,9 @@ TEST(DragExplicit, RatesMatchTheStoppingTimeAndConserveMomentumAndEnergy) {
   Field& u = mix.gas.add_field(kThermalEnergy, 1);
   for (auto* s : {&mix.gas, &mix.dust[0]})
     for (int d = 0; d < 3; ++d) std::fill(s->a[d].begin(), s->a[d].end(), 0.0);
-  DragPass<3, CubicSpline> drag(constant_k({K}), 0.9);
-  const double bound = drag.accelerate({&mix.gas, &u, nullptr}, mix.phases(), mix.box, mix.timer);
+  DragPass<3, CubicSpline> drag(constant_k({K}, Reconstruction::kOff, DragIntegration::kExplicit),
+                                0.9, 1.0);
+  const double bound = mix.accelerate(drag, &u);
   EXPECT_NEAR(bound, 0.9 * rho_g * rho_d / (K * (rho_g + rho_d)), 1e-3 * bound);
   double force[3] = {}, scale = 0.0, power = 0.0, heat = 0.0;
   for (auto* s : {&mix.gas, &mix.dust[0]})
@@ -181,7 +201,7 @@ TEST(DragExplicit, RatesMatchTheStoppingTimeAndConserveMomentumAndEnergy) {
       std::fill(s->a[d].begin(), s->a[d].end(), 0.0);
     }
   std::fill(mix.dust[0].v[0].begin(), mix.dust[0].v[0].end(), 1.0);
-  drag.accelerate({&mix.gas, nullptr, nullptr}, mix.phases(), mix.box, mix.timer);
+  mix.accelerate(drag, nullptr);
   double worst = 0.0;
   for (std::size_t a = 0; a < mix.gas.size(); ++a)
     worst = std::max(worst, std::abs(mix.gas.a[0][a] - K / rho_g));
@@ -206,9 +226,9 @@ TEST(DragImplicit, StiffRandomStatesStayBoundedAndConserveMomentumAndEnergy) {
   Field& u = mix.gas.add_field(kThermalEnergy, 1);
   const auto P0 = mix.momentum();
   const double E0 = mix.kinetic();
-  DragPass<3, CubicSpline> drag(constant_k({1e6, 1e6, 1e6}), 0.9);
+  DragPass<3, CubicSpline> drag(constant_k({1e6, 1e6, 1e6}), 0.9, 1.0);
   const double ts = 1.0 / (1e6 * (1 / rho_g + 1 / 0.3));
-  drag.relax({&mix.gas, &u, nullptr}, mix.phases(), mix.box, 1e4 * ts, mix.timer);
+  mix.relax(drag, &u, 1e4 * ts);
   const auto P = mix.momentum();
   double heat = 0.0, vmax_after = 0.0;
   for (std::size_t a = 0; a < mix.gas.size(); ++a) heat += mix.gas.m[a] * u.value[a];
@@ -238,8 +258,8 @@ TEST(DragReconstruction, LinearVelocityFieldIsNotDampedWhenReconstructed) {
   std::vector<double> grad(std::max(mix.gas.size(), mix.dust[0].size()), S);
   for (auto mode : {Reconstruction::kOff, Reconstruction::kLinear, Reconstruction::kMc}) {
     std::fill(u.rate.begin(), u.rate.end(), 0.0);
-    DragPass<1, CubicSpline> drag(constant_k({K}, mode), 0.9);
-    drag.accelerate({&mix.gas, &u, grad.data()}, mix.phases(grad.data()), mix.box, mix.timer);
+    DragPass<1, CubicSpline> drag(constant_k({K}, mode, DragIntegration::kExplicit), 0.9, 1.0);
+    mix.accelerate(drag, &u, grad.data());
     double worst = 0.0;
     for (std::size_t a = 0; a < mix.gas.size(); ++a)
       if (std::abs(mix.gas.x[0][a] - 0.5) < 0.3) worst = std::max(worst, std::abs(u.rate[a]));
@@ -271,10 +291,10 @@ TEST(DragImplicit, ThreePhasesFollowTheExactRelaxationAtSmallSteps) {
     M(j + 1, j + 1) -= K[j] / rho_d[j];
     M(j + 1, 0) += K[j] / rho_d[j];
   }
-  DragPass<1, CubicSpline> drag(constant_k(K), 0.9);
+  DragPass<1, CubicSpline> drag(constant_k(K), 0.9, 1.0);
   const double dt = 1e-3, t = 0.5;
   for (int s = 0; s < int(std::lround(t / dt)); ++s)
-    drag.relax({&mix.gas, nullptr, nullptr}, mix.phases(), mix.box, dt, mix.timer);
+    mix.relax(drag, nullptr, dt);
   const Eigen::MatrixXd E = (M * t).exp();
   const Eigen::VectorXd exact = E * v0;
   double worst = std::abs(mix.gas.v[0][0] - exact[0]);

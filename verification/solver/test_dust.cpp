@@ -161,7 +161,7 @@ std::vector<double> coefficients(const StoppingLaw& law, double rho,
   p.rho[0] = rho;
   for (std::size_t j = 0; j < eps.size(); ++j)
     p.field(kDustTheta).value[j] = std::asin(std::sqrt(eps[j]));
-  OneFluidStatePass<1> state(OneFluid{law}, 1e-3, 0.5);
+  OneFluidStatePass<1> state(OneFluid{law}, 1e-3, 0.5, 1.0);
   PassTimer timer;
   state.run(p, true, timer);
   return state.tts;
@@ -184,6 +184,19 @@ TEST(StoppingTimeLaws, EqualSubSpeciesOfOneGrainHaveTheMixtureStoppingTime) {
       EXPECT_NEAR(by_tau[j], ts, 1e-14 * ts) << "tau law, N = " << N << ", species " << j;
     }
   }
+}
+
+TEST(StoppingTimeLaws, EpsteinGrainsHaveTheirStoppingTimeFromSizeAndDensity) {
+  // Epstein (eq. 35): tau_j = rho_grain s_j/(rho v_th), v_th = sqrt(8/pi) c_s (isothermal, cs =
+  // 1 here), with the total density; equal to the tau law of the same tau_j.
+  const double rho = 1.7, grain = 3.0;
+  const std::vector<double> eps{0.01, 0.2}, sizes{1e-3, 0.05};
+  std::vector<double> tau;
+  for (double s : sizes) tau.push_back(grain * s / (rho * std::sqrt(8.0 / std::numbers::pi)));
+  const auto by_size = coefficients(Epstein{sizes, grain, true}, rho, eps);
+  const auto by_tau = coefficients(ConstTau{tau}, rho, eps);
+  for (std::size_t j = 0; j < 2; ++j)
+    EXPECT_NEAR(by_size[j], by_tau[j], 1e-14 * std::abs(by_tau[j])) << "species " << j;
 }
 
 TEST(StoppingTimeLaws, DifferentGrainsFollowEquation33) {

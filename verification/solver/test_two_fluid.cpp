@@ -143,6 +143,24 @@ TEST(DustyWave, FourPhasesAgainstTheNSpeciesSolution) {
   EXPECT_LT(worst, 0.01);  // measured 0.0076
 }
 
+TEST(DustyWave, FourPhasesOfBenitezLlambay2019Table2) {
+  // The held-back multi-species case: Benitez-Llambay et al. 2019 (ApJS 241, 25), Table 2 (gas and
+  // four dust species; the analytic library reproduces their eigenmode, analytic_test_dustywave),
+  // set up as --tau and --rhod with --species, started from our standing wave. 200 particles per
+  // wavelength, to t = 0.5 (half a damping time of their slowest mode).
+  const auto o = run_scene("dustywave", {{"species", "4"},
+                                         {"rhod", "0.1,0.233333,0.366667,0.5"},
+                                         {"tau", "0.1,0.215443,0.464159,1.0"},
+                                         {"n", "200"},
+                                         {"tmax", "0.5"}});
+  double worst = 0.0;
+  for (const auto& [name, n] : o.errors) worst = std::max(worst, n.L1 / 1e-4);
+  std::printf("Benitez-Llambay four phases: worst L1 %.4f A over %zu fields\n", worst,
+              o.errors.size());
+  EXPECT_EQ(o.errors.size(), 10u);
+  EXPECT_LT(worst, 0.005);  // measured 0.0019 (v_d2)
+}
+
 TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
   // eq. 11: the kinetic energy the drag removes heats the gas. Against the adiabatic exact
   // solution, K = 1 and 100, both drag updates: the wave within 2 % of A, momentum to

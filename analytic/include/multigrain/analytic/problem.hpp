@@ -27,4 +27,14 @@ const std::vector<ProblemInfo>& problems();
 /// The problem called `name`; throws ParameterError (listing the known names) otherwise.
 const ProblemInfo& find_problem(const std::string& name);
 
+// The drag-parameter convention shared by the problems and the scenes built on them.
+/// Parameter specs for per-species drag: --K (list), --tau (list), --ts (one species only).
+std::vector<ParamSpec> drag_param_specs(const std::string& default_K);
+
+/// Drag coefficients K_j from whichever of --K, --tau (tau_j = rho_d,j / K_j) or --ts (the
+/// one-species t_s of Laibe & Price 2011 eq. 7: t_s = rho_d rho_g / (K (rho_g + rho_d))) was
+/// given; giving more than one is an error. rho_d holds the per-species dust densities.
+std::vector<double> drag_coefficients(const ParamValues& values, double rho_g,
+                                      const std::vector<double>& rho_d);
+
 }  // namespace multigrain::analytic

@@ -52,11 +52,23 @@ struct ConstTau {
 struct ConstK {
   std::vector<double> value;
 };
-using StoppingLaw = std::variant<ConstTs, ConstTau, ConstK>;
+/// Epstein drag on spheres of radius s_j (the values; the paper's eq. 35) and intrinsic density
+/// grain_density: tau_j = rho_grain s_j / (rho v_th), v_th = sqrt(8/(pi gamma)) c_s (gamma = 1
+/// for an isothermal gas). Which rho: the two-fluid pair uses the gas density of the pair (the
+/// grain's own momentum equation; Laibe & Price 2012b, MNRAS 420, 2365), the one-fluid mixture
+/// the total density (as Phantom and the analytic settling reference do). Two-fluid pairs also
+/// take the supersonic correction of Kwok 1975 (ApJ 198, 583) when `supersonic`: the drag is
+/// multiplied by sqrt(1 + 9 pi/128 u^2/c_s^2), u the pair's projected velocity difference.
+struct Epstein {
+  std::vector<double> value;  // grain radius per species
+  double grain_density = 3.0;
+  bool supersonic = true;
+};
+using StoppingLaw = std::variant<ConstTs, ConstTau, ConstK, Epstein>;
 
 /// Values of a law (one per species or phase).
 const std::vector<double>& law_values(const StoppingLaw& law);
-/// "ts", "tau" or "K": the command-line name of the law's parameter.
+/// "ts", "tau", "K" or "sizes": the command-line name of the law's parameter.
 const char* law_parameter(const StoppingLaw& law);
 
 // ---- the dust model: one choice per run ---------------------------------------------------

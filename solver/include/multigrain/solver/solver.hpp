@@ -89,7 +89,8 @@ class Solver {
         throw std::invalid_argument("field '" + f.name + "' is not sized for the particles");
     if (phys_.velocity_gradients) gradients_.emplace();
     if (const OneFluid* one = phys_.one_fluid()) {
-      dust_state_.emplace(*one, phys_.dust_mass_tolerance, phys_.theta_margin);
+      dust_state_.emplace(*one, phys_.dust_mass_tolerance, phys_.theta_margin,
+                          std::get<Isothermal>(phys_.gas).cs);
       const double span =
           phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
       dust_.emplace(std::get<Isothermal>(phys_.gas).cs, phys_.dust_factor, span);
@@ -209,16 +210,16 @@ class Solver {
     if (two_fluid_) two_fluid_->evaluate_phases(p_, neighbours_, box_, timer_);
     eos_pass();
     force_pass();
-    if (two_fluid_)
-      bounds_["drag"] =
-          two_fluid_->forces(p_, p_.find(kThermalEnergy), gas_gradients(), box_, timer_);
+    if (two_fluid_) bounds_["drag"] = two_fluid_->forces(drag_gas(), box_, timer_);
     dust_pass();
   }
-  /// The gas velocity gradients of the last evaluation, for the drag reconstruction.
-  const double* gas_gradients() const { return gradients_ ? gradients_->of(0) : nullptr; }
-  void relax_drag(double tau) {
-    two_fluid_->relax(p_, p_.find(kThermalEnergy), gas_gradients(), box_, tau, timer_);
+  /// The gas as the drag pass sees it: its energy, and the velocity gradients (for the
+  /// reconstruction) and sound speeds of the last evaluation.
+  typename DragPass<Dim, Shape>::Gas drag_gas() {
+    return {&p_, p_.find(kThermalEnergy), gradients_ ? gradients_->of(0) : nullptr,
+            eos_.cs.data()};
   }
+  void relax_drag(double tau) { two_fluid_->relax(drag_gas(), tau, timer_); }
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
     eos_pass(accepted);

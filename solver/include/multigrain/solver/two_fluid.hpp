@@ -37,7 +37,10 @@ class TwoFluidPhases {
 
   TwoFluidPhases(const Physics& phys, const TwoFluid& model, std::vector<ParticleSet<Dim>> dust,
                  double hfact)
-      : model_(model), drag_(model, phys.drag_factor), skin_(phys.neighbour_skin) {
+      : model_(model),
+        drag_(model, phys.drag_factor,
+              phys.adiabatic() ? std::get<Adiabatic>(phys.gas).gamma : 1.0),
+        skin_(phys.neighbour_skin) {
     if (dust.size() != model.phases())
       throw std::invalid_argument("two-fluid dust: " + std::to_string(dust.size()) +
                                   " dust particle sets for " + std::to_string(model.phases()) +
@@ -100,21 +103,23 @@ class TwoFluidPhases {
     ++cross_builds_;
   }
 
-  /// Dust accelerations (gravity, and the explicit drag on both sides); returns the drag bound.
-  double forces(ParticleSet<Dim>& gas, Field* gas_energy, const double* gas_gradients,
-                const Box<Dim>& box, PassTimer& timer) {
+  /// Dust accelerations (gravity, and the explicit drag on both sides) after the drag pairs are
+  /// prepared at the current positions; returns the drag bound.
+  double forces(typename Drag::Gas gas, const Box<Dim>& box, PassTimer& timer) {
     for (auto& ph : phases_) {
       for (int d = 0; d < Dim; ++d) std::fill(ph.set.a[d].begin(), ph.set.a[d].end(), 0.0);
       if (gravity_) gravity_->run(ph.set, timer);
     }
-    if (implicit()) return kNoBound;
-    return drag_.accelerate({&gas, gas_energy, gas_gradients}, views(), box, timer);
+    const auto v = views();
+    const double bound = drag_.prepare(gas, v, box, timer);
+    if (!implicit()) drag_.accelerate(gas, v, timer);
+    return bound;
   }
 
-  /// The stiff-safe drag update over tau (implicit drag only).
-  void relax(ParticleSet<Dim>& gas, Field* gas_energy, const double* gas_gradients,
-             const Box<Dim>& box, double tau, PassTimer& timer) {
-    drag_.relax({&gas, gas_energy, gas_gradients}, views(), box, tau, timer);
+  /// The stiff-safe drag update over tau (implicit drag only), with the pairs of the last
+  /// evaluation (the particles have not drifted since).
+  void relax(typename Drag::Gas gas, double tau, PassTimer& timer) {
+    drag_.relax(gas, views(), tau, timer);
   }
 
   /// The leapfrog of every phase, around the gas's (displacements recorded for the cross lists).

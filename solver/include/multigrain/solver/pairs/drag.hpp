@@ -6,25 +6,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "multigrain/solver/physics.hpp"
 
 namespace multigrain::solver::pairs {
 
+/// What a pair's stopping time may depend on besides the law: the gas and dust densities of the
+/// pair, the gas sound speed and the pair's projected velocity difference u (Epstein only).
+struct DragPairState {
+  double rho_gas, rho_dust;
+  double cs = 0.0, u = 0.0;
+};
+
 /// 1/((rho_a + rho_i) t_s^ai) of eqs. 9-11 for each drag law (eq. 12 and physics.md's
-/// stopping-time conventions); the pair coefficient is nu D_ai times this. value: K, t_s or
-/// tau of the phase.
+/// stopping-time conventions); the pair coefficient is nu D_ai times this. value: K, t_s, tau or
+/// the grain size of the phase.
 /// Constant K: t_s^ai = rho_a rho_i/(K (rho_a + rho_i)), so the factor is K/(rho_a rho_i).
-inline double drag_rate_factor(const ConstK&, double value, double rho_a, double rho_i) {
-  return value / (rho_a * rho_i);
+inline double drag_rate_factor(const ConstK&, double value, const DragPairState& s) {
+  return value / (s.rho_gas * s.rho_dust);
 }
 /// Constant t_s (the mixture stopping time of eq. 7, pair by pair).
-inline double drag_rate_factor(const ConstTs&, double value, double rho_a, double rho_i) {
-  return 1.0 / ((rho_a + rho_i) * value);
+inline double drag_rate_factor(const ConstTs&, double value, const DragPairState& s) {
+  return 1.0 / ((s.rho_gas + s.rho_dust) * value);
 }
 /// Constant grain stopping time tau = rho_d/K (K = rho_i/tau pair by pair): 1/(rho_a tau).
-inline double drag_rate_factor(const ConstTau&, double value, double rho_a, double) {
-  return 1.0 / (rho_a * value);
+inline double drag_rate_factor(const ConstTau&, double value, const DragPairState& s) {
+  return 1.0 / (s.rho_gas * value);
+}
+/// Epstein (eq. 35) with the gas density of the pair: tau = rho_grain s/(rho_g v_th), so the
+/// factor is v_th/(rho_grain s), v_th = thermal_factor c_s with thermal_factor = sqrt(8/(pi
+/// gamma)); times Kwok's (1975) sqrt(1 + 9 pi/128 u^2/c_s^2) when supersonic drag is on (as
+/// Phantom's get_ts).
+inline double drag_rate_factor(const Epstein& law, double size, const DragPairState& s,
+                               double thermal_factor) {
+  double f = thermal_factor * s.cs / (law.grain_density * size);
+  if (law.supersonic && s.cs > 0)
+    f *= std::sqrt(1.0 + (9.0 * std::numbers::pi / 128.0) * s.u * s.u / (s.cs * s.cs));
+  return f;
+}
+template <class Law>
+double drag_rate_factor(const Law& law, double value, const DragPairState& s, double) {
+  return drag_rate_factor(law, value, s);
 }
 
 /// The van Leer monotonised-central limit of the mean slope (S_a + S_i)/2 (physics.md §2):
@@ -36,18 +59,22 @@ inline double mc_slope(double Sa, double Si) {
   return Sa > 0 ? m : -m;
 }
 
-/// The projected velocity difference reconstructed to the pair midpoint (eq. 46):
-/// u* = u - |r_ai| slope, slope = (S_a + S_i)/2 (linear) or its MC limit; u itself when off.
-inline double reconstructed(Reconstruction mode, double u, double r, double Sa, double Si) {
+/// u - u* of eq. 46: the projected velocity difference reconstructed to the pair midpoint is
+/// u* = u - |r_ai| slope, slope = (S_a + S_i)/2 (linear) or its MC limit; 0 when off.
+inline double reconstruction_offset(Reconstruction mode, double r, double Sa, double Si) {
   switch (mode) {
     case Reconstruction::kOff:
-      return u;
+      return 0.0;
     case Reconstruction::kLinear:
-      return u - 0.5 * r * (Sa + Si);
+      return 0.5 * r * (Sa + Si);
     case Reconstruction::kMc:
-      return u - r * mc_slope(Sa, Si);
+      return r * mc_slope(Sa, Si);
   }
-  return u;
+  return 0.0;
+}
+/// u* itself.
+inline double reconstructed(Reconstruction mode, double u, double r, double Sa, double Si) {
+  return u - reconstruction_offset(mode, r, Sa, Si);
 }
 
 /// phi(x) = (1 - e^-x)/x, the fraction of an explicit step's drag impulse that an exact

@@ -9,9 +9,17 @@
 // du_a/dt = sum_i m_i k_ai u*_ai u_ai (eq. 11, written with the raw u so that the kinetic energy
 // lost is exactly the heat gained).
 //
+// Each pair is computed once, from the gas side: prepare() (at every evaluation, after density,
+// gradients and EOS) stores per entry of the gas -> dust list k_ai, r_hat and the
+// reconstruction's offset u - u*, all fixed until the particles drift; the dust side reads them
+// through the transposed list (its `source`), so each side gathers its own sums in a fixed
+// order (the result does not depend on the thread count). Everything that depends on the
+// stopping time is evaluated at the evaluation's state, as the density is; Epstein's supersonic
+// correction with the evaluation's velocities (so the implicit rates bound what they must).
+//
 // Two updates:
 // - accelerate(): explicit rates, added to a (and du/dt); the step must stay below the stopping
-//   time, the bound returned is drag_factor min_pairs t_s^ai (Phantom: 0.9).
+//   time, the bound returned by prepare() is drag_factor min_pairs t_s^ai (Phantom: 0.9).
 // - relax(tau): a stiff-safe update of the velocities over tau at fixed positions (our own
 //   scheme, in the spirit of the pairwise exponential of Loren-Aguilar & Bate 2014, MNRAS 443,
 //   927). Each particle's relaxation rate Gamma_a bounds the largest eigenvalue of sum_i m_i k
@@ -29,6 +37,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -48,7 +58,7 @@ class DragPass {
   using K = Kernel<Shape, Dim>;
   static PassInfo info() {
     return {"drag",
-            {"x", "v", "m", "h", "rho", "cross.list", "gradients.grad_v"},
+            {"x", "v", "m", "h", "rho", "cross.list", "gradients.grad_v", "eos.cs"},
             {"a", "v", "u", "u.rate"}};
   }
 
@@ -61,249 +71,279 @@ class DragPass {
     const CrossList* dust_to_gas;
     const double* gradients;
   };
-  /// The gas side: its set, its thermal energy (nullptr if isothermal) and its gradients.
+  /// The gas side: its set, its thermal energy (nullptr if isothermal), its gradients and its
+  /// sound speeds (the EOS pass's).
   struct Gas {
     ParticleSet<Dim>* set;
     Field* energy;
     const double* gradients;
+    const double* sound_speed;
   };
 
-  DragPass(TwoFluid model, double drag_factor) : model_(std::move(model)), factor_(drag_factor) {}
+  /// gamma: the adiabatic index of the gas (1 if isothermal), for Epstein's thermal speed.
+  DragPass(TwoFluid model, double drag_factor, double gamma)
+      : model_(std::move(model)),
+        factor_(drag_factor),
+        thermal_factor_(std::sqrt(8.0 / (std::numbers::pi * gamma))) {}
 
-  /// Explicit drag rates added to the accelerations of both sides (and du/dt of the gas);
-  /// returns the time-step bound drag_factor min t_s^ai.
-  double accelerate(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box,
-                    PassTimer& timer) {
-    PassTimer::Scope s(timer, "drag");
-    double bound = kNoBound;
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      const Phase& ph = phases[j];
-      const double value = law_values(model_.drag)[j];
-      std::visit(
-          [&](const auto& law) {
-            bound = std::min(
-                bound, explicit_side<true>(*gas.set, *ph.dust, *ph.gas_to_dust, box, gas.gradients,
-                                           ph.gradients, law, value, gas.energy));
-            bound = std::min(
-                bound, explicit_side<false>(*ph.dust, *gas.set, *ph.dust_to_gas, box, ph.gradients,
-                                            gas.gradients, law, value, nullptr));
-          },
-          model_.drag);
-    }
-    return bound;
+  [[nodiscard]] bool implicit() const {
+    return model_.integration == DragIntegration::kImplicit;
   }
 
-  /// Relaxes the velocities of the gas and every phase by drag over tau at fixed positions,
-  /// and heats an adiabatic gas by the kinetic energy lost.
-  void relax(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, double tau,
-             PassTimer& timer) {
+  /// The pair coefficients at the current positions (and, implicit drag, every particle's
+  /// relaxation rate); returns the explicit bound drag_factor min t_s^ai, or kNoBound when the
+  /// drag is implicit.
+  double prepare(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box,
+                 PassTimer& timer) {
     PassTimer::Scope s(timer, "drag");
-    ParticleSet<Dim>& g = *gas.set;
-    gas_rate_.assign(g.size(), 0.0);
-    dust_rate_.resize(phases.size());
-    dv_dust_.resize(phases.size());
-    // 1. Relaxation rates of every particle (the gas summed over the phases).
+    PassTimer::Scope inner(timer, "drag.pairs");
+    pairs_.resize(phases.size());
+    if (implicit()) gas_rate_.assign(gas.set->size(), 0.0);
+    double ts_min = kNoBound;
     for (std::size_t j = 0; j < phases.size(); ++j) {
       const double value = law_values(model_.drag)[j];
       std::visit(
           [&](const auto& law) {
-            rates<true>(g, *phases[j].dust, *phases[j].gas_to_dust, box, law, value, gas_rate_);
-            dust_rate_[j].assign(phases[j].dust->size(), 0.0);
-            rates<false>(*phases[j].dust, g, *phases[j].dust_to_gas, box, law, value,
-                         dust_rate_[j]);
+            ts_min = std::min(ts_min, gas_side(gas, phases[j], box, law, value, pairs_[j]));
           },
           model_.drag);
+      if (implicit()) dust_rates(gas, phases[j], pairs_[j]);
     }
-    // 2. Velocity changes from the velocities at the start (not applied yet).
-    for (auto& dv : dv_gas_) dv.assign(g.size(), 0.0);
+    return implicit() ? kNoBound : factor_ * ts_min;
+  }
+
+  /// Explicit drag rates from the prepared pairs and the current velocities, added to the
+  /// accelerations of both sides (and du/dt of the gas).
+  void accelerate(Gas gas, const std::vector<Phase>& phases, PassTimer& timer) {
+    PassTimer::Scope s(timer, "drag");
     for (std::size_t j = 0; j < phases.size(); ++j) {
-      const Phase& ph = phases[j];
-      const double value = law_values(model_.drag)[j];
-      for (auto& dv : dv_dust_[j]) dv.assign(ph.dust->size(), 0.0);
-      std::visit(
-          [&](const auto& law) {
-            impulses<true>(g, *ph.dust, *ph.gas_to_dust, box, gas.gradients, ph.gradients, law,
-                           value, gas_rate_, dust_rate_[j], tau, dv_gas_);
-            impulses<false>(*ph.dust, g, *ph.dust_to_gas, box, ph.gradients, gas.gradients, law,
-                            value, dust_rate_[j], gas_rate_, tau, dv_dust_[j]);
-          },
-          model_.drag);
+      Pairs& c = pairs_[j];
+      const ParticleSet<Dim>& dust = *phases[j].dust;
+      ParticleSet<Dim>& g = *gas.set;
+      const CrossList& list = *phases[j].gas_to_dust;
+      c.flux.resize(list.pairs());
+      const std::size_t n = g.size();
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        double acc[Dim] = {};
+        double du = 0.0;
+        for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
+          if (c.k[e] == 0.0) {
+            c.flux[e] = 0.0;
+            continue;
+          }
+          const std::uint32_t b = list.indices[e];
+          const double u = projected(g, dust, a, b, c, e);
+          const double f = c.k[e] * (c.correction.empty() ? u : u - c.correction[e]);
+          c.flux[e] = f;
+          for (int d = 0; d < Dim; ++d) acc[d] -= dust.m[b] * f * c.rhat[d][e];
+          du += dust.m[b] * f * u;
+        }
+        for (int d = 0; d < Dim; ++d) g.a[d][a] += acc[d];
+        if (gas.energy) gas.energy->rate[a] += du;
+      }
+      gather(g, *phases[j].dust, *phases[j].dust_to_gas, c, phases[j].dust->a);
+    }
+  }
+
+  /// Relaxes the velocities of the gas and every phase by drag over tau at fixed positions (the
+  /// prepared pairs), and heats an adiabatic gas by the kinetic energy lost.
+  void relax(Gas gas, const std::vector<Phase>& phases, double tau, PassTimer& timer) {
+    PassTimer::Scope s(timer, "drag");
+    PassTimer::Scope inner(timer, "drag.relax");
+    ParticleSet<Dim>& g = *gas.set;
+    const std::size_t n = g.size();
+    for (auto& dv : dv_gas_) dv.assign(n, 0.0);
+    dv_dust_.resize(phases.size());
+    // 1. Each pair's impulse per unit mass from the velocities at the start, summed on the gas
+    // side; 2. the dust side reads them back. Nothing is applied yet.
+    for (std::size_t j = 0; j < phases.size(); ++j) {
+      Pairs& c = pairs_[j];
+      const ParticleSet<Dim>& dust = *phases[j].dust;
+      const CrossList& list = *phases[j].gas_to_dust;
+      c.flux.resize(list.pairs());
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        double change[Dim] = {};
+        for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
+          if (c.k[e] == 0.0) {
+            c.flux[e] = 0.0;
+            continue;
+          }
+          const std::uint32_t b = list.indices[e];
+          const double u = projected(g, dust, a, b, c, e);
+          const double u_star = c.correction.empty() ? u : u - c.correction[e];
+          const double fraction =
+              pairs::relaxed_fraction((gas_rate_[a] + c.dust_rate[b]) * tau);
+          const double J = tau * fraction * c.k[e] * u_star;
+          c.flux[e] = J;
+          for (int d = 0; d < Dim; ++d) change[d] -= dust.m[b] * J * c.rhat[d][e];
+        }
+        for (int d = 0; d < Dim; ++d) dv_gas_[d][a] += change[d];
+      }
+      for (auto& dv : dv_dust_[j]) dv.assign(dust.size(), 0.0);
+      gather(g, dust, *phases[j].dust_to_gas, c, dv_dust_[j]);
     }
     // 3. The heat of each pair from the midpoint velocities, then the new velocities.
-    if (gas.energy) {
-      for (std::size_t j = 0; j < phases.size(); ++j) {
-        const Phase& ph = phases[j];
-        const double value = law_values(model_.drag)[j];
-        std::visit(
-            [&](const auto& law) {
-              heat(g, *ph.dust, *ph.gas_to_dust, box, gas.gradients, ph.gradients, law, value,
-                   gas_rate_, dust_rate_[j], tau, dv_dust_[j], gas.energy->value);
-            },
-            model_.drag);
-      }
-    }
+    if (gas.energy)
+      for (std::size_t j = 0; j < phases.size(); ++j)
+        heat(g, *phases[j].dust, *phases[j].gas_to_dust, pairs_[j], dv_dust_[j],
+             gas.energy->value);
     apply(g, dv_gas_);
     for (std::size_t j = 0; j < phases.size(); ++j) apply(*phases[j].dust, dv_dust_[j]);
   }
 
  private:
-  /// The geometry, coefficient and projected velocity differences of one pair, seen from a
-  /// (gas if kGasSide) with b on the other side; false outside the support of max(h_a, h_b).
-  struct Pair {
-    double dx[Dim];
-    double r, k, u, u_star;
-    double rate, rho_sum;  // 1/((rho_a + rho_i) t_s^ai) and rho_a + rho_i
+  /// The pairs of one phase, per entry of its gas -> dust list.
+  struct Pairs {
+    std::vector<double> k;                      // k_ai; 0 outside the support of max(h_a, h_i)
+    std::array<std::vector<double>, Dim> rhat;  // r_hat_ai = (r_a - r_i)/|r_a - r_i|
+    std::vector<double> correction;             // u - u* (eq. 46); empty without reconstruction
+    std::vector<double> flux;       // scratch: k u* (explicit) or the relaxed impulse (relax)
+    std::vector<double> dust_rate;  // Gamma_i of each particle of the phase (implicit)
   };
-  template <bool kGasSide, class Law>
-  bool pair(const ParticleSet<Dim>& self, const ParticleSet<Dim>& other, std::size_t a,
-            std::uint32_t b, std::uint32_t image, const std::array<double, Dim>& period,
-            const double* grad_self, const double* grad_other, const Law& law, double value,
-            Pair& out) const {
-    double r2 = 0.0;
-    for (int d = 0; d < Dim; ++d) {
-      out.dx[d] = self.x[d][a] - other.x[d][b] - NeighbourList::image(image, d) * period[d];
-      r2 += out.dx[d] * out.dx[d];
-    }
-    const double h = std::max(self.h[a], other.h[b]);
-    if (!(r2 < (K::radius * h) * (K::radius * h)) || r2 == 0.0) return false;
-    out.r = std::sqrt(r2);
-    const double rho_gas = kGasSide ? self.rho[a] : other.rho[b];
-    const double rho_dust = kGasSide ? other.rho[b] : self.rho[a];
-    out.rate = pairs::drag_rate_factor(law, value, rho_gas, rho_dust);
-    out.rho_sum = rho_gas + rho_dust;
-    out.k = Dim * K::D(out.r, h) * out.rate;
-    // u = (v_a - v_b) . r_hat_ab is the same number seen from either side.
+
+  /// u = (v_a - v_i) . r_hat_ai of entry e (the same number seen from either side).
+  static double projected(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust, std::size_t a,
+                          std::uint32_t b, const Pairs& c, std::uint64_t e) {
     double u = 0.0;
-    for (int d = 0; d < Dim; ++d) u += (self.v[d][a] - other.v[d][b]) * out.dx[d];
-    out.u = u / out.r;
-    out.u_star = out.u;
-    if (grad_self && grad_other && model_.reconstruct != Reconstruction::kOff) {
-      // S = r_hat^alpha r_hat^beta dv^alpha/dx^beta of each particle (eq. 46).
-      double Sa = 0.0, Sb = 0.0;
-      const double* Ga = grad_self + a * Dim * Dim;
-      const double* Gb = grad_other + std::size_t(b) * Dim * Dim;
-      for (int i = 0; i < Dim; ++i)
-        for (int jj = 0; jj < Dim; ++jj) {
-          Sa += out.dx[i] * Ga[i * Dim + jj] * out.dx[jj];
-          Sb += out.dx[i] * Gb[i * Dim + jj] * out.dx[jj];
-        }
-      Sa /= r2;
-      Sb /= r2;
-      out.u_star = pairs::reconstructed(model_.reconstruct, out.u, out.r, Sa, Sb);
-    }
-    return true;
+    for (int d = 0; d < Dim; ++d) u += (g.v[d][a] - dust.v[d][b]) * c.rhat[d][e];
+    return u;
   }
 
-  /// Explicit rates of one side; returns drag_factor min t_s^ai over its pairs.
-  template <bool kGasSide, class Law>
-  double explicit_side(ParticleSet<Dim>& self, const ParticleSet<Dim>& other, const CrossList& list,
-                       const Box<Dim>& box, const double* grad_self, const double* grad_other,
-                       const Law& law, double value, Field* energy) {
+  static double gershgorin(const double (&T)[Dim][Dim]) {
+    double bound = 0.0;
+    for (int i = 0; i < Dim; ++i) {
+      double row = 0.0;
+      for (int j = 0; j < Dim; ++j) row += std::abs(T[i][j]);
+      bound = std::max(bound, row);
+    }
+    return bound;
+  }
+
+  /// Fills the pairs of one phase from the gas side; returns min t_s^ai over them. Adds each gas
+  /// particle's relaxation rate (implicit drag).
+  template <class Law>
+  double gas_side(Gas gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
+                  Pairs& c) {
+    const ParticleSet<Dim>& g = *gas.set;
+    const ParticleSet<Dim>& dust = *ph.dust;
+    const CrossList& list = *ph.gas_to_dust;
     const auto period = image_periods(box);
-    const std::size_t n = self.size();
+    const std::size_t n = g.size(), P = list.pairs();
+    const bool reconstruct =
+        gas.gradients && ph.gradients && model_.reconstruct != Reconstruction::kOff;
+    const bool rates = implicit();
+    c.k.resize(P);
+    for (auto& r : c.rhat) r.resize(P);
+    if (reconstruct)
+      c.correction.resize(P);
+    else
+      c.correction.clear();
     double ts_min = kNoBound;
 #pragma omp parallel for schedule(guided) reduction(min : ts_min) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
-      double acc[Dim] = {};
-      double du = 0.0;
-      Pair p;
-      for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
-        const std::uint32_t b = list.indices[e];
-        if (!pair<kGasSide>(self, other, a, b, list.images[e], period, grad_self, grad_other, law,
-                            value, p))
-          continue;
-        const double f = other.m[b] * p.k * p.u_star / p.r;
-        for (int d = 0; d < Dim; ++d) acc[d] -= f * p.dx[d];
-        if (energy) du += other.m[b] * p.k * p.u_star * p.u;
-        const double ts = 1.0 / (p.rho_sum * p.rate);  // t_s^ai (eq. 12)
-        ts_min = std::min(ts_min, ts);
-      }
-      for (int d = 0; d < Dim; ++d) self.a[d][a] += acc[d];
-      if (energy) energy->rate[a] += du;
-    }
-    return factor_ * ts_min;
-  }
-
-  /// Gamma of each particle of one side: the Gershgorin bound of sum_b m_b k r_hat r_hat,
-  /// added to `rate` (the gas sums over the phases).
-  template <bool kGasSide, class Law>
-  void rates(const ParticleSet<Dim>& self, const ParticleSet<Dim>& other, const CrossList& list,
-             const Box<Dim>& box, const Law& law, double value, std::vector<double>& rate) const {
-    const auto period = image_periods(box);
-    const std::size_t n = self.size();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a) {
       double T[Dim][Dim] = {};
-      Pair p;
       for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
         const std::uint32_t b = list.indices[e];
-        if (!pair<kGasSide>(self, other, a, b, list.images[e], period, nullptr, nullptr, law, value,
-                            p))
+        double dx[Dim], r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          dx[d] = g.x[d][a] - dust.x[d][b] - NeighbourList::image(list.images[e], d) * period[d];
+          r2 += dx[d] * dx[d];
+        }
+        const double h = std::max(g.h[a], dust.h[b]);
+        if (!(r2 < (K::radius * h) * (K::radius * h)) || r2 == 0.0) {
+          c.k[e] = 0.0;
+          for (int d = 0; d < Dim; ++d) c.rhat[d][e] = 0.0;
+          if (reconstruct) c.correction[e] = 0.0;
           continue;
-        const double w = other.m[b] * p.k / (p.r * p.r);
-        for (int i = 0; i < Dim; ++i)
-          for (int j = 0; j < Dim; ++j) T[i][j] += w * p.dx[i] * p.dx[j];
+        }
+        const double r = std::sqrt(r2), inv_r = 1.0 / r;
+        for (int d = 0; d < Dim; ++d) c.rhat[d][e] = dx[d] * inv_r;
+        pairs::DragPairState state{g.rho[a], dust.rho[b], gas.sound_speed[a], 0.0};
+        if constexpr (std::is_same_v<Law, Epstein>) state.u = projected(g, dust, a, b, c, e);
+        const double rate = pairs::drag_rate_factor(law, value, state, thermal_factor_);
+        c.k[e] = Dim * K::D(r, h) * rate;
+        ts_min = std::min(ts_min, 1.0 / ((g.rho[a] + dust.rho[b]) * rate));  // t_s^ai (eq. 12)
+        if (reconstruct) {
+          // S = r_hat^alpha r_hat^beta dv^alpha/dx^beta of each particle (eq. 46).
+          const double* Ga = gas.gradients + a * Dim * Dim;
+          const double* Gb = ph.gradients + std::size_t(b) * Dim * Dim;
+          double Sa = 0.0, Sb = 0.0;
+          for (int i = 0; i < Dim; ++i)
+            for (int jj = 0; jj < Dim; ++jj) {
+              const double rr = c.rhat[i][e] * c.rhat[jj][e];
+              Sa += rr * Ga[i * Dim + jj];
+              Sb += rr * Gb[i * Dim + jj];
+            }
+          c.correction[e] = pairs::reconstruction_offset(model_.reconstruct, r, Sa, Sb);
+        }
+        if (rates) {
+          const double w = dust.m[b] * c.k[e];
+          for (int i = 0; i < Dim; ++i)
+            for (int jj = 0; jj < Dim; ++jj) T[i][jj] += w * c.rhat[i][e] * c.rhat[jj][e];
+        }
       }
-      double bound = 0.0;
-      for (int i = 0; i < Dim; ++i) {
-        double row = 0.0;
-        for (int j = 0; j < Dim; ++j) row += std::abs(T[i][j]);
-        bound = std::max(bound, row);
-      }
-      rate[a] += bound;
+      if (rates) gas_rate_[a] += gershgorin(T);
     }
+    return ts_min;
   }
 
-  /// The velocity change of each particle of one side over tau (added to dv).
-  template <bool kGasSide, class Law>
-  void impulses(const ParticleSet<Dim>& self, const ParticleSet<Dim>& other, const CrossList& list,
-                const Box<Dim>& box, const double* grad_self, const double* grad_other,
-                const Law& law, double value, const std::vector<double>& rate_self,
-                const std::vector<double>& rate_other, double tau,
-                std::array<std::vector<double>, Dim>& dv) const {
-    const auto period = image_periods(box);
-    const std::size_t n = self.size();
+  /// Gamma_i of every particle of a phase, from its pairs as the gas side stored them.
+  void dust_rates(Gas gas, const Phase& ph, Pairs& c) const {
+    const ParticleSet<Dim>& g = *gas.set;
+    const CrossList& list = *ph.dust_to_gas;
+    const std::size_t n = ph.dust->size();
+    c.dust_rate.resize(n);
 #pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a) {
-      double change[Dim] = {};
-      Pair p;
-      for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
-        const std::uint32_t b = list.indices[e];
-        if (!pair<kGasSide>(self, other, a, b, list.images[e], period, grad_self, grad_other, law,
-                            value, p))
-          continue;
-        const double fraction = pairs::relaxed_fraction((rate_self[a] + rate_other[b]) * tau);
-        const double f = tau * fraction * other.m[b] * p.k * p.u_star / p.r;
-        for (int d = 0; d < Dim; ++d) change[d] -= f * p.dx[d];
+    for (std::size_t b = 0; b < n; ++b) {
+      double T[Dim][Dim] = {};
+      for (std::uint64_t e = list.offsets[b]; e < list.offsets[b + 1]; ++e) {
+        const std::uint64_t src = list.source[e];
+        const double w = g.m[list.indices[e]] * c.k[src];
+        for (int i = 0; i < Dim; ++i)
+          for (int jj = 0; jj < Dim; ++jj) T[i][jj] += w * c.rhat[i][src] * c.rhat[jj][src];
       }
-      for (int d = 0; d < Dim; ++d) dv[d][a] += change[d];
+      c.dust_rate[b] = gershgorin(T);
     }
   }
 
-  /// Heat of the gas from its pairs with one phase: -sum_i dv_ai . (vbar_a - vbar_i).
-  template <class Law>
+  /// The dust side of each pair's flux: out_i += sum_a m_a flux_ai r_hat_ai.
+  static void gather(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust,
+                     const CrossList& list, const Pairs& c,
+                     std::array<std::vector<double>, Dim>& out) {
+    const std::size_t n = dust.size();
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+    for (std::size_t b = 0; b < n; ++b) {
+      double sum[Dim] = {};
+      for (std::uint64_t e = list.offsets[b]; e < list.offsets[b + 1]; ++e) {
+        const std::uint64_t src = list.source[e];
+        const double f = g.m[list.indices[e]] * c.flux[src];
+        for (int d = 0; d < Dim; ++d) sum[d] += f * c.rhat[d][src];
+      }
+      for (int d = 0; d < Dim; ++d) out[d][b] += sum[d];
+    }
+  }
+
+  /// Heat of the gas from its pairs with one phase: -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
+  /// mass, with dv_ai = -J r_hat the pair's impulse per unit mass of the partner.
   void heat(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust, const CrossList& list,
-            const Box<Dim>& box, const double* grad_gas, const double* grad_dust, const Law& law,
-            double value, const std::vector<double>& rate_gas, const std::vector<double>& rate_dust,
-            double tau, const std::array<std::vector<double>, Dim>& dv_dust,
+            const Pairs& c, const std::array<std::vector<double>, Dim>& dv_dust,
             std::vector<double>& u) const {
-    const auto period = image_periods(box);
     const std::size_t n = g.size();
 #pragma omp parallel for schedule(guided) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double q = 0.0;
-      Pair p;
       for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
+        if (c.k[e] == 0.0) continue;
         const std::uint32_t b = list.indices[e];
-        if (!pair<true>(g, dust, a, b, list.images[e], period, grad_gas, grad_dust, law, value, p))
-          continue;
-        const double fraction = pairs::relaxed_fraction((rate_gas[a] + rate_dust[b]) * tau);
-        const double f = tau * fraction * dust.m[b] * p.k * p.u_star / p.r;
+        double w = 0.0;
         for (int d = 0; d < Dim; ++d) {
           const double vbar_a = g.v[d][a] + 0.5 * dv_gas_[d][a];
           const double vbar_b = dust.v[d][b] + 0.5 * dv_dust[d][b];
-          q += f * p.dx[d] * (vbar_a - vbar_b);  // -dv_ai . (vbar_a - vbar_b), dv_ai = -f dx
+          w += c.rhat[d][e] * (vbar_a - vbar_b);
         }
+        q += dust.m[b] * c.flux[e] * w;
       }
       u[a] += q;
     }
@@ -317,9 +357,10 @@ class DragPass {
 
   TwoFluid model_;
   double factor_;
-  // Scratch of relax(): rates and velocity changes of the gas and of each phase.
-  std::vector<double> gas_rate_;
-  std::vector<std::vector<double>> dust_rate_;
+  double thermal_factor_;  // v_th / c_s = sqrt(8/(pi gamma)) (Epstein)
+  std::vector<Pairs> pairs_;
+  std::vector<double> gas_rate_;  // Gamma_a of each gas particle, summed over the phases
+  // Scratch of relax(): velocity changes of the gas and of each phase.
   std::array<std::vector<double>, Dim> dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> dv_dust_;
 };

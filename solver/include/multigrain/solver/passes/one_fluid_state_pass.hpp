@@ -29,8 +29,12 @@ class OneFluidStatePass {
             {"one_fluid.eps", "one_fluid.sin_theta", "one_fluid.tts"}};
   }
 
-  OneFluidStatePass(OneFluid model, double mass_tolerance, double theta_margin)
-      : model_(std::move(model)), mass_tolerance_(mass_tolerance), theta_margin_(theta_margin) {}
+  /// cs: the isothermal sound speed (Epstein drag's thermal speed).
+  OneFluidStatePass(OneFluid model, double mass_tolerance, double theta_margin, double cs)
+      : model_(std::move(model)),
+        mass_tolerance_(mass_tolerance),
+        theta_margin_(theta_margin),
+        cs_(cs) {}
 
   /// accepted: the state is one the integrator keeps (not an intermediate predictor), so the
   /// dust-mass tolerance applies to it.
@@ -99,6 +103,14 @@ class OneFluidStatePass {
       return eps_j * p.rho[a] / law.value[j];
     });
   }
+  void stopping_times(const ParticleSet<Dim>& p, const Epstein& law) {
+    // tau_j = rho_grain s_j/(rho v_th) with the total density rho (physics.md §4, as Phantom and
+    // the analytic settling reference), v_th = sqrt(8/pi) c_s for the isothermal gas.
+    const double v_th = std::sqrt(8.0 / std::numbers::pi) * cs_;
+    tau_law(p, law.value, [&](std::size_t a, std::size_t j, double) {
+      return law.grain_density * law.value[j] / (p.rho[a] * v_th);
+    });
+  }
   /// t~_s,j = tau_j - sum_k eps_k tau_k.
   template <class Tau>
   void tau_law(const ParticleSet<Dim>& p, const std::vector<double>& values, Tau tau) {
@@ -149,7 +161,7 @@ class OneFluidStatePass {
   }
 
   OneFluid model_;
-  double mass_tolerance_, theta_margin_;
+  double mass_tolerance_, theta_margin_, cs_;
   std::vector<double> initial_mass_;
 };
 
