@@ -54,9 +54,10 @@ double drag_rate_factor(const Law& law, double value, const DragPairState& s, do
 /// sign(S_a) min(|S_a + S_i|/2, 2|S_a|, 2|S_i|) when the slopes agree in sign, else 0, so the
 /// reconstruction creates no new extrema.
 inline double mc_slope(double Sa, double Si) {
-  if (!(Sa * Si > 0.0)) return 0.0;
+  // Branch-free (selects, no jumps), so the pair loops using it vectorise.
   const double m = std::min({0.5 * std::abs(Sa + Si), 2.0 * std::abs(Sa), 2.0 * std::abs(Si)});
-  return Sa > 0 ? m : -m;
+  const bool agree = Sa * Si > 0.0;
+  return agree ? (Sa > 0 ? m : -m) : 0.0;
 }
 
 /// u - u* of eq. 46: the projected velocity difference reconstructed to the pair midpoint is
@@ -71,6 +72,13 @@ inline double reconstruction_offset(Reconstruction mode, double r, double Sa, do
       return r * mc_slope(Sa, Si);
   }
   return 0.0;
+}
+/// The same with the mode fixed at compile time (for the vectorised pair loops).
+template <Reconstruction kMode>
+inline double reconstruction_offset(double r, double Sa, double Si) {
+  if constexpr (kMode == Reconstruction::kLinear) return 0.5 * r * (Sa + Si);
+  else if constexpr (kMode == Reconstruction::kMc) return r * mc_slope(Sa, Si);
+  else return 0.0;
 }
 /// u* itself.
 inline double reconstructed(Reconstruction mode, double u, double r, double Sa, double Si) {
