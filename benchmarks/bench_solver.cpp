@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "multigrain/solver/lattice.hpp"
 #include "multigrain/solver/solver.hpp"
@@ -200,6 +201,91 @@ void BM_TwoFluidStep(benchmark::State& state) {
   state.counters["cross_builds"] = double(sph.cross_builds());
 }
 
+/// The drag pass alone between a gas lattice and one dust lattice offset by half a spacing
+/// (per_side^Dim each, K = 1000, smooth velocities, densities from the h-rho iteration): the pair
+/// preparation (k, r_hat, the reconstruction offset and, implicit, the relaxation rates) plus the
+/// explicit rates (state.range(3) = 0) or one stiff-safe relaxation (1), with MC reconstruction
+/// (state.range(2) = 1) or none. ns_per_pair counts gas-dust pairs within the support of max(h).
+template <int Dim>
+void BM_DragPass(benchmark::State& state) {
+  const int per_side = int(state.range(0)), threads = int(state.range(1));
+  const bool reconstruct = state.range(2) != 0, implicit = state.range(3) != 0;
+  const double dx = 1.0 / per_side;
+  Box<Dim> box;
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = 0;
+    box.hi[d] = 1;
+    box.periodic[d] = true;
+  }
+  omp_set_num_threads(threads);
+  PassTimer timer;
+  auto lattice_set = [&](double shift) {
+    const auto lat = make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
+                                  {shift, shift, shift});
+    ParticleSet<Dim> p;
+    p.resize(lat.x[0].size());
+    for (int d = 0; d < Dim; ++d) {
+      p.x[d] = lat.x[d];
+      for (auto& x : p.x[d]) x = box.wrap(d, x);
+      for (std::size_t i = 0; i < p.size(); ++i)
+        p.v[d][i] = 0.01 * std::sin(2 * M_PI * p.x[(d + 1) % Dim][i] + (shift > 0 ? 0.1 : 0.0));
+    }
+    std::fill(p.m.begin(), p.m.end(), std::pow(dx, Dim));
+    std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
+    return p;
+  };
+  ParticleSet<Dim> gas = lattice_set(0.0), dust = lattice_set(0.5 * dx);
+  NeighbourPass<Dim> gas_nb(2.0, 0.1, 0.01), dust_nb(2.0, 0.1, 0.01);
+  DensityPass<Dim, CubicSpline> density(1.2, 1e-4, 50);
+  GradientPass<Dim, CubicSpline> gas_grad, dust_grad;
+  for (auto [set, nb, grad] : {std::tuple{&gas, &gas_nb, &gas_grad}, {&dust, &dust_nb, &dust_grad}}) {
+    nb->build(*set, box, timer);
+    density.run(*set, box, *nb, timer);
+    grad->run(*set, box, *nb, timer);
+  }
+  CrossList gd;
+  build_cross_neighbours(gas, dust, box, 2.0, 0.1, gd);
+  const CrossList dg = transpose(gd, dust.size());
+  TwoFluid model;
+  model.drag = ConstK{{1000.0}};
+  model.reconstruct = reconstruct ? Reconstruction::kMc : Reconstruction::kOff;
+  model.integration = implicit ? DragIntegration::kImplicit : DragIntegration::kExplicit;
+  DragPass<Dim, CubicSpline> drag(model, 0.9, 1.0);
+  const std::vector<double> cs(gas.size(), 1.0);
+  const typename DragPass<Dim, CubicSpline>::Gas g{&gas, nullptr,
+                                                   reconstruct ? gas_grad.of(0) : nullptr,
+                                                   cs.data()};
+  const std::vector<typename DragPass<Dim, CubicSpline>::Phase> phases{
+      {&dust, &gd, &dg, reconstruct ? dust_grad.of(0) : nullptr}};
+  const auto period = image_periods(box);
+  double pairs = 0;
+  for (std::size_t a = 0; a < gas.size(); ++a)
+    for (auto e = gd.offsets[a]; e < gd.offsets[a + 1]; ++e) {
+      double r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        const double s = gas.x[d][a] - dust.x[d][gd.indices[e]] -
+                         NeighbourList::image(gd.images[e], d) * period[d];
+        r2 += s * s;
+      }
+      const double R = 2.0 * std::max(gas.h[a], dust.h[gd.indices[e]]);
+      pairs += r2 < R * R;
+    }
+  for (auto _ : state) {
+    if (implicit) {
+      drag.prepare(g, phases, box, timer);
+      drag.relax(g, phases, box, 1e-4, timer);
+    } else {
+      drag.accelerate(g, phases, box, timer);
+    }
+  }
+  const double n = double(gas.size() + dust.size());
+  state.counters["pairs_per_gas_particle"] = pairs / double(gas.size());
+  state.counters["ns_per_pair"] = benchmark::Counter(
+      pairs * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["particles_per_s"] =
+      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void sizes_3d(benchmark::internal::Benchmark* b) {
   for (int threads : {1, 2})
     for (int side : {10, 22, 47, 100}) b->Args({side, threads});
@@ -227,6 +313,14 @@ BENCHMARK_TEMPLATE(BM_OneFluidStep, 3)
     ->UseRealTime();
 BENCHMARK(BM_TwoFluidStep)
     ->ArgsProduct({{10, 32}, {1, 2}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(BM_DragPass, 3)
+    ->ArgsProduct({{10, 32}, {1, 2}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_TEMPLATE(BM_DragPass, 1)
+    ->ArgsProduct({{100000}, {1, 2}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 1)->Apply(sizes_1d);

@@ -71,15 +71,13 @@ struct Mixture {
   void relax(Drag& drag, Field* u, double tau, const double* grad = nullptr) {
     const typename Drag::Gas g{&gas, u, grad, cs.data()};
     drag.prepare(g, phases(grad), box, timer);
-    drag.relax(g, phases(grad), tau, timer);
+    drag.relax(g, phases(grad), box, tau, timer);
   }
   /// The explicit rates; returns the pass's time-step bound.
   template <class Drag>
   double accelerate(Drag& drag, Field* u, const double* grad = nullptr) {
     const typename Drag::Gas g{&gas, u, grad, cs.data()};
-    const double bound = drag.prepare(g, phases(grad), box, timer);
-    drag.accelerate(g, phases(grad), timer);
-    return bound;
+    return drag.accelerate(g, phases(grad), box, timer);
   }
   [[nodiscard]] std::array<double, Dim> momentum() const {
     std::array<double, Dim> P{};

@@ -219,7 +219,7 @@ class Solver {
     return {&p_, p_.find(kThermalEnergy), gradients_ ? gradients_->of(0) : nullptr,
             eos_.cs.data()};
   }
-  void relax_drag(double tau) { two_fluid_->relax(drag_gas(), tau, timer_); }
+  void relax_drag(double tau) { two_fluid_->relax(drag_gas(), box_, tau, timer_); }
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
     eos_pass(accepted);

@@ -111,15 +111,17 @@ class TwoFluidPhases {
       if (gravity_) gravity_->run(ph.set, timer);
     }
     const auto v = views();
-    const double bound = drag_.prepare(gas, v, box, timer);
-    if (!implicit()) drag_.accelerate(gas, v, timer);
-    return bound;
+    if (implicit()) {
+      drag_.prepare(gas, v, box, timer);
+      return kNoBound;
+    }
+    return drag_.accelerate(gas, v, box, timer);
   }
 
-  /// The stiff-safe drag update over tau (implicit drag only), with the pairs of the last
+  /// The stiff-safe drag update over tau (implicit drag only), with the rates of the last
   /// evaluation (the particles have not drifted since).
-  void relax(typename Drag::Gas gas, double tau, PassTimer& timer) {
-    drag_.relax(gas, views(), tau, timer);
+  void relax(typename Drag::Gas gas, const Box<Dim>& box, double tau, PassTimer& timer) {
+    drag_.relax(gas, views(), box, tau, timer);
   }
 
   /// The leapfrog of every phase, around the gas's (displacements recorded for the cross lists).

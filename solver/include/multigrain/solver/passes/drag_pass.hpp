@@ -9,17 +9,19 @@
 // du_a/dt = sum_i m_i k_ai u*_ai u_ai (eq. 11, written with the raw u so that the kinetic energy
 // lost is exactly the heat gained).
 //
-// Each pair is computed once, from the gas side: prepare() (at every evaluation, after density,
-// gradients and EOS) stores per entry of the gas -> dust list k_ai, r_hat and the
-// reconstruction's offset u - u*, all fixed until the particles drift; the dust side reads them
-// through the transposed list (its `source`), so each side gathers its own sums in a fixed
-// order (the result does not depend on the thread count). Everything that depends on the
-// stopping time is evaluated at the evaluation's state, as the density is; Epstein's supersonic
-// correction with the evaluation's velocities (so the implicit rates bound what they must).
+// Each side gathers its own sums over its own list (gas -> dust, and its transpose), in a fixed
+// order, so the result does not depend on the thread count. A pair is evaluated from either side
+// with the same operations on the same numbers (r_ia = -r_ai exactly, densities and gradients
+// passed in gas-dust order), so both sides see the same k, u and u* to the bit and momentum is
+// exchanged exactly; nothing is stored per pair (per-pair arrays made the pass memory-bound).
+// Each particle's pairs are first evaluated into a small per-thread scratch by a vectorised
+// loop (geometry, kernel, stopping time, reconstruction), then reduced by a second one. The
+// relaxation rates of the implicit update are evaluated at each evaluation of the state (as the
+// density is), Epstein's supersonic correction with that state's velocities.
 //
 // Two updates:
 // - accelerate(): explicit rates, added to a (and du/dt); the step must stay below the stopping
-//   time, the bound returned by prepare() is drag_factor min_pairs t_s^ai (Phantom: 0.9).
+//   time, the bound returned is drag_factor min_pairs t_s^ai (Phantom: 0.9).
 // - relax(tau): a stiff-safe update of the velocities over tau at fixed positions (our own
 //   scheme, in the spirit of the pairwise exponential of Loren-Aguilar & Bate 2014, MNRAS 443,
 //   927). Each particle's relaxation rate Gamma_a bounds the largest eigenvalue of sum_i m_i k
@@ -90,166 +92,221 @@ class DragPass {
     return model_.integration == DragIntegration::kImplicit;
   }
 
-  /// The pair coefficients at the current positions (and, implicit drag, every particle's
-  /// relaxation rate); returns the explicit bound drag_factor min t_s^ai, or kNoBound when the
-  /// drag is implicit.
-  double prepare(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box,
-                 PassTimer& timer) {
+  /// Implicit drag: every particle's relaxation rate at the current state, for the relax()
+  /// calls until the next evaluation (the particles do not drift in between). A no-op for
+  /// explicit drag.
+  void prepare(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, PassTimer& timer) {
+    if (!implicit()) return;
     PassTimer::Scope s(timer, "drag");
-    PassTimer::Scope inner(timer, "drag.pairs");
-    pairs_.resize(phases.size());
-    if (implicit()) gas_rate_.assign(gas.set->size(), 0.0);
+    PassTimer::Scope inner(timer, "drag.rates");
+    gas_rate_.assign(gas.set->size(), 0.0);
+    dust_rate_.resize(phases.size());
+    for (std::size_t j = 0; j < phases.size(); ++j) {
+      dust_rate_[j].assign(phases[j].dust->size(), 0.0);
+      for_law(j, [&]<class Law>(const Law& law, double value) {
+        rates<true, Law>(gas, phases[j], box, law, value, gas_rate_);
+        rates<false, Law>(gas, phases[j], box, law, value, dust_rate_[j]);
+      });
+    }
+  }
+
+  /// Explicit drag rates at the current state, added to the accelerations of both sides (and
+  /// du/dt of the gas); returns the time-step bound drag_factor min t_s^ai.
+  double accelerate(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box,
+                    PassTimer& timer) {
+    PassTimer::Scope s(timer, "drag");
     double ts_min = kNoBound;
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      const double value = law_values(model_.drag)[j];
-      std::visit(
-          [&](const auto& law) {
-            ts_min = std::min(ts_min, gas_side_of(gas, phases[j], box, law, value, pairs_[j]));
-          },
-          model_.drag);
-      if (implicit()) dust_rates(gas, phases[j], pairs_[j]);
-    }
-    return implicit() ? kNoBound : factor_ * ts_min;
+    for (std::size_t j = 0; j < phases.size(); ++j)
+      for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
+                                                                              double value) {
+        ts_min = std::min(ts_min, accelerate_side<true, Law, kMode>(gas, phases[j], box, law, value));
+        accelerate_side<false, Law, kMode>(gas, phases[j], box, law, value);
+      });
+    return factor_ * ts_min;
   }
 
-  /// Explicit drag rates from the prepared pairs and the current velocities, added to the
-  /// accelerations of both sides (and du/dt of the gas).
-  void accelerate(Gas gas, const std::vector<Phase>& phases, PassTimer& timer) {
-    PassTimer::Scope s(timer, "drag");
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      Pairs& c = pairs_[j];
-      const ParticleSet<Dim>& dust = *phases[j].dust;
-      ParticleSet<Dim>& g = *gas.set;
-      const CrossList& list = *phases[j].gas_to_dust;
-      c.flux.resize(list.pairs());
-      const std::size_t n = g.size();
-      const View v = view(g, dust, list, c);
-      double* const du_dt = gas.energy ? gas.energy->rate.data() : nullptr;
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        double va[Dim];
-        for (int d = 0; d < Dim; ++d) va[d] = g.v[d][a];
-        double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0;
-        // Entries outside the support carry k = 0 (and r_hat = 0): no branch, so it vectorises.
-#pragma omp simd reduction(+ : acc0, acc1, acc2, du)
-        for (std::uint64_t e = v.offsets[a]; e < v.offsets[a + 1]; ++e) {
-          const std::uint32_t b = v.idx[e];
-          double u = 0.0;
-          for (int d = 0; d < Dim; ++d) u += (va[d] - v.vel[d][b]) * v.rhat[d][e];
-          const double f = v.k[e] * (v.corr ? u - v.corr[e] : u);
-          v.flux[e] = f;
-          const double mf = v.mass[b] * f;
-          acc0 -= mf * v.rhat[0][e];
-          if constexpr (Dim > 1) acc1 -= mf * v.rhat[1][e];
-          if constexpr (Dim > 2) acc2 -= mf * v.rhat[2][e];
-          du += mf * u;
-        }
-        const double acc[3] = {acc0, acc1, acc2};
-        for (int d = 0; d < Dim; ++d) g.a[d][a] += acc[d];
-        if (du_dt) du_dt[a] += du;
-      }
-      gather(g, *phases[j].dust, *phases[j].dust_to_gas, c, phases[j].dust->a);
-    }
-  }
-
-  /// Relaxes the velocities of the gas and every phase by drag over tau at fixed positions (the
-  /// prepared pairs), and heats an adiabatic gas by the kinetic energy lost.
-  void relax(Gas gas, const std::vector<Phase>& phases, double tau, PassTimer& timer) {
+  /// Relaxes the velocities of the gas and every phase by drag over tau at fixed positions, with
+  /// the rates of the last prepare(), and heats an adiabatic gas by the kinetic energy lost.
+  void relax(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, double tau,
+             PassTimer& timer) {
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.relax");
     ParticleSet<Dim>& g = *gas.set;
     const std::size_t n = g.size();
     for (auto& dv : dv_gas_) dv.assign(n, 0.0);
     dv_dust_.resize(phases.size());
+    // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
+    // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
+    // cancellation for small x.
     em_gas_.resize(n);
     for (std::size_t a = 0; a < n; ++a) em_gas_[a] = std::expm1(-gas_rate_[a] * tau);
-    // 1. Each pair's impulse per unit mass from the velocities at the start, summed on the gas
-    // side; 2. the dust side reads them back. Nothing is applied yet.
+    em_dust_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
-      Pairs& c = pairs_[j];
-      const ParticleSet<Dim>& dust = *phases[j].dust;
-      const CrossList& list = *phases[j].gas_to_dust;
-      c.flux.resize(list.pairs());
-      // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
-      // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
-      // cancellation for small x.
-      em_dust_.resize(dust.size());
-      for (std::size_t b = 0; b < dust.size(); ++b) em_dust_[b] = std::expm1(-c.dust_rate[b] * tau);
-      const View v = view(g, dust, list, c);
-      const double* const rate_d = c.dust_rate.data();
-      const double* const em_d = em_dust_.data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        double va[Dim];
-        for (int d = 0; d < Dim; ++d) va[d] = g.v[d][a];
-        const double rate_a = gas_rate_[a], em_a = em_gas_[a];
-        double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0;
-#pragma omp simd reduction(+ : ch0, ch1, ch2)
-        for (std::uint64_t e = v.offsets[a]; e < v.offsets[a + 1]; ++e) {
-          const std::uint32_t b = v.idx[e];
-          double u = 0.0;
-          for (int d = 0; d < Dim; ++d) u += (va[d] - v.vel[d][b]) * v.rhat[d][e];
-          const double u_star = v.corr ? u - v.corr[e] : u;
-          // phi(x) = (1 - e^-x)/x; x = 0 only where every k of the particle is 0 (J = 0 anyway).
-          const double x = (rate_a + rate_d[b]) * tau, em_b = em_d[b];
-          const double fraction = -(em_a + em_b + em_a * em_b) / (x > 0.0 ? x : 1.0);
-          const double J = tau * fraction * v.k[e] * u_star;
-          v.flux[e] = J;
-          const double mJ = v.mass[b] * J;
-          ch0 -= mJ * v.rhat[0][e];
-          if constexpr (Dim > 1) ch1 -= mJ * v.rhat[1][e];
-          if constexpr (Dim > 2) ch2 -= mJ * v.rhat[2][e];
-        }
-        const double ch[3] = {ch0, ch1, ch2};
-        for (int d = 0; d < Dim; ++d) dv_gas_[d][a] += ch[d];
-      }
-      for (auto& dv : dv_dust_[j]) dv.assign(dust.size(), 0.0);
-      gather(g, dust, *phases[j].dust_to_gas, c, dv_dust_[j]);
+      em_dust_[j].resize(phases[j].dust->size());
+      for (std::size_t b = 0; b < em_dust_[j].size(); ++b)
+        em_dust_[j][b] = std::expm1(-dust_rate_[j][b] * tau);
     }
-    // 3. The heat of each pair from the midpoint velocities, then the new velocities.
+    // Velocity changes from the velocities at the start (not applied yet), then the heat of each
+    // pair from the midpoint velocities, then the new velocities.
+    for (std::size_t j = 0; j < phases.size(); ++j) {
+      for (auto& dv : dv_dust_[j]) dv.assign(phases[j].dust->size(), 0.0);
+      for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
+                                                                              double value) {
+        relax_side<true, Law, kMode>(gas, phases[j], j, box, law, value, tau, dv_gas_);
+        relax_side<false, Law, kMode>(gas, phases[j], j, box, law, value, tau, dv_dust_[j]);
+      });
+    }
     if (gas.energy)
       for (std::size_t j = 0; j < phases.size(); ++j)
-        heat(g, *phases[j].dust, *phases[j].gas_to_dust, pairs_[j], dv_dust_[j], gas.energy->value);
+        for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
+                                                                                double value) {
+          heat<Law, kMode>(gas, phases[j], j, box, law, value, tau);
+        });
     apply(g, dv_gas_);
     for (std::size_t j = 0; j < phases.size(); ++j) apply(*phases[j].dust, dv_dust_[j]);
   }
 
  private:
-  /// The pairs of one phase, per entry of its gas -> dust list.
-  struct Pairs {
-    std::vector<double> k;                      // k_ai; 0 outside the support of max(h_a, h_i)
-    std::array<std::vector<double>, Dim> rhat;  // r_hat_ai = (r_a - r_i)/|r_a - r_i|
-    std::vector<double> correction;             // u - u* (eq. 46); empty without reconstruction
-    std::vector<double> flux;       // scratch: k u* (explicit) or the relaxed impulse (relax)
-    std::vector<double> dust_rate;  // Gamma_i of each particle of the phase (implicit)
-  };
-
-  /// Raw pointers for the vectorised entry loops of one phase, seen from the gas side: the
-  /// list, the dust velocities and masses, the stored pairs.
-  struct View {
-    const std::uint64_t* offsets;
-    const std::uint32_t* idx;
-    std::array<const double*, Dim> vel;
-    const double* mass;
-    const double* k;
-    std::array<const double*, Dim> rhat;
-    const double* corr;  // nullptr without reconstruction
-    double* flux;
-  };
-  static View view(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust, const CrossList& list,
-                   Pairs& c) {
-    (void)g;
-    View v{list.offsets.data(), list.indices.data(), {}, dust.m.data(), c.k.data(), {},
-           c.correction.empty() ? nullptr : c.correction.data(), c.flux.data()};
-    for (int d = 0; d < Dim; ++d) {
-      v.vel[d] = dust.v[d].data();
-      v.rhat[d] = c.rhat[d].data();
-    }
-    return v;
+  /// Calls f(law, value) with phase j's drag law and value.
+  template <class F>
+  void for_law(std::size_t j, F&& f) const {
+    const double value = law_values(model_.drag)[j];
+    std::visit([&](const auto& law) { f.template operator()<std::decay_t<decltype(law)>>(law, value); },
+               model_.drag);
+  }
+  /// The same with the reconstruction mode of the pair (off without gradients) fixed at compile
+  /// time: a run-time switch inside the pair loops kept them from vectorising.
+  template <class F>
+  void for_law_and_mode(const Gas& gas, const Phase& ph, std::size_t j, F&& f) const {
+    const bool reconstruct =
+        gas.gradients && ph.gradients && model_.reconstruct != Reconstruction::kOff;
+    const Reconstruction mode = reconstruct ? model_.reconstruct : Reconstruction::kOff;
+    for_law(j, [&]<class Law>(const Law& law, double value) {
+      switch (mode) {
+        case Reconstruction::kLinear:
+          f.template operator()<Law, Reconstruction::kLinear>(law, value);
+          return;
+        case Reconstruction::kMc:
+          f.template operator()<Law, Reconstruction::kMc>(law, value);
+          return;
+        case Reconstruction::kOff:
+          break;
+      }
+      f.template operator()<Law, Reconstruction::kOff>(law, value);
+    });
   }
 
-  /// The largest Gershgorin row sum of the symmetric tensor with upper entries t (row-major:
-  /// t00; or t00 t01 t02 t11 t12 t22).
+  /// One particle's pairs, evaluated into per-thread scratch (stage 1 of every pair loop).
+  struct Scratch {
+    std::vector<double> data;
+    double *k = nullptr, *rate = nullptr, *u = nullptr, *u_star = nullptr;
+    std::array<double*, Dim> rhat{};
+    void size_for(std::size_t count) {
+      if (data.size() < (4 + Dim) * count) data.resize((4 + Dim) * count);
+      k = data.data();
+      rate = k + count;
+      u = rate + count;
+      u_star = u + count;
+      for (int d = 0; d < Dim; ++d) rhat[d] = u_star + (d + 1) * count;
+    }
+  };
+
+  /// The lists and sets of one side of a phase: `self` gathers over its entries in `list`,
+  /// partners in `other`.
+  struct Side {
+    const ParticleSet<Dim>* self;
+    const ParticleSet<Dim>* other;
+    const CrossList* list;
+    const double* grad_self;
+    const double* grad_other;
+  };
+  template <bool kGasSide>
+  static Side side(const Gas& gas, const Phase& ph) {
+    if constexpr (kGasSide)
+      return {gas.set, ph.dust, ph.gas_to_dust, gas.gradients, ph.gradients};
+    else
+      return {ph.dust, gas.set, ph.dust_to_gas, ph.gradients, gas.gradients};
+  }
+
+  /// Stage 1: k_sb, the drag rate factor, u = (v_s - v_b) . r_hat_sb, u* and r_hat_sb of every
+  /// entry of particle s, into w (entry e at index e - offsets[s]); returns the count. Entries
+  /// outside the support of max(h_s, h_b) get k = 0 and r_hat = 0 (branch-free, so it
+  /// vectorises). Gas and dust roles are kept whichever side s is on, so both sides compute the
+  /// same numbers for a pair.
+  template <bool kGasSide, class Law, Reconstruction kMode>
+  std::size_t evaluate_pairs(const Gas& gas, const Side& sd, std::size_t s,
+                             const std::array<double, Dim>& period, const Law& law, double value,
+                             Scratch& w) const {
+    const ParticleSet<Dim>& self = *sd.self;
+    const ParticleSet<Dim>& other = *sd.other;
+    const std::uint64_t begin = sd.list->offsets[s];
+    const std::size_t count = sd.list->offsets[s + 1] - begin;
+    w.size_for(count);
+    const std::uint32_t* idx = sd.list->indices.data() + begin;
+    const std::uint32_t* img = sd.list->images.data() + begin;
+    std::array<const double*, Dim> pos, vel;
+    std::array<double, Dim> xs, vs;
+    for (int d = 0; d < Dim; ++d) {
+      pos[d] = other.x[d].data();
+      vel[d] = other.v[d].data();
+      xs[d] = self.x[d][s];
+      vs[d] = self.v[d][s];
+    }
+    const double *h_o = other.h.data(), *rho_o = other.rho.data();
+    const double hs = self.h[s], rho_s = self.rho[s];
+    const double* cs_gas = gas.sound_speed;
+    const double cs_s = kGasSide ? cs_gas[s] : 0.0;
+    constexpr bool kReconstruct = kMode != Reconstruction::kOff;
+    const double* Gs = kReconstruct ? sd.grad_self + s * Dim * Dim : nullptr;
+    const double* G_o = sd.grad_other;
+    // Hoisted: the kernel's normalisation is a function-local static (a guard check per pair).
+    const double hump = Dim * K::hump_norm(), thermal = thermal_factor_;
+    double *k = w.k, *rate_of = w.rate, *u_of = w.u, *us_of = w.u_star;
+    std::array<double*, Dim> rhat = w.rhat;
+#pragma omp simd
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t b = idx[j];
+      double dx[Dim];
+      const double r2 = pairs::separation<Dim>(xs, pos, b, img[j], period, dx);
+      const double inv_h = 1.0 / std::max(hs, h_o[b]);
+      const double r = std::sqrt(r2), q = r * inv_h;
+      const bool inside = (q < K::radius) & (r2 > 0.0);
+      const double inv_r = inside ? 1.0 / (inside ? r : 1.0) : 0.0;
+      double rh[Dim], u = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        rh[d] = dx[d] * inv_r;
+        rhat[d][j] = rh[d];
+        u += (vs[d] - vel[d][b]) * rh[d];
+      }
+      const pairs::DragPairState state{kGasSide ? rho_s : rho_o[b], kGasSide ? rho_o[b] : rho_s,
+                                       kGasSide ? cs_s : cs_gas[b], u};
+      const double rate = pairs::drag_rate_factor(law, value, state, thermal);
+      double hpow = inv_h;
+      for (int d = 1; d < Dim; ++d) hpow *= inv_h;
+      k[j] = inside ? hump * hpow * q * q * Shape::f(q) * rate : 0.0;
+      rate_of[j] = rate;
+      u_of[j] = u;
+      double offset = 0.0;
+      if constexpr (kReconstruct) {
+        // S = r_hat^alpha r_hat^beta dv^alpha/dx^beta of each particle (eq. 46), in gas-dust
+        // order.
+        const double* Gb = G_o + std::size_t(b) * Dim * Dim;
+        double S_self = 0.0, S_other = 0.0;
+        for (int i = 0; i < Dim; ++i)
+          for (int jj = 0; jj < Dim; ++jj) {
+            const double rr = rh[i] * rh[jj];
+            S_self += rr * Gs[i * Dim + jj];
+            S_other += rr * Gb[i * Dim + jj];
+          }
+        offset = kGasSide ? pairs::reconstruction_offset<kMode>(r, S_self, S_other)
+                          : pairs::reconstruction_offset<kMode>(r, S_other, S_self);
+      }
+      us_of[j] = u - offset;
+    }
+    return count;
+  }
+
+  /// The largest Gershgorin row sum of the symmetric tensor with upper entries t.
   static double gershgorin(double t00, double t01, double t02, double t11, double t12,
                            double t22) {
     if constexpr (Dim == 1) return std::abs(t00);
@@ -260,210 +317,184 @@ class DragPass {
                        std::abs(t02) + std::abs(t12) + std::abs(t22)});
   }
 
-  /// gas_side with the reconstruction mode and the rates fixed at compile time (a run-time
-  /// switch inside the entry loop kept it from vectorising).
-  template <class Law>
-  double gas_side_of(Gas gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
-                     Pairs& c) {
-    const bool reconstruct =
-        gas.gradients && ph.gradients && model_.reconstruct != Reconstruction::kOff;
-    const Reconstruction mode = reconstruct ? model_.reconstruct : Reconstruction::kOff;
-    const auto with = [&]<Reconstruction kMode>() {
-      return implicit() ? gas_side<Law, kMode, true>(gas, ph, box, law, value, c)
-                        : gas_side<Law, kMode, false>(gas, ph, box, law, value, c);
-    };
-    switch (mode) {
-      case Reconstruction::kLinear:
-        return with.template operator()<Reconstruction::kLinear>();
-      case Reconstruction::kMc:
-        return with.template operator()<Reconstruction::kMc>();
-      case Reconstruction::kOff:
-        break;
-    }
-    return with.template operator()<Reconstruction::kOff>();
-  }
-
-  /// Fills the pairs of one phase from the gas side; returns min t_s^ai over them. Adds each gas
-  /// particle's relaxation rate (implicit drag, kRates). Branch-free over the entries (outside
-  /// the support k = 0 and r_hat = 0), so the entry loop vectorises.
-  template <class Law, Reconstruction kMode, bool kRates>
-  double gas_side(Gas gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
-                  Pairs& c) {
-    const ParticleSet<Dim>& g = *gas.set;
-    const ParticleSet<Dim>& dust = *ph.dust;
-    const CrossList& list = *ph.gas_to_dust;
+  /// Gamma of every particle of one side: the Gershgorin bound of sum_b m_b k r_hat r_hat, added
+  /// to `rate` (the gas sums over the phases).
+  template <bool kGasSide, class Law>
+  void rates(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
+             std::vector<double>& rate) const {
+    const Side sd = side<kGasSide>(gas, ph);
     const auto period = image_periods(box);
-    const std::size_t n = g.size(), P = list.pairs();
-    constexpr bool reconstruct = kMode != Reconstruction::kOff;
-    c.k.resize(P);
-    for (auto& r : c.rhat) r.resize(P);
-    if constexpr (reconstruct)
-      c.correction.resize(P);
-    else
-      c.correction.clear();
-    // Hoisted: the kernel's normalisation is a function-local static (a guard check per pair).
-    const double hump = Dim * K::hump_norm(), thermal = thermal_factor_;
-    std::array<const double*, Dim> pos, vel_d;
-    std::array<double*, Dim> rhat;
-    for (int d = 0; d < Dim; ++d) {
-      pos[d] = dust.x[d].data();
-      vel_d[d] = dust.v[d].data();
-      rhat[d] = c.rhat[d].data();
-    }
-    const std::uint32_t *idx = list.indices.data(), *img = list.images.data();
-    const double *h_d = dust.h.data(), *rho_d = dust.rho.data(), *m_d = dust.m.data();
-    const double* grad_d = reconstruct ? ph.gradients : nullptr;
-    double *k = c.k.data(), *corr = reconstruct ? c.correction.data() : nullptr;
-    double ts_min = kNoBound;
-#pragma omp parallel for schedule(guided) reduction(min : ts_min) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a) {
-      std::array<double, Dim> xa, va;
-      for (int d = 0; d < Dim; ++d) {
-        xa[d] = g.x[d][a];
-        va[d] = g.v[d][a];
-      }
-      const double ha = g.h[a], rho_a = g.rho[a], cs_a = gas.sound_speed[a];
-      const double* Ga = reconstruct ? gas.gradients + a * Dim * Dim : nullptr;
-      double t00 = 0.0, t01 = 0.0, t02 = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0, ts = kNoBound;
-#pragma omp simd reduction(+ : t00, t01, t02, t11, t12, t22) reduction(min : ts)
-      for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) {
-        const std::uint32_t b = idx[e];
-        double dx[Dim];
-        const double r2 = pairs::separation<Dim>(xa, pos, b, img[e], period, dx);
-        const double inv_h = 1.0 / std::max(ha, h_d[b]);
-        const double r = std::sqrt(r2), q = r * inv_h;
-        const bool inside = (q < K::radius) & (r2 > 0.0);
-        const double inv_r = inside ? 1.0 / (inside ? r : 1.0) : 0.0;
-        double rh[Dim];
-        for (int d = 0; d < Dim; ++d) rhat[d][e] = rh[d] = dx[d] * inv_r;
-        pairs::DragPairState state{rho_a, rho_d[b], cs_a, 0.0};
-        if constexpr (std::is_same_v<Law, Epstein>) {
-          double u = 0.0;
-          for (int d = 0; d < Dim; ++d) u += (va[d] - vel_d[d][b]) * rh[d];
-          state.u = u;
-        }
-        const double rate = pairs::drag_rate_factor(law, value, state, thermal);
-        double hpow = inv_h;
-        for (int d = 1; d < Dim; ++d) hpow *= inv_h;
-        const double kk = inside ? hump * hpow * q * q * Shape::f(q) * rate : 0.0;
-        k[e] = kk;
-        // t_s^ai (eq. 12) of the pairs in the support.
-        ts = std::min(ts, inside ? 1.0 / ((rho_a + rho_d[b]) * rate) : kNoBound);
-        if constexpr (reconstruct) {
-          // S = r_hat^alpha r_hat^beta dv^alpha/dx^beta of each particle (eq. 46).
-          const double* Gb = grad_d + std::size_t(b) * Dim * Dim;
-          double Sa = 0.0, Sb = 0.0;
-          for (int i = 0; i < Dim; ++i)
-            for (int jj = 0; jj < Dim; ++jj) {
-              const double rr = rh[i] * rh[jj];
-              Sa += rr * Ga[i * Dim + jj];
-              Sb += rr * Gb[i * Dim + jj];
-            }
-          corr[e] = pairs::reconstruction_offset<kMode>(r, Sa, Sb);
-        }
-        if constexpr (kRates) {
-          const double w = m_d[b] * kk;
-          t00 += w * rh[0] * rh[0];
+    const double* m_o = sd.other->m.data();
+    const std::uint32_t* idx = sd.list->indices.data();
+    const std::size_t n = sd.self->size();
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      Scratch w;
+#pragma omp for schedule(guided)
+      for (std::size_t s = 0; s < n; ++s) {
+        const std::size_t count =
+            evaluate_pairs<kGasSide, Law, Reconstruction::kOff>(gas, sd, s, period, law, value, w);
+        const std::uint32_t* ib = idx + sd.list->offsets[s];
+        double t00 = 0.0, t01 = 0.0, t02 = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0;
+#pragma omp simd reduction(+ : t00, t01, t02, t11, t12, t22)
+        for (std::size_t j = 0; j < count; ++j) {
+          const double c = m_o[ib[j]] * w.k[j];
+          t00 += c * w.rhat[0][j] * w.rhat[0][j];
           if constexpr (Dim > 1) {
-            t01 += w * rh[0] * rh[1];
-            t11 += w * rh[1] * rh[1];
+            t01 += c * w.rhat[0][j] * w.rhat[1][j];
+            t11 += c * w.rhat[1][j] * w.rhat[1][j];
           }
           if constexpr (Dim > 2) {
-            t02 += w * rh[0] * rh[2];
-            t12 += w * rh[1] * rh[2];
-            t22 += w * rh[2] * rh[2];
+            t02 += c * w.rhat[0][j] * w.rhat[2][j];
+            t12 += c * w.rhat[1][j] * w.rhat[2][j];
+            t22 += c * w.rhat[2][j] * w.rhat[2][j];
           }
         }
+        rate[s] += gershgorin(t00, t01, t02, t11, t12, t22);
       }
-      ts_min = std::min(ts_min, ts);
-      if constexpr (kRates) gas_rate_[a] += gershgorin(t00, t01, t02, t11, t12, t22);
+    }
+  }
+
+  /// Explicit rates of one side, added to its accelerations (and du/dt of the gas); returns min
+  /// t_s^ai over its pairs.
+  template <bool kGasSide, class Law, Reconstruction kMode>
+  double accelerate_side(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law,
+                         double value) const {
+    const Side sd = side<kGasSide>(gas, ph);
+    ParticleSet<Dim>& self = kGasSide ? *gas.set : *ph.dust;
+    const auto period = image_periods(box);
+    const double *m_o = sd.other->m.data(), *rho_o = sd.other->rho.data();
+    const std::uint32_t* idx = sd.list->indices.data();
+    double* const du_dt = kGasSide && gas.energy ? gas.energy->rate.data() : nullptr;
+    const std::size_t n = self.size();
+    double ts_min = kNoBound;
+#pragma omp parallel if (n > kSerialBelow) reduction(min : ts_min)
+    {
+      Scratch w;
+#pragma omp for schedule(guided)
+      for (std::size_t s = 0; s < n; ++s) {
+        const std::size_t count =
+            evaluate_pairs<kGasSide, Law, kMode>(gas, sd, s, period, law, value, w);
+        const std::uint32_t* ib = idx + sd.list->offsets[s];
+        const double rho_s = self.rho[s];
+        double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, ts = kNoBound;
+#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : ts)
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = ib[j];
+          const double mf = m_o[b] * w.k[j] * w.u_star[j];
+          acc0 -= mf * w.rhat[0][j];
+          if constexpr (Dim > 1) acc1 -= mf * w.rhat[1][j];
+          if constexpr (Dim > 2) acc2 -= mf * w.rhat[2][j];
+          du += mf * w.u[j];
+          // t_s^ai (eq. 12) of the pairs in the support.
+          ts = std::min(ts, w.k[j] > 0.0 ? 1.0 / ((rho_s + rho_o[b]) * w.rate[j]) : kNoBound);
+        }
+        const double acc[3] = {acc0, acc1, acc2};
+        for (int d = 0; d < Dim; ++d) self.a[d][s] += acc[d];
+        if (du_dt) du_dt[s] += du;
+        ts_min = std::min(ts_min, ts);
+      }
     }
     return ts_min;
   }
 
-  /// Gamma_i of every particle of a phase, from its pairs as the gas side stored them.
-  void dust_rates(Gas gas, const Phase& ph, Pairs& c) const {
-    const CrossList& list = *ph.dust_to_gas;
-    const std::size_t n = ph.dust->size();
-    c.dust_rate.resize(n);
-    const double *m_g = gas.set->m.data(), *k = c.k.data();
-    const std::uint32_t* idx = list.indices.data();
-    const std::uint64_t* src = list.source.data();
-    std::array<const double*, Dim> rhat;
-    for (int d = 0; d < Dim; ++d) rhat[d] = c.rhat[d].data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t b = 0; b < n; ++b) {
-      double t00 = 0.0, t01 = 0.0, t02 = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0;
-#pragma omp simd reduction(+ : t00, t01, t02, t11, t12, t22)
-      for (std::uint64_t e = list.offsets[b]; e < list.offsets[b + 1]; ++e) {
-        const std::uint64_t s = src[e];
-        const double w = m_g[idx[e]] * k[s];
-        double rh[Dim];
-        for (int d = 0; d < Dim; ++d) rh[d] = rhat[d][s];
-        t00 += w * rh[0] * rh[0];
-        if constexpr (Dim > 1) {
-          t01 += w * rh[0] * rh[1];
-          t11 += w * rh[1] * rh[1];
+  /// The velocity changes of one side over tau (added to dv).
+  template <bool kGasSide, class Law, Reconstruction kMode>
+  void relax_side(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
+                  const Law& law, double value, double tau,
+                  std::array<std::vector<double>, Dim>& dv) const {
+    const Side sd = side<kGasSide>(gas, ph);
+    const auto period = image_periods(box);
+    const double* m_o = sd.other->m.data();
+    const std::uint32_t* idx = sd.list->indices.data();
+    const double* rate_self = kGasSide ? gas_rate_.data() : dust_rate_[j_phase].data();
+    const double* rate_other = kGasSide ? dust_rate_[j_phase].data() : gas_rate_.data();
+    const double* em_self = kGasSide ? em_gas_.data() : em_dust_[j_phase].data();
+    const double* em_other = kGasSide ? em_dust_[j_phase].data() : em_gas_.data();
+    const std::size_t n = sd.self->size();
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      Scratch w;
+#pragma omp for schedule(guided)
+      for (std::size_t s = 0; s < n; ++s) {
+        const std::size_t count =
+            evaluate_pairs<kGasSide, Law, kMode>(gas, sd, s, period, law, value, w);
+        const std::uint32_t* ib = idx + sd.list->offsets[s];
+        const double rs = rate_self[s], es = em_self[s];
+        double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0;
+#pragma omp simd reduction(+ : ch0, ch1, ch2)
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = ib[j];
+          const double mJ = m_o[b] * impulse<kGasSide>(rs, es, rate_other[b], em_other[b], tau,
+                                                       w.k[j], w.u_star[j]);
+          ch0 -= mJ * w.rhat[0][j];
+          if constexpr (Dim > 1) ch1 -= mJ * w.rhat[1][j];
+          if constexpr (Dim > 2) ch2 -= mJ * w.rhat[2][j];
         }
-        if constexpr (Dim > 2) {
-          t02 += w * rh[0] * rh[2];
-          t12 += w * rh[1] * rh[2];
-          t22 += w * rh[2] * rh[2];
-        }
+        const double ch[3] = {ch0, ch1, ch2};
+        for (int d = 0; d < Dim; ++d) dv[d][s] += ch[d];
       }
-      c.dust_rate[b] = gershgorin(t00, t01, t02, t11, t12, t22);
     }
   }
 
-  /// The dust side of each pair's flux: out_i += sum_a m_a flux_ai r_hat_ai.
-  static void gather(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust,
-                     const CrossList& list, const Pairs& c,
-                     std::array<std::vector<double>, Dim>& out) {
-    const std::size_t n = dust.size();
-    const double *m_g = g.m.data(), *flux = c.flux.data();
-    const std::uint32_t* idx = list.indices.data();
-    const std::uint64_t* src = list.source.data();
-    std::array<const double*, Dim> rhat;
-    for (int d = 0; d < Dim; ++d) rhat[d] = c.rhat[d].data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t b = 0; b < n; ++b) {
-      double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-#pragma omp simd reduction(+ : s0, s1, s2)
-      for (std::uint64_t e = list.offsets[b]; e < list.offsets[b + 1]; ++e) {
-        const std::uint64_t s = src[e];
-        const double f = m_g[idx[e]] * flux[s];
-        s0 += f * rhat[0][s];
-        if constexpr (Dim > 1) s1 += f * rhat[1][s];
-        if constexpr (Dim > 2) s2 += f * rhat[2][s];
-      }
-      const double sum[3] = {s0, s1, s2};
-      for (int d = 0; d < Dim; ++d) out[d][b] += sum[d];
-    }
+  /// tau phi(x) k u*, x = (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, with the rates and
+  /// expm1 of the pair's two particles (self first); gas-dust order for the same bits from
+  /// either side. x = 0 only where every k of the particle is 0 (then k = 0 anyway).
+  template <bool kGasSide>
+  static double impulse(double rate_s, double em_s, double rate_o, double em_o, double tau,
+                        double k, double u_star) {
+    const double rate_g = kGasSide ? rate_s : rate_o, rate_d = kGasSide ? rate_o : rate_s;
+    const double em_g = kGasSide ? em_s : em_o, em_d = kGasSide ? em_o : em_s;
+    const double x = (rate_g + rate_d) * tau;
+    const double fraction = -(em_g + em_d + em_g * em_d) / (x > 0.0 ? x : 1.0);
+    return tau * fraction * k * u_star;
   }
 
   /// Heat of the gas from its pairs with one phase: -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
-  /// mass, with dv_ai = -J r_hat the pair's impulse per unit mass of the partner.
-  void heat(const ParticleSet<Dim>& g, const ParticleSet<Dim>& dust, const CrossList& list,
-            Pairs& c, const std::array<std::vector<double>, Dim>& dv_dust,
-            std::vector<double>& u) const {
+  /// mass, dv_ai = -J r_hat the pair's relaxed impulse per unit mass of the partner, vbar the
+  /// mean of the old and new velocities.
+  template <class Law, Reconstruction kMode>
+  void heat(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
+            const Law& law, double value, double tau) {
+    const Side sd = side<true>(gas, ph);
+    const auto period = image_periods(box);
+    const ParticleSet<Dim>& g = *gas.set;
+    const ParticleSet<Dim>& dust = *ph.dust;
+    const double* m_d = dust.m.data();
+    const std::uint32_t* idx = sd.list->indices.data();
+    const double* rate_d = dust_rate_[j_phase].data();
+    const double* em_d = em_dust_[j_phase].data();
+    std::array<const double*, Dim> vel_d, dv_d;
+    for (int d = 0; d < Dim; ++d) {
+      vel_d[d] = dust.v[d].data();
+      dv_d[d] = dv_dust_[j_phase][d].data();
+    }
+    std::vector<double>& u_gas = gas.energy->value;
     const std::size_t n = g.size();
-    const View v = view(g, dust, list, c);
-    std::array<const double*, Dim> dvd;
-    for (int d = 0; d < Dim; ++d) dvd[d] = dv_dust[d].data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a) {
-      double vbar_a[Dim];
-      for (int d = 0; d < Dim; ++d) vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
-      double q = 0.0;
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      Scratch w;
+#pragma omp for schedule(guided)
+      for (std::size_t a = 0; a < n; ++a) {
+        const std::size_t count =
+            evaluate_pairs<true, Law, kMode>(gas, sd, a, period, law, value, w);
+        const std::uint32_t* ib = idx + sd.list->offsets[a];
+        double vbar_a[Dim];
+        for (int d = 0; d < Dim; ++d) vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
+        const double ra = gas_rate_[a], ea = em_gas_[a];
+        double q = 0.0;
 #pragma omp simd reduction(+ : q)
-      for (std::uint64_t e = v.offsets[a]; e < v.offsets[a + 1]; ++e) {
-        const std::uint32_t b = v.idx[e];
-        double w = 0.0;
-        for (int d = 0; d < Dim; ++d)
-          w += v.rhat[d][e] * (vbar_a[d] - (v.vel[d][b] + 0.5 * dvd[d][b]));
-        q += v.mass[b] * v.flux[e] * w;
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = ib[j];
+          const double J =
+              impulse<true>(ra, ea, rate_d[b], em_d[b], tau, w.k[j], w.u_star[j]);
+          double dot = 0.0;
+          for (int d = 0; d < Dim; ++d)
+            dot += w.rhat[d][j] * (vbar_a[d] - (vel_d[d][b] + 0.5 * dv_d[d][b]));
+          q += m_d[b] * J * dot;
+        }
+        u_gas[a] += q;
       }
-      u[a] += q;
     }
   }
 
@@ -476,12 +507,14 @@ class DragPass {
   TwoFluid model_;
   double factor_;
   double thermal_factor_;  // v_th / c_s = sqrt(8/(pi gamma)) (Epstein)
-  std::vector<Pairs> pairs_;
-  std::vector<double> gas_rate_;  // Gamma_a of each gas particle, summed over the phases
-  // Scratch of relax(): velocity changes of the gas and of each phase.
+  // Relaxation rates Gamma of the last prepare(): the gas summed over the phases, each phase's.
+  std::vector<double> gas_rate_;
+  std::vector<std::vector<double>> dust_rate_;
+  // Scratch of relax(): velocity changes and expm1(-Gamma tau) of the gas and of each phase.
   std::array<std::vector<double>, Dim> dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> dv_dust_;
-  std::vector<double> em_gas_, em_dust_;  // expm1(-Gamma tau) per particle
+  std::vector<double> em_gas_;
+  std::vector<std::vector<double>> em_dust_;
 };
 
 }  // namespace multigrain::solver
