@@ -273,7 +273,7 @@ void BM_DragPass(benchmark::State& state) {
   for (auto _ : state) {
     if (implicit) {
       drag.prepare(g, phases, box, timer);
-      drag.relax(g, phases, box, 1e-4, timer);
+      drag.relax(g, phases, box, 1e-4, false, timer);
     } else {
       drag.accelerate(g, phases, box, timer);
     }

@@ -71,7 +71,7 @@ struct Mixture {
   void relax(Drag& drag, Field* u, double tau, const double* grad = nullptr) {
     const typename Drag::Gas g{&gas, u, grad, cs.data()};
     drag.prepare(g, phases(grad), box, timer);
-    drag.relax(g, phases(grad), box, tau, timer);
+    drag.relax(g, phases(grad), box, tau, false, timer);
   }
   /// The explicit rates; returns the pass's time-step bound.
   template <class Drag>

@@ -124,7 +124,9 @@ TEST(DustyWave, StiffDragAtTheGasTimeStepGivesTheMixtureWave) {
   std::printf("K = 1e6: %ld steps, dt/t_s up to %.2g, v_g L1 %.4f A\n", o.run.steps,
               o.run.dt_max / 5e-7, o.errors.at("v_g").L1 / 1e-4);
   EXPECT_GT(o.run.dt_max / 5e-7, 1e3);
-  EXPECT_LT(o.errors.at("v_g").L1, 0.03e-4);  // measured 0.016 A
+  // Measured 0.0056 A with the accelerations in the relaxation (the terminal drift); 0.016 A
+  // with drag split from the kicks.
+  EXPECT_LT(o.errors.at("v_g").L1, 0.01e-4);
   EXPECT_LT(momentum_drift(o), 1e-9);
   const auto message = test_support::parameter_error_message([] {
     scenes::build_scene("dustywave", {{"K", "1e6"}, {"drag", "explicit"}});

@@ -178,10 +178,11 @@ class Solver {
         heun_.step(
             p_, dt, [this](bool accepted) { evaluate_fields(accepted); }, timer_);
       } else {
-        // Two-fluid with implicit drag: Strang splitting, drag over dt/2 either side of the
-        // hydrodynamic kick-drift-kick (second order; the drag update is stable for any dt).
+        // Two-fluid with implicit drag: each half-kick of the kick-drift-kick is relaxed by drag
+        // over dt/2 with its acceleration (see DragPass::relax): the first before it, the second
+        // after (second order; stable for any dt/t_s; the terminal drift when drag is stiff).
         const bool split = two_fluid_ && two_fluid_->implicit();
-        if (split) relax_drag(0.5 * dt);
+        if (split) relax_drag(0.5 * dt, false);
         leapfrog_.drift(p_, neighbours_, dt, timer_);
         if (two_fluid_) two_fluid_->drift(p_, dt, timer_);
         neighbours_.update(p_, box_, timer_);
@@ -190,7 +191,7 @@ class Solver {
         evaluate();
         leapfrog_.kick(p_, dt, timer_);
         if (two_fluid_) two_fluid_->kick(dt, timer_);
-        if (split) relax_drag(0.5 * dt);
+        if (split) relax_drag(0.5 * dt, true);
       }
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string(e.what()) + " (in the step from t = " +
@@ -219,7 +220,9 @@ class Solver {
     return {&p_, p_.find(kThermalEnergy), gradients_ ? gradients_->of(0) : nullptr,
             eos_.cs.data()};
   }
-  void relax_drag(double tau) { two_fluid_->relax(drag_gas(), box_, tau, timer_); }
+  void relax_drag(double tau, bool kicked) {
+    two_fluid_->relax(drag_gas(), box_, tau, kicked, timer_);
+  }
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
     eos_pass(accepted);

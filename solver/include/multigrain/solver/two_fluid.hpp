@@ -120,8 +120,9 @@ class TwoFluidPhases {
 
   /// The stiff-safe drag update over tau (implicit drag only), with the rates of the last
   /// evaluation (the particles have not drifted since).
-  void relax(typename Drag::Gas gas, const Box<Dim>& box, double tau, PassTimer& timer) {
-    drag_.relax(gas, views(), box, tau, timer);
+  void relax(typename Drag::Gas gas, const Box<Dim>& box, double tau, bool kicked,
+             PassTimer& timer) {
+    drag_.relax(gas, views(), box, tau, kicked, timer);
   }
 
   /// The leapfrog of every phase, around the gas's (displacements recorded for the cross lists).

@@ -34,6 +34,13 @@
 //   barycentric velocity (the terminal behaviour). The heat of each pair is -m_a dv_ai . (vbar_a
 //   - vbar_i) with vbar the mean of the old and new velocities: that is the pair's share of the
 //   exact kinetic-energy change, so total energy is conserved to round-off.
+//   The other forces enter the relaxation, as in Loren-Aguilar & Bate 2015 (MNRAS 454, 4114):
+//   each half-kick of the leapfrog is relaxed with its acceleration a, so that a pair's relative
+//   velocity follows the exact two-body solution du/dt = da - x/tau u, u(tau) = u0 e^-x + da
+//   tau phi(x), and reaches the terminal drift da t_s when the drag is stiff (a split kick then
+//   relax would leave the relative velocity of the kick, da tau, for the whole drift). The pair
+//   impulse is then J = tau k (phi u* + tau psi da), psi(x) = (1 - phi)/x, from the velocities
+//   before the kick; or J = tau k (phi u* + tau (psi - phi) da) from those after it.
 #pragma once
 
 #include <algorithm>
@@ -127,8 +134,11 @@ class DragPass {
 
   /// Relaxes the velocities of the gas and every phase by drag over tau at fixed positions, with
   /// the rates of the last prepare(), and heats an adiabatic gas by the kinetic energy lost.
+  /// The accelerations in the sets' `a` (every force but drag) are those of the half-kick this
+  /// relaxation belongs to; `kicked`: that kick has already been applied to the velocities
+  /// (else it is applied after). Without other forces, a plain relaxation.
   void relax(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, double tau,
-             PassTimer& timer) {
+             bool kicked, PassTimer& timer) {
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.relax");
     ParticleSet<Dim>& g = *gas.set;
@@ -152,15 +162,16 @@ class DragPass {
       for (auto& dv : dv_dust_[j]) dv.assign(phases[j].dust->size(), 0.0);
       for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                               double value) {
-        relax_side<true, Law, kMode>(gas, phases[j], j, box, law, value, tau, dv_gas_);
-        relax_side<false, Law, kMode>(gas, phases[j], j, box, law, value, tau, dv_dust_[j]);
+        relax_side<true, Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked, dv_gas_);
+        relax_side<false, Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked,
+                                      dv_dust_[j]);
       });
     }
     if (gas.energy)
       for (std::size_t j = 0; j < phases.size(); ++j)
         for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                                 double value) {
-          heat<Law, kMode>(gas, phases[j], j, box, law, value, tau);
+          heat<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
         });
     apply(g, dv_gas_);
     for (std::size_t j = 0; j < phases.size(); ++j) apply(*phases[j].dust, dv_dust_[j]);
@@ -401,9 +412,11 @@ class DragPass {
   /// The velocity changes of one side over tau (added to dv).
   template <bool kGasSide, class Law, Reconstruction kMode>
   void relax_side(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-                  const Law& law, double value, double tau,
+                  const Law& law, double value, double tau, bool kicked,
                   std::array<std::vector<double>, Dim>& dv) const {
     const Side sd = side<kGasSide>(gas, ph);
+    std::array<const double*, Dim> acc_o;
+    for (int d = 0; d < Dim; ++d) acc_o[d] = sd.other->a[d].data();
     const auto period = image_periods(box);
     const double* m_o = sd.other->m.data();
     const std::uint32_t* idx = sd.list->indices.data();
@@ -421,12 +434,16 @@ class DragPass {
             evaluate_pairs<kGasSide, Law, kMode>(gas, sd, s, period, law, value, w);
         const std::uint32_t* ib = idx + sd.list->offsets[s];
         const double rs = rate_self[s], es = em_self[s];
+        double acc_s[Dim];
+        for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
         double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0;
 #pragma omp simd reduction(+ : ch0, ch1, ch2)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
+          double da = 0.0;
+          for (int d = 0; d < Dim; ++d) da += (acc_s[d] - acc_o[d][b]) * w.rhat[d][j];
           const double mJ = m_o[b] * impulse<kGasSide>(rs, es, rate_other[b], em_other[b], tau,
-                                                       w.k[j], w.u_star[j]);
+                                                       kicked, w.k[j], w.u_star[j], da);
           ch0 -= mJ * w.rhat[0][j];
           if constexpr (Dim > 1) ch1 -= mJ * w.rhat[1][j];
           if constexpr (Dim > 2) ch2 -= mJ * w.rhat[2][j];
@@ -437,17 +454,23 @@ class DragPass {
     }
   }
 
-  /// tau phi(x) k u*, x = (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, with the rates and
-  /// expm1 of the pair's two particles (self first); gas-dust order for the same bits from
+  /// The relaxed impulse per unit mass of the partner, J = tau k (phi u* + tau c da), with x =
+  /// (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x, c = psi (the kick
+  /// follows) or psi - phi (it was applied), da = (a_s - a_o) . r_hat; from the rates and expm1
+  /// of the pair's two particles (self first), taken in gas-dust order for the same bits from
   /// either side. x = 0 only where every k of the particle is 0 (then k = 0 anyway).
   template <bool kGasSide>
   static double impulse(double rate_s, double em_s, double rate_o, double em_o, double tau,
-                        double k, double u_star) {
+                        bool kicked, double k, double u_star, double da) {
     const double rate_g = kGasSide ? rate_s : rate_o, rate_d = kGasSide ? rate_o : rate_s;
     const double em_g = kGasSide ? em_s : em_o, em_d = kGasSide ? em_o : em_s;
     const double x = (rate_g + rate_d) * tau;
-    const double fraction = -(em_g + em_d + em_g * em_d) / (x > 0.0 ? x : 1.0);
-    return tau * fraction * k * u_star;
+    const double em = em_g + em_d + em_g * em_d;  // e^-x - 1
+    const double safe_x = x > 0.0 ? x : 1.0;
+    const double phi = -em / safe_x;
+    // psi = (x + e^-x - 1)/x^2, by its series where that difference cancels.
+    const double psi = x < 1e-3 ? 0.5 - x * (1.0 / 6.0 - x / 24.0) : (x + em) / (safe_x * safe_x);
+    return tau * k * (phi * u_star + tau * (kicked ? psi - phi : psi) * da);
   }
 
   /// Heat of the gas from its pairs with one phase: -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
@@ -455,7 +478,7 @@ class DragPass {
   /// mean of the old and new velocities.
   template <class Law, Reconstruction kMode>
   void heat(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-            const Law& law, double value, double tau) {
+            const Law& law, double value, double tau, bool kicked) {
     const Side sd = side<true>(gas, ph);
     const auto period = image_periods(box);
     const ParticleSet<Dim>& g = *gas.set;
@@ -464,10 +487,11 @@ class DragPass {
     const std::uint32_t* idx = sd.list->indices.data();
     const double* rate_d = dust_rate_[j_phase].data();
     const double* em_d = em_dust_[j_phase].data();
-    std::array<const double*, Dim> vel_d, dv_d;
+    std::array<const double*, Dim> vel_d, dv_d, acc_d;
     for (int d = 0; d < Dim; ++d) {
       vel_d[d] = dust.v[d].data();
       dv_d[d] = dv_dust_[j_phase][d].data();
+      acc_d[d] = dust.a[d].data();
     }
     std::vector<double>& u_gas = gas.energy->value;
     const std::size_t n = g.size();
@@ -479,15 +503,20 @@ class DragPass {
         const std::size_t count =
             evaluate_pairs<true, Law, kMode>(gas, sd, a, period, law, value, w);
         const std::uint32_t* ib = idx + sd.list->offsets[a];
-        double vbar_a[Dim];
-        for (int d = 0; d < Dim; ++d) vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
+        double vbar_a[Dim], acc_a[Dim];
+        for (int d = 0; d < Dim; ++d) {
+          vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
+          acc_a[d] = g.a[d][a];
+        }
         const double ra = gas_rate_[a], ea = em_gas_[a];
         double q = 0.0;
 #pragma omp simd reduction(+ : q)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
-          const double J =
-              impulse<true>(ra, ea, rate_d[b], em_d[b], tau, w.k[j], w.u_star[j]);
+          double da = 0.0;
+          for (int d = 0; d < Dim; ++d) da += (acc_a[d] - acc_d[d][b]) * w.rhat[d][j];
+          const double J = impulse<true>(ra, ea, rate_d[b], em_d[b], tau, kicked, w.k[j],
+                                         w.u_star[j], da);
           double dot = 0.0;
           for (int d = 0; d < Dim; ++d)
             dot += w.rhat[d][j] * (vbar_a[d] - (vel_d[d][b] + 0.5 * dv_d[d][b]));
