@@ -167,9 +167,8 @@ TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
   // eq. 11: the kinetic energy the drag removes heats the gas. Against the adiabatic exact
   // solution, K = 1 and 100, both drag updates: the wave within 2 % of A, momentum to
   // round-off, and the total energy (kinetic of both phases + thermal) kept: to round-off in
-  // the explicit runs; with the split stiff-safe update the first half-kick of du/dt predates
-  // the drag sub-step, which leaves an O(dt) exchange error (measured 4e-10 of the total, a
-  // few per cent of the wave's energy at K = 100; see the note).
+  // the explicit runs; the stiff-safe update measured 2e-13 (K = 100) and 9e-13 (K = 1) with
+  // the drag-aware predictor, 4e-10 without it.
   for (const char* drag : {"explicit", "implicit"})
     for (const char* K : {"1", "100"}) {
       const auto o = run_scene("dustywave", {{"eos", "adiabatic"}, {"K", K}, {"drag", drag}});
@@ -180,7 +179,7 @@ TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
       EXPECT_LT(o.errors.at("v_g").L1, 0.02e-4);
       EXPECT_LT(o.errors.at("rho_d").L1, 0.02e-4);
       EXPECT_LT(momentum_drift(o), 1e-10);
-      EXPECT_LT(energy, std::string(drag) == "explicit" ? 1e-12 : 2e-9);
+      EXPECT_LT(energy, std::string(drag) == "explicit" ? 1e-12 : 5e-12);
     }
 }
 
@@ -227,6 +226,11 @@ TEST(DustyShock, LimitedReconstructionAddsNoOscillationsAndMatchesTheCoupledShoc
     EXPECT_LT(o.errors.at("v_g").L1, 0.03);
     EXPECT_LT(o.errors.at("v_d").L1, 0.03);
     EXPECT_LT(o.errors.at("rho_g").L1, 0.02);
+    // Total energy (kinetic of both phases + thermal) of the adiabatic tube at the gas step
+    // (dt/t_s ~ 10): measured 7.4e-5 with the drag-aware predictor, 1.5e-3 without it (the
+    // evaluation then saw the gas at v^n + dt a^n, off by the momentum the dust takes).
+    const auto &a = o.run.totals_initial, &b = o.run.totals_final;
+    EXPECT_LT(std::abs(b.energy - a.energy) / std::abs(a.energy), 3e-4) << rec;
   }
   EXPECT_LT(tv["mc"], 0.5 * tv["linear"]);  // measured 0.086 against 0.26
 }

@@ -185,6 +185,7 @@ class Solver {
         if (split) relax_drag(0.5 * dt, false);
         leapfrog_.drift(p_, neighbours_, dt, timer_);
         if (two_fluid_) two_fluid_->drift(p_, dt, timer_);
+        if (split) two_fluid_->predict(drag_gas());
         neighbours_.update(p_, box_, timer_);
         leapfrog_.stash(p_, timer_);
         if (two_fluid_) two_fluid_->update_neighbours(box_, timer_);

@@ -125,6 +125,10 @@ class TwoFluidPhases {
     drag_.relax(gas, views(), box, tau, kicked, timer);
   }
 
+  /// Adds the drag's first-half change to the predicted state (DragPass::predict), after the
+  /// drift of every set and before their neighbour updates.
+  void predict(typename Drag::Gas gas) { drag_.predict(gas, views()); }
+
   /// The leapfrog of every phase, around the gas's (displacements recorded for the cross lists).
   void drift(const ParticleSet<Dim>& gas, double dt, PassTimer& timer) {
     for (auto& ph : phases_) {

@@ -167,14 +167,40 @@ class DragPass {
                                       dv_dust_[j]);
       });
     }
-    if (gas.energy)
+    if (gas.energy) {
+      heat_.assign(n, 0.0);
       for (std::size_t j = 0; j < phases.size(); ++j)
         for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                                 double value) {
           heat<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
         });
+      for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
+    }
     apply(g, dv_gas_);
     for (std::size_t j = 0; j < phases.size(); ++j) apply(*phases[j].dust, dv_dust_[j]);
+    if (!kicked) {
+      // The first half's changes: predict() estimates the second half's by them.
+      first_dv_gas_ = dv_gas_;
+      first_dv_dust_ = dv_dust_;
+      first_heat_ = gas.energy ? heat_ : std::vector<double>{};
+    }
+  }
+
+  /// Adds the drag's change over the first half of the step (the last relax before the kick) to
+  /// the leapfrog's predicted velocities and thermal energies, as the estimate of its change
+  /// over the second half: the predictor v* = v^n + dt a^n knows nothing of drag, and with stiff
+  /// drag it would put the gas dt a from its true velocity (the dust sharing its momentum), so
+  /// that the forces and the PdV work of the evaluation saw a velocity field off by O(dt) and
+  /// the total energy of an adiabatic run drifted at first order. Call after the drift, before
+  /// any re-sort of the sets.
+  void predict(Gas gas, const std::vector<Phase>& phases) const {
+    if (first_dv_gas_[0].size() != gas.set->size()) return;  // no relax yet
+    apply(*gas.set, first_dv_gas_);
+    for (std::size_t j = 0; j < phases.size() && j < first_dv_dust_.size(); ++j)
+      apply(*phases[j].dust, first_dv_dust_[j]);
+    if (gas.energy && first_heat_.size() == gas.set->size())
+      for (std::size_t a = 0; a < first_heat_.size(); ++a)
+        gas.energy->value[a] += first_heat_[a];
   }
 
  private:
@@ -493,7 +519,7 @@ class DragPass {
       dv_d[d] = dv_dust_[j_phase][d].data();
       acc_d[d] = dust.a[d].data();
     }
-    std::vector<double>& u_gas = gas.energy->value;
+    std::vector<double>& u_gas = heat_;
     const std::size_t n = g.size();
 #pragma omp parallel if (n > kSerialBelow)
     {
@@ -544,6 +570,11 @@ class DragPass {
   std::vector<std::array<std::vector<double>, Dim>> dv_dust_;
   std::vector<double> em_gas_;
   std::vector<std::vector<double>> em_dust_;
+  std::vector<double> heat_;  // the gas's drag heating of the last relax
+  // The changes of the last relax before a kick, for predict().
+  std::array<std::vector<double>, Dim> first_dv_gas_;
+  std::vector<std::array<std::vector<double>, Dim>> first_dv_dust_;
+  std::vector<double> first_heat_;
 };
 
 }  // namespace multigrain::solver
