@@ -220,12 +220,14 @@ CrossList transpose(const CrossList& ab, std::size_t b_count) {
   for (std::size_t b = 0; b < b_count; ++b) ba.offsets[b + 1] += ba.offsets[b];
   ba.indices.resize(ab.pairs());
   ba.images.resize(ab.pairs());
+  ba.source.resize(ab.pairs());
   std::vector<std::uint64_t> at(ba.offsets.begin(), ba.offsets.end() - 1);
   // Walking a in order fills each b's entries ordered by a (and by image within one a).
   for (std::size_t a = 0; a + 1 < ab.offsets.size(); ++a)
     for (std::uint64_t k = ab.offsets[a]; k < ab.offsets[a + 1]; ++k) {
       const std::uint32_t b = ab.indices[k];
       ba.indices[at[b]] = std::uint32_t(a);
+      ba.source[at[b]] = k;
       ba.images[at[b]++] = negated(ab.images[k]);
     }
   return ba;

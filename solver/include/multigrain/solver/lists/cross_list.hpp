@@ -19,6 +19,9 @@ struct CrossList {
   std::vector<std::uint64_t> offsets;  // entries of a: [offsets[a], offsets[a+1])
   std::vector<std::uint32_t> indices;  // the particle b of the other set
   std::vector<std::uint32_t> images;   // its periodic image, packed (NeighbourList::pack)
+  /// For a transposed list: each entry's index in the list it was transposed from, so a pass
+  /// can evaluate a pair once and read the result from the other side (empty for a built list).
+  std::vector<std::uint64_t> source;
   double kernel_radius = 2.0;
   double skin = 0.0;
   std::vector<double> h_built_a, h_built_b;  // h of both sets at the build

@@ -10,12 +10,13 @@
 // lost is exactly the heat gained).
 //
 // Each side gathers its own sums over its own list (gas -> dust, and its transpose), in a fixed
-// order, so the result does not depend on the thread count. A pair is evaluated from either side
-// with the same operations on the same numbers (r_ia = -r_ai exactly, densities and gradients
-// passed in gas-dust order), so both sides see the same k, u and u* to the bit and momentum is
-// exchanged exactly; nothing is stored per pair (per-pair arrays made the pass memory-bound).
-// Each particle's pairs are first evaluated into a small per-thread scratch by a vectorised
-// loop (geometry, kernel, stopping time, reconstruction), then reduced by a second one. The
+// order, so the result does not depend on the thread count. A pair is evaluated once, from the
+// gas side: each gas particle's pairs go into a small per-thread scratch by a vectorised loop
+// (geometry, kernel, stopping time, reconstruction) and are reduced by a second; the one number
+// the dust side needs (k, its explicit rate or its impulse) is kept per pair, and the dust side
+// reads it through the transposed list, recomputing only the direction (r_ia = -r_ai exactly),
+// so momentum is exchanged exactly. (Keeping the whole pair instead made the pass
+// memory-bound; evaluating it again from the dust side doubled its cost.) The
 // relaxation rates of the implicit update are evaluated at each evaluation of the state (as the
 // density is), Epstein's supersonic correction with that state's velocities.
 //
@@ -108,6 +109,7 @@ class DragPass {
     PassTimer::Scope inner(timer, "drag.rates");
     gas_rate_.assign(gas.set->size(), 0.0);
     dust_rate_.resize(phases.size());
+    pair_value_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
       dust_rate_[j].assign(phases[j].dust->size(), 0.0);
       for_law(j, [&]<class Law>(const Law& law, double value) {
@@ -123,12 +125,14 @@ class DragPass {
                     PassTimer& timer) {
     PassTimer::Scope s(timer, "drag");
     double ts_min = kNoBound;
-    for (std::size_t j = 0; j < phases.size(); ++j)
+    pair_value_.resize(phases.size());
+    for (std::size_t j = 0; j < phases.size(); ++j) {
       for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                               double value) {
-        ts_min = std::min(ts_min, accelerate_side<true, Law, kMode>(gas, phases[j], box, law, value));
-        accelerate_side<false, Law, kMode>(gas, phases[j], box, law, value);
+        ts_min = std::min(ts_min, gas_accelerations<Law, kMode>(gas, phases[j], j, box, law, value));
       });
+      dust_side(gas, phases[j], j, box, phases[j].dust->a);
+    }
     return factor_ * ts_min;
   }
 
@@ -145,6 +149,7 @@ class DragPass {
     const std::size_t n = g.size();
     for (auto& dv : dv_gas_) dv.assign(n, 0.0);
     dv_dust_.resize(phases.size());
+    pair_value_.resize(phases.size());
     // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
     // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
     // cancellation for small x.
@@ -162,18 +167,13 @@ class DragPass {
       for (auto& dv : dv_dust_[j]) dv.assign(phases[j].dust->size(), 0.0);
       for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                               double value) {
-        relax_side<true, Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked, dv_gas_);
-        relax_side<false, Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked,
-                                      dv_dust_[j]);
+        gas_impulses<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
       });
+      dust_side(gas, phases[j], j, box, dv_dust_[j]);
     }
     if (gas.energy) {
       heat_.assign(n, 0.0);
-      for (std::size_t j = 0; j < phases.size(); ++j)
-        for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
-                                                                                double value) {
-          heat<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
-        });
+      for (std::size_t j = 0; j < phases.size(); ++j) heat(gas, phases[j], j, box);
       for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
     }
     apply(g, dv_gas_);
@@ -354,8 +354,39 @@ class DragPass {
                        std::abs(t02) + std::abs(t12) + std::abs(t22)});
   }
 
+  /// The directions r_hat_sb of particle s's entries into w.rhat (no kernel: for the side that
+  /// reads the pair's value); the same operations as evaluate_pairs, so the same bits.
+  template <bool kGasSide>
+  std::size_t directions(const Side& sd, std::size_t s, const std::array<double, Dim>& period,
+                         Scratch& w) const {
+    const ParticleSet<Dim>& self = *sd.self;
+    const ParticleSet<Dim>& other = *sd.other;
+    const std::uint64_t begin = sd.list->offsets[s];
+    const std::size_t count = sd.list->offsets[s + 1] - begin;
+    w.size_for(count);
+    const std::uint32_t* idx = sd.list->indices.data() + begin;
+    const std::uint32_t* img = sd.list->images.data() + begin;
+    std::array<const double*, Dim> pos;
+    std::array<double, Dim> xs;
+    for (int d = 0; d < Dim; ++d) {
+      pos[d] = other.x[d].data();
+      xs[d] = self.x[d][s];
+    }
+    std::array<double*, Dim> rhat = w.rhat;
+#pragma omp simd
+    for (std::size_t j = 0; j < count; ++j) {
+      double dx[Dim];
+      const double r2 = pairs::separation<Dim>(xs, pos, idx[j], img[j], period, dx);
+      const double r = std::sqrt(r2);
+      const double inv_r = r2 > 0.0 ? 1.0 / (r2 > 0.0 ? r : 1.0) : 0.0;
+      for (int d = 0; d < Dim; ++d) rhat[d][j] = dx[d] * inv_r;
+    }
+    return count;
+  }
+
   /// Gamma of every particle of one side: the Gershgorin bound of sum_b m_b k r_hat r_hat, added
-  /// to `rate` (the gas sums over the phases).
+  /// to `rate` (the gas sums over the phases). Both sides evaluate their pairs (with no
+  /// reconstruction that is cheaper than keeping k for the dust side to read).
   template <bool kGasSide, class Law>
   void rates(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
              std::vector<double>& rate) const {
@@ -392,17 +423,19 @@ class DragPass {
     }
   }
 
-  /// Explicit rates of one side, added to its accelerations (and du/dt of the gas); returns min
-  /// t_s^ai over its pairs.
-  template <bool kGasSide, class Law, Reconstruction kMode>
-  double accelerate_side(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law,
-                         double value) const {
-    const Side sd = side<kGasSide>(gas, ph);
-    ParticleSet<Dim>& self = kGasSide ? *gas.set : *ph.dust;
+  /// Explicit rates of the gas with phase j, added to its accelerations and du/dt; keeps each
+  /// pair's k u*; returns min t_s^ai over the pairs.
+  template <class Law, Reconstruction kMode>
+  double gas_accelerations(const Gas& gas, const Phase& ph, std::size_t j_phase,
+                           const Box<Dim>& box, const Law& law, double value) {
+    const Side sd = side<true>(gas, ph);
+    ParticleSet<Dim>& self = *gas.set;
     const auto period = image_periods(box);
     const double *m_o = sd.other->m.data(), *rho_o = sd.other->rho.data();
     const std::uint32_t* idx = sd.list->indices.data();
-    double* const du_dt = kGasSide && gas.energy ? gas.energy->rate.data() : nullptr;
+    std::vector<double>& kept = pair_value_[j_phase];
+    kept.resize(sd.list->pairs());
+    double* const du_dt = gas.energy ? gas.energy->rate.data() : nullptr;
     const std::size_t n = self.size();
     double ts_min = kNoBound;
 #pragma omp parallel if (n > kSerialBelow) reduction(min : ts_min)
@@ -411,14 +444,18 @@ class DragPass {
 #pragma omp for schedule(guided)
       for (std::size_t s = 0; s < n; ++s) {
         const std::size_t count =
-            evaluate_pairs<kGasSide, Law, kMode>(gas, sd, s, period, law, value, w);
-        const std::uint32_t* ib = idx + sd.list->offsets[s];
+            evaluate_pairs<true, Law, kMode>(gas, sd, s, period, law, value, w);
+        const std::uint64_t begin = sd.list->offsets[s];
+        const std::uint32_t* ib = idx + begin;
+        double* fb = kept.data() + begin;
         const double rho_s = self.rho[s];
         double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, ts = kNoBound;
 #pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : ts)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
-          const double mf = m_o[b] * w.k[j] * w.u_star[j];
+          const double f = w.k[j] * w.u_star[j];
+          fb[j] = f;
+          const double mf = m_o[b] * f;
           acc0 -= mf * w.rhat[0][j];
           if constexpr (Dim > 1) acc1 -= mf * w.rhat[1][j];
           if constexpr (Dim > 2) acc2 -= mf * w.rhat[2][j];
@@ -435,21 +472,55 @@ class DragPass {
     return ts_min;
   }
 
-  /// The velocity changes of one side over tau (added to dv).
-  template <bool kGasSide, class Law, Reconstruction kMode>
-  void relax_side(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-                  const Law& law, double value, double tau, bool kicked,
-                  std::array<std::vector<double>, Dim>& dv) const {
-    const Side sd = side<kGasSide>(gas, ph);
-    std::array<const double*, Dim> acc_o;
-    for (int d = 0; d < Dim; ++d) acc_o[d] = sd.other->a[d].data();
+  /// The dust side of phase j's pairs: out_i -= sum_a m_a f_ai r_hat_ia, f the value each pair
+  /// kept (its explicit rate k u*, or its relaxed impulse J).
+  void dust_side(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
+                 std::array<std::vector<double>, Dim>& out) const {
+    const Side sd = side<false>(gas, ph);
     const auto period = image_periods(box);
     const double* m_o = sd.other->m.data();
     const std::uint32_t* idx = sd.list->indices.data();
-    const double* rate_self = kGasSide ? gas_rate_.data() : dust_rate_[j_phase].data();
-    const double* rate_other = kGasSide ? dust_rate_[j_phase].data() : gas_rate_.data();
-    const double* em_self = kGasSide ? em_gas_.data() : em_dust_[j_phase].data();
-    const double* em_other = kGasSide ? em_dust_[j_phase].data() : em_gas_.data();
+    const std::uint64_t* src = sd.list->source.data();
+    const double* kept = pair_value_[j_phase].data();
+    const std::size_t n = sd.self->size();
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      Scratch w;
+#pragma omp for schedule(guided)
+      for (std::size_t s = 0; s < n; ++s) {
+        const std::size_t count = directions<false>(sd, s, period, w);
+        const std::uint64_t begin = sd.list->offsets[s];
+        const std::uint32_t* ib = idx + begin;
+        const std::uint64_t* sb = src + begin;
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+#pragma omp simd reduction(+ : s0, s1, s2)
+        for (std::size_t j = 0; j < count; ++j) {
+          const double mf = m_o[ib[j]] * kept[sb[j]];
+          s0 -= mf * w.rhat[0][j];
+          if constexpr (Dim > 1) s1 -= mf * w.rhat[1][j];
+          if constexpr (Dim > 2) s2 -= mf * w.rhat[2][j];
+        }
+        const double sum[3] = {s0, s1, s2};
+        for (int d = 0; d < Dim; ++d) out[d][s] += sum[d];
+      }
+    }
+  }
+
+  /// The gas's velocity changes over tau from its pairs with phase j (added to dv_gas_); keeps
+  /// each pair's impulse J.
+  template <class Law, Reconstruction kMode>
+  void gas_impulses(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
+                    const Law& law, double value, double tau, bool kicked) {
+    const Side sd = side<true>(gas, ph);
+    const auto period = image_periods(box);
+    const double* m_o = sd.other->m.data();
+    const std::uint32_t* idx = sd.list->indices.data();
+    std::array<const double*, Dim> acc_o;
+    for (int d = 0; d < Dim; ++d) acc_o[d] = sd.other->a[d].data();
+    const double* rate_o = dust_rate_[j_phase].data();
+    const double* em_o = em_dust_[j_phase].data();
+    std::vector<double>& kept = pair_value_[j_phase];
+    kept.resize(sd.list->pairs());
     const std::size_t n = sd.self->size();
 #pragma omp parallel if (n > kSerialBelow)
     {
@@ -457,9 +528,11 @@ class DragPass {
 #pragma omp for schedule(guided)
       for (std::size_t s = 0; s < n; ++s) {
         const std::size_t count =
-            evaluate_pairs<kGasSide, Law, kMode>(gas, sd, s, period, law, value, w);
-        const std::uint32_t* ib = idx + sd.list->offsets[s];
-        const double rs = rate_self[s], es = em_self[s];
+            evaluate_pairs<true, Law, kMode>(gas, sd, s, period, law, value, w);
+        const std::uint64_t begin = sd.list->offsets[s];
+        const std::uint32_t* ib = idx + begin;
+        double* Jb = kept.data() + begin;
+        const double rs = gas_rate_[s], es = em_gas_[s];
         double acc_s[Dim];
         for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
         double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0;
@@ -468,28 +541,27 @@ class DragPass {
           const std::uint32_t b = ib[j];
           double da = 0.0;
           for (int d = 0; d < Dim; ++d) da += (acc_s[d] - acc_o[d][b]) * w.rhat[d][j];
-          const double mJ = m_o[b] * impulse<kGasSide>(rs, es, rate_other[b], em_other[b], tau,
-                                                       kicked, w.k[j], w.u_star[j], da);
+          const double J =
+              impulse(rs, es, rate_o[b], em_o[b], tau, kicked, w.k[j], w.u_star[j], da);
+          Jb[j] = J;
+          const double mJ = m_o[b] * J;
           ch0 -= mJ * w.rhat[0][j];
           if constexpr (Dim > 1) ch1 -= mJ * w.rhat[1][j];
           if constexpr (Dim > 2) ch2 -= mJ * w.rhat[2][j];
         }
         const double ch[3] = {ch0, ch1, ch2};
-        for (int d = 0; d < Dim; ++d) dv[d][s] += ch[d];
+        for (int d = 0; d < Dim; ++d) dv_gas_[d][s] += ch[d];
       }
     }
   }
 
   /// The relaxed impulse per unit mass of the partner, J = tau k (phi u* + tau c da), with x =
   /// (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x, c = psi (the kick
-  /// follows) or psi - phi (it was applied), da = (a_s - a_o) . r_hat; from the rates and expm1
-  /// of the pair's two particles (self first), taken in gas-dust order for the same bits from
-  /// either side. x = 0 only where every k of the particle is 0 (then k = 0 anyway).
-  template <bool kGasSide>
-  static double impulse(double rate_s, double em_s, double rate_o, double em_o, double tau,
+  /// follows) or psi - phi (it was applied), da = (a_g - a_d) . r_hat; from the rates and expm1
+  /// of the pair's gas and dust particle. x = 0 only where every k of the particle is 0 (then
+  /// k = 0 anyway).
+  static double impulse(double rate_g, double em_g, double rate_d, double em_d, double tau,
                         bool kicked, double k, double u_star, double da) {
-    const double rate_g = kGasSide ? rate_s : rate_o, rate_d = kGasSide ? rate_o : rate_s;
-    const double em_g = kGasSide ? em_s : em_o, em_d = kGasSide ? em_o : em_s;
     const double x = (rate_g + rate_d) * tau;
     const double em = em_g + em_d + em_g * em_d;  // e^-x - 1
     const double safe_x = x > 0.0 ? x : 1.0;
@@ -499,56 +571,44 @@ class DragPass {
     return tau * k * (phi * u_star + tau * (kicked ? psi - phi : psi) * da);
   }
 
-  /// Heat of the gas from its pairs with one phase: -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
-  /// mass, dv_ai = -J r_hat the pair's relaxed impulse per unit mass of the partner, vbar the
-  /// mean of the old and new velocities.
-  template <class Law, Reconstruction kMode>
-  void heat(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-            const Law& law, double value, double tau, bool kicked) {
+  /// Heat of the gas from its pairs with phase j, into heat_: -sum_i m_i dv_ai . (vbar_a -
+  /// vbar_i) per unit mass, dv_ai = -J r_hat the pair's impulse per unit mass of the partner
+  /// (kept by gas_impulses), vbar the mean of the old and new velocities.
+  void heat(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box) {
     const Side sd = side<true>(gas, ph);
     const auto period = image_periods(box);
     const ParticleSet<Dim>& g = *gas.set;
     const ParticleSet<Dim>& dust = *ph.dust;
     const double* m_d = dust.m.data();
     const std::uint32_t* idx = sd.list->indices.data();
-    const double* rate_d = dust_rate_[j_phase].data();
-    const double* em_d = em_dust_[j_phase].data();
-    std::array<const double*, Dim> vel_d, dv_d, acc_d;
+    const double* kept = pair_value_[j_phase].data();
+    std::array<const double*, Dim> vel_d, dv_d;
     for (int d = 0; d < Dim; ++d) {
       vel_d[d] = dust.v[d].data();
       dv_d[d] = dv_dust_[j_phase][d].data();
-      acc_d[d] = dust.a[d].data();
     }
-    std::vector<double>& u_gas = heat_;
     const std::size_t n = g.size();
 #pragma omp parallel if (n > kSerialBelow)
     {
       Scratch w;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
-        const std::size_t count =
-            evaluate_pairs<true, Law, kMode>(gas, sd, a, period, law, value, w);
-        const std::uint32_t* ib = idx + sd.list->offsets[a];
-        double vbar_a[Dim], acc_a[Dim];
-        for (int d = 0; d < Dim; ++d) {
-          vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
-          acc_a[d] = g.a[d][a];
-        }
-        const double ra = gas_rate_[a], ea = em_gas_[a];
+        const std::size_t count = directions<true>(sd, a, period, w);
+        const std::uint64_t begin = sd.list->offsets[a];
+        const std::uint32_t* ib = idx + begin;
+        const double* Jb = kept + begin;
+        double vbar_a[Dim];
+        for (int d = 0; d < Dim; ++d) vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
         double q = 0.0;
 #pragma omp simd reduction(+ : q)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
-          double da = 0.0;
-          for (int d = 0; d < Dim; ++d) da += (acc_a[d] - acc_d[d][b]) * w.rhat[d][j];
-          const double J = impulse<true>(ra, ea, rate_d[b], em_d[b], tau, kicked, w.k[j],
-                                         w.u_star[j], da);
           double dot = 0.0;
           for (int d = 0; d < Dim; ++d)
             dot += w.rhat[d][j] * (vbar_a[d] - (vel_d[d][b] + 0.5 * dv_d[d][b]));
-          q += m_d[b] * J * dot;
+          q += m_d[b] * Jb[j] * dot;
         }
-        u_gas[a] += q;
+        heat_[a] += q;
       }
     }
   }
@@ -571,6 +631,8 @@ class DragPass {
   std::vector<double> em_gas_;
   std::vector<std::vector<double>> em_dust_;
   std::vector<double> heat_;  // the gas's drag heating of the last relax
+  // Per pair of each phase's gas -> dust list: the value the dust side reads (k, k u* or J).
+  std::vector<std::vector<double>> pair_value_;
   // The changes of the last relax before a kick, for predict().
   std::array<std::vector<double>, Dim> first_dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> first_dv_dust_;
