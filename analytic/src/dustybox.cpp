@@ -2,6 +2,7 @@
 #include "multigrain/analytic/dustybox.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "multigrain/common/params.hpp"
@@ -91,6 +92,14 @@ ProblemInfo dustybox_problem() {
     return DustyBox(s).evaluate(t, x);
   };
   return p;
+}
+
+double kwok_relative_velocity(double w0, double t, double ts, double cs) {
+  if (!(ts > 0) || !(cs > 0))
+    throw ParameterError("kwok_relative_velocity: t_s and c_s must be positive");
+  const double alpha = 9.0 * std::numbers::pi / (128.0 * cs * cs);
+  const double Q = w0 / (1.0 + std::sqrt(1.0 + alpha * w0 * w0)) * std::exp(-t / ts);
+  return 2.0 * Q / (1.0 - alpha * Q * Q);
 }
 
 }  // namespace multigrain::analytic

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "multigrain/analytic/dustybox.hpp"
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/solver/lattice.hpp"
 #include "scene_support.hpp"
@@ -17,7 +18,9 @@ using namespace multigrain::solver;
 /// offset by half a spacing along every axis (--offset 0 puts them on the gas particles; both
 /// work: D vanishes at r = 0 and the lattice sums of D agree to 0.1 %), each phase moving at
 /// its own velocity and relaxing by drag. Errors of v_g and every v_d,j against the exact
-/// exp(M t) of the analytic problem of the same name, over every particle.
+/// exp(M t) of the analytic problem of the same name, over every particle. With --sizes the drag
+/// is Epstein's (tau_j = rho_grain s_j/(rho_g v_th)): subsonic, the same exp(M t); with Kwok's
+/// supersonic correction (one phase, 1D), the closed form of analytic::kwok_relative_velocity.
 SceneSetup dustybox(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
@@ -27,11 +30,36 @@ SceneSetup dustybox(const ParamValues& v) {
   phys.gas = Isothermal{v.number("cs")};
   phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
-  const std::size_t phases = phase_count(v, {"rhod", "vd", "K", "tau"});
+  const std::size_t phases = phase_count(v, {"rhod", "vd", "K", "tau", "sizes"});
   const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases);
-  const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
-  // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
-  phys.dust = two_fluid_model(v, K);
+  // Drag: constant K (--K, --tau or --ts), or Epstein drag on grains of radius --sizes.
+  const bool epstein = v.has("sizes");
+  const bool supersonic = epstein && v.integer("supersonic") != 0;
+  const double cs = v.number("cs");
+  std::vector<double> K;  // the drag coefficients of the exact solution (subsonic drag)
+  double grain_density = 0.0;
+  std::vector<double> sizes;
+  if (epstein) {
+    if (v.was_given("K") || v.was_given("tau") || v.was_given("ts"))
+      throw ParameterError(
+          "parameter --sizes: give --sizes (Epstein drag) or one of --K, --tau, --ts, not both");
+    if (supersonic && (phases > 1 || phys.dim != 1))
+      throw ParameterError(
+          "parameter --supersonic: the exact relaxation with Kwok's correction is for one phase "
+          "in 1D (in 3D each pair's correction sees its projected velocity difference, not "
+          "|v_d - v_g|); use --supersonic 0, or --dim 1 with one phase");
+    sizes = species_list(v, "sizes", phases);
+    grain_density = v.number("graindens");
+    // tau_j = rho_grain s_j/(rho_g v_th), v_th = sqrt(8/pi) c_s (isothermal): K_j = rho_d,j/tau_j.
+    const double v_th = std::sqrt(8.0 / kPi) * cs;
+    for (std::size_t j = 0; j < phases; ++j)
+      K.push_back(rho_d[j] * rho_g * v_th / (grain_density * sizes[j]));
+    phys.dust = two_fluid_model(v, Epstein{sizes, grain_density, supersonic});
+  } else {
+    K = analytic::drag_coefficients(v, rho_g, rho_d);
+    // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
+    phys.dust = two_fluid_model(v, K);
+  }
   const int n = int(v.integer("n"));
   const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
   auto lattice = [&](double offset) {
@@ -67,11 +95,25 @@ SceneSetup dustybox(const ParamValues& v) {
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "vg", "vd"}) exact_params[name] = text.at(name);
   exact_params["K"] = join_numbers(K);
-  s.errors = [exact_params, phases](const Snapshot& snap) {
+  const double v_g0 = v.number("vg");
+  s.errors = [exact_params, phases, supersonic, rho_g, rho_d, v_d, v_g0, cs, K](
+                 const Snapshot& snap) {
+    std::map<std::string, Norms> e;
+    if (supersonic) {
+      // One phase, Kwok's correction: the closed form for the relative velocity around the
+      // conserved barycentric velocity.
+      const double rho = rho_g + rho_d[0];
+      const double V = (rho_g * v_g0 + rho_d[0] * v_d[0]) / rho;
+      const double ts = rho_g * rho_d[0] / (K[0] * rho);  // the subsonic mixture t_s (eq. 7)
+      const double w = analytic::kwok_relative_velocity(v_d[0] - v_g0, snap.t, ts, cs);
+      e["v_g"] = error_norms(snap.v[0], std::vector<double>(snap.size(), V - rho_d[0] * w / rho));
+      const auto& phase = snap.dust_phases[0];
+      e["v_d"] = error_norms(phase.v[0], std::vector<double>(phase.size(), V + rho_g * w / rho));
+      return e;
+    }
     const auto& problem = analytic::find_problem("dustybox");
     const auto values = ParamValues::parse(problem.params, exact_params);
     const auto exact = problem.evaluate(values, snap.t, {0.0});
-    std::map<std::string, Norms> e;
     e["v_g"] = error_norms(snap.v[0], std::vector<double>(snap.size(), exact.column("v_g")[0]));
     for (std::size_t j = 0; j < phases; ++j) {
       const std::string col = phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1);
@@ -104,6 +146,13 @@ std::vector<ParamSpec> dustybox_params() {
       positive("tmax", "1", "time", "end time"),
   };
   append(p, analytic::drag_param_specs("0.35"));
+  append(p, {
+                list(positive("sizes", "", "length",
+                              "grain radius per phase: Epstein drag (instead of --K)")),
+                positive("graindens", "3", "density", "Epstein drag: intrinsic grain density"),
+                integer("supersonic", "1",
+                        "Epstein drag: Kwok (1975) supersonic correction on (1) or off (0)", 0, 1),
+            });
   append(p, numerics_params("0", "0"));
   return p;
 }

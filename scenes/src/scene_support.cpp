@@ -148,8 +148,12 @@ std::string join_numbers(const std::vector<double>& values) {
 TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
   for (double k : K)
     if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
+  return two_fluid_model(v, ConstK{std::move(K)});
+}
+
+TwoFluid two_fluid_model(const ParamValues& v, StoppingLaw law) {
   TwoFluid model;
-  model.drag = ConstK{std::move(K)};
+  model.drag = std::move(law);
   model.reconstruct = Reconstruction::kOff;
   if (v.has("reconstruct")) {
     const std::string rec = v.choice("reconstruct");

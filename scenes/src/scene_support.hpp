@@ -42,6 +42,8 @@ std::string join_numbers(const std::vector<double>& values);
 /// The two-fluid model of a scene: constant-K drag per phase, --drag and (where the scene has
 /// it) --reconstruct.
 solver::TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K);
+/// The same with any stopping-time law per phase.
+solver::TwoFluid two_fluid_model(const ParamValues& v, solver::StoppingLaw law);
 /// Refuses an explicit-drag run whose drag-limited steps (dt <= cdrag t_s_min) would exceed a
 /// million before tmax, with a message naming --drag.
 void refuse_endless_explicit_drag(const solver::Physics& phys, double ts_min, double tmax);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "multigrain/analytic/dustybox.hpp"
 
@@ -53,4 +54,23 @@ TEST(DustyBox, NSpeciesConservesMomentumAndMatchesRK4) {
   EXPECT_NEAR(momentum(v), momentum(v0), 1e-13);
   EXPECT_GT(box.heat(T), 0.0);
   EXPECT_NEAR(v(4), 4.0, 1e-13);  // K = 0: uncoupled species keeps its velocity
+}
+
+TEST(DustyBox, KwokRelaxationMatchesRk4OfItsOdeAndTheSubsonicLimit) {
+  // dw/dt = -(w/ts) sqrt(1 + 9 pi/128 w^2/cs^2) from a supersonic start (w0 = 5 cs) by RK4 at a
+  // tiny step: the closed form to 1e-12; and far below c_s it is the exponential.
+  const double ts = 0.3, cs = 0.7, w0 = 5 * cs, alpha = 9 * std::numbers::pi / (128 * cs * cs);
+  const auto rhs = [&](double w) { return -(w / ts) * std::sqrt(1 + alpha * w * w); };
+  double w = w0, t = 0;
+  const double dt = 1e-5;
+  for (int step = 0; step < 100000; ++step) {
+    const double k1 = rhs(w), k2 = rhs(w + 0.5 * dt * k1), k3 = rhs(w + 0.5 * dt * k2),
+                 k4 = rhs(w + dt * k3);
+    w += dt * (k1 + 2 * k2 + 2 * k3 + k4) / 6;
+    t += dt;
+    if (step % 25000 == 24999) {
+      EXPECT_NEAR(kwok_relative_velocity(w0, t, ts, cs), w, 1e-12 * w0) << "t = " << t;
+    }
+  }
+  EXPECT_NEAR(kwok_relative_velocity(1e-6, 0.5, ts, cs), 1e-6 * std::exp(-0.5 / ts), 1e-18);
 }

@@ -67,6 +67,38 @@ TEST_P(DustyBoxDrag, ThreePhasesFollowTheNSpeciesRelaxation) {
 INSTANTIATE_TEST_SUITE_P(ExplicitAndImplicit, DustyBoxDrag,
                          ::testing::Values("explicit", "implicit"));
 
+TEST_P(DustyBoxDrag, EpsteinGrainsRelaxAsTheirStoppingTimeAndKwoksSupersonicLaw) {
+  // Epstein drag (eq. 35) on grains of radius s and density 3 (tau = rho_grain s/(rho_g v_th)):
+  // subsonic, the exact exp(M t) of the equivalent K; from a supersonic start (v_d = 5 c_s,
+  // 1D, where each pair's projected difference is |v_d - v_g|) Kwok's correction against the
+  // closed form of the relative velocity, which relaxes faster than the subsonic law would.
+  const auto sub = run_scene("dustybox", {{"dim", "1"},
+                                          {"n", "64"},
+                                          {"kernel", "quintic"},
+                                          {"sizes", "0.7,2.0"},
+                                          {"rhod", "0.5,1"},
+                                          {"vd", "1,-0.5"},
+                                          {"supersonic", "0"},
+                                          {"drag", GetParam()}});
+  double err = 0.0;
+  for (const auto& [name, n] : sub.errors) err = std::max(err, n.Linf);
+  const auto super = run_scene("dustybox", {{"dim", "1"},
+                                            {"n", "64"},
+                                            {"kernel", "quintic"},
+                                            {"sizes", "1.0"},
+                                            {"vd", "5"},
+                                            {"drag", GetParam()}});
+  const double err_super = std::max(super.errors.at("v_g").Linf, super.errors.at("v_d").Linf);
+  std::printf("Epstein, %s: subsonic two phases %.2e; Kwok from 5 c_s %.2e (v_d %.4f at t = 1)\n",
+              GetParam(), err, err_super, super.run.final.dust_phases[0].v[0][0]);
+  // Measured: explicit 2.4e-6 and 3.3e-5; implicit 1.9e-4 (two phases relax at first order in
+  // dt, as with constant K) and 5.9e-4 (the correction is frozen over a step).
+  const bool expl = std::string(GetParam()) == "explicit";
+  EXPECT_LT(err, expl ? 1e-4 : 5e-4);
+  EXPECT_LT(err_super, expl ? 1e-4 : 1.5e-3);
+  EXPECT_LT(momentum_drift(super), 1e-12);
+}
+
 TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
   // K = 1e6: t_s = 5e-7, the gas step ~ 5e-3 (dt/t_s ~ 1e4); the phases lock at once.
   const auto o = run_scene("dustybox", {{"dim", "3"}, {"n", "8"}, {"K", "1e6"}});

@@ -37,4 +37,12 @@ class DustyBox {
   Eigen::VectorXd v0_;
 };
 
+/// One species relaxing by Epstein drag with Kwok's (1975) supersonic correction, as a uniform
+/// box: the relative velocity w = v_d - v_g obeys dw/dt = -(w/t_s) sqrt(1 + alpha w^2), alpha =
+/// 9 pi/(128 c_s^2), t_s the subsonic mixture stopping time. Separating the variables,
+/// Q = w/(1 + sqrt(1 + alpha w^2)) decays as Q0 e^(-t/t_s), and w = 2 Q/(1 - alpha Q^2) (our
+/// derivation; the subsonic limit alpha -> 0 gives w0 e^(-t/t_s)). The barycentric velocity is
+/// conserved.
+double kwok_relative_velocity(double w0, double t, double ts, double cs);
+
 }  // namespace multigrain::analytic
