@@ -163,17 +163,18 @@ class DragPass {
     }
     // Velocity changes from the velocities at the start (not applied yet), then the heat of each
     // pair from the midpoint velocities, then the new velocities.
+    if (gas.energy) heat_.assign(n, 0.0);
+    pair_heat_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
       for (auto& dv : dv_dust_[j]) dv.assign(phases[j].dust->size(), 0.0);
       for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
                                                                               double value) {
         gas_impulses<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
       });
-      dust_side(gas, phases[j], j, box, dv_dust_[j]);
+      dust_side(gas, phases[j], j, box, dv_dust_[j], gas.energy != nullptr);
     }
     if (gas.energy) {
-      heat_.assign(n, 0.0);
-      for (std::size_t j = 0; j < phases.size(); ++j) heat(gas, phases[j], j, box);
+      finish_heat(gas, phases);
       for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
     }
     apply(g, dv_gas_);
@@ -474,9 +475,16 @@ class DragPass {
 
   /// The dust side of phase j's pairs: out_i -= sum_a m_a f_ai r_hat_ia, f the value each pair
   /// kept (its explicit rate k u*, or its relaxed impulse J).
+  /// With `heat_share` (a relaxation of an adiabatic gas, out the phase's velocity changes):
+  /// each pair's share -m_i J r_hat_ai . dv_i/2 of its gas particle's heat, kept per pair.
   void dust_side(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-                 std::array<std::vector<double>, Dim>& out) const {
+                 std::array<std::vector<double>, Dim>& out, bool heat_share = false) {
     const Side sd = side<false>(gas, ph);
+    double* pair_heat = nullptr;
+    if (heat_share) {
+      pair_heat_[j_phase].resize(sd.list->pairs());
+      pair_heat = pair_heat_[j_phase].data();
+    }
     const auto period = image_periods(box);
     const double* m_o = sd.other->m.data();
     const std::uint32_t* idx = sd.list->indices.data();
@@ -502,6 +510,18 @@ class DragPass {
         }
         const double sum[3] = {s0, s1, s2};
         for (int d = 0; d < Dim; ++d) out[d][s] += sum[d];
+        if (pair_heat) {
+          // r_hat_ia = -r_hat_ai: the share -m_i J r_hat_ai . dv_i/2 is +m_i J r_hat_ia . dv_i/2.
+          double dv_s[Dim];
+          for (int d = 0; d < Dim; ++d) dv_s[d] = out[d][s];
+          const double half_m = 0.5 * sd.self->m[s];
+#pragma omp simd
+          for (std::size_t j = 0; j < count; ++j) {
+            double dot = 0.0;
+            for (int d = 0; d < Dim; ++d) dot += w.rhat[d][j] * dv_s[d];
+            pair_heat[sb[j]] = half_m * kept[sb[j]] * dot;
+          }
+        }
       }
     }
   }
@@ -521,6 +541,7 @@ class DragPass {
     const double* em_o = em_dust_[j_phase].data();
     std::vector<double>& kept = pair_value_[j_phase];
     kept.resize(sd.list->pairs());
+    const bool heating = gas.energy != nullptr;
     const std::size_t n = sd.self->size();
 #pragma omp parallel if (n > kSerialBelow)
     {
@@ -535,8 +556,8 @@ class DragPass {
         const double rs = gas_rate_[s], es = em_gas_[s];
         double acc_s[Dim];
         for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
-        double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0;
-#pragma omp simd reduction(+ : ch0, ch1, ch2)
+        double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0, q = 0.0;
+#pragma omp simd reduction(+ : ch0, ch1, ch2, q)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
           double da = 0.0;
@@ -548,9 +569,11 @@ class DragPass {
           ch0 -= mJ * w.rhat[0][j];
           if constexpr (Dim > 1) ch1 -= mJ * w.rhat[1][j];
           if constexpr (Dim > 2) ch2 -= mJ * w.rhat[2][j];
+          q += mJ * w.u[j];  // the heat's share of the start velocities (see finish_heat)
         }
         const double ch[3] = {ch0, ch1, ch2};
         for (int d = 0; d < Dim; ++d) dv_gas_[d][s] += ch[d];
+        if (heating) heat_[s] += q;
       }
     }
   }
@@ -571,45 +594,24 @@ class DragPass {
     return tau * k * (phi * u_star + tau * (kicked ? psi - phi : psi) * da);
   }
 
-  /// Heat of the gas from its pairs with phase j, into heat_: -sum_i m_i dv_ai . (vbar_a -
-  /// vbar_i) per unit mass, dv_ai = -J r_hat the pair's impulse per unit mass of the partner
-  /// (kept by gas_impulses), vbar the mean of the old and new velocities.
-  void heat(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box) {
-    const Side sd = side<true>(gas, ph);
-    const auto period = image_periods(box);
-    const ParticleSet<Dim>& g = *gas.set;
-    const ParticleSet<Dim>& dust = *ph.dust;
-    const double* m_d = dust.m.data();
-    const std::uint32_t* idx = sd.list->indices.data();
-    const double* kept = pair_value_[j_phase].data();
-    std::array<const double*, Dim> vel_d, dv_d;
-    for (int d = 0; d < Dim; ++d) {
-      vel_d[d] = dust.v[d].data();
-      dv_d[d] = dv_dust_[j_phase][d].data();
-    }
-    const std::size_t n = g.size();
-#pragma omp parallel if (n > kSerialBelow)
-    {
-      Scratch w;
-#pragma omp for schedule(guided)
-      for (std::size_t a = 0; a < n; ++a) {
-        const std::size_t count = directions<true>(sd, a, period, w);
-        const std::uint64_t begin = sd.list->offsets[a];
-        const std::uint32_t* ib = idx + begin;
-        const double* Jb = kept + begin;
-        double vbar_a[Dim];
-        for (int d = 0; d < Dim; ++d) vbar_a[d] = g.v[d][a] + 0.5 * dv_gas_[d][a];
-        double q = 0.0;
-#pragma omp simd reduction(+ : q)
-        for (std::size_t j = 0; j < count; ++j) {
-          const std::uint32_t b = ib[j];
-          double dot = 0.0;
-          for (int d = 0; d < Dim; ++d)
-            dot += w.rhat[d][j] * (vbar_a[d] - (vel_d[d][b] + 0.5 * dv_d[d][b]));
-          q += m_d[b] * Jb[j] * dot;
-        }
-        heat_[a] += q;
+  /// Completes the heat of each gas particle, -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
+  /// mass with dv_ai = -J r_hat the pair's impulse per unit mass of the partner and vbar the
+  /// mean of the old and new velocities, written as three sums: sum_i m_i J u_ai (gas_impulses),
+  /// (dv_a/2) . sum_i m_i J r_hat = -|dv_a|^2/2 over all phases, and -sum_i m_i J r_hat . dv_i/2
+  /// (kept per pair by dust_side): no pass over the pairs of its own.
+  void finish_heat(const Gas& gas, const std::vector<Phase>& phases) {
+    const std::size_t n = gas.set->size();
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      double q = 0.0;
+      for (std::size_t j = 0; j < phases.size(); ++j) {
+        const CrossList& list = *phases[j].gas_to_dust;
+        const double* ph = pair_heat_[j].data();
+        for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) q += ph[e];
       }
+      double dv2 = 0.0;
+      for (int d = 0; d < Dim; ++d) dv2 += dv_gas_[d][a] * dv_gas_[d][a];
+      heat_[a] += q - 0.5 * dv2;
     }
   }
 
@@ -631,6 +633,7 @@ class DragPass {
   std::vector<double> em_gas_;
   std::vector<std::vector<double>> em_dust_;
   std::vector<double> heat_;  // the gas's drag heating of the last relax
+  std::vector<std::vector<double>> pair_heat_;  // per pair: its dust velocity change's share
   // Per pair of each phase's gas -> dust list: the value the dust side reads (k, k u* or J).
   std::vector<std::vector<double>> pair_value_;
   // The changes of the last relax before a kick, for predict().
