@@ -29,26 +29,30 @@ double momentum_drift(const test_support::Outcome& o) {
 class DustyBoxDrag : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(DustyBoxDrag, PhantomsCaseRelaxesAsExpMinus2Kt) {
-  // rho_g = rho_d = 1, K = 0.35, v_d = 1, v_g = 0: dv = e^(-2Kt). 1D (64 per unit length) and
-  // 3D (12 per side). The bound is the SPH interpolation of the drag: the lattice sum of the
-  // double-hump kernel is 1 to 0.4 % at hfact 1.2 (test_drag), so the rate carries that error;
-  // Phantom quotes 1e-4 for its 24^3 test.
+  // rho_g = rho_d = 1, K = 0.35, v_d = 1, v_g = 0: dv = e^(-2Kt), every particle to 1e-4. 1D (64
+  // per unit length) and 3D (12 per side), with Phantom's kernel (quintic, hfact 1.0). With the
+  // cubic kernel at hfact 1.2 the lattice sum of the double-hump kernel is 1 only to 0.4 %
+  // (test_drag), and the relaxation carries that error (6.1e-4 in 1D, 4.0e-4 in 3D).
   for (const char* dim : {"1", "3"}) {
-    const auto o = run_scene(
-        "dustybox",
-        {{"dim", dim}, {"n", dim[0] == '1' ? "64" : "12"}, {"drag", GetParam()}, {"tmax", "1"}});
+    const auto o = run_scene("dustybox", {{"dim", dim},
+                                          {"n", dim[0] == '1' ? "64" : "12"},
+                                          {"kernel", "quintic"},
+                                          {"drag", GetParam()},
+                                          {"tmax", "1"}});
     const double err = std::max(o.errors.at("v_g").Linf, o.errors.at("v_d").Linf);
     std::printf("%sD %s: %ld steps, max |v - exact| = %.2e, momentum drift %.1e\n", dim, GetParam(),
                 o.run.steps, err, momentum_drift(o));
-    EXPECT_LT(err, 1e-3);  // measured 6.1e-4 (1D), 3.5e-4 (3D)
+    EXPECT_LT(err, 1e-4);
     EXPECT_LT(momentum_drift(o), 1e-12);
   }
 }
 
 TEST_P(DustyBoxDrag, ThreePhasesFollowTheNSpeciesRelaxation) {
-  // K = 0.1, 1, 10 with different dust velocities, against exp(Mt) of the analytic library.
+  // K = 0.1, 1, 10 with different dust velocities, against exp(Mt) of the analytic library;
+  // Phantom's kernel (quintic, hfact 1.0).
   const auto o = run_scene("dustybox", {{"dim", "1"},
                                         {"n", "64"},
+                                        {"kernel", "quintic"},
                                         {"K", "0.1,1,10"},
                                         {"rhod", "1,1,1"},
                                         {"vd", "1,0.5,-1"},
@@ -57,10 +61,10 @@ TEST_P(DustyBoxDrag, ThreePhasesFollowTheNSpeciesRelaxation) {
   for (const char* c : {"v_g", "v_d1", "v_d2", "v_d3"}) err = std::max(err, o.errors.at(c).Linf);
   std::printf("three phases, %s: %ld steps, max |v - exact| = %.2e, momentum drift %.1e\n",
               GetParam(), o.run.steps, err, momentum_drift(o));
-  // Measured 7.1e-4 explicit (the lattice sum of D), 3.9e-3 implicit: the pairwise relaxation
-  // is exact for one phase in a uniform box but first order in dt for several (each pair relaxes
-  // at the gas total rate plus its own phase rate, not at the eigenrates of M).
-  EXPECT_LT(err, 6e-3);
+  // Measured 4.8e-6 explicit; 5.3e-3 implicit: the pairwise relaxation is exact for one phase
+  // in a uniform box but first order in dt for several (each pair relaxes at the gas total rate
+  // plus its own phase rate, not at the eigenrates of M).
+  EXPECT_LT(err, std::string(GetParam()) == "explicit" ? 1e-4 : 7e-3);
   EXPECT_LT(momentum_drift(o), 1e-12);
 }
 
