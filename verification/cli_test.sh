@@ -56,4 +56,13 @@ expect_error "--cdust" run diffusion --cdust 2
 expect_error "--tmax" run diffusion --tmax 100
 expect_error "--core-skin" run soundwave --core-skin 0.5
 expect_error "--skin" run soundwave --skin 0
+# Two-fluid scene parameters.
+expect_error "--K" run dustywave --K 0
+expect_error "--dim" run dustywave --dim 2
+expect_error "--ny" run dustywave --dim 3 --ny 7
+expect_error "--species is 3" run dustywave --species 3 --rhod 1,2
+expect_error "only one of --K, --tau and --ts" run dustywave --tau 0.1 --ts 0.2
+expect_error "--supersonic" run dustybox --sizes 1 --dim 3
+expect_error "--sizes" run dustybox --sizes 1 --K 2
+expect_error "--graindens" run dustybox --sizes 1 --dim 1 --graindens -3
 exit $fail
