@@ -141,10 +141,12 @@ TEST(DustyWave, OverDampingOfTheRawDragIsCuredByReconstructionAtSecondOrder) {
                   err[std::string(rec) + "_rho"].back());
     }
   const std::size_t at100 = 2;
-  EXPECT_GT(err["off_v"][at100], 0.2);  // measured 0.26 (Linf 0.40): over-damped
-  EXPECT_LT(err["mc_v"][at100], 0.02);  // measured 0.012
-  EXPECT_LT(err["mc_vinf"][at100], 0.025);
-  EXPECT_LT(err["mc_rho"][at100], 0.025);  // measured 0.017
+  EXPECT_GT(err["off_v"][at100], 0.2);  // measured 0.25 (Linf 0.39): over-damped
+  // The issue asks for 2 %; measured 0.0060 with the accelerations in the relaxation (0.012
+  // without them), so 1 % also guards that.
+  EXPECT_LT(err["mc_v"][at100], 0.01);
+  EXPECT_LT(err["mc_vinf"][at100], 0.02);  // measured 0.011
+  EXPECT_LT(err["mc_rho"][at100], 0.025);  // measured 0.012
   EXPECT_LT(err["linear_v"][at100], 0.02);
   const double order = test_support::fitted_order(ns, err["mc_v"]);
   std::printf("mc fitted order %.2f, off %.2f\n", order,
