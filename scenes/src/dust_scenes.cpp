@@ -58,7 +58,7 @@ SceneSetup dustybox(const ParamValues& v) {
   } else {
     K = analytic::drag_coefficients(v, rho_g, rho_d);
     // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
-    phys.dust = two_fluid_model(v, K);
+    phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
   const int n = int(v.integer("n"));
   const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
@@ -182,7 +182,7 @@ SceneSetup dustywave(const ParamValues& v) {
   const std::size_t phases = phase_count(v, {"rhod", "K", "tau"});
   const auto rho_d = species_list(v, "rhod", phases);
   const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
-  phys.dust = two_fluid_model(v, K);
+  phys.dust = two_fluid_model(v, given_drag_law(v, K));
   int n = int(v.integer("n"));
   if (n == 0) n = phys.dim == 1 ? 100 : 64;
   if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));

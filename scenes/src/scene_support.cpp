@@ -151,6 +151,16 @@ TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
   return two_fluid_model(v, ConstK{std::move(K)});
 }
 
+StoppingLaw given_drag_law(const ParamValues& v, const std::vector<double>& K) {
+  // The linear (and uniform) exact solutions see only the background K_j, whichever law gives
+  // them; the simulation keeps the law as given.
+  if (v.was_given("tau")) return ConstTau{species_list(v, "tau", K.size())};
+  if (v.was_given("ts")) return ConstTs{{v.number("ts")}};
+  for (double k : K)
+    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
+  return ConstK{K};
+}
+
 TwoFluid two_fluid_model(const ParamValues& v, StoppingLaw law) {
   TwoFluid model;
   model.drag = std::move(law);

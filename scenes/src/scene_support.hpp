@@ -42,6 +42,9 @@ std::string join_numbers(const std::vector<double>& values);
 /// The two-fluid model of a scene: constant-K drag per phase, --drag and (where the scene has
 /// it) --reconstruct.
 solver::TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K);
+/// The drag law the scene was given: constant tau_j with --tau, constant t_s with --ts, else
+/// constant K_j (K: the coefficients of the exact solution, from the background densities).
+solver::StoppingLaw given_drag_law(const ParamValues& v, const std::vector<double>& K);
 /// The same with any stopping-time law per phase.
 solver::TwoFluid two_fluid_model(const ParamValues& v, solver::StoppingLaw law);
 /// Refuses an explicit-drag run whose drag-limited steps (dt <= cdrag t_s_min) would exceed a

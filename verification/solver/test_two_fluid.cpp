@@ -155,6 +155,20 @@ TEST(DustyWave, OverDampingOfTheRawDragIsCuredByReconstructionAtSecondOrder) {
   for (std::size_t i = 0; i < ns.size(); ++i) EXPECT_LT(err["mc_v"][i], err["off_v"][i]);
 }
 
+TEST(DustyWave, DustOnTheGasParticlesOrOffsetByHalfASpacingBothWork) {
+  // The default puts each dust lattice half a spacing from the gas along x; --offset 0 puts it
+  // on the gas particles (Phantom's choice; D vanishes at r = 0, so a co-located pair exerts no
+  // drag and the neighbours carry it). K = 1000, 100 per wavelength, one mixture period: both
+  // within 1 % of A (measured 0.59 % and 0.60 % in v_g, 1.20 % and 1.22 % in rho_d).
+  for (const char* offset : {"0", "1"}) {
+    const auto o = run_scene("dustywave", {{"offset", offset}});
+    std::printf("offset %s: v_g L1 %.4f A, rho_d L1 %.4f A\n", offset,
+                o.errors.at("v_g").L1 / 1e-4, o.errors.at("rho_d").L1 / 1e-4);
+    EXPECT_LT(o.errors.at("v_g").L1, 0.01e-4) << "offset " << offset;
+    EXPECT_LT(o.errors.at("rho_d").L1, 0.02e-4) << "offset " << offset;
+  }
+}
+
 TEST(DustyWave, StiffDragAtTheGasTimeStepGivesTheMixtureWave) {
   // K = 1e6 (t_s = 5e-7) with the stiff-safe update at the gas step: the wave at c~_s of the
   // exact solution, momentum kept; an explicit run is refused (3e6 steps).
@@ -198,7 +212,7 @@ TEST(DustyWave, FourPhasesOfBenitezLlambay2019Table2) {
   std::printf("Benitez-Llambay four phases: worst L1 %.4f A over %zu fields\n", worst,
               o.errors.size());
   EXPECT_EQ(o.errors.size(), 10u);
-  EXPECT_LT(worst, 0.005);  // measured 0.0019 (v_d2)
+  EXPECT_LT(worst, 0.005);  // measured 0.0024 with the constant-tau law as given (0.0019 as K)
 }
 
 TEST(DustyWave, AdiabaticGasIsHeatedByDragAndKeepsTheTotalEnergy) {
