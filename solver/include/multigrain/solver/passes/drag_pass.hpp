@@ -109,7 +109,6 @@ class DragPass {
     PassTimer::Scope inner(timer, "drag.rates");
     gas_rate_.assign(gas.set->size(), 0.0);
     dust_rate_.resize(phases.size());
-    pair_value_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
       dust_rate_[j].assign(phases[j].dust->size(), 0.0);
       for_law(j, [&]<class Law>(const Law& law, double value) {
@@ -258,6 +257,28 @@ class DragPass {
     const double* grad_self;
     const double* grad_other;
   };
+  /// Particle s's entries on its side, as both pair loops read them: the count (w sized for
+  /// it), its partners' indices and images, the partners' positions and its own. One place, so
+  /// that evaluate_pairs and directions compute the same separations to the bit.
+  struct Entries {
+    std::size_t count;
+    const std::uint32_t* idx;
+    const std::uint32_t* img;
+    std::array<const double*, Dim> pos;
+    std::array<double, Dim> xs;
+  };
+  static Entries entries(const Side& sd, std::size_t s, Scratch& w) {
+    const std::uint64_t begin = sd.list->offsets[s];
+    Entries en{sd.list->offsets[s + 1] - begin, sd.list->indices.data() + begin,
+               sd.list->images.data() + begin, {}, {}};
+    for (int d = 0; d < Dim; ++d) {
+      en.pos[d] = sd.other->x[d].data();
+      en.xs[d] = sd.self->x[d][s];
+    }
+    w.size_for(en.count);
+    return en;
+  }
+
   template <bool kGasSide>
   static Side side(const Gas& gas, const Phase& ph) {
     if constexpr (kGasSide)
@@ -277,17 +298,11 @@ class DragPass {
                              Scratch& w) const {
     const ParticleSet<Dim>& self = *sd.self;
     const ParticleSet<Dim>& other = *sd.other;
-    const std::uint64_t begin = sd.list->offsets[s];
-    const std::size_t count = sd.list->offsets[s + 1] - begin;
-    w.size_for(count);
-    const std::uint32_t* idx = sd.list->indices.data() + begin;
-    const std::uint32_t* img = sd.list->images.data() + begin;
-    std::array<const double*, Dim> pos, vel;
-    std::array<double, Dim> xs, vs;
+    const auto [count, idx, img, pos, xs] = entries(sd, s, w);
+    std::array<const double*, Dim> vel;
+    std::array<double, Dim> vs;
     for (int d = 0; d < Dim; ++d) {
-      pos[d] = other.x[d].data();
       vel[d] = other.v[d].data();
-      xs[d] = self.x[d][s];
       vs[d] = self.v[d][s];
     }
     const double *h_o = other.h.data(), *rho_o = other.rho.data();
@@ -357,22 +372,9 @@ class DragPass {
 
   /// The directions r_hat_sb of particle s's entries into w.rhat (no kernel: for the side that
   /// reads the pair's value); the same operations as evaluate_pairs, so the same bits.
-  template <bool kGasSide>
-  std::size_t directions(const Side& sd, std::size_t s, const std::array<double, Dim>& period,
-                         Scratch& w) const {
-    const ParticleSet<Dim>& self = *sd.self;
-    const ParticleSet<Dim>& other = *sd.other;
-    const std::uint64_t begin = sd.list->offsets[s];
-    const std::size_t count = sd.list->offsets[s + 1] - begin;
-    w.size_for(count);
-    const std::uint32_t* idx = sd.list->indices.data() + begin;
-    const std::uint32_t* img = sd.list->images.data() + begin;
-    std::array<const double*, Dim> pos;
-    std::array<double, Dim> xs;
-    for (int d = 0; d < Dim; ++d) {
-      pos[d] = other.x[d].data();
-      xs[d] = self.x[d][s];
-    }
+  static std::size_t directions(const Side& sd, std::size_t s,
+                                const std::array<double, Dim>& period, Scratch& w) {
+    const auto [count, idx, img, pos, xs] = entries(sd, s, w);
     std::array<double*, Dim> rhat = w.rhat;
 #pragma omp simd
     for (std::size_t j = 0; j < count; ++j) {
@@ -496,7 +498,7 @@ class DragPass {
       Scratch w;
 #pragma omp for schedule(guided)
       for (std::size_t s = 0; s < n; ++s) {
-        const std::size_t count = directions<false>(sd, s, period, w);
+        const std::size_t count = directions(sd, s, period, w);
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
         const std::uint64_t* sb = src + begin;
