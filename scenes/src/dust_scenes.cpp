@@ -24,8 +24,7 @@ using namespace multigrain::solver;
 SceneSetup dustybox(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = int(v.integer("dim"));
-  if (phys.dim == 2) throw ParameterError("parameter --dim: dustybox supports 1 or 3");
+  phys.dim = dimension_1_or_3(v, "dustybox");
   apply_numerics(v, phys);
   phys.gas = Isothermal{v.number("cs")};
   phys.drag_factor = v.number("cdrag");
@@ -167,8 +166,7 @@ std::vector<ParamSpec> dustybox_params() {
 SceneSetup dustywave(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = int(v.integer("dim"));
-  if (phys.dim == 2) throw ParameterError("parameter --dim: dustywave supports 1 or 3");
+  phys.dim = dimension_1_or_3(v, "dustywave");
   apply_numerics(v, phys);
   const double cs = v.number("cs"), A = v.number("amp"), L = v.number("L");
   const bool adiabatic = v.choice("eos") == "adiabatic";
@@ -187,16 +185,7 @@ SceneSetup dustywave(const ParamValues& v) {
   if (n == 0) n = phys.dim == 1 ? 100 : 64;
   if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));
   const double dx = L / n, k = 2 * kPi / L;
-  const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
-  const LatticeKind kind =
-      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
-  if (phys.dim == 3 && kind == LatticeKind::kClosePacked && ny % 2 != 0)
-    throw ParameterError(fmt::format(
-        "parameter --ny: {} rows do not tile a periodic close-packed slab; give an even number",
-        ny));
-  // Close-packed layers stack ABC: a multiple of 3 layers (at least ny) in z.
-  const int nz = phys.dim == 3 && kind == LatticeKind::kClosePacked ? 3 * ((ny + 2) / 3) : ny;
-  const auto lattice = make_lattice(phys.dim, kind, {n, ny, nz}, dx, {0, 0, 0});
+  const auto lattice = wave_lattice(v, phys.dim, n, dx);
   double cross_section = 1.0;
   for (int d = 1; d < phys.dim; ++d) cross_section *= lattice.hi[d] - lattice.lo[d];
   // One set of equal-mass particles of background density rho0, perturbed by the mass

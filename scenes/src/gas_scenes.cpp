@@ -20,8 +20,7 @@ using namespace multigrain::solver;
 SceneSetup soundwave(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = int(v.integer("dim"));
-  if (phys.dim == 2) throw ParameterError("parameter --dim: soundwave supports 1 or 3");
+  phys.dim = dimension_1_or_3(v, "soundwave");
   apply_numerics(v, phys);
   analytic::SoundWaveSetup wave;
   wave.rho = v.number("rhog");
@@ -35,13 +34,8 @@ SceneSetup soundwave(const ParamValues& v) {
   else
     phys.gas = Isothermal{wave.cs};
   const int n = int(v.integer("n"));
-  const int ny = phys.dim == 3 ? int(v.integer("ny")) : 1;
   const double dx = wave.L / n;
-  const LatticeKind kind =
-      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
-  // Close-packed layers stack ABC: a multiple of 3 layers (at least ny) in z.
-  const int nz = kind == LatticeKind::kClosePacked ? 3 * ((ny + 2) / 3) : ny;
-  const auto lattice = make_lattice(phys.dim, kind, {n, ny, nz}, dx, {0, 0, 0});
+  const auto lattice = wave_lattice(v, phys.dim, n, dx);
   InitialState& st = s.state;
   st.dim = phys.dim;
   st.lo = lattice.lo;
@@ -161,8 +155,7 @@ std::vector<ParamSpec> sod_params() {
 SceneSetup settling_gas(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = int(v.integer("dim"));
-  if (phys.dim == 2) throw ParameterError("parameter --dim: settling-gas supports 1 or 3");
+  phys.dim = dimension_1_or_3(v, "settling-gas");
   apply_numerics(v, phys);
   const double cs = v.number("cs"), omega = v.number("Omega"), rho0 = v.number("rhog");
   const double H = cs / omega, zmax = v.number("zmax") * H;

@@ -66,6 +66,25 @@ void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from) {
   for (auto& s : from) to.push_back(std::move(s));
 }
 
+int dimension_1_or_3(const ParamValues& v, const char* scene) {
+  const int dim = int(v.integer("dim"));
+  if (dim == 2) throw ParameterError(fmt::format("parameter --dim: {} supports 1 or 3", scene));
+  return dim;
+}
+
+LatticePoints wave_lattice(const ParamValues& v, int dim, int n, double dx) {
+  const int ny = dim == 3 ? int(v.integer("ny")) : 1;
+  const LatticeKind kind =
+      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
+  if (dim == 3 && kind == LatticeKind::kClosePacked && ny % 2 != 0)
+    throw ParameterError(fmt::format(
+        "parameter --ny: {} rows do not tile a periodic close-packed slab; give an even number",
+        ny));
+  // Close-packed layers stack ABC: a multiple of 3 layers (at least ny) in z.
+  const int nz = kind == LatticeKind::kClosePacked ? 3 * ((ny + 2) / 3) : ny;
+  return make_lattice(dim, kind, {n, ny, nz}, dx, {0, 0, 0});
+}
+
 double initial_h(const Physics& phys, double m, double rho) {
   const double hf = phys.hfact > 0 ? phys.hfact : default_hfact(phys.kernel);
   return hf * std::pow(m / rho, 1.0 / phys.dim);
@@ -145,10 +164,16 @@ std::string join_numbers(const std::vector<double>& values) {
   return text;
 }
 
-TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
+namespace {
+StoppingLaw constant_k(std::vector<double> K) {
   for (double k : K)
     if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
-  return two_fluid_model(v, ConstK{std::move(K)});
+  return ConstK{std::move(K)};
+}
+}  // namespace
+
+TwoFluid two_fluid_model(const ParamValues& v, std::vector<double> K) {
+  return two_fluid_model(v, constant_k(std::move(K)));
 }
 
 StoppingLaw given_drag_law(const ParamValues& v, const std::vector<double>& K) {
@@ -156,9 +181,7 @@ StoppingLaw given_drag_law(const ParamValues& v, const std::vector<double>& K) {
   // them; the simulation keeps the law as given.
   if (v.was_given("tau")) return ConstTau{species_list(v, "tau", K.size())};
   if (v.was_given("ts")) return ConstTs{{v.number("ts")}};
-  for (double k : K)
-    if (!(k > 0)) throw ParameterError("parameter --K: two-fluid drag needs K > 0 for every phase");
-  return ConstK{K};
+  return constant_k(K);
 }
 
 TwoFluid two_fluid_model(const ParamValues& v, StoppingLaw law) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "multigrain/scenes/scenes.hpp"
+#include "multigrain/solver/lattice.hpp"
 
 namespace multigrain::scenes::detail {
 
@@ -17,6 +18,12 @@ std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
                                        const std::string& default_beta);
 void apply_numerics(const ParamValues& v, solver::Physics& phys);
 void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
+/// --dim of a scene built in 1D and 3D; ParameterError naming the scene for 2.
+int dimension_1_or_3(const ParamValues& v, const char* scene);
+/// The periodic lattice of a wave scene: n per wavelength of spacing dx along x and, in 3D,
+/// --ny rows and layers across (--lattice cubic, or close-packed: even --ny, layers stacked ABC
+/// in a multiple of 3).
+solver::LatticePoints wave_lattice(const ParamValues& v, int dim, int n, double dx);
 /// h = hfact (m/rho)^(1/dim) for the physics' kernel.
 double initial_h(const solver::Physics& phys, double m, double rho);
 
