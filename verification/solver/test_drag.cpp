@@ -66,12 +66,13 @@ struct Mixture {
     for (std::size_t j = 0; j < dust.size(); ++j) ph.push_back({&dust[j], &gd[j], &dg[j], grad});
     return ph;
   }
-  /// The drag pass's pairs at these positions, then its stiff-safe update over tau.
+  /// The drag pass's pairs at these positions, then its stiff-safe update over tau (`kicked`:
+  /// as the second half-step's relaxation, which takes several phases in reverse order).
   template <class Drag>
-  void relax(Drag& drag, Field* u, double tau, const double* grad = nullptr) {
+  void relax(Drag& drag, Field* u, double tau, const double* grad = nullptr, bool kicked = false) {
     const typename Drag::Gas g{&gas, u, grad, cs.data()};
     drag.prepare(g, phases(grad), box, timer);
-    drag.relax(g, phases(grad), box, tau, false, timer);
+    drag.relax(g, phases(grad), box, tau, kicked, timer);
   }
   /// The explicit rates; returns the pass's time-step bound.
   template <class Drag>
@@ -272,32 +273,66 @@ TEST(DragReconstruction, LinearVelocityFieldIsNotDampedWhenReconstructed) {
   }
 }
 
-TEST(DragImplicit, ThreePhasesFollowTheExactRelaxationAtSmallSteps) {
-  // DUSTYBOX with K = 0.1, 1, 10 (the case) by repeated small relax steps against the
-  // exact exp(M t) of the N-species system (physics.md §6; Benitez-Llambay et al. 2019).
-  const double rho_g = 1.0;
+TEST(DragImplicit, ThreePhasesRelaxAtSecondOrderTowardsTheExactSolution) {
+  // DUSTYBOX with K = 0.1, 1, 10 (the case) against the exact exp(M t) of the N-species
+  // system (physics.md §6; Benitez-Llambay et al. 2019). The lattice sum of D differs from 1 by
+  // 0.4 % with this kernel, so the truth for the time integration is exp(M' t) with M' the
+  // semi-discrete rates the explicit pass measures on this lattice (a column per unit velocity);
+  // M' itself is checked against M.
   const std::vector<double> rho_d{1.0, 1.0, 1.0}, K{0.1, 1.0, 10.0};
-  Mixture<1> mix(64, rho_g, rho_d, true);
-  Eigen::VectorXd v0(4);
-  v0 << 0.0, 1.0, 0.5, -1.0;
-  for (std::size_t j = 0; j < 3; ++j)
-    std::fill(mix.dust[j].v[0].begin(), mix.dust[j].v[0].end(), v0[Eigen::Index(j + 1)]);
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(4, 4);
+  const Eigen::Index n_v = 4;
+  DragPass<1, CubicSpline> drag(constant_k(K), 0.9, 1.0);
+  auto set_velocities = [](Mixture<1>& mix, const Eigen::VectorXd& v) {
+    std::fill(mix.gas.v[0].begin(), mix.gas.v[0].end(), v[0]);
+    for (std::size_t j = 0; j < mix.dust.size(); ++j)
+      std::fill(mix.dust[j].v[0].begin(), mix.dust[j].v[0].end(), v[Eigen::Index(j + 1)]);
+  };
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n_v, n_v), M_lattice(n_v, n_v);
   for (int j = 0; j < 3; ++j) {
-    M(0, 0) -= K[j] / rho_g;
-    M(0, j + 1) += K[j] / rho_g;
+    M(0, 0) -= K[j] / 1.0;
+    M(0, j + 1) += K[j] / 1.0;
     M(j + 1, j + 1) -= K[j] / rho_d[j];
     M(j + 1, 0) += K[j] / rho_d[j];
   }
-  DragPass<1, CubicSpline> drag(constant_k(K), 0.9, 1.0);
-  const double dt = 1e-3, t = 0.5;
-  for (int s = 0; s < int(std::lround(t / dt)); ++s)
-    mix.relax(drag, nullptr, dt);
-  const Eigen::MatrixXd E = (M * t).exp();
-  const Eigen::VectorXd exact = E * v0;
-  double worst = std::abs(mix.gas.v[0][0] - exact[0]);
-  for (std::size_t j = 0; j < 3; ++j)
-    worst = std::max(worst, std::abs(mix.dust[j].v[0][0] - exact[Eigen::Index(j + 1)]));
-  std::printf("three phases at t = %.2g: max |v - exact| = %.2e\n", t, worst);
-  EXPECT_LT(worst, 5e-4);  // measured 1.4e-4: the lattice sum of D (0.4 % in the rates)
+  {
+    Mixture<1> mix(64, 1.0, rho_d, true);
+    for (Eigen::Index c = 0; c < n_v; ++c) {
+      set_velocities(mix, Eigen::VectorXd::Unit(n_v, c));
+      std::fill(mix.gas.a[0].begin(), mix.gas.a[0].end(), 0.0);
+      for (auto& d : mix.dust) std::fill(d.a[0].begin(), d.a[0].end(), 0.0);
+      mix.accelerate(drag, nullptr);
+      M_lattice(0, c) = mix.gas.a[0][0];
+      for (std::size_t j = 0; j < 3; ++j) M_lattice(Eigen::Index(j + 1), c) = mix.dust[j].a[0][0];
+    }
+  }
+  const double rates_off = (M_lattice - M).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff();
+  Eigen::VectorXd v0(n_v);
+  v0 << 0.0, 1.0, 0.5, -1.0;
+  const double t = 0.5;
+  const Eigen::VectorXd exact = (M_lattice * t).exp() * v0;
+  auto error_at = [&](double dt, bool mirrored) {
+    Mixture<1> mix(64, 1.0, rho_d, true);
+    set_velocities(mix, v0);
+    // Each step as the solver takes it: two half-steps, the second with the phases in reverse
+    // (no other forces here, so `kicked` changes only the order) - or, to show what that buys,
+    // both in the same order.
+    for (int s = 0; s < int(std::lround(t / dt)); ++s) {
+      mix.relax(drag, nullptr, 0.5 * dt);
+      mix.relax(drag, nullptr, 0.5 * dt, nullptr, mirrored);
+    }
+    double worst = std::abs(mix.gas.v[0][0] - exact[0]);
+    for (std::size_t j = 0; j < 3; ++j)
+      worst = std::max(worst, std::abs(mix.dust[j].v[0][0] - exact[Eigen::Index(j + 1)]));
+    return worst;
+  };
+  const double e_coarse = error_at(0.02, true), e_fine = error_at(0.01, true);
+  const double e_same_order = error_at(0.01, false);
+  std::printf(
+      "three phases at t = %.2g: lattice rates off by %.2g; |v - exp(M't)| %.2e (dt 0.02), "
+      "%.2e (dt 0.01), order %.2f; same order both halves %.2e\n",
+      t, rates_off, e_coarse, e_fine, std::log2(e_coarse / e_fine), e_same_order);
+  EXPECT_LT(rates_off, 1e-2);
+  EXPECT_GT(std::log2(e_coarse / e_fine), 1.8);
+  EXPECT_LT(e_fine, 2e-4);
+  EXPECT_GT(e_same_order, 10.0 * e_fine);
 }

@@ -61,10 +61,9 @@ TEST_P(DustyBoxDrag, ThreePhasesFollowTheNSpeciesRelaxation) {
   for (const char* c : {"v_g", "v_d1", "v_d2", "v_d3"}) err = std::max(err, o.errors.at(c).Linf);
   std::printf("three phases, %s: %ld steps, max |v - exact| = %.2e, momentum drift %.1e\n",
               GetParam(), o.run.steps, err, momentum_drift(o));
-  // Measured 4.8e-6 explicit; 5.3e-3 implicit: the pairwise relaxation is exact for one phase
-  // in a uniform box but first order in dt for several (each pair relaxes at the gas total rate
-  // plus its own phase rate, not at the eigenrates of M).
-  EXPECT_LT(err, std::string(GetParam()) == "explicit" ? 1e-4 : 7e-3);
+  // Measured 4.8e-6 explicit, 1.1e-5 implicit (the phases relaxed in turn, mirrored between the
+  // half-steps: second order; all at once from the same velocities it was first order, 2.6e-3).
+  EXPECT_LT(err, 1e-4);
   EXPECT_LT(momentum_drift(o), 1e-12);
 }
 
@@ -95,10 +94,10 @@ TEST_P(DustyBoxDrag, EpsteinGrainsRelaxAsTheirStoppingTimeAndKwoksSupersonicLaw)
   const double err_super = std::max(super.errors.at("v_g").Linf, super.errors.at("v_d").Linf);
   std::printf("Epstein, %s: subsonic two phases %.2e; Kwok from 5 c_s %.2e (v_d %.4f at t = 1)\n",
               GetParam(), err, err_super, super.run.final.dust_phases[0].v[0][0]);
-  // Measured: explicit 2.4e-6 and 3.3e-5; implicit 1.9e-4 (two phases relax at first order in
-  // dt, as with constant K) and 5.9e-4 (the correction is frozen over a step).
+  // Measured: explicit 2.4e-6 and 3.3e-5; implicit 5.3e-8 and 5.9e-4 (the correction is frozen
+  // over a step).
   const bool expl = std::string(GetParam()) == "explicit";
-  EXPECT_LT(err, expl ? 1e-4 : 5e-4);
+  EXPECT_LT(err, 1e-4);
   EXPECT_LT(err_super, expl ? 1e-4 : 1.5e-3);
   EXPECT_LT(momentum_drift(super), 1e-12);
 }
@@ -113,6 +112,17 @@ TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
   EXPECT_LT(o.run.steps, 1000);
   EXPECT_LT(std::max(o.errors.at("v_g").Linf, o.errors.at("v_d").Linf), 1e-9);
   EXPECT_LT(momentum_drift(o), 1e-12);
+  // Three stiff phases, relaxed in turn: each sweep locks the gas to one phase only, and the
+  // others follow over the next sweeps (measured 9e-10 at t = 1).
+  const auto three = run_scene(
+      "dustybox",
+      {{"dim", "3"}, {"n", "8"}, {"K", "1e6,1e6,1e6"}, {"rhod", "1,1,1"}, {"vd", "1,0,-1"}});
+  double err = 0.0;
+  for (const auto& [name, n] : three.errors) err = std::max(err, n.Linf);
+  std::printf("three phases at K = 1e6: %ld steps, max |v - exact| = %.2e\n", three.run.steps, err);
+  EXPECT_LT(three.run.steps, 1000);
+  EXPECT_LT(err, 1e-8);
+  EXPECT_LT(momentum_drift(three), 1e-12);
 }
 
 TEST(StiffDrag, ExplicitDragThatWouldTakeMillionsOfStepsIsRefused) {

@@ -26,9 +26,10 @@
 // - relax(tau): a stiff-safe update of the velocities over tau at fixed positions (our own
 //   scheme, in the spirit of the pairwise exponential of Loren-Aguilar & Bate 2014, MNRAS 443,
 //   927). Each particle's relaxation rate Gamma_a bounds the largest eigenvalue of sum_i m_i k
-//   r_hat r_hat (Gershgorin on the tensor; summed over every phase for the gas); each pair then
-//   delivers the fraction phi((Gamma_a + Gamma_i) tau) = (1 - e^-x)/x of its explicit impulse,
-//   computed from the velocities at the start. Pair impulses stay antisymmetric (momentum to
+//   r_hat r_hat (Gershgorin on the tensor; for the gas, over its pairs with the phase being
+//   relaxed: several phases relax in turn, see relax()); each pair then delivers the fraction
+//   phi((Gamma_a + Gamma_i) tau) = (1 - e^-x)/x of its explicit impulse, computed from the
+//   velocities at the start. Pair impulses stay antisymmetric (momentum to
 //   round-off); a particle moves by at most the fraction Gamma_a/(Gamma_a + Gamma_i) < 1 of its
 //   relative velocities (stable for any tau/t_s, no overshoot); a uniform mixture on a lattice
 //   relaxes exactly as e^-(Gamma_g + Gamma_d) tau, and as t_s -> 0 both phases go to the
@@ -107,12 +108,13 @@ class DragPass {
     if (!implicit()) return;
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.rates");
-    gas_rate_.assign(gas.set->size(), 0.0);
+    gas_rate_.resize(phases.size());
     dust_rate_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
+      gas_rate_[j].assign(gas.set->size(), 0.0);
       dust_rate_[j].assign(phases[j].dust->size(), 0.0);
       for_law(j, [&]<class Law>(const Law& law, double value) {
-        rates<true, Law>(gas, phases[j], box, law, value, gas_rate_);
+        rates<true, Law>(gas, phases[j], box, law, value, gas_rate_[j]);
         rates<false, Law>(gas, phases[j], box, law, value, dust_rate_[j]);
       });
     }
@@ -146,43 +148,32 @@ class DragPass {
     PassTimer::Scope inner(timer, "drag.relax");
     ParticleSet<Dim>& g = *gas.set;
     const std::size_t n = g.size();
-    for (auto& dv : dv_gas_) dv.assign(n, 0.0);
     dv_dust_.resize(phases.size());
     pair_value_.resize(phases.size());
-    // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
-    // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
-    // cancellation for small x.
-    em_gas_.resize(n);
-    for (std::size_t a = 0; a < n; ++a) em_gas_[a] = std::expm1(-gas_rate_[a] * tau);
     em_dust_.resize(phases.size());
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      em_dust_[j].resize(phases[j].dust->size());
-      for (std::size_t b = 0; b < em_dust_[j].size(); ++b)
-        em_dust_[j][b] = std::expm1(-dust_rate_[j][b] * tau);
-    }
-    // Velocity changes from the velocities at the start (not applied yet), then the heat of each
-    // pair from the midpoint velocities, then the new velocities.
-    if (gas.energy) heat_.assign(n, 0.0);
     pair_heat_.resize(phases.size());
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      for (auto& dv : dv_dust_[j]) dv.assign(phases[j].dust->size(), 0.0);
-      for_law_and_mode(gas, phases[j], j, [&]<class Law, Reconstruction kMode>(const Law& law,
-                                                                              double value) {
-        gas_impulses<Law, kMode>(gas, phases[j], j, box, law, value, tau, kicked);
-      });
-      dust_side(gas, phases[j], j, box, dv_dust_[j], gas.energy != nullptr);
-    }
-    if (gas.energy) {
-      finish_heat(gas, phases);
-      for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
-    }
-    apply(g, dv_gas_);
-    for (std::size_t j = 0; j < phases.size(); ++j) apply(*phases[j].dust, dv_dust_[j]);
     if (!kicked) {
-      // The first half's changes: predict() estimates the second half's by them.
-      first_dv_gas_ = dv_gas_;
-      first_dv_dust_ = dv_dust_;
-      first_heat_ = gas.energy ? heat_ : std::vector<double>{};
+      for (auto& dv : first_dv_gas_) dv.assign(n, 0.0);
+      first_dv_dust_.resize(phases.size());
+      first_heat_.assign(gas.energy ? n : 0, 0.0);
+    }
+    // Several phases: one phase at a time, each from the velocities the previous left, the
+    // first half-kick's relaxation in phase order and the second's in reverse, so that the step
+    // (relax, kick-drift-kick, relax) is the symmetric product B_1 ... B_N B_N ... B_1 of the
+    // phases' relaxations: second order in dt (Strang 1968, SIAM J. Numer. Anal. 5, 506). All
+    // phases at once from the same start velocities (each pair at the gas's total rate) was
+    // exact for one phase but first order for several (5e-3 against exp(Mt) in DUSTYBOX with
+    // K = 0.1, 1, 10 at the gas step). Each sweep is a one-phase relaxation, with the gas's rate
+    // from that phase's pairs alone.
+    for (std::size_t sweep = 0; sweep < phases.size(); ++sweep) {
+      const std::size_t j = kicked ? phases.size() - 1 - sweep : sweep;
+      relax_phase(gas, phases[j], j, box, tau, kicked);
+      if (!kicked) {
+        for (int d = 0; d < Dim; ++d)
+          for (std::size_t a = 0; a < n; ++a) first_dv_gas_[d][a] += dv_gas_[d][a];
+        first_dv_dust_[j] = dv_dust_[j];
+        for (std::size_t a = 0; a < first_heat_.size(); ++a) first_heat_[a] += heat_[a];
+      }
     }
   }
 
@@ -528,6 +519,36 @@ class DragPass {
     }
   }
 
+  /// One phase's relaxation over tau: the velocity changes of the gas and the phase from the
+  /// velocities at the start (into dv_gas_ and dv_dust_[j]), the heat of each pair from the
+  /// midpoint velocities (into heat_, added to the energy), then the new velocities.
+  void relax_phase(const Gas& gas, const Phase& ph, std::size_t j, const Box<Dim>& box, double tau,
+                   bool kicked) {
+    const std::size_t n = gas.set->size();
+    for (auto& dv : dv_gas_) dv.assign(n, 0.0);
+    for (auto& dv : dv_dust_[j]) dv.assign(ph.dust->size(), 0.0);
+    // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
+    // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
+    // cancellation for small x.
+    em_gas_.resize(n);
+    for (std::size_t a = 0; a < n; ++a) em_gas_[a] = std::expm1(-gas_rate_[j][a] * tau);
+    em_dust_[j].resize(ph.dust->size());
+    for (std::size_t b = 0; b < em_dust_[j].size(); ++b)
+      em_dust_[j][b] = std::expm1(-dust_rate_[j][b] * tau);
+    if (gas.energy) heat_.assign(n, 0.0);
+    for_law_and_mode(gas, ph, j,
+                     [&]<class Law, Reconstruction kMode>(const Law& law, double value) {
+                       gas_impulses<Law, kMode>(gas, ph, j, box, law, value, tau, kicked);
+                     });
+    dust_side(gas, ph, j, box, dv_dust_[j], gas.energy != nullptr);
+    if (gas.energy) {
+      finish_heat(gas, ph, j);
+      for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
+    }
+    apply(*gas.set, dv_gas_);
+    apply(*ph.dust, dv_dust_[j]);
+  }
+
   /// The gas's velocity changes over tau from its pairs with phase j (added to dv_gas_); keeps
   /// each pair's impulse J.
   template <class Law, Reconstruction kMode>
@@ -555,7 +576,7 @@ class DragPass {
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
         double* Jb = kept.data() + begin;
-        const double rs = gas_rate_[s], es = em_gas_[s];
+        const double rs = gas_rate_[j_phase][s], es = em_gas_[s];
         double acc_s[Dim];
         for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
         double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0, q = 0.0;
@@ -596,21 +617,19 @@ class DragPass {
     return tau * k * (phi * u_star + tau * (kicked ? psi - phi : psi) * da);
   }
 
-  /// Completes the heat of each gas particle, -sum_i m_i dv_ai . (vbar_a - vbar_i) per unit
-  /// mass with dv_ai = -J r_hat the pair's impulse per unit mass of the partner and vbar the
-  /// mean of the old and new velocities, written as three sums: sum_i m_i J u_ai (gas_impulses),
-  /// (dv_a/2) . sum_i m_i J r_hat = -|dv_a|^2/2 over all phases, and -sum_i m_i J r_hat . dv_i/2
-  /// (kept per pair by dust_side): no pass over the pairs of its own.
-  void finish_heat(const Gas& gas, const std::vector<Phase>& phases) {
+  /// Completes the heat of each gas particle from phase j's relaxation, -sum_i m_i dv_ai .
+  /// (vbar_a - vbar_i) per unit mass with dv_ai = -J r_hat the pair's impulse per unit mass of
+  /// the partner and vbar the mean of the old and new velocities, written as three sums:
+  /// sum_i m_i J u_ai (gas_impulses), (dv_a/2) . sum_i m_i J r_hat = -|dv_a|^2/2, and -sum_i m_i
+  /// J r_hat . dv_i/2 (kept per pair by dust_side): no pass over the pairs of its own.
+  void finish_heat(const Gas& gas, const Phase& ph, std::size_t j) {
     const std::size_t n = gas.set->size();
+    const CrossList& list = *ph.gas_to_dust;
+    const double* pair_heat = pair_heat_[j].data();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double q = 0.0;
-      for (std::size_t j = 0; j < phases.size(); ++j) {
-        const CrossList& list = *phases[j].gas_to_dust;
-        const double* ph = pair_heat_[j].data();
-        for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) q += ph[e];
-      }
+      for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) q += pair_heat[e];
       double dv2 = 0.0;
       for (int d = 0; d < Dim; ++d) dv2 += dv_gas_[d][a] * dv_gas_[d][a];
       heat_[a] += q - 0.5 * dv2;
@@ -626,19 +645,21 @@ class DragPass {
   TwoFluid model_;
   double factor_;
   double thermal_factor_;  // v_th / c_s = sqrt(8/(pi gamma)) (Epstein)
-  // Relaxation rates Gamma of the last prepare(): the gas summed over the phases, each phase's.
-  std::vector<double> gas_rate_;
+  // Relaxation rates Gamma of the last prepare(), per phase: the gas's from its pairs with that
+  // phase, the phase's own.
+  std::vector<std::vector<double>> gas_rate_;
   std::vector<std::vector<double>> dust_rate_;
-  // Scratch of relax(): velocity changes and expm1(-Gamma tau) of the gas and of each phase.
+  // Scratch of relax(): velocity changes and expm1(-Gamma tau) of the gas (for the phase being
+  // relaxed) and of each phase.
   std::array<std::vector<double>, Dim> dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> dv_dust_;
   std::vector<double> em_gas_;
   std::vector<std::vector<double>> em_dust_;
-  std::vector<double> heat_;  // the gas's drag heating of the last relax
+  std::vector<double> heat_;                    // the gas's drag heating of the last phase relaxed
   std::vector<std::vector<double>> pair_heat_;  // per pair: its dust velocity change's share
   // Per pair of each phase's gas -> dust list: the value the dust side reads (k, k u* or J).
   std::vector<std::vector<double>> pair_value_;
-  // The changes of the last relax before a kick, for predict().
+  // The changes of the last relax before a kick (summed over its phases), for predict().
   std::array<std::vector<double>, Dim> first_dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> first_dv_dust_;
   std::vector<double> first_heat_;
