@@ -221,6 +221,7 @@ CrossList transpose(const CrossList& ab, std::size_t b_count) {
   ba.indices.resize(ab.pairs());
   ba.images.resize(ab.pairs());
   ba.source.resize(ab.pairs());
+  ba.target.resize(ab.pairs());
   std::vector<std::uint64_t> at(ba.offsets.begin(), ba.offsets.end() - 1);
   // Walking a in order fills each b's entries ordered by a (and by image within one a).
   for (std::size_t a = 0; a + 1 < ab.offsets.size(); ++a)
@@ -228,6 +229,7 @@ CrossList transpose(const CrossList& ab, std::size_t b_count) {
       const std::uint32_t b = ab.indices[k];
       ba.indices[at[b]] = std::uint32_t(a);
       ba.source[at[b]] = k;
+      ba.target[k] = at[b];
       ba.images[at[b]++] = negated(ab.images[k]);
     }
   return ba;

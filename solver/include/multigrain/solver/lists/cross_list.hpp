@@ -22,6 +22,10 @@ struct CrossList {
   /// For a transposed list: each entry's index in the list it was transposed from, so a pass
   /// can evaluate a pair once and read the result from the other side (empty for a built list).
   std::vector<std::uint64_t> source;
+  /// For a transposed list: for each entry of the list it was transposed from, its index here
+  /// (the inverse of `source`), so a pass evaluating a pair on that side can store its result
+  /// where this side reads it in order.
+  std::vector<std::uint64_t> target;
   double kernel_radius = 2.0;
   double skin = 0.0;
   std::vector<double> h_built_a, h_built_b;  // h of both sets at the build

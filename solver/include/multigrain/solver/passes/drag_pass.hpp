@@ -427,8 +427,9 @@ class DragPass {
     const auto period = image_periods(box);
     const double *m_o = sd.other->m.data(), *rho_o = sd.other->rho.data();
     const std::uint32_t* idx = sd.list->indices.data();
-    std::vector<double>& kept = pair_value_[j_phase];
-    kept.resize(sd.list->pairs());
+    const std::uint64_t* target = ph.dust_to_gas->target.data();
+    pair_value_[j_phase].resize(sd.list->pairs());
+    double* const kept = pair_value_[j_phase].data();
     double* const du_dt = gas.energy ? gas.energy->rate.data() : nullptr;
     const std::size_t n = self.size();
     double ts_min = kNoBound;
@@ -441,14 +442,14 @@ class DragPass {
             evaluate_pairs<true, Law, kMode>(gas, sd, s, period, law, value, w);
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
-        double* fb = kept.data() + begin;
+        const std::uint64_t* tb = target + begin;
         const double rho_s = self.rho[s];
         double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, ts = kNoBound;
 #pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : ts)
         for (std::size_t j = 0; j < count; ++j) {
           const std::uint32_t b = ib[j];
           const double f = w.k[j] * w.u_star[j];
-          fb[j] = f;
+          kept[tb[j]] = f;
           const double mf = m_o[b] * f;
           acc0 -= mf * w.rhat[0][j];
           if constexpr (Dim > 1) acc1 -= mf * w.rhat[1][j];
@@ -493,10 +494,11 @@ class DragPass {
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
         const std::uint64_t* sb = src + begin;
+        const double* fb = kept + begin;
         double s0 = 0.0, s1 = 0.0, s2 = 0.0;
 #pragma omp simd reduction(+ : s0, s1, s2)
         for (std::size_t j = 0; j < count; ++j) {
-          const double mf = m_o[ib[j]] * kept[sb[j]];
+          const double mf = m_o[ib[j]] * fb[j];
           s0 -= mf * w.rhat[0][j];
           if constexpr (Dim > 1) s1 -= mf * w.rhat[1][j];
           if constexpr (Dim > 2) s2 -= mf * w.rhat[2][j];
@@ -512,7 +514,7 @@ class DragPass {
           for (std::size_t j = 0; j < count; ++j) {
             double dot = 0.0;
             for (int d = 0; d < Dim; ++d) dot += w.rhat[d][j] * dv_s[d];
-            pair_heat[sb[j]] = half_m * kept[sb[j]] * dot;
+            pair_heat[sb[j]] = half_m * fb[j] * dot;
           }
         }
       }
@@ -562,8 +564,9 @@ class DragPass {
     for (int d = 0; d < Dim; ++d) acc_o[d] = sd.other->a[d].data();
     const double* rate_o = dust_rate_[j_phase].data();
     const double* em_o = em_dust_[j_phase].data();
-    std::vector<double>& kept = pair_value_[j_phase];
-    kept.resize(sd.list->pairs());
+    const std::uint64_t* target = ph.dust_to_gas->target.data();
+    pair_value_[j_phase].resize(sd.list->pairs());
+    double* const kept = pair_value_[j_phase].data();
     const bool heating = gas.energy != nullptr;
     const std::size_t n = sd.self->size();
 #pragma omp parallel if (n > kSerialBelow)
@@ -575,7 +578,7 @@ class DragPass {
             evaluate_pairs<true, Law, kMode>(gas, sd, s, period, law, value, w);
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
-        double* Jb = kept.data() + begin;
+        const std::uint64_t* tb = target + begin;
         const double rs = gas_rate_[j_phase][s], es = em_gas_[s];
         double acc_s[Dim];
         for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
@@ -587,7 +590,7 @@ class DragPass {
           for (int d = 0; d < Dim; ++d) da += (acc_s[d] - acc_o[d][b]) * w.rhat[d][j];
           const double J =
               impulse(rs, es, rate_o[b], em_o[b], tau, kicked, w.k[j], w.u_star[j], da);
-          Jb[j] = J;
+          kept[tb[j]] = J;
           const double mJ = m_o[b] * J;
           ch0 -= mJ * w.rhat[0][j];
           if constexpr (Dim > 1) ch1 -= mJ * w.rhat[1][j];
@@ -657,7 +660,10 @@ class DragPass {
   std::vector<std::vector<double>> em_dust_;
   std::vector<double> heat_;                    // the gas's drag heating of the last phase relaxed
   std::vector<std::vector<double>> pair_heat_;  // per pair: its dust velocity change's share
-  // Per pair of each phase's gas -> dust list: the value the dust side reads (k, k u* or J).
+  // Per pair of each phase, in the order of its dust -> gas list (the gas side stores each
+  // pair's value through `target`, the dust side reads them in order; reading them through
+  // `source` instead cost as much as the gas side's whole evaluation): the value the dust side
+  // reads (k u* or J).
   std::vector<std::vector<double>> pair_value_;
   // The changes of the last relax before a kick (summed over its phases), for predict().
   std::array<std::vector<double>, Dim> first_dv_gas_;
