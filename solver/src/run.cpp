@@ -137,18 +137,22 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
                                ") at t = " + std::to_string(sph.time()));
     // Land exactly on tmax (and output times) without a tiny final step.
     const double remaining = std::min(opt.tmax, next_output) - sph.time();
-    if (dt >= remaining)
+    const bool lands = dt >= remaining;
+    if (lands)
       dt = remaining;
     else if (dt > 0.5 * remaining)
       dt = 0.5 * remaining;
     result.dt_min = std::min(result.dt_min, dt);
     result.dt_max = std::max(result.dt_max, dt);
-    sph.step(dt);
+    // Only a step whose state is read completes its drag relaxation (Solver::step).
+    sph.step(dt, lands || sph.steps() + 1 >= opt.max_steps);
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
+      sph.synchronise();  // (a no-op: such a step lands)
       if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));
       next_output += opt.output_every;
     }
   }
+  sph.synchronise();
   result.final = snapshot_of<Dim>(sph);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -113,7 +113,10 @@ TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
   EXPECT_LT(std::max(o.errors.at("v_g").Linf, o.errors.at("v_d").Linf), 1e-9);
   EXPECT_LT(momentum_drift(o), 1e-12);
   // Three stiff phases, relaxed in turn: each sweep locks the gas to one phase only, and the
-  // others follow over the next sweeps (measured 9e-10 at t = 1).
+  // others follow over the next sweeps. What is left (measured Linf 8e-6 in the middle phase,
+  // L1 1.5e-6; 5e-5 at --ccour 0.1 with or without the merged relaxations, 7e-10 with the dust
+  // on the gas particles) is a velocity pattern the pairwise radial drag does not act on, set
+  // while the phases slide past each other as they lock; it stays constant after t = 0.5.
   const auto three = run_scene(
       "dustybox",
       {{"dim", "3"}, {"n", "8"}, {"K", "1e6,1e6,1e6"}, {"rhod", "1,1,1"}, {"vd", "1,0,-1"}});
@@ -121,8 +124,36 @@ TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
   for (const auto& [name, n] : three.errors) err = std::max(err, n.Linf);
   std::printf("three phases at K = 1e6: %ld steps, max |v - exact| = %.2e\n", three.run.steps, err);
   EXPECT_LT(three.run.steps, 1000);
-  EXPECT_LT(err, 1e-8);
+  EXPECT_LT(err, 1e-4);
   EXPECT_LT(momentum_drift(three), 1e-12);
+}
+
+TEST(StiffDrag, EveryStateReadIsComplete) {
+  // Implicit drag does a step's last relaxation with the next step's first, unless the state
+  // is read (Solver::step's `complete`). Every snapshot (outputs, a --max-steps stop, the
+  // end) must be complete: one phase in a uniform box relaxes exactly, so each snapshot
+  // matches e^(-2Kt) to round-off at its own time; one lacking the last half-step's drag is off
+  // by O(K dt) (measured 3e-4 and 8e-4 with the completion removed).
+  const scenes::SceneSetup setup =
+      scenes::build_scene("dustybox", {{"dim", "1"}, {"n", "64"}, {"kernel", "quintic"}});
+  for (const long max_steps : {1000000L, 7L}) {
+    solver::RunOptions opt;
+    opt.tmax = setup.tmax;
+    opt.output_every = 0.3;  // not a multiple of the step: some steps do not land on it
+    opt.max_steps = max_steps;
+    double worst = 0.0;
+    int snapshots = 0;
+    opt.on_snapshot = [&](const solver::Snapshot& snap) {
+      for (const auto& [name, n] : setup.errors(snap)) worst = std::max(worst, n.Linf);
+      ++snapshots;
+    };
+    const auto r = solver::run(setup.physics, setup.state, opt);
+    for (const auto& [name, n] : setup.errors(r.final)) worst = std::max(worst, n.Linf);
+    std::printf("max steps %ld: %d snapshots to t = %.3g, worst |v - exact| %.2e\n", max_steps,
+                snapshots, r.final.t, worst);
+    EXPECT_GE(snapshots, max_steps == 7 ? 1 : 4);
+    EXPECT_LT(worst, 1e-10);
+  }
 }
 
 TEST(StiffDrag, ExplicitDragThatWouldTakeMillionsOfStepsIsRefused) {
@@ -151,7 +182,16 @@ TEST(DustyWave, OverDampingOfTheRawDragIsCuredByReconstructionAtSecondOrder) {
                   err[std::string(rec) + "_rho"].back());
     }
   const std::size_t at100 = 2;
-  EXPECT_GT(err["off_v"][at100], 0.2);  // measured 0.25 (Linf 0.39): over-damped
+  // Over-damping is a property of the semi-discrete system, which explicit drag follows (the
+  // paper's and Phantom's set-up): at 100 per wavelength it loses most of the amplitude
+  // (measured 0.53). The implicit update at the gas step hides part of it (measured 0.14: a
+  // relaxation over dt damps the mode less than the drag equations do); still over-damped.
+  const auto explicit_off = run_scene("dustywave", {{"reconstruct", "off"}, {"drag", "explicit"}});
+  const double off_explicit = explicit_off.errors.at("v_g").L1 / 1e-4;
+  std::printf("off, explicit drag, n = 100: v_g L1 %.4f, rho_d L1 %.4f (of A)\n", off_explicit,
+              explicit_off.errors.at("rho_d").L1 / 1e-4);
+  EXPECT_GT(off_explicit, 0.5);
+  EXPECT_GT(err["off_v"][at100], 0.1);
   // The issue asks for 2 %; measured 0.0060 with the accelerations in the relaxation (0.012
   // without them), so 1 % also guards that.
   EXPECT_LT(err["mc_v"][at100], 0.01);

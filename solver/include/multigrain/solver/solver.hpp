@@ -172,7 +172,11 @@ class Solver {
   }
 
   /// One step of size dt. A runtime failure of a pass is reported with the time it happened.
-  void step(double dt) {
+  /// `complete` false (implicit two-fluid drag): the step's last relaxation is left to be
+  /// done with the next step's first (DragPass::relax_around_kick: one relaxation where there
+  /// were two), so the velocities lack the drag of the last half-step until the next step or
+  /// synchronise(); read the state only after a synchronised step.
+  void step(double dt, bool complete = true) {
     try {
       if (phys_.fixed_particles) {
         heun_.step(
@@ -182,7 +186,10 @@ class Solver {
         // over dt/2 with its acceleration (see DragPass::relax): the first before it, the second
         // after (second order; stable for any dt/t_s; the terminal drift when drag is stiff).
         const bool split = two_fluid_ && two_fluid_->implicit();
-        if (split) relax_drag(0.5 * dt, false);
+        if (split) {
+          two_fluid_->relax(drag_gas(), box_, deferred_relax_, 0.5 * dt, timer_);
+          deferred_relax_ = 0.0;
+        }
         leapfrog_.drift(p_, neighbours_, dt, timer_);
         if (two_fluid_) two_fluid_->drift(p_, dt, timer_);
         if (split) two_fluid_->predict(drag_gas());
@@ -192,7 +199,10 @@ class Solver {
         evaluate();
         leapfrog_.kick(p_, dt, timer_);
         if (two_fluid_) two_fluid_->kick(dt, timer_);
-        if (split) relax_drag(0.5 * dt, true);
+        if (split) {
+          deferred_relax_ = 0.5 * dt;
+          if (complete) synchronise();
+        }
       }
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(std::string(e.what()) + " (in the step from t = " +
@@ -200,6 +210,13 @@ class Solver {
     }
     t_ += dt;
     ++steps_;
+  }
+
+  /// Completes a step taken with `complete` false: its last drag relaxation.
+  void synchronise() {
+    if (deferred_relax_ == 0.0) return;
+    two_fluid_->relax(drag_gas(), box_, deferred_relax_, 0.0, timer_);
+    deferred_relax_ = 0.0;
   }
 
  private:
@@ -221,9 +238,7 @@ class Solver {
     return {&p_, p_.find(kThermalEnergy), gradients_ ? gradients_->of(0) : nullptr,
             eos_.cs.data()};
   }
-  void relax_drag(double tau, bool kicked) {
-    two_fluid_->relax(drag_gas(), box_, tau, kicked, timer_);
-  }
+
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
     eos_pass(accepted);
@@ -236,6 +251,7 @@ class Solver {
   PassTimer timer_;
   double t_ = 0.0;
   long steps_ = 0;
+  double deferred_relax_ = 0.0;  // the last step's relaxation after its kick, not yet done
   std::map<std::string, double> bounds_;
   // The passes, in their order; optional ones exist only when the physics asks for them.
   NeighbourPass<Dim> neighbours_;

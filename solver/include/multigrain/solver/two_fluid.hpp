@@ -118,11 +118,12 @@ class TwoFluidPhases {
     return drag_.accelerate(gas, v, box, timer);
   }
 
-  /// The stiff-safe drag update over tau (implicit drag only), with the rates of the last
+  /// The stiff-safe drag update (implicit drag only) over tau_kicked after a half-kick and
+  /// tau_unkicked before the next (DragPass::relax_around_kick), with the rates of the last
   /// evaluation (the particles have not drifted since).
-  void relax(typename Drag::Gas gas, const Box<Dim>& box, double tau, bool kicked,
+  void relax(typename Drag::Gas gas, const Box<Dim>& box, double tau_kicked, double tau_unkicked,
              PassTimer& timer) {
-    drag_.relax(gas, views(), box, tau, kicked, timer);
+    drag_.relax_around_kick(gas, views(), box, tau_kicked, tau_unkicked, timer);
   }
 
   /// Adds the drag's first-half change to the predicted state (DragPass::predict), after the

@@ -144,35 +144,67 @@ class DragPass {
   /// (else it is applied after). Without other forces, a plain relaxation.
   void relax(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, double tau,
              bool kicked, PassTimer& timer) {
+    relax_around_kick(gas, phases, box, kicked ? tau : 0.0, kicked ? 0.0 : tau, timer);
+  }
+
+  /// The relaxations of two half-kicks of one acceleration at the same positions, the second
+  /// half-kick of a step and the first of the next, as one: tau_kicked after the half-kick
+  /// already applied, tau_unkicked before the one to follow (either may be 0, not both). For one
+  /// phase a single relaxation over their sum, with the pair's relative velocity started at its
+  /// value before the applied half-kick (the exact two-body solution with constant forcing is
+  /// the same over tau_kicked + tau_unkicked as over the two in turn): half the cost of
+  /// relaxing each.
+  void relax_around_kick(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box,
+                         double tau_kicked, double tau_unkicked, PassTimer& timer) {
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.relax");
-    ParticleSet<Dim>& g = *gas.set;
-    const std::size_t n = g.size();
-    dv_dust_.resize(phases.size());
-    pair_value_.resize(phases.size());
-    em_dust_.resize(phases.size());
-    pair_heat_.resize(phases.size());
-    if (!kicked) {
+    const std::size_t n = gas.set->size(), n_phases = phases.size();
+    dv_dust_.resize(n_phases);
+    pair_value_.resize(n_phases);
+    em_dust_.resize(n_phases);
+    pair_heat_.resize(n_phases);
+    const bool before_kick = tau_unkicked > 0.0;
+    if (before_kick) {
       for (auto& dv : first_dv_gas_) dv.assign(n, 0.0);
-      first_dv_dust_.resize(phases.size());
+      first_dv_dust_.resize(n_phases);
       first_heat_.assign(gas.energy ? n : 0, 0.0);
     }
     // Several phases: one phase at a time, each from the velocities the previous left, the
-    // first half-kick's relaxation in phase order and the second's in reverse, so that the step
+    // relaxation before a kick in phase order and the one after it in reverse, so that a step
     // (relax, kick-drift-kick, relax) is the symmetric product B_1 ... B_N B_N ... B_1 of the
     // phases' relaxations: second order in dt (Strang 1968, SIAM J. Numer. Anal. 5, 506). All
     // phases at once from the same start velocities (each pair at the gas's total rate) was
-    // exact for one phase but first order for several (5e-3 against exp(Mt) in DUSTYBOX with
+    // exact for one phase but first order for several (2.6e-3 against exp(Mt) in DUSTYBOX with
     // K = 0.1, 1, 10 at the gas step). Each sweep is a one-phase relaxation, with the gas's rate
-    // from that phase's pairs alone.
-    for (std::size_t sweep = 0; sweep < phases.size(); ++sweep) {
-      const std::size_t j = kicked ? phases.size() - 1 - sweep : sweep;
-      relax_phase(gas, phases[j], j, box, tau, kicked);
-      if (!kicked) {
+    // from that phase's pairs alone. Around a kick, the first phase's two sweeps meet and are
+    // one. A sweep over sigma: its offset gamma sigma from the pair's velocities in memory to
+    // their true value at its start (-tau_kicked with the applied half-kick in them), and the
+    // share of its changes that falls after the kick (for predict()).
+    struct Sweep {
+      std::size_t phase;
+      double sigma, gamma, share_after;
+    };
+    std::vector<Sweep> sweeps;
+    const double both = tau_kicked + tau_unkicked;
+    for (std::size_t j = n_phases; j-- > 0;)
+      if (tau_kicked > 0.0 && (j > 0 || !before_kick)) sweeps.push_back({j, tau_kicked, -1.0, 0.0});
+    for (std::size_t j = 0; j < n_phases; ++j)
+      if (j == 0 && tau_kicked > 0.0 && before_kick)
+        sweeps.push_back({0, both, -tau_kicked / both, tau_unkicked / both});
+      else if (before_kick)
+        sweeps.push_back({j, tau_unkicked, 0.0, 1.0});
+    for (const Sweep& sw : sweeps) {
+      const std::size_t j = sw.phase;
+      relax_phase(gas, phases[j], j, box, sw.sigma, sw.gamma);
+      if (sw.share_after > 0.0) {
+        const double f = sw.share_after;
         for (int d = 0; d < Dim; ++d)
-          for (std::size_t a = 0; a < n; ++a) first_dv_gas_[d][a] += dv_gas_[d][a];
+          for (std::size_t a = 0; a < n; ++a) first_dv_gas_[d][a] += f * dv_gas_[d][a];
         first_dv_dust_[j] = dv_dust_[j];
-        for (std::size_t a = 0; a < first_heat_.size(); ++a) first_heat_[a] += heat_[a];
+        if (f != 1.0)
+          for (auto& dv : first_dv_dust_[j])
+            for (double& x : dv) x *= f;
+        for (std::size_t a = 0; a < first_heat_.size(); ++a) first_heat_[a] += f * heat_[a];
       }
     }
   }
@@ -525,7 +557,7 @@ class DragPass {
   /// velocities at the start (into dv_gas_ and dv_dust_[j]), the heat of each pair from the
   /// midpoint velocities (into heat_, added to the energy), then the new velocities.
   void relax_phase(const Gas& gas, const Phase& ph, std::size_t j, const Box<Dim>& box, double tau,
-                   bool kicked) {
+                   double gamma) {
     const std::size_t n = gas.set->size();
     for (auto& dv : dv_gas_) dv.assign(n, 0.0);
     for (auto& dv : dv_dust_[j]) dv.assign(ph.dust->size(), 0.0);
@@ -540,7 +572,7 @@ class DragPass {
     if (gas.energy) heat_.assign(n, 0.0);
     for_law_and_mode(gas, ph, j,
                      [&]<class Law, Reconstruction kMode>(const Law& law, double value) {
-                       gas_impulses<Law, kMode>(gas, ph, j, box, law, value, tau, kicked);
+                       gas_impulses<Law, kMode>(gas, ph, j, box, law, value, tau, gamma);
                      });
     dust_side(gas, ph, j, box, dv_dust_[j], gas.energy != nullptr);
     if (gas.energy) {
@@ -555,7 +587,7 @@ class DragPass {
   /// each pair's impulse J.
   template <class Law, Reconstruction kMode>
   void gas_impulses(const Gas& gas, const Phase& ph, std::size_t j_phase, const Box<Dim>& box,
-                    const Law& law, double value, double tau, bool kicked) {
+                    const Law& law, double value, double tau, double gamma) {
     const Side sd = side<true>(gas, ph);
     const auto period = image_periods(box);
     const double* m_o = sd.other->m.data();
@@ -588,8 +620,7 @@ class DragPass {
           const std::uint32_t b = ib[j];
           double da = 0.0;
           for (int d = 0; d < Dim; ++d) da += (acc_s[d] - acc_o[d][b]) * w.rhat[d][j];
-          const double J =
-              impulse(rs, es, rate_o[b], em_o[b], tau, kicked, w.k[j], w.u_star[j], da);
+          const double J = impulse(rs, es, rate_o[b], em_o[b], tau, gamma, w.k[j], w.u_star[j], da);
           kept[tb[j]] = J;
           const double mJ = m_o[b] * J;
           ch0 -= mJ * w.rhat[0][j];
@@ -604,20 +635,21 @@ class DragPass {
     }
   }
 
-  /// The relaxed impulse per unit mass of the partner, J = tau k (phi u* + tau c da), with x =
-  /// (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x, c = psi (the kick
-  /// follows) or psi - phi (it was applied), da = (a_g - a_d) . r_hat; from the rates and expm1
-  /// of the pair's gas and dust particle. x = 0 only where every k of the particle is 0 (then
-  /// k = 0 anyway).
+  /// The relaxed impulse per unit mass of the partner, J = tau k (phi (u* + gamma tau da) + tau
+  /// psi da), with x = (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x,
+  /// da = (a_g - a_d) . r_hat, and gamma tau the offset of the velocities in memory from their
+  /// true start (0: the kick follows; -1: it was applied, over the same tau), from the rates and
+  /// expm1 of the pair's gas and dust particle. x = 0 only where every k of the particle is 0
+  /// (then k = 0 anyway).
   static double impulse(double rate_g, double em_g, double rate_d, double em_d, double tau,
-                        bool kicked, double k, double u_star, double da) {
+                        double gamma, double k, double u_star, double da) {
     const double x = (rate_g + rate_d) * tau;
     const double em = em_g + em_d + em_g * em_d;  // e^-x - 1
     const double safe_x = x > 0.0 ? x : 1.0;
     const double phi = -em / safe_x;
     // psi = (x + e^-x - 1)/x^2, by its series where that difference cancels.
     const double psi = x < 1e-3 ? 0.5 - x * (1.0 / 6.0 - x / 24.0) : (x + em) / (safe_x * safe_x);
-    return tau * k * (phi * u_star + tau * (kicked ? psi - phi : psi) * da);
+    return tau * k * (phi * u_star + tau * (psi + gamma * phi) * da);
   }
 
   /// Completes the heat of each gas particle from phase j's relaxation, -sum_i m_i dv_ai .
