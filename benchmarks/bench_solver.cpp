@@ -191,7 +191,9 @@ void BM_TwoFluidStep(benchmark::State& state) {
   Solver<3, CubicSpline> sph(phys, box, lattice_set(0.0), std::move(dust));
   sph.initialise();
   const double dt = 0.5 * sph.timestep();
-  for (auto _ : state) sph.step(dt);
+  // As run() steps between outputs: implicit drag relaxes once per step (Solver::step).
+  for (auto _ : state) sph.step(dt, false);
+  sph.synchronise();
   const double n = double(sph.particles().size() + sph.dust_phase(0).size());
   state.counters["particles"] = n;
   state.counters["particles_per_s"] =
