@@ -2,19 +2,42 @@
 // step, in 3D (cubic lattice, cubic kernel, hfact 1.2: ~58 neighbours within 2h) and 1D, with 1
 // and 2 OpenMP threads. Counters: ns per particle-neighbour pair (pairs within the kernel
 // support, and pairs in the list including its skin) and particles per second.
-// Arguments: particles per side, threads (and dust species for the one-fluid step).
+// Arguments: particles per side, threads (and dust species for the one-fluid step). Every pass
+// also reports x_calibration: its ns per pair over the calibration loop's (calibration.hpp),
+// measured once in the same process, so that a cost means something on another machine.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <cmath>
 #include <tuple>
 
+#include "calibration.hpp"
 #include "multigrain/solver/lattice.hpp"
 #include "multigrain/solver/solver.hpp"
 
 namespace {
 
 using namespace multigrain::solver;
+
+/// ns_per_pair of `pairs` pairs per iteration, and the same as a multiple of the calibration
+/// loop's ns per pair (x_calibration).
+void pair_counters(benchmark::State& state, double pairs) {
+  const auto kPerPair = benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert;
+  state.counters["ns_per_pair"] = benchmark::Counter(pairs * 1e-9, kPerPair);
+  state.counters["x_calibration"] =
+      benchmark::Counter(pairs * 1e-9 * multigrain::bench::calibration_ns_per_pair(), kPerPair);
+}
+
+/// The calibration loop itself (ns_per_pair; x_calibration is 1 by construction, up to noise).
+void BM_Calibration(benchmark::State& state) {
+  multigrain::bench::CalibrationLoop loop;
+  for (auto _ : state) {
+    loop.sum();
+    benchmark::DoNotOptimize(loop.density_of(0));
+  }
+  pair_counters(state, double(loop.pairs()));
+  state.counters["rho0"] = loop.density_of(0);
+}
 
 template <int Dim>
 Solver<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
@@ -83,9 +106,7 @@ void report(benchmark::State& state, const Solver<Dim, CubicSpline>& sph, double
   const double n = double(sph.particles().size());
   state.counters["particles"] = n;
   state.counters["neighbours_per_particle"] = pairs_per_iter / n;
-  state.counters["ns_per_pair"] =
-      benchmark::Counter(pairs_per_iter * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
-                                                    benchmark::Counter::kInvert);
+  pair_counters(state, pairs_per_iter);
   state.counters["ns_per_listed_pair"] = benchmark::Counter(
       double(sph.neighbours().pairs()) * 1e-9,
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -282,8 +303,7 @@ void BM_DragPass(benchmark::State& state) {
   }
   const double n = double(gas.size() + dust.size());
   state.counters["pairs_per_gas_particle"] = pairs / double(gas.size());
-  state.counters["ns_per_pair"] = benchmark::Counter(
-      pairs * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  pair_counters(state, pairs);
   state.counters["particles_per_s"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -299,6 +319,7 @@ void sizes_1d(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
+BENCHMARK(BM_Calibration)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Neighbours, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Density, 3)->Apply(sizes_3d);
 BENCHMARK_TEMPLATE(BM_Force, 3)->Apply(sizes_3d);

@@ -113,18 +113,22 @@ TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
   EXPECT_LT(std::max(o.errors.at("v_g").Linf, o.errors.at("v_d").Linf), 1e-9);
   EXPECT_LT(momentum_drift(o), 1e-12);
   // Three stiff phases, relaxed in turn: each sweep locks the gas to one phase only, and the
-  // others follow over the next sweeps. What is left (measured Linf 8e-6 in the middle phase,
-  // L1 1.5e-6; 5e-5 at --ccour 0.1 with or without the merged relaxations, 7e-10 with the dust
-  // on the gas particles) is a velocity pattern the pairwise radial drag does not act on, set
-  // while the phases slide past each other as they lock; it stays constant after t = 0.5.
-  const auto three = run_scene(
-      "dustybox",
-      {{"dim", "3"}, {"n", "8"}, {"K", "1e6,1e6,1e6"}, {"rhod", "1,1,1"}, {"vd", "1,0,-1"}});
+  // others follow over the next sweeps. With the dust lattices offset from the gas, the phases
+  // slide past each other in the first step, before they are locked, and leave a velocity
+  // pattern the pairwise radial drag does not act on: it stays constant after t = 0.5, and its
+  // size depends on the build's rounding (Linf 8e-6 in release, 1.2e-4 in the debug build; 5e-5
+  // at --ccour 0.1). Dust on the gas particles (Phantom's choice) leaves none of it.
+  const auto three = run_scene("dustybox", {{"dim", "3"},
+                                            {"n", "8"},
+                                            {"K", "1e6,1e6,1e6"},
+                                            {"rhod", "1,1,1"},
+                                            {"vd", "1,0,-1"},
+                                            {"offset", "0"}});
   double err = 0.0;
   for (const auto& [name, n] : three.errors) err = std::max(err, n.Linf);
   std::printf("three phases at K = 1e6: %ld steps, max |v - exact| = %.2e\n", three.run.steps, err);
   EXPECT_LT(three.run.steps, 1000);
-  EXPECT_LT(err, 1e-4);
+  EXPECT_LT(err, 1e-8);  // measured 7e-10
   EXPECT_LT(momentum_drift(three), 1e-12);
 }
 
