@@ -94,8 +94,8 @@ TEST_P(DustyBoxDrag, EpsteinGrainsRelaxAsTheirStoppingTimeAndKwoksSupersonicLaw)
   const double err_super = std::max(super.errors.at("v_g").Linf, super.errors.at("v_d").Linf);
   std::printf("Epstein, %s: subsonic two phases %.2e; Kwok from 5 c_s %.2e (v_d %.4f at t = 1)\n",
               GetParam(), err, err_super, super.run.final.dust_phases[0].v[0][0]);
-  // Measured: explicit 2.4e-6 and 3.3e-5; implicit 5.3e-8 and 5.9e-4 (the correction is frozen
-  // over a step).
+  // Measured: explicit 2.4e-6 and 3.3e-5; implicit 5.3e-8 and 1.2e-3 (the correction is frozen
+  // over a relaxation, which spans a step: 5.9e-4 when each half-step was relaxed alone).
   const bool expl = std::string(GetParam()) == "explicit";
   EXPECT_LT(err, 1e-4);
   EXPECT_LT(err_super, expl ? 1e-4 : 1.5e-3);

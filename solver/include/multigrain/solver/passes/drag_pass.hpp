@@ -18,7 +18,8 @@
 // so momentum is exchanged exactly. (Keeping the whole pair instead made the pass
 // memory-bound; evaluating it again from the dust side doubled its cost.) The
 // relaxation rates of the implicit update are evaluated at each evaluation of the state (as the
-// density is), Epstein's supersonic correction with that state's velocities.
+// density is), Epstein's supersonic correction with that state's velocities: the dust's by a pass
+// of their own, the gas's with its pair impulses (the same positions, so the same values).
 //
 // Two updates:
 // - accelerate(): explicit rates, added to a (and du/dt); the step must stay below the stopping
@@ -101,20 +102,17 @@ class DragPass {
     return model_.integration == DragIntegration::kImplicit;
   }
 
-  /// Implicit drag: every particle's relaxation rate at the current state, for the relax()
-  /// calls until the next evaluation (the particles do not drift in between). A no-op for
-  /// explicit drag.
+  /// Implicit drag: every dust particle's relaxation rate at the current state, for the relax()
+  /// calls until the next evaluation (the particles do not drift in between; the gas's rates
+  /// come with its pair impulses, from the same positions). A no-op for explicit drag.
   void prepare(Gas gas, const std::vector<Phase>& phases, const Box<Dim>& box, PassTimer& timer) {
     if (!implicit()) return;
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.rates");
-    gas_rate_.resize(phases.size());
     dust_rate_.resize(phases.size());
     for (std::size_t j = 0; j < phases.size(); ++j) {
-      gas_rate_[j].assign(gas.set->size(), 0.0);
       dust_rate_[j].assign(phases[j].dust->size(), 0.0);
       for_law(j, [&]<class Law>(const Law& law, double value) {
-        rates<true, Law>(gas, phases[j], box, law, value, gas_rate_[j]);
         rates<false, Law>(gas, phases[j], box, law, value, dust_rate_[j]);
       });
     }
@@ -410,9 +408,30 @@ class DragPass {
     return count;
   }
 
+  /// Gamma of one particle from its evaluated pairs in w: the Gershgorin bound of sum_b m_b k
+  /// r_hat r_hat over them (ib: the partners' indices).
+  static double relaxation_rate(const Scratch& w, const double* m_o, const std::uint32_t* ib,
+                                std::size_t count) {
+    double t00 = 0.0, t01 = 0.0, t02 = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0;
+#pragma omp simd reduction(+ : t00, t01, t02, t11, t12, t22)
+    for (std::size_t j = 0; j < count; ++j) {
+      const double c = m_o[ib[j]] * w.k[j];
+      t00 += c * w.rhat[0][j] * w.rhat[0][j];
+      if constexpr (Dim > 1) {
+        t01 += c * w.rhat[0][j] * w.rhat[1][j];
+        t11 += c * w.rhat[1][j] * w.rhat[1][j];
+      }
+      if constexpr (Dim > 2) {
+        t02 += c * w.rhat[0][j] * w.rhat[2][j];
+        t12 += c * w.rhat[1][j] * w.rhat[2][j];
+        t22 += c * w.rhat[2][j] * w.rhat[2][j];
+      }
+    }
+    return gershgorin(t00, t01, t02, t11, t12, t22);
+  }
+
   /// Gamma of every particle of one side: the Gershgorin bound of sum_b m_b k r_hat r_hat, added
-  /// to `rate` (the gas sums over the phases). Both sides evaluate their pairs (with no
-  /// reconstruction that is cheaper than keeping k for the dust side to read).
+  /// to `rate` (the dust side's, at each evaluation; the gas's comes with its impulses).
   template <bool kGasSide, class Law>
   void rates(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
              std::vector<double>& rate) const {
@@ -428,23 +447,7 @@ class DragPass {
       for (std::size_t s = 0; s < n; ++s) {
         const std::size_t count =
             evaluate_pairs<kGasSide, Law, Reconstruction::kOff>(gas, sd, s, period, law, value, w);
-        const std::uint32_t* ib = idx + sd.list->offsets[s];
-        double t00 = 0.0, t01 = 0.0, t02 = 0.0, t11 = 0.0, t12 = 0.0, t22 = 0.0;
-#pragma omp simd reduction(+ : t00, t01, t02, t11, t12, t22)
-        for (std::size_t j = 0; j < count; ++j) {
-          const double c = m_o[ib[j]] * w.k[j];
-          t00 += c * w.rhat[0][j] * w.rhat[0][j];
-          if constexpr (Dim > 1) {
-            t01 += c * w.rhat[0][j] * w.rhat[1][j];
-            t11 += c * w.rhat[1][j] * w.rhat[1][j];
-          }
-          if constexpr (Dim > 2) {
-            t02 += c * w.rhat[0][j] * w.rhat[2][j];
-            t12 += c * w.rhat[1][j] * w.rhat[2][j];
-            t22 += c * w.rhat[2][j] * w.rhat[2][j];
-          }
-        }
-        rate[s] += gershgorin(t00, t01, t02, t11, t12, t22);
+        rate[s] += relaxation_rate(w, m_o, idx + sd.list->offsets[s], count);
       }
     }
   }
@@ -562,10 +565,8 @@ class DragPass {
     for (auto& dv : dv_gas_) dv.assign(n, 0.0);
     for (auto& dv : dv_dust_[j]) dv.assign(ph.dust->size(), 0.0);
     // e^-(Gamma_a + Gamma_i) tau = e^-Gamma_a tau e^-Gamma_i tau: the exponentials per particle,
-    // not per pair; with em = expm1(-Gamma tau), 1 - e^-x = -(em_a + em_i + em_a em_i) without
-    // cancellation for small x.
-    em_gas_.resize(n);
-    for (std::size_t a = 0; a < n; ++a) em_gas_[a] = std::expm1(-gas_rate_[j][a] * tau);
+    // not per pair (the gas's in gas_impulses); with em = expm1(-Gamma tau), 1 - e^-x = -(em_a +
+    // em_i + em_a em_i) without cancellation for small x.
     em_dust_[j].resize(ph.dust->size());
     for (std::size_t b = 0; b < em_dust_[j].size(); ++b)
       em_dust_[j][b] = std::expm1(-dust_rate_[j][b] * tau);
@@ -611,7 +612,9 @@ class DragPass {
         const std::uint64_t begin = sd.list->offsets[s];
         const std::uint32_t* ib = idx + begin;
         const std::uint64_t* tb = target + begin;
-        const double rs = gas_rate_[j_phase][s], es = em_gas_[s];
+        // The gas particle's rate from the pairs just evaluated: the same positions as at the
+        // evaluation, so the same Gamma as evaluating it there (a pass over the pairs saved).
+        const double rs = relaxation_rate(w, m_o, ib, count), es = std::expm1(-rs * tau);
         double acc_s[Dim];
         for (int d = 0; d < Dim; ++d) acc_s[d] = sd.self->a[d][s];
         double ch0 = 0.0, ch1 = 0.0, ch2 = 0.0, q = 0.0;
@@ -680,15 +683,13 @@ class DragPass {
   TwoFluid model_;
   double factor_;
   double thermal_factor_;  // v_th / c_s = sqrt(8/(pi gamma)) (Epstein)
-  // Relaxation rates Gamma of the last prepare(), per phase: the gas's from its pairs with that
-  // phase, the phase's own.
-  std::vector<std::vector<double>> gas_rate_;
+  // Relaxation rates Gamma of each phase's particles at the last prepare() (the gas's are
+  // evaluated with its impulses).
   std::vector<std::vector<double>> dust_rate_;
-  // Scratch of relax(): velocity changes and expm1(-Gamma tau) of the gas (for the phase being
-  // relaxed) and of each phase.
+  // Scratch of relax(): velocity changes of the gas (for the phase being relaxed) and of each
+  // phase, and expm1(-Gamma tau) of each phase.
   std::array<std::vector<double>, Dim> dv_gas_;
   std::vector<std::array<std::vector<double>, Dim>> dv_dust_;
-  std::vector<double> em_gas_;
   std::vector<std::vector<double>> em_dust_;
   std::vector<double> heat_;                    // the gas's drag heating of the last phase relaxed
   std::vector<std::vector<double>> pair_heat_;  // per pair: its dust velocity change's share
