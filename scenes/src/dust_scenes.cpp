@@ -180,7 +180,18 @@ SceneSetup dustywave(const ParamValues& v) {
   const std::size_t phases = phase_count(v, {"rhod", "K", "tau"});
   const auto rho_d = species_list(v, "rhod", phases);
   const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
-  phys.dust = two_fluid_model(v, given_drag_law(v, K));
+  const bool one_fluid = v.choice("method") == "onefluid";
+  if (one_fluid) {
+    if (adiabatic)
+      throw ParameterError(
+          "parameter --eos: adiabatic is not available with --method onefluid (one-fluid "
+          "mixtures are isothermal so far); use --eos isothermal or --method twofluid");
+    // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
+    // are compared with one exact solution.
+    phys.dust = OneFluid{given_drag_law(v, K)};
+  } else {
+    phys.dust = two_fluid_model(v, given_drag_law(v, K));
+  }
   int n = int(v.integer("n"));
   if (n == 0) n = phys.dim == 1 ? 100 : 64;
   if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));
@@ -223,7 +234,16 @@ SceneSetup dustywave(const ParamValues& v) {
   st.lo = {0, lattice.lo[1], lattice.lo[2]};
   st.hi = {L, lattice.hi[1], lattice.hi[2]};
   st.periodic = {true, true, true};
-  place(rho_g, 0.0, st.x, st.v, st.m, st.h);
+  double rho_mix = rho_g;
+  for (double r : rho_d) rho_mix += r;
+  if (one_fluid) {
+    // Mixture particles: the gas and every phase start with the same relative perturbation and
+    // velocity, so the mixture does too, with uniform eps_j = rho_d,j/rho.
+    place(rho_mix, 0.0, st.x, st.v, st.m, st.h);
+    for (std::size_t j = 0; j < phases; ++j) st.eps.emplace_back(st.size(), rho_d[j] / rho_mix);
+  } else {
+    place(rho_g, 0.0, st.x, st.v, st.m, st.h);
+  }
   if (adiabatic) {
     // Isentropic start, as the analytic problem: c_s^2 = gamma P/rho_g, du = (gamma - 1) u0 A sin
     // kx.
@@ -232,13 +252,13 @@ SceneSetup dustywave(const ParamValues& v) {
     for (std::size_t i = 0; i < st.size(); ++i)
       st.u[i] = u0 * (1 + (gamma - 1) * A * std::sin(k * st.x[0][i]));
   }
-  for (std::size_t j = 0; j < phases; ++j) {
+  for (std::size_t j = 0; j < phases && !one_fluid; ++j) {
     InitialState::Phase phase;
     place(rho_d[j], v.integer("offset") ? 0.5 * dx : 0.0, phase.x, phase.v, phase.m, phase.h);
     st.dust_phases.push_back(std::move(phase));
   }
   s.tmax = v.number("tmax");
-  refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
+  if (!one_fluid) refuse_endless_explicit_drag(phys, min_stopping_time(rho_g, rho_d, K), s.tmax);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"rhog", "rhod", "cs", "amp", "L", "eos", "gamma"})
@@ -255,6 +275,42 @@ SceneSetup dustywave(const ParamValues& v) {
     for (double& x : shifted) x -= bias;
     return error_norms(shifted, exact);
   };
+  if (one_fluid) {
+    // The mixture against the two-fluid exact solution, which the TVA approximates (its error
+    // grows with t_s): rho_g = (1 - eps) rho and rho_d,j = eps_j rho, and the mixture velocity
+    // against the exact barycentric one (eq. 31).
+    s.errors = [exact_params, phases, unbiased](const Snapshot& snap) {
+      const auto& problem = analytic::find_problem("dustywave");
+      const auto values = ParamValues::parse(problem.params, exact_params);
+      const auto exact = problem.evaluate(values, snap.t, snap.x[0]);
+      const std::size_t np = snap.size();
+      std::vector<double> rho_gas(np), momentum(exact.column("v_g")), mass(exact.column("rho_g"));
+      for (std::size_t i = 0; i < np; ++i) momentum[i] *= mass[i];
+      std::vector<double> gas_fraction(np, 1.0);
+      std::map<std::string, Norms> e;
+      for (std::size_t j = 0; j < phases; ++j) {
+        const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
+        const auto exact_rho = exact.column("rho_d" + suffix),
+                   exact_v = exact.column("v_d" + suffix);
+        std::vector<double> rho_dust(np);
+        for (std::size_t i = 0; i < np; ++i) {
+          rho_dust[i] = snap.eps[j][i] * snap.rho[i];
+          gas_fraction[i] -= snap.eps[j][i];
+          momentum[i] += exact_rho[i] * exact_v[i];
+          mass[i] += exact_rho[i];
+        }
+        e["rho_d" + suffix] = unbiased(rho_dust, exact_rho);
+      }
+      for (std::size_t i = 0; i < np; ++i) {
+        rho_gas[i] = gas_fraction[i] * snap.rho[i];
+        momentum[i] /= mass[i];  // the barycentric velocity
+      }
+      e["rho_g"] = unbiased(rho_gas, exact.column("rho_g"));
+      e["v"] = error_norms(snap.v[0], momentum);
+      return e;
+    };
+    return s;
+  }
   s.errors = [exact_params, phases, unbiased](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustywave");
     const auto values = ParamValues::parse(problem.params, exact_params);
@@ -284,8 +340,10 @@ std::vector<ParamSpec> dustywave_params() {
       integer("ny", "12", "3D: particle rows and layers across the slab (Phantom: 12)", 6, 1000),
       choice("lattice", "close", {"close", "cubic"},
              "3D lattice: close-packed (fcc, as Phantom; needs even --ny) or cubic"),
-      choice("method", "twofluid", {"twofluid"},
-             "dust method (the one-fluid wave comes with the MULTIGRAIN scenes)"),
+      choice("method", "twofluid", {"twofluid", "onefluid"},
+             "dust method: gas and dust particles coupled by drag, or mixture particles with dust "
+             "fractions in the terminal-velocity approximation (MULTIGRAIN; isothermal; errors "
+             "rho_g, rho_d..., and v the mixture velocity against the exact barycentric one)"),
       integer("species", "0",
               "number of dust phases (0: from the longest per-phase list; lists of one value "
               "are used for every phase)",
@@ -299,11 +357,14 @@ std::vector<ParamSpec> dustywave_params() {
       number("amp", "1e-4", "", "relative density amplitude", 0.0, 0.1, false, true),
       positive("L", "1", "length", "wavelength = box length"),
       choice("reconstruct", "mc", {"off", "linear", "mc"},
-             "drag velocity reconstruction (Price & Laibe 2020): none, unlimited, MC-limited"),
+             "two-fluid drag velocity reconstruction (Price & Laibe 2020): none, unlimited, "
+             "MC-limited"),
       choice("drag", "implicit", {"implicit", "explicit"},
-             "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
-      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
-      integer("offset", "1", "dust particles offset by half a spacing (1) or on the gas (0)", 0, 1),
+             "two-fluid drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
+      number("cdrag", "0.9", "", "two-fluid explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true,
+             false),
+      integer("offset", "1",
+              "two-fluid: dust particles offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1.4142135623730951", "time",
                "end time (default: one mixture period sqrt(2) L/c_s for rho_d = rho_g)"),
   };

@@ -19,7 +19,9 @@ const std::vector<SceneInfo>& scenes() {
       {"dustybox",
        "two-fluid uniform gas + dust phases relaxing by drag (1D/3D); error against exp(Mt)",
        dustybox_params(), dustybox},
-      {"dustywave", "two-fluid linear sound wave in gas + dust phases (1D); error against exp(At)",
+      {"dustywave",
+       "linear sound wave in gas + dust phases (1D, 3D slab; two-fluid, or one-fluid mixture "
+       "particles); error against the exact N-species solution",
        dustywave_params(), dustywave},
       {"dustyshock",
        "two-fluid shock tube, dust-to-gas ratio 1 (1D); error against the coupled Riemann solution",

@@ -408,6 +408,44 @@ TEST(OneFluidDust, MovingMixtureCarriesSoundAtTheModifiedSpeed) {
   }
 }
 
+TEST(OneFluidDustyWave, TvaErrorShrinksWithTheStoppingTimeAndConvergesWithResolution) {
+  // DUSTYWAVE with mixture particles (--method onefluid) against the two-fluid exact solution
+  // (rho_g = rho_d = 1, c_s = 1, one mixture period). The TVA drops the dust's inertia relative
+  // to the gas, an error that grows with k c_s t_s: at 200 per wavelength it shrinks with t_s
+  // (K = 10, 30, 100: t_s = 0.05, 0.017, 0.005; measured 0.069, 0.0105, 0.0020 of A) until the
+  // SPH error at that resolution is what is left (K = 1000: 0.0036, as the two-fluid method's
+  // 0.0034 there), which converges with resolution at small t_s (K = 1e5, 50-200 per
+  // wavelength: measured order 1.9).
+  auto error_of = [](const std::string& method, const std::string& K, int n) {
+    const auto o = run_scene("dustywave", {{"method", method}, {"K", K}, {"n", std::to_string(n)}});
+    double worst = 0.0;
+    for (const auto& [name, norms] : o.errors) worst = std::max(worst, norms.L1 / 1e-4);
+    std::printf("dustywave %s K = %s, n = %d: %ld steps; worst L1 %.4f of A\n", method.c_str(),
+                K.c_str(), n, o.run.steps, worst);
+    return worst;
+  };
+  const double e10 = error_of("onefluid", "10", 200), e30 = error_of("onefluid", "30", 200),
+               e100 = error_of("onefluid", "100", 200);
+  EXPECT_GT(e10, 3.0 * e30);
+  EXPECT_GT(e30, 3.0 * e100);
+  const double e1000 = error_of("onefluid", "1000", 200), two = error_of("twofluid", "1000", 200);
+  EXPECT_LT(e1000, 1.3 * two);  // (measured: 0.0036 and 0.0034)
+  const std::vector<double> ns{50, 100, 200};
+  std::vector<double> errs;
+  for (double n : ns) errs.push_back(error_of("onefluid", "1e5", int(n)));
+  const double order = test_support::fitted_order(ns, errs);
+  std::printf("one-fluid dustywave at K = 1e5: fitted order %.2f\n", order);
+  EXPECT_GT(order, 1.5);
+}
+
+TEST(OneFluidDustyWave, AdiabaticOneFluidIsRefusedWithAMessage) {
+  const auto message = test_support::parameter_error_message([] {
+    build_scene("dustywave", {{"method", "onefluid"}, {"eos", "adiabatic"}});
+  });
+  EXPECT_NE(message.find("--eos"), std::string::npos) << message;
+  EXPECT_NE(message.find("onefluid"), std::string::npos) << message;
+}
+
 TEST(OneFluidDust, GasSceneNeverEntersTheDustPass) {
   const auto o = run_scene("soundwave", {});
   EXPECT_EQ(o.run.pass_seconds.count("dust"), 0u);
