@@ -438,6 +438,36 @@ TEST(OneFluidDustyWave, TvaErrorShrinksWithTheStoppingTimeAndConvergesWithResolu
   EXPECT_GT(order, 1.5);
 }
 
+TEST(OneFluidDustyWave, TenEqualSubSpeciesGiveTheOneSpeciesWave) {
+  // The paper's Fig. 1 on DUSTYWAVE: one species (rho_d = 1, K = 1000) against ten equal
+  // sub-species of the same grains (rho_d,j = 0.1, K_j = 100: the same tau_j). The gas and the
+  // total dust must agree to 1e-10 relative, and both match the exact solution. Velocities are
+  // relative to c_s, the scale of the pressure terms whose sum cancels to O(A): relative to the
+  // amplitude A = 1e-4 the round-off is 1e4 times larger (measured 9.7e-10 of A).
+  const auto one = run_scene("dustywave", {{"method", "onefluid"}});
+  const auto ten = run_scene(
+      "dustywave", {{"method", "onefluid"}, {"species", "10"}, {"rhod", "0.1"}, {"K", "100"}});
+  const auto& a = one.run.final;
+  const auto& b = ten.run.final;
+  ASSERT_EQ(a.size(), b.size());
+  double dv = 0.0, drho = 0.0, deps = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    double total = 0.0;
+    for (const auto& e : b.eps) total += e[i];
+    dv = std::max(dv, std::abs(a.v[0][i] - b.v[0][i]));  // c_s = 1
+    drho = std::max(drho, std::abs(a.rho[i] - b.rho[i]) / a.rho[i]);
+    deps = std::max(deps, std::abs(a.eps[0][i] - total) / a.eps[0][i]);
+  }
+  std::printf(
+      "ten sub-species against one: max |dv|/c_s %.2e, |drho|/rho %.2e, |d eps|/eps %.2e; "
+      "v L1 %.4f and %.4f of A\n",
+      dv, drho, deps, one.errors.at("v").L1 / 1e-4, ten.errors.at("v").L1 / 1e-4);
+  EXPECT_LT(dv, 1e-10);
+  EXPECT_LT(drho, 1e-10);
+  EXPECT_LT(deps, 1e-10);
+  EXPECT_LT(ten.errors.at("v").L1 / 1e-4, 0.01);
+}
+
 TEST(OneFluidDustyWave, AdiabaticOneFluidIsRefusedWithAMessage) {
   const auto message = test_support::parameter_error_message([] {
     build_scene("dustywave", {{"method", "onefluid"}, {"eos", "adiabatic"}});
