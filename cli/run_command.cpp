@@ -2,6 +2,9 @@
 // `--out FILE.h5` writes the final snapshot (atomically).
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -67,7 +70,28 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   return j;
 }
 
+/// An output path must be writable before any work is done: its directory exists and is a
+/// writable directory, and the path itself is not a directory.
+void check_output_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw ParameterError(
+        fmt::format("parameter --{}: '{}' is a directory, not a file", option, path));
+  if (!fs::is_directory(dir, ec))
+    throw ParameterError(
+        fmt::format("parameter --{}: directory '{}' does not exist", option, dir.string()));
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw ParameterError(
+        fmt::format("parameter --{}: directory '{}' is not writable", option, dir.string()));
+}
+
 void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
+  check_output_path("out", opts.out);
+  check_output_path("json", opts.json);
   const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
   const scenes::SceneSetup setup = scene.build(values);
   solver::RunOptions ro;

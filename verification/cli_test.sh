@@ -65,4 +65,32 @@ expect_error "only one of --K, --tau and --ts" run dustywave --tau 0.1 --ts 0.2
 expect_error "--supersonic" run dustybox --sizes 1 --dim 3
 expect_error "--sizes" run dustybox --sizes 1 --K 2
 expect_error "--graindens" run dustybox --sizes 1 --dim 1 --graindens -3
+expect_error "--eos" run dustywave --method onefluid --eos adiabatic
+# Usage errors exit 2 with our own words (what was not recognised, what is allowed, the nearest
+# match); nothing is run and no output file is left.
+expect_usage() {  # expect_usage <pattern> <args...>: exit 2 and a message matching pattern
+  local pattern="$1"; shift
+  local out; out=$("$mg" "$@" 2>&1); local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL: '$*' exited $rc, not 2: $out"; fail=1; return; fi
+  if ! grep -q -- "$pattern" <<<"$out"; then echo "FAIL: '$*' message lacks '$pattern': $out"; fail=1; fi
+}
+expect_usage "unknown scene 'nosuchscene'; scenes are: soundwave" run nosuchscene
+expect_usage "did you mean 'dustywave'" run dustywav
+expect_usage "a scene is required" run
+expect_usage "unknown problem 'notaproblem'; problems are: dustywave" analytic notaproblem
+expect_usage "unknown command 'frobnicate'" frobnicate
+expect_usage "a command is required" 
+expect_usage "unknown option '--bogus' for 'multigrain run soundwave'" run soundwave --bogus 1
+expect_usage "did you mean '--tmax'" run soundwave --tmx=3
+expect_usage "unknown option '--nonsense' for 'multigrain analytic dustywave'" analytic dustywave --nonsense 3
+expect_usage "--n" run soundwave --n abc
+expect_usage "--kernel" run soundwave --kernel sextic
+tmp=$(mktemp -d)
+expect_usage "directory '/nonexistent-dir' does not exist" run soundwave --out /nonexistent-dir/x.h5
+expect_usage "--json: directory" run soundwave --json /nonexistent-dir/x.json
+expect_usage "is a directory" run soundwave --out "$tmp"
+expect_usage "--K" run dustywave --K 0 --out "$tmp/never.h5"
+[ -e "$tmp/never.h5" ] && { echo "FAIL: a refused run left $tmp/never.h5"; fail=1; }
+ls "$tmp" | grep -q . && { echo "FAIL: refused runs left files: $(ls "$tmp")"; fail=1; }
+rm -rf "$tmp"
 exit $fail

@@ -66,6 +66,8 @@ void dataset(hid_t file, const std::string& name, const std::vector<double>& dat
 
 void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
                 const SnapshotMetadata& meta) {
+  // Our messages say what failed; HDF5's own diagnostic stack stays off the user's terminal.
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
                 "file " + tmp.string());
