@@ -4,8 +4,10 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -17,8 +19,37 @@ namespace {
 
 struct RunCliOptions {
   std::map<std::string, std::string> params;
-  std::string out, json;
+  std::string out, json, max_steps, max_wall;
 };
+
+/// A run limit (--max-steps, --max-wall): absent (0), or the whole text converted by `convert`
+/// and accepted by `valid`, else an error naming the parameter and the allowed range.
+template <class T, class Convert, class Valid>
+T parse_limit(const std::string& name, const std::string& text, Convert convert, Valid valid,
+              const std::string& allowed) {
+  if (text.empty()) return T{};
+  std::size_t used = 0;
+  T value{};
+  try {
+    value = convert(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !valid(value))
+    throw ParameterError(fmt::format("parameter --{}: '{}' is not {}", name, text, allowed));
+  return value;
+}
+long parse_max_steps(const std::string& text) {
+  return parse_limit<long>(
+      "max-steps", text, [](const std::string& s, std::size_t* n) { return std::stol(s, n); },
+      [](long v) { return v >= 1; },
+      fmt::format("a whole number in [1, {}]", std::numeric_limits<long>::max()));
+}
+double parse_max_wall(const std::string& text) {
+  return parse_limit<double>(
+      "max-wall", text, [](const std::string& s, std::size_t* n) { return std::stod(s, n); },
+      [](double v) { return v > 0.0 && std::isfinite(v); }, "a number of seconds in (0, inf)");
+}
 
 nlohmann::json summary(const std::string& scene, const ParamValues& values,
                        const scenes::SceneSetup& setup, const solver::RunResult& r) {
@@ -39,6 +70,7 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   j["seconds_per_particle_step"] =
       r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
   j["dt_min"] = r.dt_min;
+  j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
   j["dt_max"] = r.dt_max;
   nlohmann::json errors = nlohmann::json::object();
   if (setup.errors)
@@ -92,23 +124,49 @@ void check_output_path(const std::string& option, const std::string& path) {
 void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
   check_output_path("out", opts.out);
   check_output_path("json", opts.json);
+  const long max_steps = parse_max_steps(opts.max_steps);
+  const double max_wall = parse_max_wall(opts.max_wall);
   const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
   const scenes::SceneSetup setup = scene.build(values);
   solver::RunOptions ro;
   ro.tmax = setup.tmax;
+  if (max_steps > 0) ro.max_steps = max_steps;
+  ro.max_wall_seconds = max_wall;
+  // Progress on a terminal: time reached, steps, and the wall time left at the current pace,
+  // at most once a second, on one line that the end of the run clears.
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  double last_report = 0.0;
+  if (terminal)
+    ro.on_step = [&](double t, long steps, double wall) {
+      if (wall - last_report < 1.0) return;
+      last_report = wall;
+      const double left = t > 0 ? wall * (setup.tmax - t) / t : 0.0;
+      fmt::print(stderr,
+                 "\r{}: t = {:.4g} of {:.4g} ({:.1f} %), step {}, {:.0f} s, ~{:.0f} s left   ",
+                 scene.name, t, setup.tmax, 100.0 * t / setup.tmax, steps, wall, left);
+    };
   const auto result = solver::run(setup.physics, setup.state, ro);
-  if (!opts.out.empty()) {
+  if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
+  std::string out = opts.out;
+  if (!result.stopped_by.empty() && out.empty()) out = "multigrain-" + scene.name + "-stopped.h5";
+  if (!out.empty()) {
     solver::SnapshotMetadata meta;
     meta.scene = scene.name;
     meta.params = values.as_text();
     meta.code_version = "0.1.0";
-    solver::write_hdf5(opts.out, result.final, meta);
+    solver::write_hdf5(out, result.final, meta);
   }
   const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
   if (opts.json.empty())
     std::cout << text;
   else
     write_text_atomically(opts.json, text);
+  if (!result.stopped_by.empty())
+    throw std::runtime_error(fmt::format(
+        "stopped at t = {:.6g} of --tmax {:.6g} after {} steps: --{} {} reached; the last state "
+        "is in {}",
+        result.final.t, setup.tmax, result.steps, result.stopped_by,
+        result.stopped_by == "max-steps" ? opts.max_steps : opts.max_wall, out));
 }
 
 }  // namespace
@@ -122,6 +180,11 @@ void add_run_command(CLI::App& app) {
     add_param_options(*sub, scene.params, opts->params);
     sub->add_option("--out", opts->out, "write the final snapshot to this HDF5 file");
     sub->add_option("--json", opts->json, "write the JSON summary to this file instead of stdout");
+    sub->add_option("--max-steps", opts->max_steps,
+                    "stop after this many steps (whole number >= 1), writing the last state to "
+                    "--out (or multigrain-<scene>-stopped.h5) and exiting 1");
+    sub->add_option("--max-wall", opts->max_wall,
+                    "stop after this many seconds of wall time (> 0), as --max-steps");
     sub->callback([&scene, sub, opts] { run_scene(scene, *sub, *opts); });
   }
 }

@@ -92,5 +92,24 @@ expect_usage "is a directory" run soundwave --out "$tmp"
 expect_usage "--K" run dustywave --K 0 --out "$tmp/never.h5"
 [ -e "$tmp/never.h5" ] && { echo "FAIL: a refused run left $tmp/never.h5"; fail=1; }
 ls "$tmp" | grep -q . && { echo "FAIL: refused runs left files: $(ls "$tmp")"; fail=1; }
+# Runaway runs: --max-steps and --max-wall stop with a message, the last state written and exit 1.
+"$mg" run soundwave --tmax 1e30 --max-steps 20 --out "$tmp/stop.h5" --json "$tmp/stop.json" \
+  >/dev/null 2>"$tmp/stop.err"
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: --max-steps stop exited $rc, not 1"; fail=1; }
+grep -q -- "--max-steps 20 reached" "$tmp/stop.err" || { echo "FAIL: --max-steps message: $(cat "$tmp/stop.err")"; fail=1; }
+[ -s "$tmp/stop.h5" ] || { echo "FAIL: --max-steps left no snapshot"; fail=1; }
+grep -q '"stopped_by": "max-steps"' "$tmp/stop.json" || { echo "FAIL: JSON lacks stopped_by"; fail=1; }
+grep -q '"steps": 20' "$tmp/stop.json" || { echo "FAIL: JSON steps after --max-steps 20"; fail=1; }
+start=$(date +%s.%N)
+"$mg" run soundwave --dim 3 --tmax 1e30 --max-wall 0.5 --out "$tmp/wall.h5" >/dev/null 2>&1
+rc=$?
+took=$(python3 -c "import time; print(time.time() - $start)")
+[ $rc -eq 1 ] || { echo "FAIL: --max-wall stop exited $rc, not 1"; fail=1; }
+python3 -c "import sys; sys.exit(0 if $took < 10 else 1)" || { echo "FAIL: --max-wall 0.5 took $took s"; fail=1; }
+[ -s "$tmp/wall.h5" ] || { echo "FAIL: --max-wall left no snapshot"; fail=1; }
+expect_usage "--max-steps" run soundwave --max-steps 0
+expect_usage "--max-steps" run soundwave --max-steps 2.5
+expect_usage "--max-wall" run soundwave --max-wall -1
 rm -rf "$tmp"
 exit $fail

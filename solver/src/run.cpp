@@ -130,7 +130,14 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   if (opt.on_snapshot) opt.on_snapshot(result.initial);
   double next_output = opt.output_every > 0 ? opt.output_every : INFINITY;
   result.dt_min = INFINITY;
+  auto wall = [&start] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
+    if (opt.max_wall_seconds > 0 && wall() >= opt.max_wall_seconds) {
+      result.stopped_by = "max-wall";
+      break;
+    }
     double dt = sph.timestep();
     if (!(dt > 0) || !std::isfinite(dt))
       throw std::runtime_error("time step is not positive and finite (dt = " + std::to_string(dt) +
@@ -144,8 +151,10 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
       dt = 0.5 * remaining;
     result.dt_min = std::min(result.dt_min, dt);
     result.dt_max = std::max(result.dt_max, dt);
-    // Only a step whose state is read completes its drag relaxation (Solver::step).
+    // Only a step whose state is read completes its drag relaxation (Solver::step). A wall-time
+    // stop completes it after the loop.
     sph.step(dt, lands || sph.steps() + 1 >= opt.max_steps);
+    if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
       sph.synchronise();  // (a no-op: such a step lands)
       if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));
@@ -153,6 +162,8 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     }
   }
   sph.synchronise();
+  if (result.stopped_by.empty() && sph.time() < opt.tmax * (1.0 - 1e-14))
+    result.stopped_by = "max-steps";
   result.final = snapshot_of<Dim>(sph);
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -34,9 +34,14 @@ struct InitialState {
 struct RunOptions {
   double tmax = 1.0;
   long max_steps = 100000000;
+  /// Wall-clock limit in seconds (0: none), checked after each step.
+  double max_wall_seconds = 0.0;
   /// Called with the state at t = 0 and at the end (and every output_every, if > 0).
   std::function<void(const Snapshot&)> on_snapshot;
   double output_every = 0.0;
+  /// Called after every step with the time, the step count and the wall time so far (for
+  /// progress reports; cheap to call, the caller throttles).
+  std::function<void(double t, long steps, double wall_seconds)> on_step;
 };
 
 /// Conserved totals: mass, momentum (vector), energy (kinetic + thermal + external potential).
@@ -57,6 +62,8 @@ struct RunResult {
   long neighbour_builds = 0;        // list builds (the list is reused while its skin lasts)
   Totals totals_initial, totals_final;
   double dt_min = 0.0, dt_max = 0.0;
+  /// Why the run ended before tmax: "" (it reached tmax), "max-steps" or "max-wall".
+  std::string stopped_by;
 };
 
 /// Totals of a snapshot for the given physics (gravity potential 1/2 Omega^2 z^2 if present;
