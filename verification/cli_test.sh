@@ -66,6 +66,8 @@ expect_error "--supersonic" run dustybox --sizes 1 --dim 3
 expect_error "--sizes" run dustybox --sizes 1 --K 2
 expect_error "--graindens" run dustybox --sizes 1 --dim 1 --graindens -3
 expect_error "--eos" run dustywave --method onefluid --eos adiabatic
+expect_error "--reconstruct: applies to --method twofluid" run dustywave --method onefluid --reconstruct off
+expect_error "--offset" run dustywave --method onefluid --offset 0
 # Usage errors exit 2 with our own words (what was not recognised, what is allowed, the nearest
 # match); nothing is run and no output file is left.
 expect_usage() {  # expect_usage <pattern> <args...>: exit 2 and a message matching pattern

@@ -186,6 +186,12 @@ SceneSetup dustywave(const ParamValues& v) {
       throw ParameterError(
           "parameter --eos: adiabatic is not available with --method onefluid (one-fluid "
           "mixtures are isothermal so far); use --eos isothermal or --method twofluid");
+    for (const char* two_fluid_only : {"reconstruct", "drag", "cdrag", "offset"})
+      if (v.was_given(two_fluid_only))
+        throw ParameterError(fmt::format(
+            "parameter --{}: applies to --method twofluid only (mixture particles have no "
+            "drag pairs)",
+            two_fluid_only));
     // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
     // are compared with one exact solution.
     phys.dust = OneFluid{given_drag_law(v, K)};
