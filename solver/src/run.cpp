@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "multigrain/solver/solver.hpp"
 
@@ -103,8 +104,10 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     p.field(kThermalEnergy).value = init.u;
   }
   for (std::size_t a = 0; a < n; ++a)
-    if (!(p.h[a] > 0) || !(p.m[a] > 0))
+    if (!(p.h[a] > 0) || !(p.m[a] > 0) || !std::isfinite(p.h[a]) || !std::isfinite(p.m[a]))
       throw std::invalid_argument("initial state: particle masses and h must be positive");
+  const std::string broken_start = first_non_finite(p, "gas");
+  if (!broken_start.empty()) throw std::invalid_argument("initial state: " + broken_start);
 
   std::vector<ParticleSet<Dim>> dust;
   for (const auto& phase : init.dust_phases) {
@@ -154,6 +157,13 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     // Only a step whose state is read completes its drag relaxation (Solver::step). A wall-time
     // stop completes it after the loop.
     sph.step(dt, lands || sph.steps() + 1 >= opt.max_steps);
+    std::string broken = first_non_finite(sph.particles(), "gas");
+    for (std::size_t j = 0; broken.empty() && j < sph.dust_phases(); ++j)
+      broken = first_non_finite(sph.dust_phase(j), "dust phase " + std::to_string(j + 1));
+    if (!broken.empty())
+      throw std::runtime_error(broken + " after step " + std::to_string(sph.steps()) +
+                               " (t = " + std::to_string(sph.time()) +
+                               ", dt = " + std::to_string(dt) + "): the run went unstable");
     if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
     if (sph.time() >= next_output * (1.0 - 1e-14)) {
       sph.synchronise();  // (a no-op: such a step lands)

@@ -12,6 +12,7 @@
 
 #include "multigrain/common/params.hpp"
 #include "multigrain/solver/lattice.hpp"
+#include "multigrain/solver/run.hpp"
 #include "multigrain/solver/solver.hpp"
 
 using namespace multigrain;
@@ -228,5 +229,47 @@ TEST(DustGuards, DustMassDriftBeyondTheToleranceStopsTheRun) {
     FAIL() << "no stop";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("dust mass"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Robustness, TheFirstNonFiniteValueIsNamedByFieldAndOriginalParticle) {
+  // run() scans every set after each step with this and stops at the first non-finite value;
+  // the message names the field and the particle's original index (sets are re-sorted).
+  ParticleSet<3> p;
+  p.add_field("theta", 2);
+  p.resize(5);
+  for (std::size_t a = 0; a < 5; ++a) {
+    p.id[a] = std::uint32_t(4 - a);  // as after a spatial sort
+    p.h[a] = p.rho[a] = 1.0;
+  }
+  EXPECT_EQ(first_non_finite(p, "gas"), "");
+  p.v[1][3] = std::nan("");
+  EXPECT_EQ(first_non_finite(p, "gas").rfind("v1 of gas particle 1 is ", 0), 0u)
+      << first_non_finite(p, "gas");
+  p.v[1][3] = 0.0;
+  p.fields[0].value[2 * 2 + 1] = INFINITY;  // particle 2 (original 2), second species
+  EXPECT_EQ(first_non_finite(p, "mixture").rfind("theta of mixture particle 2 is inf", 0), 0u)
+      << first_non_finite(p, "mixture");
+}
+
+TEST(Robustness, ANonFiniteInitialStateIsRefused) {
+  const auto lattice = make_lattice(1, LatticeKind::kCubic, {16, 1, 1}, 1.0 / 16, {0, 0, 0});
+  InitialState st;
+  st.dim = 1;
+  st.lo = {0, 0, 0};
+  st.hi = {1, 1, 1};
+  st.periodic = {true, true, true};
+  st.x = lattice.x;
+  st.v[0].assign(16, 0.0);
+  st.m.assign(16, 1.0 / 16);
+  st.h.assign(16, 1.2 / 16);
+  st.v[0][7] = std::nan("");
+  Physics phys;
+  phys.dim = 1;
+  try {
+    run(phys, st, RunOptions{});
+    ADD_FAILURE() << "a NaN velocity was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("v0 of gas particle 7"), std::string::npos) << e.what();
   }
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -86,5 +87,29 @@ struct ParticleSet {
     throw std::logic_error("particle set has no field '" + std::string(name) + "'");
   }
 };
+
+/// The first non-finite value in a set (position, velocity, h, density, any evolved field), as
+/// "<field> of <which> particle <id> is <value>" with the particle's original index, or "" if
+/// there is none. run() scans every set after each step, so a run that goes unstable stops at
+/// the step it happened and never writes a NaN out.
+template <int Dim>
+std::string first_non_finite(const ParticleSet<Dim>& p, const std::string& which) {
+  auto bad = [&](const std::string& field, std::size_t a, double value) {
+    return field + " of " + which + " particle " + std::to_string(p.id[a]) + " is " +
+           std::to_string(value);
+  };
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    for (int d = 0; d < Dim; ++d) {
+      if (!std::isfinite(p.x[d][a])) return bad("x" + std::to_string(d), a, p.x[d][a]);
+      if (!std::isfinite(p.v[d][a])) return bad("v" + std::to_string(d), a, p.v[d][a]);
+    }
+    if (!std::isfinite(p.h[a])) return bad("h", a, p.h[a]);
+    if (!std::isfinite(p.rho[a])) return bad("rho", a, p.rho[a]);
+  }
+  for (const Field& f : p.fields)
+    for (std::size_t i = 0; i < f.value.size(); ++i)
+      if (!std::isfinite(f.value[i])) return bad(f.name, i / f.components, f.value[i]);
+  return "";
+}
 
 }  // namespace multigrain::solver
