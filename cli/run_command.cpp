@@ -145,17 +145,35 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
                  "\r{}: t = {:.4g} of {:.4g} ({:.1f} %), step {}, {:.0f} s, ~{:.0f} s left   ",
                  scene.name, t, setup.tmax, 100.0 * t / setup.tmax, steps, wall, left);
     };
-  const auto result = solver::run(setup.physics, setup.state, ro);
+  solver::SnapshotMetadata meta;
+  meta.scene = scene.name;
+  meta.params = values.as_text();
+  meta.code_version = "0.1.0";
+  // A runtime failure leaves the last good state (at most kCheckpointEvery steps old) where
+  // --out points, or beside the run, and says so.
+  std::string failure_note;
+  ro.on_failure = [&](const solver::Snapshot& last_good, const std::string&) {
+    const std::string path =
+        opts.out.empty() ? "multigrain-" + scene.name + "-failed.h5" : opts.out;
+    try {
+      solver::write_hdf5(path, last_good, meta);
+      failure_note = fmt::format("; the last good state (t = {:.6g}, step {}) is in {}",
+                                 last_good.t, last_good.step, path);
+    } catch (const std::exception& e) {
+      failure_note = fmt::format("; the last good state could not be written: {}", e.what());
+    }
+  };
+  solver::RunResult result;
+  try {
+    result = solver::run(setup.physics, setup.state, ro);
+  } catch (const std::runtime_error& e) {
+    if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
+    throw std::runtime_error(e.what() + failure_note);
+  }
   if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
   std::string out = opts.out;
   if (!result.stopped_by.empty() && out.empty()) out = "multigrain-" + scene.name + "-stopped.h5";
-  if (!out.empty()) {
-    solver::SnapshotMetadata meta;
-    meta.scene = scene.name;
-    meta.params = values.as_text();
-    meta.code_version = "0.1.0";
-    solver::write_hdf5(out, result.final, meta);
-  }
+  if (!out.empty()) solver::write_hdf5(out, result.final, meta);
   const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
   if (opts.json.empty())
     std::cout << text;

@@ -110,6 +110,15 @@ took=$(python3 -c "import time; print(time.time() - $start)")
 [ $rc -eq 1 ] || { echo "FAIL: --max-wall stop exited $rc, not 1"; fail=1; }
 python3 -c "import sys; sys.exit(0 if $took < 10 else 1)" || { echo "FAIL: --max-wall 0.5 took $took s"; fail=1; }
 [ -s "$tmp/wall.h5" ] || { echo "FAIL: --max-wall left no snapshot"; fail=1; }
+# A runtime failure (here the dust-mass guard, after 300 good steps) exits 1 and leaves the last
+# good state, at most 100 steps old, where --out points.
+"$mg" run diffusion --dim 1 --n 50 --tmax 10 --dust-mass-tol 3e-6 --out "$tmp/fail.h5" \
+  >/dev/null 2>"$tmp/fail.err"
+rc=$?
+[ $rc -eq 1 ] || { echo "FAIL: a runtime failure exited $rc, not 1"; fail=1; }
+grep -q "the last good state (t = 8.*step 300) is in $tmp/fail.h5" "$tmp/fail.err" ||
+  { echo "FAIL: runtime failure message: $(cat "$tmp/fail.err")"; fail=1; }
+[ -s "$tmp/fail.h5" ] || { echo "FAIL: a runtime failure left no last good state"; fail=1; }
 expect_usage "--max-steps" run soundwave --max-steps 0
 expect_usage "--max-steps" run soundwave --max-steps 2.5
 expect_usage "--max-wall" run soundwave --max-wall -1

@@ -136,40 +136,48 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   auto wall = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
-    if (opt.max_wall_seconds > 0 && wall() >= opt.max_wall_seconds) {
-      result.stopped_by = "max-wall";
-      break;
+  Snapshot last_good = result.initial;
+  try {
+    while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
+      if (opt.max_wall_seconds > 0 && wall() >= opt.max_wall_seconds) {
+        result.stopped_by = "max-wall";
+        break;
+      }
+      double dt = sph.timestep();
+      if (!(dt > 0) || !std::isfinite(dt))
+        throw std::runtime_error("time step is not positive and finite (dt = " +
+                                 std::to_string(dt) + ") at t = " + std::to_string(sph.time()));
+      // Land exactly on tmax (and output times) without a tiny final step.
+      const double remaining = std::min(opt.tmax, next_output) - sph.time();
+      const bool lands = dt >= remaining;
+      if (lands)
+        dt = remaining;
+      else if (dt > 0.5 * remaining)
+        dt = 0.5 * remaining;
+      result.dt_min = std::min(result.dt_min, dt);
+      result.dt_max = std::max(result.dt_max, dt);
+      // Only a step whose state is read completes its drag relaxation (Solver::step). A wall-time
+      // stop completes it after the loop.
+      const bool checkpoint = (sph.steps() + 1) % kCheckpointEvery == 0;
+      sph.step(dt, lands || checkpoint || sph.steps() + 1 >= opt.max_steps);
+      std::string broken = first_non_finite(sph.particles(), "gas");
+      for (std::size_t j = 0; broken.empty() && j < sph.dust_phases(); ++j)
+        broken = first_non_finite(sph.dust_phase(j), "dust phase " + std::to_string(j + 1));
+      if (!broken.empty())
+        throw std::runtime_error(broken + " after step " + std::to_string(sph.steps()) +
+                                 " (t = " + std::to_string(sph.time()) +
+                                 ", dt = " + std::to_string(dt) + "): the run went unstable");
+      if (checkpoint && opt.on_failure) last_good = snapshot_of<Dim>(sph);
+      if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
+      if (sph.time() >= next_output * (1.0 - 1e-14)) {
+        sph.synchronise();  // (a no-op: such a step lands)
+        if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));
+        next_output += opt.output_every;
+      }
     }
-    double dt = sph.timestep();
-    if (!(dt > 0) || !std::isfinite(dt))
-      throw std::runtime_error("time step is not positive and finite (dt = " + std::to_string(dt) +
-                               ") at t = " + std::to_string(sph.time()));
-    // Land exactly on tmax (and output times) without a tiny final step.
-    const double remaining = std::min(opt.tmax, next_output) - sph.time();
-    const bool lands = dt >= remaining;
-    if (lands)
-      dt = remaining;
-    else if (dt > 0.5 * remaining)
-      dt = 0.5 * remaining;
-    result.dt_min = std::min(result.dt_min, dt);
-    result.dt_max = std::max(result.dt_max, dt);
-    // Only a step whose state is read completes its drag relaxation (Solver::step). A wall-time
-    // stop completes it after the loop.
-    sph.step(dt, lands || sph.steps() + 1 >= opt.max_steps);
-    std::string broken = first_non_finite(sph.particles(), "gas");
-    for (std::size_t j = 0; broken.empty() && j < sph.dust_phases(); ++j)
-      broken = first_non_finite(sph.dust_phase(j), "dust phase " + std::to_string(j + 1));
-    if (!broken.empty())
-      throw std::runtime_error(broken + " after step " + std::to_string(sph.steps()) +
-                               " (t = " + std::to_string(sph.time()) +
-                               ", dt = " + std::to_string(dt) + "): the run went unstable");
-    if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
-    if (sph.time() >= next_output * (1.0 - 1e-14)) {
-      sph.synchronise();  // (a no-op: such a step lands)
-      if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));
-      next_output += opt.output_every;
-    }
+  } catch (const std::runtime_error& e) {
+    if (opt.on_failure) opt.on_failure(last_good, e.what());
+    throw;
   }
   sph.synchronise();
   if (result.stopped_by.empty() && sph.time() < opt.tmax * (1.0 - 1e-14))

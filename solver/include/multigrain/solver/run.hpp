@@ -42,7 +42,14 @@ struct RunOptions {
   /// Called after every step with the time, the step count and the wall time so far (for
   /// progress reports; cheap to call, the caller throttles).
   std::function<void(double t, long steps, double wall_seconds)> on_step;
+  /// Called with the last good state (see kCheckpointEvery) and the message when the run fails
+  /// (a pass's runtime error, or a non-finite value), before the error is rethrown.
+  std::function<void(const Snapshot& last_good, const std::string& what)> on_failure;
 };
+
+/// Every this many steps the state is completed (Solver::step) and kept as the last good state
+/// for RunOptions::on_failure; a fixed count, so results do not depend on the machine.
+inline constexpr long kCheckpointEvery = 100;
 
 /// Conserved totals: mass, momentum (vector), energy (kinetic + thermal + external potential).
 struct Totals {
