@@ -124,6 +124,18 @@ SceneSetup dustybox(const ParamValues& v) {
   return s;
 }
 
+/// The analytic problems' drag parameters, with K > 0: a scene's particles must be coupled (the
+/// exact solutions also take K = 0, uncoupled).
+std::vector<ParamSpec> coupled_drag_specs(const std::string& default_K) {
+  auto specs = analytic::drag_param_specs(default_K);
+  for (auto& spec : specs)
+    if (spec.name == "K") {
+      spec.help = "drag coefficient per species";
+      spec.lo_open = true;
+    }
+  return specs;
+}
+
 std::vector<ParamSpec> dustybox_params() {
   std::vector<ParamSpec> p = {
       integer("n", "24", "particles per box side (gas; each dust phase the same)", 4, 100000),
@@ -144,7 +156,7 @@ std::vector<ParamSpec> dustybox_params() {
       integer("offset", "1", "dust lattices offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1", "time", "end time"),
   };
-  append(p, analytic::drag_param_specs("0.35"));
+  append(p, coupled_drag_specs("0.35"));
   append(p, {
                 list(positive("sizes", "", "length",
                               "grain radius per phase: Epstein drag (instead of --K)")),
@@ -374,7 +386,7 @@ std::vector<ParamSpec> dustywave_params() {
       positive("tmax", "1.4142135623730951", "time",
                "end time (default: one mixture period sqrt(2) L/c_s for rho_d = rho_g)"),
   };
-  append(p, analytic::drag_param_specs("1000"));
+  append(p, coupled_drag_specs("1000"));
   append(p, numerics_params("0", "0"));
   return p;
 }
