@@ -70,8 +70,8 @@ nlohmann::json summary(const std::string& scene, const ParamValues& values,
   j["seconds_per_particle_step"] =
       r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
   j["dt_min"] = r.dt_min;
-  j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
   j["dt_max"] = r.dt_max;
+  j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
   nlohmann::json errors = nlohmann::json::object();
   if (setup.errors)
     for (const auto& [name, n] : setup.errors(r.final)) {
@@ -136,6 +136,13 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   // at most once a second, on one line that the end of the run clears.
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   double last_report = 0.0;
+  const auto clear_progress = [&] {
+    if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
+  };
+  // Where a run that ends early leaves its state: --out, or a file named for the scene and why.
+  const auto out_or = [&](const char* why) {
+    return opts.out.empty() ? fmt::format("multigrain-{}-{}.h5", scene.name, why) : opts.out;
+  };
   if (terminal)
     ro.on_step = [&](double t, long steps, double wall) {
       if (wall - last_report < 1.0) return;
@@ -153,8 +160,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   // --out points, or beside the run, and says so.
   std::string failure_note;
   ro.on_failure = [&](const solver::Snapshot& last_good, const std::string&) {
-    const std::string path =
-        opts.out.empty() ? "multigrain-" + scene.name + "-failed.h5" : opts.out;
+    const std::string path = out_or("failed");
     try {
       solver::write_hdf5(path, last_good, meta);
       failure_note = fmt::format("; the last good state (t = {:.6g}, step {}) is in {}",
@@ -167,12 +173,11 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   try {
     result = solver::run(setup.physics, setup.state, ro);
   } catch (const std::runtime_error& e) {
-    if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
+    clear_progress();
     throw std::runtime_error(e.what() + failure_note);
   }
-  if (terminal && last_report > 0.0) fmt::print(stderr, "\r\033[K");
-  std::string out = opts.out;
-  if (!result.stopped_by.empty() && out.empty()) out = "multigrain-" + scene.name + "-stopped.h5";
+  clear_progress();
+  const std::string out = result.stopped_by.empty() ? opts.out : out_or("stopped");
   if (!out.empty()) solver::write_hdf5(out, result.final, meta);
   const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
   if (opts.json.empty())

@@ -252,9 +252,9 @@ SceneSetup dustywave(const ParamValues& v) {
   st.lo = {0, lattice.lo[1], lattice.lo[2]};
   st.hi = {L, lattice.hi[1], lattice.hi[2]};
   st.periodic = {true, true, true};
-  double rho_mix = rho_g;
-  for (double r : rho_d) rho_mix += r;
   if (one_fluid) {
+    double rho_mix = rho_g;
+    for (double r : rho_d) rho_mix += r;
     // Mixture particles: the gas and every phase start with the same relative perturbation and
     // velocity, so the mixture does too, with uniform eps_j = rho_d,j/rho.
     place(rho_mix, 0.0, st.x, st.v, st.m, st.h);

@@ -104,10 +104,8 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     p.field(kThermalEnergy).value = init.u;
   }
   for (std::size_t a = 0; a < n; ++a)
-    if (!(p.h[a] > 0) || !(p.m[a] > 0) || !std::isfinite(p.h[a]) || !std::isfinite(p.m[a]))
+    if (!(p.h[a] > 0) || !(p.m[a] > 0) || !std::isfinite(p.m[a]))
       throw std::invalid_argument("initial state: particle masses and h must be positive");
-  const std::string broken_start = first_non_finite(p, "gas");
-  if (!broken_start.empty()) throw std::invalid_argument("initial state: " + broken_start);
 
   std::vector<ParticleSet<Dim>> dust;
   for (const auto& phase : init.dust_phases) {
@@ -124,6 +122,11 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
         throw std::invalid_argument("initial state: dust masses and h must be positive");
     dust.push_back(std::move(d));
   }
+  // Non-finite positions, velocities, h or fields, named by particle (as after each step).
+  std::string broken_start = first_non_finite(p, "gas");
+  for (std::size_t j = 0; broken_start.empty() && j < dust.size(); ++j)
+    broken_start = first_non_finite(dust[j], "dust phase " + std::to_string(j + 1));
+  if (!broken_start.empty()) throw std::invalid_argument("initial state: " + broken_start);
   const auto start = std::chrono::steady_clock::now();
   Solver<Dim, Shape> sph(physics, box, std::move(p), std::move(dust));
   sph.initialise();
@@ -183,8 +186,7 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   if (result.stopped_by.empty() && sph.time() < opt.tmax * (1.0 - 1e-14))
     result.stopped_by = "max-steps";
   result.final = snapshot_of<Dim>(sph);
-  result.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_seconds = wall();
   result.totals_final = totals(result.final, physics);
   if (opt.on_snapshot && opt.output_every <= 0) opt.on_snapshot(result.final);
   result.steps = sph.steps();

@@ -1,6 +1,7 @@
 // Running a scene by name in a test: its final state and error norms against its exact solution.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <string>
 
@@ -22,6 +23,14 @@ inline Outcome run_scene(const std::string& scene,
   o.run = solver::run(setup.physics, setup.state, opt);
   o.errors = setup.errors(o.run.final);
   return o;
+}
+
+/// The largest of one norm over every field of an error table, e.g. worst(errors, &Norms::Linf).
+inline double worst(const std::map<std::string, scenes::Norms>& errors,
+                    double scenes::Norms::*norm) {
+  double largest = 0.0;
+  for (const auto& [name, n] : errors) largest = std::max(largest, n.*norm);
+  return largest;
 }
 
 }  // namespace multigrain::test_support

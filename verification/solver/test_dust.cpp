@@ -418,8 +418,7 @@ TEST(OneFluidDustyWave, TvaErrorShrinksWithTheStoppingTimeAndConvergesWithResolu
   // wavelength: measured order 1.9).
   auto error_of = [](const std::string& method, const std::string& K, int n) {
     const auto o = run_scene("dustywave", {{"method", method}, {"K", K}, {"n", std::to_string(n)}});
-    double worst = 0.0;
-    for (const auto& [name, norms] : o.errors) worst = std::max(worst, norms.L1 / 1e-4);
+    const double worst = test_support::worst(o.errors, &scenes::Norms::L1) / 1e-4;
     std::printf("dustywave %s K = %s, n = %d: %ld steps; worst L1 %.4f of A\n", method.c_str(),
                 K.c_str(), n, o.run.steps, worst);
     return worst;

@@ -83,8 +83,7 @@ TEST_P(DustyBoxDrag, EpsteinGrainsRelaxAsTheirStoppingTimeAndKwoksSupersonicLaw)
                                           {"vd", "1,-0.5"},
                                           {"supersonic", "0"},
                                           {"drag", GetParam()}});
-  double err = 0.0;
-  for (const auto& [name, n] : sub.errors) err = std::max(err, n.Linf);
+  const double err = test_support::worst(sub.errors, &scenes::Norms::Linf);
   const auto super = run_scene("dustybox", {{"dim", "1"},
                                             {"n", "64"},
                                             {"kernel", "quintic"},
@@ -124,8 +123,7 @@ TEST(StiffDrag, ImplicitDragAtTheGasTimeStepReachesTheTerminalState) {
                                             {"rhod", "1,1,1"},
                                             {"vd", "1,0,-1"},
                                             {"offset", "0"}});
-  double err = 0.0;
-  for (const auto& [name, n] : three.errors) err = std::max(err, n.Linf);
+  const double err = test_support::worst(three.errors, &scenes::Norms::Linf);
   std::printf("three phases at K = 1e6: %ld steps, max |v - exact| = %.2e\n", three.run.steps, err);
   EXPECT_LT(three.run.steps, 1000);
   EXPECT_LT(err, 1e-8);  // measured 7e-10
@@ -148,11 +146,11 @@ TEST(StiffDrag, EveryStateReadIsComplete) {
     double worst = 0.0;
     int snapshots = 0;
     opt.on_snapshot = [&](const solver::Snapshot& snap) {
-      for (const auto& [name, n] : setup.errors(snap)) worst = std::max(worst, n.Linf);
+      worst = std::max(worst, test_support::worst(setup.errors(snap), &scenes::Norms::Linf));
       ++snapshots;
     };
     const auto r = solver::run(setup.physics, setup.state, opt);
-    for (const auto& [name, n] : setup.errors(r.final)) worst = std::max(worst, n.Linf);
+    worst = std::max(worst, test_support::worst(setup.errors(r.final), &scenes::Norms::Linf));
     std::printf("max steps %ld: %d snapshots to t = %.3g, worst |v - exact| %.2e\n", max_steps,
                 snapshots, r.final.t, worst);
     EXPECT_GE(snapshots, max_steps == 7 ? 1 : 4);
@@ -244,8 +242,7 @@ TEST(DustyWave, FourPhasesAgainstTheNSpeciesSolution) {
   // Four phases of different drag (K = 1, 3, 10, 30, rho_d,j = 1/4): every field within 1 % of A.
   const auto o = run_scene("dustywave",
                            {{"K", "1,3,10,30"}, {"rhod", "0.25,0.25,0.25,0.25"}, {"tmax", "0.5"}});
-  double worst = 0.0;
-  for (const auto& [name, n] : o.errors) worst = std::max(worst, n.L1 / 1e-4);
+  const double worst = test_support::worst(o.errors, &scenes::Norms::L1) / 1e-4;
   std::printf("four phases: worst L1 %.4f A over %zu fields\n", worst, o.errors.size());
   EXPECT_EQ(o.errors.size(), 10u);
   EXPECT_LT(worst, 0.01);  // measured 0.0076
@@ -261,8 +258,7 @@ TEST(DustyWave, FourPhasesOfBenitezLlambay2019Table2) {
                                          {"tau", "0.1,0.215443,0.464159,1.0"},
                                          {"n", "200"},
                                          {"tmax", "0.5"}});
-  double worst = 0.0;
-  for (const auto& [name, n] : o.errors) worst = std::max(worst, n.L1 / 1e-4);
+  const double worst = test_support::worst(o.errors, &scenes::Norms::L1) / 1e-4;
   std::printf("Benitez-Llambay four phases: worst L1 %.4f A over %zu fields\n", worst,
               o.errors.size());
   EXPECT_EQ(o.errors.size(), 10u);

@@ -238,7 +238,6 @@ class Solver {
     return {&p_, p_.find(kThermalEnergy), gradients_ ? gradients_->of(0) : nullptr,
             eos_.cs.data()};
   }
-
   /// The passes that refill the first-order fields' rates of fixed particles.
   void evaluate_fields(bool accepted) {
     eos_pass(accepted);

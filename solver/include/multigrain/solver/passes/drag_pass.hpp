@@ -13,10 +13,10 @@
 // order, so the result does not depend on the thread count. A pair is evaluated once, from the
 // gas side: each gas particle's pairs go into a small per-thread scratch by a vectorised loop
 // (geometry, kernel, stopping time, reconstruction) and are reduced by a second; the one number
-// the dust side needs (k, its explicit rate or its impulse) is kept per pair, and the dust side
-// reads it through the transposed list, recomputing only the direction (r_ia = -r_ai exactly),
-// so momentum is exchanged exactly. (Keeping the whole pair instead made the pass
-// memory-bound; evaluating it again from the dust side doubled its cost.) The
+// the dust side needs (its explicit rate k u* or its impulse J) is kept per pair, stored in the
+// order of the transposed list so the dust side reads it in order, recomputing only the
+// direction (r_ia = -r_ai exactly), so momentum is exchanged exactly. (Keeping the whole pair
+// instead made the pass memory-bound; evaluating it again from the dust side doubled its cost.) The
 // relaxation rates of the implicit update are evaluated at each evaluation of the state (as the
 // density is), Epstein's supersonic correction with that state's velocities: the dust's by a pass
 // of their own, the gas's with its pair impulses (the same positions, so the same values).
@@ -110,12 +110,10 @@ class DragPass {
     PassTimer::Scope s(timer, "drag");
     PassTimer::Scope inner(timer, "drag.rates");
     dust_rate_.resize(phases.size());
-    for (std::size_t j = 0; j < phases.size(); ++j) {
-      dust_rate_[j].assign(phases[j].dust->size(), 0.0);
+    for (std::size_t j = 0; j < phases.size(); ++j)
       for_law(j, [&]<class Law>(const Law& law, double value) {
-        rates<false, Law>(gas, phases[j], box, law, value, dust_rate_[j]);
+        dust_rates<Law>(gas, phases[j], box, law, value, dust_rate_[j]);
       });
-    }
   }
 
   /// Explicit drag rates at the current state, added to the accelerations of both sides (and
@@ -183,14 +181,16 @@ class DragPass {
       double sigma, gamma, share_after;
     };
     std::vector<Sweep> sweeps;
-    const double both = tau_kicked + tau_unkicked;
-    for (std::size_t j = n_phases; j-- > 0;)
-      if (tau_kicked > 0.0 && (j > 0 || !before_kick)) sweeps.push_back({j, tau_kicked, -1.0, 0.0});
-    for (std::size_t j = 0; j < n_phases; ++j)
-      if (j == 0 && tau_kicked > 0.0 && before_kick)
-        sweeps.push_back({0, both, -tau_kicked / both, tau_unkicked / both});
-      else if (before_kick)
-        sweeps.push_back({j, tau_unkicked, 0.0, 1.0});
+    const bool after_kick = tau_kicked > 0.0, merged = after_kick && before_kick;
+    const std::size_t first = merged ? 1 : 0;  // phase 0's two sweeps meet when merged
+    if (after_kick)
+      for (std::size_t j = n_phases; j-- > first;) sweeps.push_back({j, tau_kicked, -1.0, 0.0});
+    if (merged) {
+      const double both = tau_kicked + tau_unkicked;
+      sweeps.push_back({0, both, -tau_kicked / both, tau_unkicked / both});
+    }
+    if (before_kick)
+      for (std::size_t j = first; j < n_phases; ++j) sweeps.push_back({j, tau_unkicked, 0.0, 1.0});
     for (const Sweep& sw : sweeps) {
       const std::size_t j = sw.phase;
       relax_phase(gas, phases[j], j, box, sw.sigma, sw.gamma);
@@ -430,24 +430,25 @@ class DragPass {
     return gershgorin(t00, t01, t02, t11, t12, t22);
   }
 
-  /// Gamma of every particle of one side: the Gershgorin bound of sum_b m_b k r_hat r_hat, added
-  /// to `rate` (the dust side's, at each evaluation; the gas's comes with its impulses).
-  template <bool kGasSide, class Law>
-  void rates(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law, double value,
-             std::vector<double>& rate) const {
-    const Side sd = side<kGasSide>(gas, ph);
+  /// Gamma of every particle of a phase: the Gershgorin bound of sum_a m_a k r_hat r_hat over
+  /// its gas partners, into `rate` (at each evaluation; the gas's comes with its impulses).
+  template <class Law>
+  void dust_rates(const Gas& gas, const Phase& ph, const Box<Dim>& box, const Law& law,
+                  double value, std::vector<double>& rate) const {
+    const Side sd = side<false>(gas, ph);
     const auto period = image_periods(box);
     const double* m_o = sd.other->m.data();
     const std::uint32_t* idx = sd.list->indices.data();
     const std::size_t n = sd.self->size();
+    rate.resize(n);
 #pragma omp parallel if (n > kSerialBelow)
     {
       Scratch w;
 #pragma omp for schedule(guided)
       for (std::size_t s = 0; s < n; ++s) {
         const std::size_t count =
-            evaluate_pairs<kGasSide, Law, Reconstruction::kOff>(gas, sd, s, period, law, value, w);
-        rate[s] += relaxation_rate(w, m_o, idx + sd.list->offsets[s], count);
+            evaluate_pairs<false, Law, Reconstruction::kOff>(gas, sd, s, period, law, value, w);
+        rate[s] = relaxation_rate(w, m_o, idx + sd.list->offsets[s], count);
       }
     }
   }
