@@ -7,6 +7,7 @@
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/table.hpp"
 #include "multigrain/scenes/scenes.hpp"
+#include "multigrain/studies/studies.hpp"
 
 namespace multigrain::cli {
 
@@ -86,6 +87,9 @@ void add_list_command(CLI::App& app) {
     for (const auto& p : analytic::problems()) fmt::print("  {:<18} {}\n", p.name, p.summary);
     fmt::print("\nscenes (multigrain run <scene> --help):\n");
     for (const auto& s : scenes::scenes()) fmt::print("  {:<18} {}\n", s.name, s.summary);
+    fmt::print("\nstudies (multigrain verify --only <study>; set quick or full):\n");
+    for (const auto& s : studies::registry())
+      fmt::print("  {:<34} {:<5} {}\n", s.name, s.set, s.summary);
   });
 }
 

@@ -1,111 +1,174 @@
-// `multigrain report`: the validation report. A short table of analytic reference results,
-// each computed by the analytic library on built-in defaults, then every SPH scene run on its
-// defaults against its exact solution, with run time and conservation.
+// `multigrain verify` (the studies' verdicts, with every number behind them in --json) and
+// `multigrain report` (the same studies rendered into index.html and report.md under --out, by
+// reports/render.py with matplotlib and Jinja2).
 #include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
-#include <chrono>
-#include <cmath>
-#include <numbers>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
 
 #include "commands.hpp"
-#include "multigrain/analytic/diffusion.hpp"
-#include "multigrain/analytic/dustybox.hpp"
-#include "multigrain/analytic/dustywave.hpp"
-#include "multigrain/analytic/problem.hpp"
-#include "multigrain/scenes/scenes.hpp"
+#include "multigrain/common/atomic_file.hpp"
+#include "multigrain/studies/studies.hpp"
+
+#ifndef MULTIGRAIN_REPORTS_DIR
+#define MULTIGRAIN_REPORTS_DIR "reports"
+#endif
 
 namespace multigrain::cli {
 namespace {
 
-void print_analytic_summary() {
-  fmt::print("multigrain analytic reference results (built-in defaults)\n\n");
-  fmt::print("{:<46} {:>24} {:>24}\n", "quantity", "value", "check");
+struct VerifyCli {
+  std::string set = "quick", only, json, out = "reports/out", cache;
+  int jobs = 0;
+};
 
-  // DUSTYWAVE, K = 1000: eigenvalues of exp(At) against the roots of the dispersion relation.
-  analytic::DustyWave wave{analytic::DustyWaveSetup{}};
-  const auto roots = analytic::dustywave_dispersion_roots(1, 1, 1, 1000, wave.wavenumber());
-  for (const auto& r : roots)
-    fmt::print("{:<46} {:>24} {:>24}\n", "dustywave K=1000: root of dispersion (8)",
-               fmt::format("{:.6f}{:+.6e}i", r.real(), r.imag()), "");
-  const auto omega = wave.frequencies();
-  double worst = 0;
-  for (const auto& r : roots) {
-    double best = INFINITY;
-    for (Eigen::Index i = 0; i < omega.size(); ++i)
-      best = std::min(best, std::abs(omega(i) - r) / std::abs(r));
-    worst = std::max(worst, best);
-  }
-  fmt::print("{:<46} {:>24.3e} {:>24}\n", "dustywave: max rel. |eig(A) - root|", worst,
-             worst < 1e-9 ? "ok (< 1e-9)" : "FAIL");
-
-  // DUSTYBOX (Phantom's case): exact delta v = exp(-2 K t).
-  analytic::DustyBox box{analytic::DustyBoxSetup{}};
-  const auto v = box.velocities(1.0);
-  const double dv = v(1) - v(0);
-  fmt::print("{:<46} {:>24.17g} {:>24}\n", "dustybox K=0.35: v_d - v_g at t=1", dv,
-             std::abs(dv - std::exp(-0.7)) < 1e-12 ? "ok (= e^-0.7)" : "FAIL");
-
-  // Dust diffusion: front radius at t = 10 (3D).
-  analytic::DustDiffusion diff{analytic::DiffusionSetup{}};
-  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: support radius at t=10", diff.front(10.0),
-             "");
-  fmt::print("{:<46} {:>24.17g} {:>24}\n", "diffusion 3D: eps(r=0) at t=10", diff.eps(10.0, 0.0),
-             "");
-
-  // Every registered problem on its defaults: the state at the middle default point, timed.
-  fmt::print("\nevery problem on built-in defaults (multigrain analytic <problem>):\n");
-  for (const auto& problem : analytic::problems()) {
-    const ParamValues values = ParamValues::parse(problem.params, {});
-    const auto ts = parse_number_list(problem.default_t, "--t");
-    const auto xs = parse_number_list(problem.default_x, "--x");
-    const auto start = std::chrono::steady_clock::now();
-    const Table table = problem.evaluate(values, ts.back(), xs);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::size_t row = table.rows() / 2;
-    std::string cells;
-    for (std::size_t c = 0; c < table.names.size() && c < 7; ++c)
-      cells += fmt::format("{}{}={:.6g}", c ? " " : "", table.names[c], table.columns[c][row]);
-    if (table.names.size() > 7) cells += fmt::format(" (+{} columns)", table.names.size() - 7);
-    fmt::print("  {:<16} t={:<6g} {:>8.3f} s  {}\n", problem.name, ts.back(), seconds, cells);
-  }
+/// Progress of long work: one rewritten line on a terminal, plain lines otherwise (CI logs).
+std::function<void(const std::string&)> progress_printer() {
+  const bool terminal = ::isatty(STDERR_FILENO) != 0;
+  return [terminal](const std::string& line) {
+    if (terminal)
+      fmt::print(stderr, "\r\033[K{}", line.substr(0, 160));
+    else
+      fmt::print(stderr, "{}\n", line);
+  };
 }
 
-/// Every scene on its defaults: error norms against its exact solution, speed, conservation.
-void print_scene_summary() {
-  fmt::print("\nevery SPH scene on built-in defaults (multigrain run <scene>):\n");
-  fmt::print("  {:<14} {:>9} {:>7} {:>8} {:>12}  {}\n", "scene", "particles", "steps", "wall s",
-             "s/part-step", "errors (L1 / Linf) and conservation");
-  for (const auto& scene : scenes::scenes()) {
-    const scenes::SceneSetup setup = scene.build(ParamValues::parse(scene.params, {}));
-    solver::RunOptions options;
-    options.tmax = setup.tmax;
-    const solver::RunResult r = solver::run(setup.physics, setup.state, options);
-    std::string cells;
-    if (setup.errors)
-      for (const auto& [name, n] : setup.errors(r.final))
-        if (n.count > 0) cells += fmt::format("{}={:.2e}/{:.2e} ", name, n.L1, n.Linf);
-    const auto& a = r.totals_initial;
-    const auto& b = r.totals_final;
-    cells += fmt::format("mass={:.1e}", std::abs(b.mass - a.mass) / a.mass);
-    for (std::size_t j = 0; j < a.dust_mass.size(); ++j)
-      cells += fmt::format(" dust{}={:.1e}", j + 1,
-                           std::abs(b.dust_mass[j] - a.dust_mass[j]) / a.dust_mass[j]);
-    const double per =
-        r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
-    fmt::print("  {:<14} {:>9} {:>7} {:>8.2f} {:>12.3e}  {}\n", scene.name, r.final.size(), r.steps,
-               r.wall_seconds, per, cells);
+void clear_progress() {
+  if (::isatty(STDERR_FILENO) != 0) fmt::print(stderr, "\r\033[K");
+}
+
+void print_verdicts(const std::vector<studies::StudyResult>& results) {
+  std::size_t failed = 0;
+  for (const auto& r : results) {
+    fmt::print("{:<4} {:<34} {:>3} runs {:>8.1f} s\n", r.passed ? "ok" : "FAIL", r.study->name,
+               r.runs.size(), r.wall_seconds);
+    for (const auto& c : r.checks)
+      if (!c.passed || c.check->kind == studies::CheckKind::kOrder) {
+        std::string what = c.check->kind == studies::CheckKind::kOrder
+                               ? fmt::format("order {:.2f} +- {:.2f}", c.measured, c.uncertainty)
+                               : fmt::format("measured {:.3g}", c.measured);
+        fmt::print("       {} {}{}: {}{}\n", c.passed ? "  " : "x ", c.check->field,
+                   c.group.empty() ? "" : " [" + c.group + "]", what,
+                   c.detail.empty() ? "" : " (" + c.detail + ")");
+      }
+    failed += r.passed ? 0 : 1;
   }
+  fmt::print("{} of {} studies passed\n", results.size() - failed, results.size());
+}
+
+bool all_passed(const std::vector<studies::StudyResult>& results) {
+  for (const auto& r : results)
+    if (!r.passed) return false;
+  return true;
+}
+
+void check_jobs(int jobs) {
+  if (jobs < 0 || jobs > 256)
+    throw ParameterError(
+        fmt::format("parameter --jobs: {} is outside [0, 256] (0 = one per core)", jobs));
+}
+
+void verify_command(const VerifyCli& o) {
+  check_jobs(o.jobs);
+  studies::VerifyOptions options;
+  options.set = o.set;
+  options.only = o.only;
+  options.jobs = o.jobs;
+  options.cache = o.cache;
+  studies::select(o.set, o.only);  // usage errors before any work
+  if (!o.json.empty()) {
+    const std::filesystem::path p(o.json);
+    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(dir))
+      throw ParameterError(
+          fmt::format("parameter --json: directory '{}' does not exist", dir.string()));
+  }
+  options.progress = progress_printer();
+  const auto results = studies::verify(options);
+  clear_progress();
+  print_verdicts(results);
+  if (!o.json.empty())
+    write_text_atomically(o.json, studies::to_json(results, options).dump(1) + "\n");
+  if (!all_passed(results)) throw std::runtime_error("a study failed its expectation (see above)");
+}
+
+/// The renderer: $MULTIGRAIN_REPORTS_DIR, else the source tree's reports/ (compiled in).
+std::filesystem::path reports_dir() {
+  if (const char* env = std::getenv("MULTIGRAIN_REPORTS_DIR")) return env;
+  return MULTIGRAIN_REPORTS_DIR;
+}
+
+/// Debian's python3 (where apt puts matplotlib and Jinja2), unless $MULTIGRAIN_PYTHON says.
+std::string python() {
+  if (const char* env = std::getenv("MULTIGRAIN_PYTHON")) return env;
+  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+void report_command(const VerifyCli& o) {
+  check_jobs(o.jobs);
+  studies::select(o.set, o.only);
+  const std::filesystem::path out(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || ::access(out.c_str(), W_OK) != 0)
+    throw ParameterError(fmt::format("parameter --out: cannot write to directory '{}'", o.out));
+  const auto renderer = reports_dir() / "render.py";
+  if (!std::filesystem::exists(renderer))
+    throw std::runtime_error(fmt::format(
+        "the report renderer {} is missing (set MULTIGRAIN_REPORTS_DIR to the reports/ folder)",
+        renderer.string()));
+  studies::VerifyOptions options;
+  options.set = o.set;
+  options.only = o.only;
+  options.jobs = o.jobs;
+  options.cache = o.cache.empty() ? out / "runs" : std::filesystem::path(o.cache);
+  options.profiles = true;
+  options.progress = progress_printer();
+  const auto results = studies::verify(options);
+  clear_progress();
+  print_verdicts(results);
+  const auto results_json = out / "results.json";
+  write_text_atomically(results_json, studies::to_json(results, options).dump(1) + "\n");
+  const std::string command = fmt::format("'{}' '{}' '{}' '{}'", python(), renderer.string(),
+                                          results_json.string(), out.string());
+  const int status = std::system(command.c_str());
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(fmt::format("rendering the report failed: {}", command));
+  fmt::print("report: {} and {}\n", (out / "index.html").string(), (out / "report.md").string());
+  if (!all_passed(results))
+    throw std::runtime_error("a study failed its expectation (see the report)");
+}
+
+void add_common(CLI::App& cmd, VerifyCli& o) {
+  cmd.add_option("--set", o.set, "quick (the CI set) or full (every study)")->capture_default_str();
+  cmd.add_option("--only", o.only, "only the studies whose name matches this regex");
+  cmd.add_option("--jobs", o.jobs, "runs at once (0 = one per core)")->capture_default_str();
 }
 
 }  // namespace
 
 void add_report_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("report", "validation report (tables of results)");
-  cmd->callback([] {
-    print_analytic_summary();
-    print_scene_summary();
-  });
+  auto verify_options = std::make_shared<VerifyCli>();
+  auto* verify = app.add_subcommand("verify", "run the verification studies and judge them");
+  add_common(*verify, *verify_options);
+  verify->add_option("--json", verify_options->json,
+                     "write every number behind every verdict here");
+  verify->add_option("--cache", verify_options->cache,
+                     "directory of finished runs: reuse them (same build) and add new ones");
+  verify->callback([verify_options] { verify_command(*verify_options); });
+
+  auto report_options = std::make_shared<VerifyCli>();
+  auto* report = app.add_subcommand("report", "run the studies and write the validation report");
+  add_common(*report, *report_options);
+  report
+      ->add_option(
+          "--out", report_options->out,
+          "directory for index.html, report.md, figures/, data/ (runs/ caches finished runs)")
+      ->capture_default_str();
+  report->callback([report_options] { report_command(*report_options); });
 }
 
 }  // namespace multigrain::cli

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/scenes/scenes.hpp"
+#include "multigrain/studies/studies.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -49,57 +50,6 @@ double parse_max_wall(const std::string& text) {
   return parse_limit<double>(
       "max-wall", text, [](const std::string& s, std::size_t* n) { return std::stod(s, n); },
       [](double v) { return v > 0.0 && std::isfinite(v); }, "a number of seconds in (0, inf)");
-}
-
-nlohmann::json summary(const std::string& scene, const ParamValues& values,
-                       const scenes::SceneSetup& setup, const solver::RunResult& r) {
-  nlohmann::json j;
-  j["scene"] = scene;
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [k, v] : values.as_text()) params[k] = v;
-  j["params"] = params;
-  j["dim"] = setup.physics.dim;
-  j["kernel"] = solver::kernel_name(setup.physics.kernel);
-  j["particles"] = r.final.size();
-  j["steps"] = r.steps;
-  j["t_end"] = r.final.t;
-  j["wall_seconds"] = r.wall_seconds;
-  j["pass_seconds"] = r.pass_seconds;
-  j["neighbour_pairs"] = r.neighbour_pairs;
-  j["neighbour_builds"] = r.neighbour_builds;
-  j["seconds_per_particle_step"] =
-      r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
-  j["dt_min"] = r.dt_min;
-  j["dt_max"] = r.dt_max;
-  j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
-  nlohmann::json errors = nlohmann::json::object();
-  if (setup.errors)
-    for (const auto& [name, n] : setup.errors(r.final)) {
-      if (n.count == 0)  // no particle in the measured region: no error, not a zero error
-        errors[name] = {{"L1", nullptr}, {"L2", nullptr}, {"Linf", nullptr}, {"points", 0}};
-      else
-        errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
-    }
-  j["errors"] = errors;
-  const auto& a = r.totals_initial;
-  const auto& b = r.totals_final;
-  double dp = 0.0;
-  for (int d = 0; d < 3; ++d) dp = std::max(dp, std::abs(b.momentum[d] - a.momentum[d]));
-  const double pscale = a.momentum_scale > 0 ? a.momentum_scale : 1.0;
-  nlohmann::json cons;
-  cons["mass"] = std::abs(b.mass - a.mass) / a.mass;
-  cons["momentum"] = dp / pscale;  // relative to sum m|v| at t = 0
-  if (setup.physics.adiabatic())
-    cons["energy"] = std::abs(b.energy - a.energy) / std::abs(a.energy);
-  else
-    cons["energy"] = nullptr;  // isothermal gas: total energy is not conserved
-  cons["dust_mass"] = nlohmann::json::array();
-  for (std::size_t s = 0; s < a.dust_mass.size(); ++s)  // relative drift per species
-    cons["dust_mass"].push_back(a.dust_mass[s] > 0
-                                    ? std::abs(b.dust_mass[s] - a.dust_mass[s]) / a.dust_mass[s]
-                                    : std::abs(b.dust_mass[s] - a.dust_mass[s]));
-  j["conservation"] = cons;
-  return j;
 }
 
 /// An output path must be writable before any work is done: its directory exists and is a
@@ -179,7 +129,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   clear_progress();
   const std::string out = result.stopped_by.empty() ? opts.out : out_or("stopped");
   if (!out.empty()) solver::write_hdf5(out, result.final, meta);
-  const std::string text = summary(scene.name, values, setup, result).dump(2) + "\n";
+  const std::string text = studies::run_summary(scene.name, values, setup, result).dump(2) + "\n";
   if (opts.json.empty())
     std::cout << text;
   else

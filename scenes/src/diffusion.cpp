@@ -66,24 +66,35 @@ SceneSetup diffusion(const ParamValues& v) {
     const double eps = exact.eps(0.0, std::sqrt(r2));
     for (std::size_t j = 0; j < species; ++j) st.eps[j][i] = eps / double(species);
   }
-  s.errors = [exact, species](const Snapshot& snap) {
-    std::vector<double> total(snap.size(), 0.0), reference(snap.size());
+  s.coordinate = "r";
+  s.set_compare([exact, species](const Snapshot& snap) {
+    std::vector<double> radius(snap.size()), total(snap.size(), 0.0), reference(snap.size());
     for (std::size_t i = 0; i < snap.size(); ++i) {
       double r2 = 0.0;
       for (int d = 0; d < snap.dim; ++d) r2 += snap.x[d][i] * snap.x[d][i];
-      reference[i] = exact.eps(snap.t, std::sqrt(r2));
+      radius[i] = std::sqrt(r2);
+      reference[i] = exact.eps(snap.t, radius[i]);
       for (std::size_t j = 0; j < species; ++j) total[i] += snap.eps[j][i];
     }
-    std::map<std::string, Norms> e;
-    e["eps"] = error_norms(total, reference);
+    Comparisons c;
+    c["eps"] = {radius, total, reference};
+    // Phantom's norm for this test (its dustydiffuse check): the error over the particles where
+    // the exact eps > 0 only; its L2 is the rms Phantom prints (../shared/peers/phantom.md).
+    FieldComparison& support = c["eps_support"];
+    for (std::size_t i = 0; i < snap.size(); ++i)
+      if (reference[i] > 0.0) {
+        support.coordinate.push_back(radius[i]);
+        support.simulated.push_back(total[i]);
+        support.exact.push_back(reference[i]);
+      }
     if (species > 1) {
       std::vector<double> share(reference);
       for (double& x : share) x /= double(species);
       for (std::size_t j = 0; j < species; ++j)
-        e["eps" + std::to_string(j + 1)] = error_norms(snap.eps[j], share);
+        c["eps" + std::to_string(j + 1)] = {radius, snap.eps[j], share};
     }
-    return e;
-  };
+    return c;
+  });
   return s;
 }
 

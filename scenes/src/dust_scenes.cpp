@@ -95,32 +95,36 @@ SceneSetup dustybox(const ParamValues& v) {
   for (const char* name : {"rhog", "rhod", "vg", "vd"}) exact_params[name] = text.at(name);
   exact_params["K"] = join_numbers(K);
   const double v_g0 = v.number("vg");
-  s.errors = [exact_params, phases, supersonic, rho_g, rho_d, v_d, v_g0, cs, K](
-                 const Snapshot& snap) {
-    std::map<std::string, Norms> e;
-    if (supersonic) {
-      // One phase, Kwok's correction: the closed form for the relative velocity around the
-      // conserved barycentric velocity.
-      const double rho = rho_g + rho_d[0];
-      const double V = (rho_g * v_g0 + rho_d[0] * v_d[0]) / rho;
-      const double ts = rho_g * rho_d[0] / (K[0] * rho);  // the subsonic mixture t_s (eq. 7)
-      const double w = analytic::kwok_relative_velocity(v_d[0] - v_g0, snap.t, ts, cs);
-      e["v_g"] = error_norms(snap.v[0], std::vector<double>(snap.size(), V - rho_d[0] * w / rho));
-      const auto& phase = snap.dust_phases[0];
-      e["v_d"] = error_norms(phase.v[0], std::vector<double>(phase.size(), V + rho_g * w / rho));
-      return e;
-    }
-    const auto& problem = analytic::find_problem("dustybox");
-    const auto values = ParamValues::parse(problem.params, exact_params);
-    const auto exact = problem.evaluate(values, snap.t, {0.0});
-    e["v_g"] = error_norms(snap.v[0], std::vector<double>(snap.size(), exact.column("v_g")[0]));
-    for (std::size_t j = 0; j < phases; ++j) {
-      const std::string col = phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1);
-      const auto& phase = snap.dust_phases[j];
-      e[col] = error_norms(phase.v[0], std::vector<double>(phase.size(), exact.column(col)[0]));
-    }
-    return e;
-  };
+  s.set_compare(
+      [exact_params, phases, supersonic, rho_g, rho_d, v_d, v_g0, cs, K](const Snapshot& snap) {
+        Comparisons c;
+        const auto uniform = [](const std::array<std::vector<double>, 3>& x,
+                                const std::vector<double>& velocity, double exact) {
+          return FieldComparison{x[0], velocity, std::vector<double>(velocity.size(), exact)};
+        };
+        if (supersonic) {
+          // One phase, Kwok's correction: the closed form for the relative velocity around the
+          // conserved barycentric velocity.
+          const double rho = rho_g + rho_d[0];
+          const double V = (rho_g * v_g0 + rho_d[0] * v_d[0]) / rho;
+          const double ts = rho_g * rho_d[0] / (K[0] * rho);  // the subsonic mixture t_s (eq. 7)
+          const double w = analytic::kwok_relative_velocity(v_d[0] - v_g0, snap.t, ts, cs);
+          c["v_g"] = uniform(snap.x, snap.v[0], V - rho_d[0] * w / rho);
+          const auto& phase = snap.dust_phases[0];
+          c["v_d"] = uniform(phase.x, phase.v[0], V + rho_g * w / rho);
+          return c;
+        }
+        const auto& problem = analytic::find_problem("dustybox");
+        const auto values = ParamValues::parse(problem.params, exact_params);
+        const auto exact = problem.evaluate(values, snap.t, {0.0});
+        c["v_g"] = uniform(snap.x, snap.v[0], exact.column("v_g")[0]);
+        for (std::size_t j = 0; j < phases; ++j) {
+          const std::string col = phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1);
+          const auto& phase = snap.dust_phases[j];
+          c[col] = uniform(phase.x, phase.v[0], exact.column(col)[0]);
+        }
+        return c;
+      });
   return s;
 }
 
@@ -284,20 +288,12 @@ SceneSetup dustywave(const ParamValues& v) {
   exact_params["K"] = join_numbers(K);
   // Density errors are of the perturbation: the SPH density of a lattice carries a constant
   // bias of its background (0.18 % in 1D at hfact 1.2, far above A), removed as the particle
-  // mean of the difference; velocities are compared as they are.
-  const auto unbiased = [](const std::vector<double>& sim, const std::vector<double>& exact) {
-    double bias = 0.0;
-    for (std::size_t i = 0; i < sim.size(); ++i) bias += sim[i] - exact[i];
-    bias /= double(std::max<std::size_t>(sim.size(), 1));
-    std::vector<double> shifted(sim);
-    for (double& x : shifted) x -= bias;
-    return error_norms(shifted, exact);
-  };
+  // mean of the difference (compare_unbiased); velocities are compared as they are.
   if (one_fluid) {
     // The mixture against the two-fluid exact solution, which the TVA approximates (its error
     // grows with t_s): rho_g = (1 - eps) rho and rho_d,j = eps_j rho, and the mixture velocity
     // against the exact barycentric one (eq. 31).
-    s.errors = [exact_params, phases, unbiased](const Snapshot& snap) {
+    s.set_compare([exact_params, phases](const Snapshot& snap) {
       const auto& problem = analytic::find_problem("dustywave");
       const auto values = ParamValues::parse(problem.params, exact_params);
       const auto exact = problem.evaluate(values, snap.t, snap.x[0]);
@@ -305,7 +301,7 @@ SceneSetup dustywave(const ParamValues& v) {
       std::vector<double> rho_gas(np), momentum(exact.column("v_g")), mass(exact.column("rho_g"));
       for (std::size_t i = 0; i < np; ++i) momentum[i] *= mass[i];
       std::vector<double> gas_fraction(np, 1.0);
-      std::map<std::string, Norms> e;
+      Comparisons c;
       for (std::size_t j = 0; j < phases; ++j) {
         const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
         const auto exact_rho = exact.column("rho_d" + suffix),
@@ -317,34 +313,34 @@ SceneSetup dustywave(const ParamValues& v) {
           momentum[i] += exact_rho[i] * exact_v[i];
           mass[i] += exact_rho[i];
         }
-        e["rho_d" + suffix] = unbiased(rho_dust, exact_rho);
+        c["rho_d" + suffix] = compare_unbiased(snap.x[0], rho_dust, exact_rho);
       }
       for (std::size_t i = 0; i < np; ++i) {
         rho_gas[i] = gas_fraction[i] * snap.rho[i];
         momentum[i] /= mass[i];  // the barycentric velocity
       }
-      e["rho_g"] = unbiased(rho_gas, exact.column("rho_g"));
-      e["v"] = error_norms(snap.v[0], momentum);
-      return e;
-    };
+      c["rho_g"] = compare_unbiased(snap.x[0], rho_gas, exact.column("rho_g"));
+      c["v"] = {snap.x[0], snap.v[0], momentum};
+      return c;
+    });
     return s;
   }
-  s.errors = [exact_params, phases, unbiased](const Snapshot& snap) {
+  s.set_compare([exact_params, phases](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustywave");
     const auto values = ParamValues::parse(problem.params, exact_params);
-    std::map<std::string, Norms> e;
+    Comparisons c;
     const auto gas = problem.evaluate(values, snap.t, snap.x[0]);
-    e["rho_g"] = unbiased(snap.rho, gas.column("rho_g"));
-    e["v_g"] = error_norms(snap.v[0], gas.column("v_g"));
+    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, gas.column("rho_g"));
+    c["v_g"] = {snap.x[0], snap.v[0], gas.column("v_g")};
     for (std::size_t j = 0; j < phases; ++j) {
       const auto& phase = snap.dust_phases[j];
       const auto dust = problem.evaluate(values, snap.t, phase.x[0]);
       const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
-      e["rho_d" + suffix] = unbiased(phase.rho, dust.column("rho_d" + suffix));
-      e["v_d" + suffix] = error_norms(phase.v[0], dust.column("v_d" + suffix));
+      c["rho_d" + suffix] = compare_unbiased(phase.x[0], phase.rho, dust.column("rho_d" + suffix));
+      c["v_d" + suffix] = {phase.x[0], phase.v[0], dust.column("v_d" + suffix)};
     }
-    return e;
-  };
+    return c;
+  });
   return s;
 }
 

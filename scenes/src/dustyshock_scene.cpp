@@ -45,10 +45,9 @@ SceneSetup dustyshock(const ParamValues& v) {
   const auto text = v.as_text();
   for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})
     exact_params[name] = text.at(name);
-  s.errors = [exact_params](const Snapshot& snap) {
+  s.set_compare([exact_params](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustyshock");
     const auto values = ParamValues::parse(problem.params, exact_params);
-    std::map<std::string, Norms> e;
     auto measured = [&](const std::vector<double>& x, const std::vector<double>& field,
                         std::vector<double>& xs) {
       std::vector<double> out;
@@ -63,15 +62,16 @@ SceneSetup dustyshock(const ParamValues& v) {
     std::vector<double> xs;
     const auto rho = measured(snap.x[0], snap.rho, xs);
     const auto ref = problem.evaluate(values, snap.t, xs);
-    e["rho_g"] = error_norms(rho, ref.column("rho_g"));
-    e["v_g"] = error_norms(measured(snap.x[0], snap.v[0], xs), ref.column("v_g"));
+    Comparisons c;
+    c["rho_g"] = {xs, rho, ref.column("rho_g")};
+    c["v_g"] = {xs, measured(snap.x[0], snap.v[0], xs), ref.column("v_g")};
     const auto& d = snap.dust_phases[0];
     const auto rho_d = measured(d.x[0], d.rho, xs);
     const auto ref_d = problem.evaluate(values, snap.t, xs);
-    e["rho_d"] = error_norms(rho_d, ref_d.column("rho_d"));
-    e["v_d"] = error_norms(measured(d.x[0], d.v[0], xs), ref_d.column("v_d"));
-    return e;
-  };
+    c["rho_d"] = {xs, rho_d, ref_d.column("rho_d")};
+    c["v_d"] = {xs, measured(d.x[0], d.v[0], xs), ref_d.column("v_d")};
+    return c;
+  });
   return s;
 }
 

@@ -63,14 +63,17 @@ SceneSetup soundwave(const ParamValues& v) {
     if (wave.adiabatic) st.u[i] = u0 * (1 + (g - 1) * sn);
   }
   s.tmax = v.number("tmax");
-  s.errors = [wave](const Snapshot& snap) {
+  // The density is compared as a perturbation (compare_unbiased): the unperturbed lattice's own
+  // SPH density differs from rho0 by far more than the wave's amplitude in 3D (2e-3 for the
+  // close-packed lattice), and is reported as the offset.
+  s.set_compare([wave](const Snapshot& snap) {
     analytic::SoundWave exact(wave);
     const auto ref = exact.evaluate(snap.t, snap.x[0]);
-    std::map<std::string, Norms> e;
-    e["v_g"] = error_norms(snap.v[0], ref.column("v_g"));
-    e["rho_g"] = error_norms(snap.rho, ref.column("rho_g"));
-    return e;
-  };
+    Comparisons c;
+    c["v_g"] = {snap.x[0], snap.v[0], ref.column("v_g")};
+    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, ref.column("rho_g"));
+    return c;
+  });
   return s;
 }
 
@@ -114,7 +117,7 @@ SceneSetup sod(const ParamValues& v) {
                                                      {"rhoR", fmt::format("{}", rhoR)},
                                                      {"PL", fmt::format("{}", PL)},
                                                      {"PR", fmt::format("{}", PR)}};
-  s.errors = [exact_params](const Snapshot& snap) {
+  s.set_compare([exact_params](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("sod");
     const auto values = ParamValues::parse(problem.params, exact_params);
     std::vector<double> xs, rho, vx, u;
@@ -126,12 +129,12 @@ SceneSetup sod(const ParamValues& v) {
         u.push_back(snap.u[i]);
       }
     const auto ref = problem.evaluate(values, snap.t, xs);
-    std::map<std::string, Norms> e;
-    e["rho_g"] = error_norms(rho, ref.column("rho_g"));
-    e["v_g"] = error_norms(vx, ref.column("v_g"));
-    e["u_g"] = error_norms(u, ref.column("u_g"));
-    return e;
-  };
+    Comparisons c;
+    c["rho_g"] = {xs, rho, ref.column("rho_g")};
+    c["v_g"] = {xs, vx, ref.column("v_g")};
+    c["u_g"] = {xs, u, ref.column("u_g")};
+    return c;
+  });
   return s;
 }
 
@@ -202,21 +205,23 @@ SceneSetup settling_gas(const ParamValues& v) {
   for (std::size_t i = 0; i < np; ++i) st.h[i] = initial_h(phys, m, density(st.x[zaxis][i]));
   s.tmax = v.number("orbits") * 2 * kPi / omega;
   const double zcheck = v.number("zcheck") * H;
-  s.errors = [=](const Snapshot& snap) {
-    std::vector<double> rho, rho_exact, vz, zero;
+  s.coordinate = "z";
+  s.set_compare([=](const Snapshot& snap) {
+    std::vector<double> zs, rho, rho_exact, vz, zero;
     for (std::size_t i = 0; i < snap.size(); ++i) {
       const double z = snap.x[zaxis][i];
       if (std::abs(z) > zcheck) continue;
+      zs.push_back(z);
       rho.push_back(snap.rho[i] / rho0);
       rho_exact.push_back(density(z) / rho0);
       vz.push_back(snap.v[zaxis][i] / cs);
       zero.push_back(0.0);
     }
-    std::map<std::string, Norms> e;
-    e["rho_g"] = error_norms(rho, rho_exact);  // relative to rho0
-    e["v_g"] = error_norms(vz, zero);          // in units of cs
-    return e;
-  };
+    Comparisons c;
+    c["rho_g"] = {zs, rho, rho_exact};  // relative to rho0
+    c["v_g"] = {zs, vz, zero};          // in units of cs
+    return c;
+  });
   return s;
 }
 

@@ -228,4 +228,28 @@ Norms error_norms(const std::vector<double>& simulated, const std::vector<double
   return nrm;
 }
 
+std::map<std::string, Norms> error_norms(const Comparisons& comparisons) {
+  std::map<std::string, Norms> norms;
+  for (const auto& [name, c] : comparisons) {
+    Norms n = error_norms(c.simulated, c.exact);
+    n.offset = c.offset;
+    norms[name] = n;
+  }
+  return norms;
+}
+
+FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
+                                 std::vector<double> exact) {
+  double bias = 0.0;
+  for (std::size_t i = 0; i < simulated.size(); ++i) bias += simulated[i] - exact[i];
+  bias /= double(std::max<std::size_t>(simulated.size(), 1));
+  for (double& x : simulated) x -= bias;
+  return {std::move(coordinate), std::move(simulated), std::move(exact), bias};
+}
+
+void SceneSetup::set_compare(std::function<Comparisons(const Snapshot&)> comparison) {
+  compare = std::move(comparison);
+  errors = [c = compare](const Snapshot& snap) { return error_norms(c(snap)); };
+}
+
 }  // namespace multigrain::scenes

@@ -22,17 +22,46 @@ using solver::Snapshot;
 struct Norms {
   double L1 = 0.0, L2 = 0.0, Linf = 0.0;
   std::size_t count = 0;
+  /// The constant removed from the simulated field before comparing (a linear wave's SPH
+  /// lattice density bias), 0 where none is.
+  double offset = 0.0;
 };
 
 /// Particle averages of |simulated - exact| (L1), its root mean square (L2) and maximum.
 Norms error_norms(const std::vector<double>& simulated, const std::vector<double>& exact);
 
+/// One field of a snapshot beside its exact solution at the same particles: the coordinate the
+/// scene compares along (its `SceneSetup::coordinate`), the simulated and the exact values, and
+/// the constant already removed from `simulated` (see Norms::offset).
+struct FieldComparison {
+  std::vector<double> coordinate, simulated, exact;
+  double offset = 0.0;
+};
+using Comparisons = std::map<std::string, FieldComparison>;
+
+/// The norms of every compared field.
+std::map<std::string, Norms> error_norms(const Comparisons& comparisons);
+/// A comparison of a field whose background differs from the exact one by a constant (the SPH
+/// density of a lattice is biased by ~0.2 % of its background, far above a linear wave's
+/// amplitude): the particle mean of simulated - exact is removed and kept as `offset`, so the
+/// norms measure the perturbation. For a uniform lattice this is its unperturbed SPH density to
+/// O(amplitude x bias).
+FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
+                                 std::vector<double> exact);
+
 struct SceneSetup {
   Physics physics;
   InitialState state;
   double tmax = 1.0;
-  /// Error norms against the exact solution, keyed by the analytic problem's column names.
+  /// What `compare` runs along: "x", "z" (a column) or "r" (a radial profile).
+  std::string coordinate = "x";
+  /// Every compared field of a snapshot beside its exact solution, keyed by the analytic
+  /// problem's column names (the data behind the report's profile figures).
+  std::function<Comparisons(const Snapshot&)> compare;
+  /// Error norms against the exact solution: the norms of `compare`.
   std::function<std::map<std::string, Norms>(const Snapshot&)> errors;
+  /// Sets `compare` and the `errors` derived from it.
+  void set_compare(std::function<Comparisons(const Snapshot&)> comparison);
 };
 
 struct SceneInfo {

@@ -1,0 +1,315 @@
+#!/usr/bin/env python3
+"""Renders `multigrain verify` results (results.json) into the validation report.
+
+Usage: render.py RESULTS_JSON OUT_DIR
+
+Writes OUT_DIR/index.html (self-contained: figures embedded), OUT_DIR/report.md (figures as
+files under figures/), and under data/ the numbers behind every figure as CSV. Every file is
+written to a temporary name and renamed, so an interrupted render leaves the previous report.
+"""
+import base64
+import csv
+import io
+import json
+import math
+import os
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import jinja2  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def write_atomically(path, data, mode="w"):
+    folder = os.path.dirname(path) or "."
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp-")
+    try:
+        with os.fdopen(fd, mode) as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def group_key(study, run):
+    """The labels of a run without the resolution axis's (a curve of a figure)."""
+    parts = [f"{a['name']}={run['labels'][a['name']]}" for a in study["axes"]
+             if a["name"] != study["resolution"]]
+    return " ".join(parts)
+
+
+def groups(study):
+    out = {}
+    for run in study["runs"]:
+        out.setdefault(group_key(study, run), []).append(run)
+    return out
+
+
+def ok(run):
+    return "failed" not in run["summary"]
+
+
+def error(run, field, norm):
+    if not ok(run):
+        return None
+    e = run["summary"]["errors"].get(field)
+    return None if e is None else e.get(norm)
+
+
+def finest(study, runs):
+    good = [r for r in runs if ok(r) and "resolution" in r]
+    if not good:
+        return runs[-1]
+    return max(good, key=lambda r: r["resolution"])
+
+
+def fig_bytes(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def order_checks(study):
+    return [c for c in study["checks"] if c["kind"] == "order"]
+
+
+def convergence_figure(study):
+    """Error against resolution per group and field of each order check, the expected slope
+    drawn through the finest point."""
+    checks = order_checks(study)
+    if not checks or not study["resolution"]:
+        return None, []
+    fields = []
+    for c in checks:
+        if (c["field"], c["norm"]) not in fields:
+            fields.append((c["field"], c["norm"]))
+    # The expected slope only where an order is promised (the check's groups).
+    expected = {(c["field"], c["norm"], c["group"]): c["expected"] for c in checks}
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    rows = []
+    for key, runs in groups(study).items():
+        for field, norm in fields:
+            pts = [(r["resolution"], error(r, field, norm)) for r in runs
+                   if ok(r) and error(r, field, norm)]
+            if len(pts) < 2:
+                continue
+            pts.sort()
+            xs, ys = zip(*pts)
+            label = f"{norm} {field}" + (f" [{key}]" if key else "")
+            ax.loglog(xs, ys, "o-", label=label)
+            p = expected.get((field, norm, key))
+            if p is not None:
+                ax.loglog(xs, [ys[-1] * (x / xs[-1]) ** (-p) for x in xs], ":", color="grey")
+            rows += [{"group": key, "field": field, "norm": norm, "resolution": x, "error": y}
+                     for x, y in pts]
+    if not rows:
+        plt.close(fig)
+        return None, []
+    res = "N^(1/nu)" if study["resolution"] == "n" else study["resolution"]
+    ax.set_xlabel(f"resolution {res}")
+    ax.set_ylabel("error")
+    ax.set_title(f"{study['name']}: convergence (dotted: expected slope)", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig_bytes(fig), rows
+
+
+def profile_figure(study):
+    """The finest run of each group: particles against the exact solution, per field."""
+    fields = study["profile_fields"]
+    if not fields:
+        return None, []
+    panels = []
+    where = study.get("profile_where") or {}
+    for key, runs in groups(study).items():
+        runs = [r for r in runs if all(r["labels"].get(k) == v for k, v in where.items())]
+        if not runs:
+            continue
+        run = finest(study, runs)
+        prof = run["summary"].get("profiles") if ok(run) else None
+        if not prof:
+            continue
+        panels.append((key, run, prof))
+    if not panels:
+        return None, []
+    fig, axes = plt.subplots(1, len(fields), figsize=(4.6 * len(fields), 3.6), squeeze=False)
+    rows = []
+    for i, field in enumerate(fields):
+        ax = axes[0][i]
+        exact_drawn = False
+        for key, run, prof in panels:
+            f = prof["fields"].get(field)
+            if not f:
+                continue
+            label = key or "simulation"
+            ax.plot(f["coordinate"], f["simulated"], ".", ms=2.5, label=label)
+            if not exact_drawn:
+                ax.plot(f["coordinate"], f["exact"], "-", color="black", lw=1, label="exact")
+                exact_drawn = True
+            rows += [{"group": key, "field": field, "t": prof["t"], prof["coordinate"]: c,
+                      "simulated": s, "exact": e}
+                     for c, s, e in zip(f["coordinate"], f["simulated"], f["exact"])]
+        coordinate = panels[0][2]["coordinate"]
+        ax.set_xlabel(coordinate)
+        ax.set_ylabel(field)
+        at = "".join(f", {k} = {v}" for k, v in where.items())
+        ax.set_title(f"{field} at t = {panels[0][2]['t']:.4g}{at}", fontsize=9)
+        ax.legend(fontsize=6, markerscale=3)
+        ax.grid(True, alpha=0.3)
+    fig.suptitle(study["name"], fontsize=10)
+    return fig_bytes(fig), rows
+
+
+def work_precision(study):
+    """Wall time against error per group (method), and the cheapest group at each accuracy."""
+    if not study["resolution"] or len(groups(study)) < 2 or not study["checks"]:
+        return None, [], []
+    field, norm = next(((c["field"], c["norm"]) for c in study["checks"]
+                        if c["kind"] in ("order", "bound") and c["field"]), (None, None))
+    if field is None:
+        return None, [], []
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    rows = []
+    for key, runs in groups(study).items():
+        pts = sorted((error(r, field, norm), r["summary"]["wall_seconds"]) for r in runs
+                     if ok(r) and error(r, field, norm))
+        if pts:
+            ax.loglog([p[0] for p in pts], [max(p[1], 1e-4) for p in pts], "o-", label=key)
+            rows += [{"group": key, "error": e, "wall_seconds": w} for e, w in pts]
+    cheapest = []
+    if rows:
+        lo = math.floor(math.log10(min(r["error"] for r in rows)))
+        hi = math.ceil(math.log10(max(r["error"] for r in rows)))
+        for k in range(lo + 1, hi + 1):
+            target = 10.0 ** k
+            best = min((r for r in rows if r["error"] <= target), key=lambda r: r["wall_seconds"],
+                       default=None)
+            if best:
+                cheapest.append({"target": target, "group": best["group"],
+                                 "wall_seconds": best["wall_seconds"], "error": best["error"]})
+    ax.set_xlabel(f"{norm} error of {field}")
+    ax.set_ylabel("wall time [s]")
+    ax.set_title(f"{study['name']}: work against precision", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig_bytes(fig), rows, cheapest
+
+
+def write_csv(path, rows):
+    if not rows:
+        return
+    names = []
+    for r in rows:
+        for k in r:
+            if k not in names:
+                names.append(k)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=names)
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in names})
+    write_atomically(path, buf.getvalue())
+
+
+def run_rows(study):
+    rows = []
+    for run in study["runs"]:
+        s = run["summary"]
+        row = dict(run["labels"])
+        if ok(run):
+            row.update(particles=s["particles"], steps=s["steps"], wall_seconds=s["wall_seconds"],
+                       resolution=run.get("resolution"))
+            for field, e in sorted(s["errors"].items()):
+                for norm in ("L1", "L2", "Linf"):
+                    row[f"{field}_{norm}"] = e.get(norm)
+            for q in ("mass", "momentum", "energy"):
+                row[f"drift_{q}"] = s["conservation"].get(q)
+            dust = s["conservation"].get("dust_mass") or []
+            row["drift_dust_mass"] = max(dust) if dust else None
+        else:
+            row["failed"] = s["failed"]
+        row["command"] = run["command"]
+        rows.append(row)
+    return rows
+
+
+def fmt_number(x, digits=3):
+    if x is None:
+        return "–"
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, (int,)) or (isinstance(x, float) and x == int(x) and abs(x) < 1e6):
+        return f"{x:g}"
+    return f"{x:.{digits}g}"
+
+
+def check_text(c):
+    if c["measured"] is None:
+        return "–"
+    if c["kind"] == "order":
+        return f"{c['measured']:.2f} ± {c['uncertainty']:.2f}"
+    return fmt_number(c["measured"])
+
+
+def render(results_path, out):
+    with open(results_path) as f:
+        results = json.load(f)
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    os.makedirs(os.path.join(out, "data"), exist_ok=True)
+    sections = []
+    for study in results["studies"]:
+        name = study["name"]
+        figures = []
+        for kind, (png, rows) in (("convergence", convergence_figure(study)),
+                                  ("profile", profile_figure(study))):
+            if png:
+                figures.append({"kind": kind, "png": png, "file": f"figures/{name}-{kind}.png",
+                                "data": f"data/{name}-{kind}.csv"})
+                write_csv(os.path.join(out, "data", f"{name}-{kind}.csv"), rows)
+        png, rows, cheapest = work_precision(study)
+        if png:
+            figures.append({"kind": "work-precision", "png": png,
+                            "file": f"figures/{name}-work-precision.png",
+                            "data": f"data/{name}-work-precision.csv"})
+            write_csv(os.path.join(out, "data", f"{name}-work-precision.csv"), rows)
+        for fig in figures:
+            write_atomically(os.path.join(out, fig["file"]), fig["png"], "wb")
+            fig["uri"] = "data:image/png;base64," + base64.b64encode(fig["png"]).decode()
+        write_csv(os.path.join(out, "data", f"{name}-runs.csv"), run_rows(study))
+        orders = [c for c in study["checks"] if c["kind"] == "order"]
+        bounds = [c for c in study["checks"] if c["kind"] != "order"]
+        sections.append({
+            "study": study, "figures": figures, "cheapest": cheapest,
+            "runs_csv": f"data/{name}-runs.csv",
+            "order_text": "; ".join(f"{c['field']} {check_text(c)}" for c in orders) or "–",
+            "error_text": "; ".join(f"{c['norm']} {c['field']} {check_text(c)}"
+                                    for c in bounds if c["field"]) or "–",
+            "expect_text": "; ".join(c["description"] for c in study["checks"]),
+            "steps": sum(r["summary"].get("steps", 0) for r in study["runs"]),
+        })
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(os.path.join(HERE, "templates")),
+                             autoescape=jinja2.select_autoescape(["html"]),
+                             trim_blocks=True, lstrip_blocks=True)
+    env.filters["num"] = fmt_number
+    env.filters["check"] = check_text
+    context = {"results": results, "sections": sections,
+               "passed": sum(1 for s in results["studies"] if s["passed"]),
+               "total": len(results["studies"]),
+               "wall": sum(s["wall_seconds"] for s in results["studies"])}
+    write_atomically(os.path.join(out, "index.html"),
+                     env.get_template("index.html.j2").render(**context))
+    write_atomically(os.path.join(out, "report.md"),
+                     env.get_template("report.md.j2").render(**context))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    render(sys.argv[1], sys.argv[2])

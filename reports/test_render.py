@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Tests of render.py on hand-made results: every file is written, verdicts (pass and FAIL)
+reach the summary, figures are embedded, the CSVs hold the numbers they were given, the
+cheapest method at each accuracy is the one with least wall time, and expected slopes are
+drawn only where an order is promised."""
+import csv
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import render  # noqa: E402
+
+
+def run(labels, n, err, wall, profile=False):
+    summary = {"particles": n, "steps": 10, "wall_seconds": wall, "dim": 1,
+               "errors": {"v_g": {"L1": err, "L2": err, "Linf": 2 * err}},
+               "conservation": {"mass": 0.0, "momentum": 1e-16, "energy": None, "dust_mass": []}}
+    if profile:
+        xs = [i / 10 for i in range(10)]
+        summary["profiles"] = {"coordinate": "x", "t": 1.0, "fields": {
+            "v_g": {"coordinate": xs, "simulated": [x + err for x in xs], "exact": xs,
+                    "offset": 0.0}}}
+    return {"labels": labels, "params": {}, "command": "multigrain run s", "from_cache": False,
+            "resolution": n, "summary": summary}
+
+
+def study(name, passed, runs, checks, axes):
+    return {"name": name, "scene": "soundwave", "summary": name + " summary", "set": "quick",
+            "params": {}, "resolution": "n", "resolved_dims": 0, "profile_fields": ["v_g"],
+            "profile_where": {}, "peers": [], "axes": axes, "passed": passed,
+            "wall_seconds": sum(r["summary"]["wall_seconds"] for r in runs),
+            "command": "multigrain verify --only x", "runs": runs, "checks": checks}
+
+
+def check(kind, passed, measured, group="", expected=2.0):
+    return {"kind": kind, "description": f"{kind} check", "field": "v_g", "norm": "L1",
+            "expected": expected, "tolerance": 0.2, "where": {}, "reason": "because",
+            "group": group, "measured": measured, "uncertainty": 0.01, "passed": passed,
+            "detail": ""}
+
+
+class RenderTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp()
+        fast = [run({"method": "a", "n": str(n)}, n, 1.0 / n ** 2, 0.01 * n, n == 100)
+                for n in (25, 50, 100)]
+        slow = [run({"method": "b", "n": str(n)}, n, 1.0 / n, 0.001 * n, n == 100)
+                for n in (25, 50, 100)]
+        axes = [{"name": "method", "values": ["a", "b"]}, {"name": "n", "values": ["25", "50", "100"]}]
+        results = {"set": "quick", "only": "", "build": "abc", "passed": False, "studies": [
+            study("good-study", True, fast + slow,
+                  [check("order", True, 2.0, "method=a"), check("bound", True, 1e-4, "method=a")],
+                  axes),
+            study("bad-study", False, [run({}, 10, 0.5, 0.1)],
+                  [check("bound", False, 0.5, "", 1e-3)], [])]}
+        results["studies"][1]["resolution"] = ""
+        self.results = results
+        path = os.path.join(self.dir, "results.json")
+        with open(path, "w") as f:
+            json.dump(results, f)
+        render.render(path, self.dir)
+
+    def read(self, name):
+        with open(os.path.join(self.dir, name)) as f:
+            return f.read()
+
+    def test_every_file_is_written(self):
+        for name in ("index.html", "report.md", "figures/good-study-convergence.png",
+                     "figures/good-study-profile.png", "figures/good-study-work-precision.png",
+                     "data/good-study-runs.csv", "data/good-study-convergence.csv",
+                     "data/bad-study-runs.csv"):
+            self.assertTrue(os.path.getsize(os.path.join(self.dir, name)) > 0, name)
+        self.assertFalse([f for f in os.listdir(self.dir) if f.startswith(".tmp-")])
+
+    def test_verdicts_and_counts_reach_the_summary(self):
+        html = self.read("index.html")
+        self.assertIn("1 of 2 studies passed", html)
+        self.assertIn('class="fail">FAIL', html)
+        self.assertIn("bad-study", html)
+        self.assertIn("data:image/png;base64,", html)
+        md = self.read("report.md")
+        self.assertIn("**1 of 2 studies passed**", md)
+        self.assertIn("| [bad-study](#bad-study)", md)
+        self.assertIn("**FAIL**", md)
+        self.assertIn("2.00 ± 0.01", md)
+
+    def test_csv_holds_the_numbers_given(self):
+        with open(os.path.join(self.dir, "data/good-study-runs.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 6)
+        self.assertAlmostEqual(float(rows[2]["v_g_L1"]), 1.0 / 100 ** 2)
+        self.assertEqual(rows[5]["method"], "b")
+
+    def test_cheapest_method_at_each_accuracy(self):
+        _, rows, cheapest = render.work_precision(self.results["studies"][0])
+        by_target = {c["target"]: c["group"] for c in cheapest}
+        # Error <= 0.1 is reached by b at n = 25 (wall 0.025) and a at n = 25 (1.6e-3, wall
+        # 0.25): b is cheaper. Error <= 1e-3 only a reaches.
+        self.assertEqual(by_target[0.1], "method=b")
+        self.assertEqual(by_target[1e-3], "method=a")
+
+    def test_expected_slope_only_for_promised_groups(self):
+        png, rows = render.convergence_figure(self.results["studies"][0])
+        self.assertIsNotNone(png)
+        self.assertEqual({r["group"] for r in rows}, {"method=a", "method=b"})
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,23 @@
+# The verification studies and their harness (`multigrain verify`, `multigrain report`).
+add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp)
+add_library(multigrain::studies ALIAS multigrain_studies)
+target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(multigrain_studies
+  PUBLIC multigrain::scenes nlohmann_json::nlohmann_json
+  PRIVATE multigrain::common multigrain_flags fmt::fmt)
+# The registry's entries name only the fields they set; the rest keep their defaults.
+set_source_files_properties(src/registry.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+
+# Each quick study is a test (label verification); the harness's own tests are unit tests; the
+# full set runs under label long.
+foreach(t test_studies test_harness)
+  add_executable(studies_${t} ${t}.cpp)
+  target_link_libraries(studies_${t} PRIVATE multigrain::studies GTest::gtest_main multigrain_flags)
+endforeach()
+gtest_discover_tests(studies_test_studies PROPERTIES LABELS "verification" DISCOVERY_TIMEOUT 120)
+gtest_discover_tests(studies_test_harness PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)
+add_test(NAME verify_full COMMAND multigrain verify --set full)
+set_tests_properties(verify_full PROPERTIES LABELS "long")
+find_program(MULTIGRAIN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME report_renderer COMMAND ${MULTIGRAIN_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/reports/test_render.py)
+set_tests_properties(report_renderer PROPERTIES LABELS "unit")

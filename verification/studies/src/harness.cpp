@@ -1,0 +1,492 @@
+// Runs studies (in parallel across runs, resuming from a cache of finished runs) and judges
+// their checks: error bounds, fitted convergence orders, conservation, invariance.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "multigrain/common/atomic_file.hpp"
+#include "multigrain/studies/studies.hpp"
+
+namespace multigrain::studies {
+namespace {
+
+using nlohmann::json;
+
+/// FNV-1a, 64 bit: a cache key, not a security measure.
+std::uint64_t fnv1a(const std::string& data, std::uint64_t hash = 14695981039346656037ull) {
+  for (unsigned char c : data) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+/// The running binary's contents: a cached run is reused only by the same build.
+std::string build_identity() {
+  static const std::string identity = [] {
+    std::ifstream in("/proc/self/exe", std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return fmt::format("{:016x}", fnv1a(text.str()));
+  }();
+  return identity;
+}
+
+std::string cache_key(const std::string& scene, const std::map<std::string, std::string>& params) {
+  std::string text = build_identity() + "|" + scene;
+  for (const auto& [k, v] : params) text += "|" + k + "=" + v;
+  return fmt::format("{}-{:016x}", scene, fnv1a(text));
+}
+
+struct Job {
+  std::size_t study = 0, run = 0;
+};
+
+/// One run of a study: the scene on the run's parameters, its JSON summary, and the compared
+/// fields when asked for.
+json execute(const Study& study, const std::map<std::string, std::string>& params,
+             bool with_profiles) {
+  const scenes::SceneInfo& scene = scenes::find_scene(study.scene);
+  const ParamValues values = ParamValues::parse(scene.params, params);
+  const scenes::SceneSetup setup = scene.build(values);
+  solver::RunOptions options;
+  options.tmax = setup.tmax;
+  const solver::RunResult result = solver::run(setup.physics, setup.state, options);
+  json summary = run_summary(study.scene, values, setup, result);
+  if (with_profiles && !study.profile_fields.empty() && setup.compare)
+    summary["profiles"] = profile_json(setup, result.final, study.profile_fields, 1500);
+  return summary;
+}
+
+bool matches(const RunRecord& run, const std::map<std::string, std::string>& where) {
+  for (const auto& [axis_name, label] : where) {
+    const auto it = run.labels.find(axis_name);
+    if (it == run.labels.end() || it->second != label) return false;
+  }
+  return true;
+}
+
+/// Runs grouped by every label but the resolution axis's, in registry order.
+std::vector<std::pair<std::string, std::vector<const RunRecord*>>> groups(
+    const Study& study, const std::vector<RunRecord>& runs, const Check& check) {
+  std::vector<std::pair<std::string, std::vector<const RunRecord*>>> out;
+  for (const RunRecord& run : runs) {
+    if (!matches(run, check.where)) continue;
+    std::string key;
+    for (const Axis& a : study.axes)
+      if (a.name != study.resolution)
+        key += (key.empty() ? "" : " ") + a.name + "=" + run.labels.at(a.name);
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& g) { return g.first == key; });
+    if (it == out.end()) {
+      out.push_back({key, {}});
+      it = out.end() - 1;
+    }
+    it->second.push_back(&run);
+  }
+  return out;
+}
+
+/// The resolution of a run: N^(1/nu) along "n", else the numeric value of the axis parameter.
+double resolution_of(const Study& study, const RunRecord& run) {
+  if (study.resolution == "n") {
+    const double particles = run.summary.at("particles").get<double>();
+    const int nu = study.resolved_dims > 0 ? study.resolved_dims : run.summary.at("dim").get<int>();
+    return std::pow(particles, 1.0 / nu);
+  }
+  const Axis& a = *std::find_if(study.axes.begin(), study.axes.end(),
+                                [&](const Axis& x) { return x.name == study.resolution; });
+  const std::string& label = run.labels.at(a.name);
+  for (const Variant& v : a.values)
+    if (v.label == label) {
+      const double value = std::stod(v.params.begin()->second);
+      return study.resolution_inverted ? 1.0 / value : value;
+    }
+  return NAN;
+}
+
+/// The error norm of a field in a run's summary; NaN where the run failed or has no such field.
+double error_of(const RunRecord& run, const std::string& field, const std::string& norm) {
+  if (run.failed() || !run.summary["errors"].contains(field)) return NAN;
+  const json& value = run.summary["errors"][field][norm];
+  return value.is_number() ? value.get<double>() : NAN;
+}
+
+double conservation_of(const RunRecord& run, const std::string& quantity) {
+  if (run.failed()) return NAN;
+  const json& c = run.summary["conservation"];
+  if (quantity == "dust_mass") {
+    double worst = 0.0;
+    for (const json& d : c["dust_mass"]) worst = std::max(worst, d.get<double>());
+    return worst;
+  }
+  return c[quantity].is_number() ? c[quantity].get<double>() : NAN;
+}
+
+/// The finest run of a group (largest resolution); the only one without a resolution axis.
+const RunRecord* finest(const Study& study, const std::vector<const RunRecord*>& group) {
+  if (study.resolution.empty() || group.size() == 1) return group.back();
+  const RunRecord* best = nullptr;
+  for (const RunRecord* r : group)
+    if (!r->failed() && (!best || resolution_of(study, *r) > resolution_of(study, *best))) best = r;
+  return best ? best : group.back();
+}
+
+std::string describe(const Check& c) {
+  switch (c.kind) {
+    case CheckKind::kBound:
+      return fmt::format("{} {} <= {:.3g}", c.norm, c.field, c.value);
+    case CheckKind::kAtLeast:
+      return fmt::format("{} {} >= {:.3g}", c.norm, c.field, c.value);
+    case CheckKind::kOrder:
+      return fmt::format("order of {} {} >= {:g} (expected {:g})", c.norm, c.field,
+                         c.value - c.tolerance, c.value);
+    case CheckKind::kConservation:
+      return fmt::format("{} drift <= {:.3g}", c.field, c.value);
+    case CheckKind::kSameAcrossRuns:
+      return c.value == 0
+                 ? fmt::format("{} identical across runs", c.field.empty() ? "all errors" : c.field)
+                 : fmt::format("{} {} equal across runs to {:.1g}", c.norm, c.field, c.value);
+  }
+  return "";
+}
+
+/// Least squares of log(error) against log(resolution): the order is minus the slope, with the
+/// slope's standard error (0 with fewer than three points).
+std::pair<double, double> fit_order(const std::vector<double>& resolution,
+                                    const std::vector<double>& error) {
+  const std::size_t n = resolution.size();
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = std::log(resolution[i]);
+    y[i] = std::log(error[i]);
+  }
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / double(n);
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / double(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  const double slope = sxy / sxx;
+  double residual = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = y[i] - (my + slope * (x[i] - mx));
+    residual += r * r;
+  }
+  const double stderr_slope = n > 2 ? std::sqrt(residual / double(n - 2) / sxx) : 0.0;
+  return {-slope, stderr_slope};
+}
+
+std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>& runs) {
+  std::vector<CheckResult> out;
+  for (const Check& check : study.checks) {
+    const auto selected = groups(study, runs, check);
+    if (selected.empty()) {
+      out.push_back({&check, "", false, NAN, 0, "no run matches the check's selection"});
+      continue;
+    }
+    for (const auto& [key, group] : selected) {
+      CheckResult r{&check, key, false, NAN, 0.0, ""};
+      switch (check.kind) {
+        case CheckKind::kBound:
+        case CheckKind::kAtLeast: {
+          const RunRecord* run = finest(study, group);
+          r.measured = error_of(*run, check.field, check.norm);
+          r.passed = std::isfinite(r.measured) &&
+                     (check.kind == CheckKind::kBound ? r.measured <= check.value
+                                                      : r.measured >= check.value);
+          r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
+          break;
+        }
+        case CheckKind::kOrder: {
+          std::vector<double> res, err;
+          for (const RunRecord* run : group) {
+            const double e = error_of(*run, check.field, check.norm);
+            if (!(e > 0)) {
+              r.detail = "a run failed or has no positive error";
+              res.clear();
+              break;
+            }
+            res.push_back(resolution_of(study, *run));
+            err.push_back(e);
+          }
+          if (res.size() >= 2) {
+            std::tie(r.measured, r.uncertainty) = fit_order(res, err);
+            r.passed = r.measured >= check.value - check.tolerance;
+          }
+          break;
+        }
+        case CheckKind::kConservation: {
+          r.measured = 0.0;
+          bool all = true;
+          for (const RunRecord* run : group) {
+            const double d = conservation_of(*run, check.field);
+            all = all && std::isfinite(d);
+            r.measured = std::max(r.measured, std::isfinite(d) ? d : INFINITY);
+          }
+          r.passed = all && r.measured <= check.value;
+          break;
+        }
+        case CheckKind::kSameAcrossRuns: {
+          r.measured = 0.0;
+          bool ok = true;
+          const RunRecord& first = *group.front();
+          for (const RunRecord* run : group) {
+            if (run->failed() || first.failed()) {
+              ok = false;
+              break;
+            }
+            if (check.field.empty()) {
+              // Bit for bit: every error and conservation number.
+              if (run->summary["errors"] != first.summary["errors"] ||
+                  run->summary["conservation"] != first.summary["conservation"]) {
+                ok = false;
+                r.measured = 1.0;
+              }
+              continue;
+            }
+            const double a = error_of(first, check.field, check.norm);
+            const double b = error_of(*run, check.field, check.norm);
+            const double rel = std::abs(a - b) / std::max(std::abs(a), 1e-300);
+            r.measured = std::max(r.measured, std::isfinite(rel) ? rel : INFINITY);
+          }
+          r.passed = ok && r.measured <= check.value;
+          break;
+        }
+      }
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+std::vector<RunRecord> expand(const Study& study) {
+  std::vector<RunRecord> runs(1);
+  runs[0].params = study.params;
+  for (const Axis& a : study.axes) {
+    std::vector<RunRecord> next;
+    for (const RunRecord& base : runs)
+      for (const Variant& v : a.values) {
+        RunRecord r = base;
+        r.labels[a.name] = v.label;
+        for (const auto& [k, value] : v.params) r.params[k] = value;
+        next.push_back(std::move(r));
+      }
+    runs = std::move(next);
+  }
+  return runs;
+}
+
+std::string labels_text(const RunRecord& run) {
+  std::string s;
+  for (const auto& [k, v] : run.labels) s += (s.empty() ? "" : " ") + k + "=" + v;
+  return s;
+}
+
+}  // namespace
+
+Axis axis(const std::string& param, const std::vector<std::string>& values) {
+  Axis a{param, {}};
+  for (const auto& v : values) a.values.push_back({v, {{param, v}}});
+  return a;
+}
+
+std::vector<const Study*> select(const std::string& set, const std::string& only) {
+  if (set != "quick" && set != "full")
+    throw ParameterError(fmt::format("parameter --set: '{}' is not quick or full", set));
+  std::regex pattern;
+  try {
+    pattern = std::regex(only.empty() ? ".*" : only);
+  } catch (const std::regex_error& e) {
+    throw ParameterError(
+        fmt::format("parameter --only: '{}' is not a valid regex ({})", only, e.what()));
+  }
+  std::vector<const Study*> out;
+  for (const Study& s : registry())
+    if ((set == "full" || s.set == "quick") && std::regex_search(s.name, pattern))
+      out.push_back(&s);
+  if (out.empty())
+    throw ParameterError(
+        fmt::format("parameter --only: '{}' selects no study of the {} set", only, set));
+  return out;
+}
+
+std::vector<StudyResult> verify(const VerifyOptions& options) {
+  const auto studies = select(options.set, options.only);
+  const int jobs =
+      options.jobs > 0 ? options.jobs : std::max(1, int(std::thread::hardware_concurrency()));
+  std::vector<StudyResult> results(studies.size());
+  std::vector<Job> queue;
+  for (std::size_t s = 0; s < studies.size(); ++s) {
+    results[s].study = studies[s];
+    results[s].runs = expand(*studies[s]);
+    for (std::size_t r = 0; r < results[s].runs.size(); ++r) queue.push_back({s, r});
+  }
+  if (!options.cache.empty()) std::filesystem::create_directories(options.cache);
+  // Runs share the cores: each takes one thread when several run at once (results do not
+  // depend on the thread count), unless its study sets --threads itself.
+  std::atomic<std::size_t> next{0};
+  std::mutex report_mutex;
+  std::size_t done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    for (std::size_t q = next++; q < queue.size(); q = next++) {
+      const Study& study = *studies[queue[q].study];
+      RunRecord& run = results[queue[q].study].runs[queue[q].run];
+      std::map<std::string, std::string> params = run.params;
+      if (jobs > 1 && !params.contains("threads")) params["threads"] = "1";
+      const std::filesystem::path cached =
+          options.cache.empty() ? std::filesystem::path()
+                                : options.cache / (cache_key(study.scene, run.params) + ".json");
+      bool loaded = false;
+      if (!cached.empty() && std::filesystem::exists(cached)) {
+        try {
+          std::ifstream in(cached);
+          json stored = json::parse(in);
+          if (stored.value("identity", "") == build_identity() &&
+              (!options.profiles || study.profile_fields.empty() ||
+               stored["summary"].contains("profiles") || stored["summary"].contains("failed"))) {
+            run.summary = stored["summary"];
+            loaded = run.from_cache = true;
+          }
+        } catch (const std::exception&) {
+          loaded = false;  // unreadable: redo the run
+        }
+      }
+      if (!loaded) {
+        try {
+          run.summary = execute(study, params, options.profiles);
+          // The thread count is the harness's choice, not the study's: recorded as given.
+          run.summary["params"]["threads"] =
+              run.params.contains("threads") ? run.params.at("threads") : "0";
+        } catch (const std::exception& e) {
+          run.summary = json{{"failed", e.what()}};
+        }
+        if (!cached.empty())
+          write_text_atomically(cached, json{{"identity", build_identity()},
+                                             {"scene", study.scene},
+                                             {"params", run.params},
+                                             {"summary", run.summary}}
+                                            .dump());
+      }
+      std::lock_guard lock(report_mutex);
+      ++done;
+      if (options.progress) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double left = elapsed / double(done) * double(queue.size() - done);
+        options.progress(fmt::format(
+            "[{}/{}] {} {}: {}{}; {:.0f} s elapsed, ~{:.0f} s left", done, queue.size(), study.name,
+            labels_text(run),
+            run.failed() ? "FAILED " + run.summary["failed"].get<std::string>()
+                         : fmt::format("{:.2f} s", run.summary.value("wall_seconds", 0.0)),
+            run.from_cache ? " (cached)" : "", elapsed, left));
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < jobs; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (StudyResult& r : results) {
+    r.checks = judge(*r.study, r.runs);
+    r.passed =
+        std::all_of(r.checks.begin(), r.checks.end(), [](const auto& c) { return c.passed; });
+    for (const RunRecord& run : r.runs) r.wall_seconds += run.summary.value("wall_seconds", 0.0);
+  }
+  return results;
+}
+
+std::string run_command(const std::string& scene,
+                        const std::map<std::string, std::string>& params) {
+  std::string s = "multigrain run " + scene;
+  for (const auto& [k, v] : params) s += " --" + k + " " + v;
+  return s;
+}
+
+json to_json(const std::vector<StudyResult>& results, const VerifyOptions& options) {
+  json out;
+  out["set"] = options.set;
+  out["only"] = options.only;
+  out["build"] = build_identity();
+  bool all = true;
+  json studies = json::array();
+  for (const StudyResult& r : results) {
+    const Study& s = *r.study;
+    all = all && r.passed;
+    json j;
+    j["name"] = s.name;
+    j["scene"] = s.scene;
+    j["summary"] = s.summary;
+    j["set"] = s.set;
+    j["params"] = s.params;
+    j["resolution"] = s.resolution;
+    j["resolved_dims"] = s.resolved_dims;
+    j["profile_fields"] = s.profile_fields;
+    j["resolution_inverted"] = s.resolution_inverted;
+    j["profile_where"] = s.profile_where;
+    j["peers"] = json::array();
+    for (const PeerReference& p : s.peers)
+      j["peers"].push_back({{"code", p.code},
+                            {"field", p.field},
+                            {"norm", p.norm},
+                            {"value", p.value},
+                            {"source", p.source}});
+    j["axes"] = json::array();
+    for (const Axis& a : s.axes) {
+      json labels = json::array();
+      for (const Variant& v : a.values) labels.push_back(v.label);
+      j["axes"].push_back({{"name", a.name}, {"values", labels}});
+    }
+    j["passed"] = r.passed;
+    j["wall_seconds"] = r.wall_seconds;
+    j["command"] = fmt::format("multigrain verify --set {} --only '^{}$'", s.set, s.name);
+    j["runs"] = json::array();
+    for (const RunRecord& run : r.runs) {
+      json jr;
+      jr["labels"] = run.labels;
+      jr["params"] = run.params;
+      jr["command"] = run_command(s.scene, run.params);
+      jr["from_cache"] = run.from_cache;
+      if (!run.failed() && !s.resolution.empty()) jr["resolution"] = resolution_of(s, run);
+      jr["summary"] = run.summary;
+      j["runs"].push_back(jr);
+    }
+    j["checks"] = json::array();
+    for (const CheckResult& c : r.checks) {
+      json jc;
+      const Check& k = *c.check;
+      static const char* kinds[] = {"bound", "at_least", "order", "conservation",
+                                    "same_across_runs"};
+      jc["kind"] = kinds[int(k.kind)];
+      jc["description"] = describe(k);
+      jc["field"] = k.field;
+      jc["norm"] = k.norm;
+      jc["expected"] = k.value;
+      jc["tolerance"] = k.tolerance;
+      jc["where"] = k.where;
+      jc["reason"] = k.reason;
+      jc["group"] = c.group;
+      jc["measured"] = std::isfinite(c.measured) ? json(c.measured) : json(nullptr);
+      if (k.kind == CheckKind::kOrder) jc["uncertainty"] = c.uncertainty;
+      jc["passed"] = c.passed;
+      jc["detail"] = c.detail;
+      j["checks"].push_back(jc);
+    }
+    studies.push_back(j);
+  }
+  out["passed"] = all;
+  out["studies"] = studies;
+  return out;
+}
+
+}  // namespace multigrain::studies

@@ -1,0 +1,370 @@
+// The studies: each scene's sweeps and the accuracy they promise, with the reason for every
+// expectation. Amplitudes: linear waves have A = 1e-4 (errors of v in c_s, of rho in rho0), so
+// "1 % of A" is 1e-6.
+#include "multigrain/studies/studies.hpp"
+
+namespace multigrain::studies {
+namespace {
+
+Check bound(std::string field, std::string norm, double value, std::string reason,
+            std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kBound, std::move(field), std::move(norm), value, 0.0,
+          std::move(where),  std::move(reason)};
+}
+Check at_least(std::string field, std::string norm, double value, std::string reason,
+               std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kAtLeast, std::move(field), std::move(norm), value, 0.0,
+          std::move(where),    std::move(reason)};
+}
+Check order(std::string field, std::string norm, double expected, double tolerance,
+            std::string reason, std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kOrder, std::move(field), std::move(norm),  expected,
+          tolerance,         std::move(where), std::move(reason)};
+}
+Check conserved(std::string quantity, double value, std::string reason) {
+  return {CheckKind::kConservation, std::move(quantity), "", value, 0.0, {}, std::move(reason)};
+}
+Check same(std::string field, std::string norm, double relative, std::string reason) {
+  return {CheckKind::kSameAcrossRuns, std::move(field), std::move(norm), relative, 0.0, {},
+          std::move(reason)};
+}
+
+const char* kSmooth = "second order: smooth linear flow, no viscosity, cubic kernel";
+const char* kPeriod = "1.4142135623730951";  // one mixture period sqrt(2) L/c_s (rho_d = rho_g)
+
+std::vector<Study> all_studies() {
+  std::vector<Study> s;
+
+  // ---- gas ------------------------------------------------------------------------------------
+  s.push_back({"soundwave-1d-order2",
+               "soundwave",
+               "linear sound wave in 1D, one period, n = 32 to 256 per wavelength",
+               "quick",
+               {{"dim", "1"}, {"tmax", "1"}},
+               {axis("n", {"32", "64", "128", "256"})},
+               "n",
+               0,
+               {order("v_g", "L1", 2.0, 0.25, kSmooth), order("rho_g", "L1", 2.0, 0.25, kSmooth),
+                bound("v_g", "L1", 1e-6, "1 % of the amplitude at 256 per wavelength"),
+                conserved("mass", 1e-14, "equal-mass particles: exact")},
+               {"v_g", "rho_g"}});
+  s.push_back({"soundwave-3d-close",
+               "soundwave",
+               "linear sound wave in a 3D close-packed slab (8 rows), cubic and quintic kernels, "
+               "n = 16 to 64 per wavelength",
+               "quick",
+               {{"dim", "3"}, {"lattice", "close"}, {"ny", "8"}, {"tmax", "1"}},
+               {axis("kernel", {"cubic", "quintic"}), axis("n", {"16", "32", "64"})},
+               "n",
+               1,  // a slab of fixed rows: N grows as n, the resolution along x
+               {order("v_g", "L1", 2.0, 0.5,
+                      "quintic: second order (measured 1.8 then 1.5 at these resolutions)",
+                      {{"kernel", "quintic"}}),
+                bound("v_g", "L1", 1e-6, "quintic: 1 % of the amplitude at 64 per wavelength",
+                      {{"kernel", "quintic"}}),
+                bound("rho_g", "L1", 1e-6,
+                      "quintic: 1 % of the amplitude at 64 per wavelength; the lattice's own SPH "
+                      "density offset (-2e-3, 20 A) is removed and reported, not counted",
+                      {{"kernel", "quintic"}}),
+                bound("v_g", "L1", 1e-5,
+                      "cubic at hfact 1.2: an error of ~8 % of A per period that does not shrink "
+                      "with n (a lattice error of the kernel at fixed h/dx; grows linearly in t)",
+                      {{"kernel", "cubic"}})},
+               {"v_g", "rho_g"}});
+  s.push_back({"sod-order1",
+               "sod",
+               "Sod shock tube, 1D, t = 0.2, n = 200 to 800 in the left state",
+               "quick",
+               {},
+               {axis("n", {"200", "400", "800"})},
+               "n",
+               0,
+               {order("rho_g", "L1", 1.0, 0.35,
+                      "first order: discontinuities (shock, contact) dominate the L1 error"),
+                bound("rho_g", "L1", 8e-3,
+                      "within 0.8 % of rho_L on average over |x| < 0.5 at 400 (the standard "
+                      "resolution of the test)",
+                      {{"n", "400"}}),
+                conserved("energy", 1e-4, "the leapfrog conserves energy to O(dt^2)")},
+               {"rho_g", "v_g", "u_g"}});
+  s.push_back({"settling-gas-equilibrium-3d",
+               "settling-gas",
+               "hydrostatic isothermal column in vertical gravity, 3D, 10 orbits",
+               "quick",
+               {{"dim", "3"}, {"orbits", "10"}},
+               {},
+               "",
+               0,
+               {bound("v_g", "Linf", 0.01,
+                      "equilibrium: no particle within 1.5 H drifts faster than 1 % of c_s"),
+                bound("rho_g", "L1", 0.01,
+                      "equilibrium: the density within 1.5 H stays within 1 % of the Gaussian"),
+                conserved("mass", 1e-14, "equal-mass particles: exact")},
+               {"rho_g", "v_g"}});
+  s.push_back({"settling-gas-equilibrium-1d",
+               "settling-gas",
+               "hydrostatic isothermal column in vertical gravity, 1D (200 particles), 10 orbits",
+               "quick",
+               {{"dim", "1"}, {"n", "200"}, {"orbits", "10"}},
+               {},
+               "",
+               0,
+               {bound("v_g", "Linf", 0.01,
+                      "equilibrium: no particle within 1.5 H drifts faster than 1 % of c_s"),
+                bound("rho_g", "L1", 0.01,
+                      "equilibrium: the density within 1.5 H stays within 1 % of the Gaussian")},
+               {"rho_g", "v_g"}});
+
+  // ---- one-fluid dust diffusion -----------------------------------------------------------------
+  s.push_back({"diffusion-1d",
+               "diffusion",
+               "one-fluid dust diffusion (Barenblatt), 1D, fixed particles, t = 1, n = 50 to 400",
+               "quick",
+               {{"dim", "1"}, {"tmax", "1"}},
+               {axis("n", {"50", "100", "200", "400"})},
+               "n",
+               0,
+               // No order check: in 1D the error stalls near 1e-4 from n = 200 (the 1D operator's
+               // lattice second moment is ~1.02 at hfact 1.2, a bias that does not shrink with n;
+               // the MULTIGRAIN issue removes it), so only the level is promised.
+               {bound("eps", "L1", 2e-4, "0.2 % of eps0 on average at 400 particles"),
+                conserved("dust_mass", 1e-5,
+                          "theta = asin sqrt(eps) is evolved, not eps: the dust mass is kept to "
+                          "the time-integration error (1.5e-6 measured)")},
+               {"eps"}});
+  s.push_back({"diffusion-3d-phantom",
+               "diffusion",
+               "one-fluid dust diffusion, 3D, Phantom's test: 32^3 particles in a unit box, t = 10",
+               "quick",
+               {{"dim", "3"}, {"n", "32"}, {"L", "1"}, {"tmax", "10"}},
+               {},
+               "",
+               0,
+               {bound("eps_support", "L2", 6.39e-4 * 1.1,
+                      "within 10 % of Phantom's 6.39e-4 in Phantom's norm (rms over the "
+                      "particles where the exact eps > 0; ../shared/peers/phantom.md)"),
+                conserved("dust_mass", 1e-5,
+                          "theta = asin sqrt(eps) is evolved, not eps: the dust mass is kept to "
+                          "the time-integration error")},
+               {"eps"},
+               false,
+               {},
+               {{"Phantom", "eps_support", "L2", 6.39e-4,
+                 "Phantom's dustydiffuse test at t = 10 in its norm (rms where the exact eps > 0); "
+                 "../shared/peers/phantom.md"}}});
+  s.push_back({"diffusion-3d-order",
+               "diffusion",
+               "one-fluid dust diffusion, 3D, t = 1, n = 16 to 32",
+               "quick",
+               {{"dim", "3"}, {"tmax", "1"}},
+               {axis("n", {"16", "24", "32"})},
+               "n",
+               0,
+               {order("eps", "L1", 1.0, 0.2,
+                      "first order: the front of eps is a kink (eps' jumps) and r_c spans only 3 "
+                      "to 6 spacings here")},
+               {"eps"}});
+  {
+    Axis split{"species", {{"1", {{"species", "1"}}}, {"10", {{"species", "10"}}}}};
+    s.push_back({"diffusion-equal-split",
+                 "diffusion",
+                 "the paper's Fig. 1: ten equal sub-species diffuse as one (1D, t = 1)",
+                 "quick",
+                 {{"dim", "1"}, {"n", "200"}, {"tmax", "1"}},
+                 {split},
+                 "",
+                 0,
+                 {same("eps", "L1", 1e-10,
+                       "equal sub-species with the same t_s obey the same equation as their sum "
+                       "(physics.md §4)"),
+                  same("eps", "Linf", 1e-10, "as above, particle by particle")},
+                 {"eps"}});
+  }
+
+  // ---- two-fluid dust ---------------------------------------------------------------------------
+  s.push_back({"dustybox-phantom",
+               "dustybox",
+               "two-fluid DUSTYBOX, Phantom's case (3D, 24^3 gas + 24^3 dust, K = 0.35, t = 1)",
+               "quick",
+               {{"dim", "3"}},
+               {axis("drag", {"explicit", "implicit"})},
+               "",
+               0,
+               {bound("v_g", "Linf", 1e-3, "dv = exp(-2Kt) to 0.1 % at the gas time step"),
+                bound("v_d", "Linf", 1e-3, "as v_g"),
+                conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
+               {}});
+  s.push_back(
+      {"dustybox-three-phase",
+       "dustybox",
+       "two-fluid DUSTYBOX with three phases, K = 0.1, 1, 10 (1D, 64 per side, Phantom's "
+       "quintic kernel), explicit and implicit drag",
+       "quick",
+       {{"dim", "1"},
+        {"n", "64"},
+        {"kernel", "quintic"},
+        {"K", "0.1,1,10"},
+        {"rhod", "1,1,1"},
+        {"vd", "1,0.5,-1"}},
+       {axis("drag", {"explicit", "implicit"})},
+       "",
+       0,
+       {bound("v_g", "Linf", 1e-4,
+              "the phases relax in turn (Strang), second order in dt: 1e-4 at the gas step"),
+        bound("v_d1", "Linf", 1e-4, "as v_g"), bound("v_d2", "Linf", 1e-4, "as v_g"),
+        bound("v_d3", "Linf", 1e-4, "as v_g"),
+        conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
+       {}});
+  // --core-skin 0: with the default core of the two-level list, one phase-1 particle picks up a
+  // wrong drag kick of 4e-4 near step 72 of the 0.1 run (implicit drag and phases moving
+  // relative to each other only; explicit drag and core-skin 0 are clean). Open defect, noted
+  // for its own issue; this study measures the drag update's order without it.
+  s.push_back({"dustybox-three-phase-dt-order2",
+               "dustybox",
+               "three-phase DUSTYBOX (K = 0.1, 1, 10; 1D, 64, quintic), implicit drag, Courant "
+               "factor 0.4 to 0.1: the drag update's order in dt",
+               "quick",
+               {{"dim", "1"},
+                {"n", "64"},
+                {"kernel", "quintic"},
+                {"K", "0.1,1,10"},
+                {"rhod", "1,1,1"},
+                {"vd", "1,0.5,-1"},
+                {"drag", "implicit"},
+                {"core-skin", "0"}},
+               {axis("ccour", {"0.4", "0.2", "0.1"})},
+               "ccour",
+               0,
+               {order("v_d1", "Linf", 2.0, 0.2,
+                      "second order in dt: the phases relax in turn, in reverse order after the "
+                      "kick (a symmetric product)"),
+                order("v_d3", "Linf", 2.0, 0.2, "as v_d1, for the stiffest phase (K = 10)")},
+               {},
+               true});
+  s.push_back(
+      {"dustywave-twofluid-reconstruct",
+       "dustywave",
+       "the paper's Fig. 4: two-fluid DUSTYWAVE at K = 1000 (1D), one mixture period, "
+       "velocity reconstruction off/linear/mc, explicit and implicit drag",
+       "quick",
+       {{"tmax", kPeriod}},
+       {axis("drag", {"explicit", "implicit"}), axis("reconstruct", {"off", "linear", "mc"}),
+        axis("n", {"25", "50", "100", "200", "400"})},
+       "n",
+       0,
+       {bound("v_g", "L1", 2e-6, "mc: within 2 % of the amplitude at 100 per wavelength",
+              {{"reconstruct", "mc"}, {"n", "100"}}),
+        at_least("v_g", "L1", 3e-5,
+                 "over-damping reproduced: without reconstruction the drag damps the "
+                 "wave (most of the amplitude lost at 100 per wavelength; the paper: "
+                 "~1e4 particles needed)",
+                 {{"reconstruct", "off"}, {"drag", "explicit"}, {"n", "100"}}),
+        order("v_g", "L1", 2.0, 1.0, "mc: at least first order (the limiter clips extrema)",
+              {{"reconstruct", "mc"}})},
+       {"v_g", "rho_d"},
+       false,
+       {{"n", "100"}}});
+  s.push_back({"dustywave-onefluid-tva",
+               "dustywave",
+               "one-fluid (MULTIGRAIN) DUSTYWAVE against the two-fluid exact solution: the TVA's "
+               "error shrinks with t_s (K = 10 to 300, n = 200)",
+               "quick",
+               {{"method", "onefluid"}, {"n", "200"}},
+               {axis("K", {"10", "30", "100", "300"})},
+               "K",
+               0,
+               {order("v", "L1", 1.0, 0.3,
+                      "the terminal-velocity approximation drops O(t_s) terms: error ~ t_s ~ 1/K "
+                      "until the SPH floor"),
+                conserved("dust_mass", 1e-10, "the dust update is conservative")},
+               {"v", "rho_d"}});
+  {
+    Axis split{"species",
+               {{"1", {{"species", "1"}, {"rhod", "1"}, {"tau", "0.001"}}},
+                {"10", {{"species", "10"}, {"rhod", "0.1"}, {"tau", "0.001"}}}}};
+    s.push_back({"dustywave-onefluid-equal-split",
+                 "dustywave",
+                 "the paper's Fig. 1: ten equal sub-species (same grains) of one-fluid DUSTYWAVE "
+                 "move as one",
+                 "quick",
+                 {{"method", "onefluid"}, {"n", "100"}},
+                 {split},
+                 "",
+                 0,
+                 {same("v", "L1", 1e-10, "equal sub-species obey the one-species equations"),
+                  same("rho_g", "L1", 1e-10, "as v")},
+                 {"v"}});
+  }
+  s.push_back({"dustyshock-twofluid",
+               "dustyshock",
+               "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "
+               "linear and mc reconstruction",
+               "quick",
+               {},
+               {axis("reconstruct", {"linear", "mc"})},
+               "",
+               0,
+               {bound("v_g", "L1", 0.03,
+                      "mc: within a few per cent of the perfect-coupling shock (L1 over |x| < "
+                      "0.5, velocities of order 1)",
+                      {{"reconstruct", "mc"}}),
+                bound("v_d", "L1", 0.03, "as v_g", {{"reconstruct", "mc"}})},
+               {"v_g", "v_d", "rho_g"}});
+  s.push_back(
+      {"thread-invariance",
+       "dustywave",
+       "two-fluid 3D DUSTYWAVE slab, 1 and 2 threads: the same bits",
+       "quick",
+       {{"dim", "3"}, {"n", "32"}, {"ny", "6"}, {"tmax", "0.1"}},
+       {axis("threads", {"1", "2"})},
+       "",
+       0,
+       {same("", "", 0.0, "every pair sum is a per-particle gather in a fixed neighbour order")},
+       {}});
+
+  // ---- full set (label long)
+  // ---------------------------------------------------------------------
+  s.push_back({"soundwave-1d-order2-full",
+               "soundwave",
+               "linear sound wave in 1D, n = 64 to 1024",
+               "full",
+               {{"dim", "1"}, {"tmax", "1"}},
+               {axis("n", {"64", "128", "256", "512", "1024"})},
+               "n",
+               0,
+               {order("v_g", "L1", 2.0, 0.25, kSmooth)},
+               {"v_g"}});
+  s.push_back(
+      {"dustywave-twofluid-phantom-3d",
+       "dustywave",
+       "Phantom's 3D two-fluid DUSTYWAVE (64 x 12 x 12 close-packed, K = 1000), t = 0.5",
+       "full",
+       {{"dim", "3"}, {"tmax", "0.5"}},
+       {},
+       "",
+       0,
+       {bound("v_g", "L1", 0.0069e-4,
+              "no worse than Phantom's 0.69 % of the amplitude (../shared/peers/phantom.md)")},
+       {"v_g", "rho_d"}});
+  s.push_back({"diffusion-3d-order-full",
+               "diffusion",
+               "one-fluid dust diffusion, 3D, n = 16 to 48",
+               "full",
+               {{"dim", "3"}, {"tmax", "1"}},
+               {axis("n", {"16", "24", "32", "48"})},
+               "n",
+               0,
+               {order("eps", "L1", 2.0, 0.6,
+                      "second order in the smooth interior; the front (a kink of eps) lowers it")},
+               {"eps"}});
+  return s;
+}
+
+}  // namespace
+
+const std::vector<Study>& registry() {
+  static const std::vector<Study> studies = all_studies();
+  return studies;
+}
+
+}  // namespace multigrain::studies

@@ -1,0 +1,89 @@
+// The harness against hand-made results: the order fit recovers a known slope and its error,
+// bounds and at-least checks judge the finest run, groups follow the axes, and a failed run
+// fails every check that needs it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "multigrain/studies/studies.hpp"
+
+namespace {
+
+using namespace multigrain::studies;
+
+TEST(StudyRegistry, NamesAreUniqueAndEveryStudyIsComplete) {
+  std::set<std::string> names;
+  for (const Study& s : registry()) {
+    EXPECT_TRUE(names.insert(s.name).second) << s.name;
+    EXPECT_TRUE(s.set == "quick" || s.set == "full") << s.name;
+    EXPECT_FALSE(s.checks.empty()) << s.name;
+    for (const Check& c : s.checks) EXPECT_FALSE(c.reason.empty()) << s.name << " " << c.field;
+    // The scene exists and accepts the fixed parameters and every variant.
+    const auto& scene = multigrain::scenes::find_scene(s.scene);
+    std::map<std::string, std::string> params = s.params;
+    for (const Axis& a : s.axes)
+      for (const Variant& v : a.values) {
+        auto p = params;
+        for (const auto& [k, value] : v.params) p[k] = value;
+        EXPECT_NO_THROW(multigrain::ParamValues::parse(scene.params, p)) << s.name;
+      }
+  }
+}
+
+TEST(StudySelection, RefusesUnknownSetsBadPatternsAndEmptySelections) {
+  EXPECT_THROW(select("medium", ""), multigrain::ParameterError);
+  EXPECT_THROW(select("quick", "("), multigrain::ParameterError);
+  EXPECT_THROW(select("quick", "^no-such-study$"), multigrain::ParameterError);
+  EXPECT_GT(select("full", "").size(), select("quick", "").size());
+}
+
+TEST(StudyRuns, AResumedStudyReusesItsRunsAndGivesTheSameVerdicts) {
+  const auto dir = std::filesystem::temp_directory_path() / "multigrain-test-cache";
+  std::filesystem::remove_all(dir);
+  VerifyOptions options;
+  options.only = "^soundwave-1d-order2$";
+  options.cache = dir;
+  options.jobs = 2;
+  const auto first = verify(options);
+  const auto second = verify(options);
+  ASSERT_EQ(first.size(), 1u);
+  for (const auto& run : first[0].runs) EXPECT_FALSE(run.from_cache);
+  for (const auto& run : second[0].runs) EXPECT_TRUE(run.from_cache);
+  // The same numbers (wall time aside) and verdicts.
+  for (std::size_t i = 0; i < first[0].runs.size(); ++i)
+    EXPECT_EQ(first[0].runs[i].summary["errors"], second[0].runs[i].summary["errors"]);
+  for (std::size_t i = 0; i < first[0].checks.size(); ++i) {
+    EXPECT_EQ(first[0].checks[i].passed, second[0].checks[i].passed);
+    EXPECT_EQ(first[0].checks[i].measured, second[0].checks[i].measured);
+  }
+  // The order of the 1D sound wave fitted by least squares: second order.
+  for (const auto& c : first[0].checks)
+    if (c.check->kind == CheckKind::kOrder) {
+      EXPECT_NEAR(c.measured, 2.0, 0.3) << c.check->field;
+      EXPECT_GT(c.uncertainty, 0.0);
+    }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(StudyJson, HoldsEveryNumberBehindEveryVerdict) {
+  VerifyOptions options;
+  options.only = "^diffusion-equal-split$";
+  const auto results = verify(options);
+  const auto j = to_json(results, options);
+  ASSERT_EQ(j["studies"].size(), 1u);
+  const auto& s = j["studies"][0];
+  EXPECT_EQ(s["runs"].size(), 2u);
+  for (const auto& c : s["checks"]) {
+    EXPECT_TRUE(c.contains("measured"));
+    EXPECT_TRUE(c.contains("expected"));
+    EXPECT_FALSE(c["reason"].get<std::string>().empty());
+  }
+  for (const auto& r : s["runs"]) {
+    EXPECT_TRUE(r["summary"].contains("errors"));
+    EXPECT_TRUE(r["command"].get<std::string>().starts_with("multigrain run diffusion"));
+  }
+}
+
+}  // namespace
