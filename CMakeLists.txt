@@ -48,6 +48,19 @@ if(MULTIGRAIN_SANITIZE)
   target_link_options(multigrain_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# A deliberate fault for the studies' own test (verification/fault_injection.sh); never set
+# otherwise. See solver/include/multigrain/solver/fault_injection.hpp.
+set(MULTIGRAIN_FAULT "" CACHE STRING "Inject a fault: kernel-norm, dust-rate or drag-rate (tests only)")
+if(MULTIGRAIN_FAULT)
+  if(NOT MULTIGRAIN_FAULT MATCHES "^(kernel-norm|dust-rate|drag-rate)$")
+    message(FATAL_ERROR "MULTIGRAIN_FAULT must be kernel-norm, dust-rate or drag-rate, not '${MULTIGRAIN_FAULT}'")
+  endif()
+  string(TOUPPER "${MULTIGRAIN_FAULT}" fault)
+  string(REPLACE "-" "_" fault "${fault}")
+  target_compile_definitions(multigrain_flags INTERFACE MULTIGRAIN_FAULT_${fault})
+  message(WARNING "multigrain is built with a deliberate fault: ${MULTIGRAIN_FAULT}")
+endif()
+
 enable_testing()
 include(GoogleTest)
 

@@ -258,6 +258,17 @@ def check_text(c):
     return fmt_number(c["measured"])
 
 
+def measured_text(c):
+    """A non-order check's measurement as the summary table shows it, with its run group."""
+    group = f" [{c['group']}]" if c["group"] else ""
+    if c["kind"] == "conservation":
+        return f"{c['field']} drift {check_text(c)}{group}"
+    if c["kind"] == "same_across_runs":
+        what = f"{c['norm']} {c['field']}" if c["field"] else "all errors"
+        return f"{what} rel. difference {check_text(c)}{group}"
+    return f"{c['norm']} {c['field']} {check_text(c)}{group}"
+
+
 def render(results_path, out):
     with open(results_path) as f:
         results = json.load(f)
@@ -283,14 +294,19 @@ def render(results_path, out):
             write_atomically(os.path.join(out, fig["file"]), fig["png"], "wb")
             fig["uri"] = "data:image/png;base64," + base64.b64encode(fig["png"]).decode()
         write_csv(os.path.join(out, "data", f"{name}-runs.csv"), run_rows(study))
+        # Offsets removed before comparing (a linear wave's SPH lattice density), as their own
+        # figure: from the finest run.
+        last = finest(study, study["runs"]) if study["runs"] else None
+        offsets = [] if not last or not ok(last) else [
+            (field, e["offset"]) for field, e in sorted(last["summary"]["errors"].items())
+            if e.get("offset")]
         orders = [c for c in study["checks"] if c["kind"] == "order"]
         bounds = [c for c in study["checks"] if c["kind"] != "order"]
         sections.append({
             "study": study, "figures": figures, "cheapest": cheapest,
-            "runs_csv": f"data/{name}-runs.csv",
+            "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,
             "order_text": "; ".join(f"{c['field']} {check_text(c)}" for c in orders) or "–",
-            "error_text": "; ".join(f"{c['norm']} {c['field']} {check_text(c)}"
-                                    for c in bounds if c["field"]) or "–",
+            "error_text": "; ".join(measured_text(c) for c in bounds) or "–",
             "expect_text": "; ".join(c["description"] for c in study["checks"]),
             "steps": sum(r["summary"].get("steps", 0) for r in study["runs"]),
         })

@@ -26,3 +26,11 @@ set_tests_properties(cli_contract PROPERTIES LABELS "unit;cli")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
   add_subdirectory(solver)
 endif()
+
+# The studies can fail: each deliberate fault fails exactly the studies that should catch it
+# (a separate build each, so label long).
+foreach(fault kernel-norm dust-rate drag-rate)
+  add_test(NAME fault_injection_${fault}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.sh ${fault} ${CMAKE_BINARY_DIR}/fault-${fault})
+  set_tests_properties(fault_injection_${fault} PROPERTIES LABELS "long" TIMEOUT 3600)
+endforeach()

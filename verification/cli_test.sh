@@ -122,5 +122,24 @@ grep -q "the last good state (t = 8.*step 300) is in $tmp/fail.h5" "$tmp/fail.er
 expect_usage "--max-steps" run soundwave --max-steps 0
 expect_usage "--max-steps" run soundwave --max-steps 2.5
 expect_usage "--max-wall" run soundwave --max-wall -1
+# verify and report: usage errors before any work, the list names the studies, --json holds
+# the verdicts, and report writes its files.
+expect_usage "--set" verify --set medium
+expect_usage "--only" verify --only "("
+expect_usage "--only" verify --only "^no-such-study$"
+expect_usage "--jobs" verify --jobs -1
+expect_usage "--json" verify --only "^soundwave-1d-order2$" --json /nonexistent-dir/v.json
+expect_usage "--set" report --set medium --out "$tmp/r"
+"$mg" list | grep -q "soundwave-1d-order2" || { echo "FAIL: list lacks the studies"; fail=1; }
+"$mg" verify --only "^diffusion-equal-split$" --json "$tmp/v.json" >/dev/null 2>&1 ||
+  { echo "FAIL: verify of a passing study exited non-zero"; fail=1; }
+grep -q '"passed": true' "$tmp/v.json" || { echo "FAIL: verify --json lacks the verdict"; fail=1; }
+if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>/dev/null; then
+  "$mg" report --only "^diffusion-equal-split$" --out "$tmp/r" >/dev/null 2>&1 ||
+    { echo "FAIL: report exited non-zero"; fail=1; }
+  for f in index.html report.md results.json data/diffusion-equal-split-runs.csv; do
+    [ -s "$tmp/r/$f" ] || { echo "FAIL: report did not write $f"; fail=1; }
+  done
+fi
 rm -rf "$tmp"
 exit $fail

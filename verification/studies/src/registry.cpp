@@ -193,7 +193,7 @@ std::vector<Study> all_studies() {
                {bound("v_g", "Linf", 1e-3, "dv = exp(-2Kt) to 0.1 % at the gas time step"),
                 bound("v_d", "Linf", 1e-3, "as v_g"),
                 conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
-               {}});
+               {"v_g", "v_d"}});
   s.push_back(
       {"dustybox-three-phase",
        "dustybox",

@@ -13,6 +13,8 @@
 #include <numbers>
 #include <string_view>
 
+#include "multigrain/solver/fault_injection.hpp"
+
 namespace multigrain::solver {
 
 namespace detail {
@@ -123,7 +125,8 @@ struct Kernel {
   static constexpr int dim = Dim;
   static constexpr double radius = K::radius;
   static double norm() {
-    static const double c = 1.0 / radial_integral([](double q) { return K::f(q); }, K::radius, Dim);
+    static const double c =
+        fault::kKernelNorm / radial_integral([](double q) { return K::f(q); }, K::radius, Dim);
     return c;
   }
   static double hump_norm() {

@@ -4,6 +4,8 @@
 // dust, r_ai = r_a - r_i, u = v_ai . r_hat_ai, so the gas is pulled towards the dust velocity.
 #pragma once
 
+#include "multigrain/solver/fault_injection.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -24,7 +26,7 @@ struct DragPairState {
 /// the grain size of the phase.
 /// Constant K: t_s^ai = rho_a rho_i/(K (rho_a + rho_i)), so the factor is K/(rho_a rho_i).
 inline double drag_rate_factor(const ConstK&, double value, const DragPairState& s) {
-  return value / (s.rho_gas * s.rho_dust);
+  return fault::kDragRate * value / (s.rho_gas * s.rho_dust);
 }
 /// Constant t_s (the mixture stopping time of eq. 7, pair by pair).
 inline double drag_rate_factor(const ConstTs&, double value, const DragPairState& s) {

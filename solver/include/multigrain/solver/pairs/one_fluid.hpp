@@ -3,6 +3,8 @@
 // stiffness of its explicit integration. Pure functions of scalars.
 #pragma once
 
+#include "multigrain/solver/fault_injection.hpp"
+
 namespace multigrain::solver::pairs {
 
 /// The geometric weight of a pair in eq. 41: m_b Fbar_ab/(|r_ab| rho_a rho_b), from mF = m_b
@@ -30,7 +32,7 @@ inline double dust_species_term(double species_factor, double pair_factor) {
 }
 /// dtheta_j,a/dt from the summed species terms (eq. 41).
 inline double dust_theta_rate(double species_sum, double cos_a) {
-  return -species_sum / (2.0 * cos_a);
+  return -fault::kDustRate * species_sum / (2.0 * cos_a);
 }
 
 /// The coupling of total eps through the pair: g_ab = sum_j sin(theta_j,a) sin(theta_j,b)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The studies can fail: builds multigrain with one deliberate fault (CMake MULTIGRAIN_FAULT;
+# solver/include/multigrain/solver/fault_injection.hpp), runs the quick studies, and checks
+# that exactly the studies that should catch the fault fail and every other study passes.
+# Usage: fault_injection.sh kernel-norm|dust-rate|drag-rate [BUILD_DIR]
+set -euo pipefail
+fault=${1:?usage: fault_injection.sh kernel-norm|dust-rate|drag-rate [BUILD_DIR]}
+src=$(cd "$(dirname "$0")/.." && pwd)
+build=${2:-$src/build-fault-$fault}
+# The studies each fault must fail, and why:
+case $fault in
+  # Densities 2 % high: every check of a density against its exact value (shock tube, column,
+  # dusty shock); dust diffusion (fixed particles: the rates scale with the kernel). Isothermal
+  # waves do not see it: a uniformly rescaled kernel cancels in the force and their density
+  # errors are of the perturbation.
+  kernel-norm) expected="sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d diffusion-1d diffusion-3d-phantom dustyshock-twofluid" ;;
+  # The one-fluid dust diffuses at half the rate: diffusion against Barenblatt and the TVA
+  # wave; equal sub-species still agree with each other (both halved).
+  dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-order dustywave-onefluid-tva" ;;
+  # Two-fluid drag at half K: the box relaxes at half the rate, the wave and shock depart
+  # from their exact solutions.
+  drag-rate) expected="dustybox-phantom dustybox-three-phase dustywave-twofluid-reconstruct dustyshock-twofluid" ;;
+  *) echo "fault_injection.sh: unknown fault '$fault' (kernel-norm, dust-rate, drag-rate)" >&2; exit 2 ;;
+esac
+cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMULTIGRAIN_FAULT="$fault" > /dev/null 2>&1
+cmake --build "$build" --target multigrain -j2 > /dev/null
+json="$build/verify-$fault.json"
+"$build/bin/multigrain" verify --set quick --json "$json" > "$build/verify-$fault.txt" 2> /dev/null || true
+failed=$(/usr/bin/python3 -c 'import json, sys
+print(" ".join(s["name"] for s in json.load(open(sys.argv[1]))["studies"] if not s["passed"]))' "$json")
+sort_words() { tr ' ' '\n' | sed '/^$/d' | sort; }
+if [ "$(echo "$failed" | sort_words)" != "$(echo "$expected" | sort_words)" ]; then
+  echo "fault $fault: failed studies: ${failed:-none}" >&2
+  echo "fault $fault: expected:       $expected" >&2
+  exit 1
+fi
+echo "fault $fault: the expected studies failed (${failed}); every other study passed"
