@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,13 @@ void add_param_options(CLI::App& app, const std::vector<ParamSpec>& specs,
 std::map<std::string, std::string> given_text(const CLI::App& app,
                                               const std::map<std::string, std::string>& storage);
 
+/// `multigrain check`'s JSON for one snapshot (for the report's external-snapshot section).
+nlohmann::json check_snapshot(const std::string& problem,
+                              const std::map<std::string, std::string>& given,
+                              const std::string& path, const std::string& format);
+
 void add_analytic_command(CLI::App& app);
+void add_check_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_run_command(CLI::App& app);

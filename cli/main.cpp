@@ -74,7 +74,7 @@ std::string explain(CLI::App& app, int argc, char** argv, const CLI::ParseError&
     return fmt::format("unknown command '{}'; commands are: {}{}", args[0], joined(commands),
                        nearest(args[0], commands));
   const auto items = subcommand_names(*command);
-  const char* kind = args[0] == "run" ? "scene" : "problem";
+  const char* kind = args[0] == "run" ? "scene" : "problem";  // check's problems are scenes
   if (!items.empty()) {
     if (args.size() < 2 || args[1].starts_with("-"))
       return fmt::format("multigrain {}: a {} is required; {}s are: {}", args[0], kind, kind,
@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   multigrain::cli::add_run_command(app);
   multigrain::cli::add_list_command(app);
   multigrain::cli::add_report_command(app);
+  multigrain::cli::add_check_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,14 +5,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/studies/studies.hpp"
 
+#ifndef MULTIGRAIN_FIXTURES_DIR
+#define MULTIGRAIN_FIXTURES_DIR "verification/fixtures"
+#endif
 #ifndef MULTIGRAIN_REPORTS_DIR
 #define MULTIGRAIN_REPORTS_DIR "reports"
 #endif
@@ -21,7 +26,7 @@ namespace multigrain::cli {
 namespace {
 
 struct VerifyCli {
-  std::string set = "quick", only, json, out = "reports/out", cache;
+  std::string set = "quick", only, json, out = "reports/out", cache, snapshots;
   int jobs = 0;
 };
 
@@ -107,9 +112,52 @@ std::string python() {
   return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 
+/// The report's section on other codes' snapshots: Phantom's own two-fluid DUSTYWAVE dump
+/// (committed test data, verification/fixtures) checked against our exact solution, and every
+/// `multigrain check --json` output found in --snapshots DIR (a user's CI renders their code's
+/// results beside ours this way).
+nlohmann::json external_snapshots(const std::string& dir) {
+  nlohmann::json out = nlohmann::json::array();
+  const std::filesystem::path fixture =
+      std::filesystem::path(MULTIGRAIN_FIXTURES_DIR) / "phantom" / "dustywave_K1000_00001";
+  if (std::filesystem::exists(fixture)) {
+    nlohmann::json entry;
+    entry["source"] =
+        "Phantom 2026.0.1, two-fluid DUSTYWAVE, 24 x 12 x 12, K = 1000, t = 0.1 (its own dump)";
+    entry["command"] = "multigrain check dustywave " + fixture.string() + " --K 1000";
+    entry["check"] = {{"problem", "dustywave"},
+                      {"snapshots", nlohmann::json::array({check_snapshot(
+                                        "dustywave", {{"K", "1000"}}, fixture.string(), "auto")})}};
+    out.push_back(entry);
+  }
+  if (dir.empty()) return out;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(
+          fmt::format("--snapshots: {} is not JSON ({})", f.string(), e.what()));
+    }
+    if (!j.contains("problem") || !j.contains("snapshots"))
+      throw std::runtime_error(
+          fmt::format("--snapshots: {} is not the output of multigrain check --json", f.string()));
+    out.push_back({{"source", f.filename().string()}, {"command", ""}, {"check", j}});
+  }
+  return out;
+}
+
 void report_command(const VerifyCli& o) {
   check_jobs(o.jobs);
   studies::select(o.set, o.only);
+  if (!o.snapshots.empty() && !std::filesystem::is_directory(o.snapshots))
+    throw ParameterError(
+        fmt::format("parameter --snapshots: '{}' is not a directory", o.snapshots));
   const std::filesystem::path out(o.out);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -130,8 +178,10 @@ void report_command(const VerifyCli& o) {
   const auto results = studies::verify(options);
   clear_progress();
   print_verdicts(results);
+  nlohmann::json all = studies::to_json(results, options);
+  all["external"] = external_snapshots(o.snapshots);
   const auto results_json = out / "results.json";
-  write_text_atomically(results_json, studies::to_json(results, options).dump(1) + "\n");
+  write_text_atomically(results_json, all.dump(1) + "\n");
   const std::string command = fmt::format("'{}' '{}' '{}' '{}'", python(), renderer.string(),
                                           results_json.string(), out.string());
   const int status = std::system(command.c_str());
@@ -168,6 +218,8 @@ void add_report_command(CLI::App& app) {
           "--out", report_options->out,
           "directory for index.html, report.md, figures/, data/ (runs/ caches finished runs)")
       ->capture_default_str();
+  report->add_option("--snapshots", report_options->snapshots,
+                     "directory of `multigrain check --json` outputs to render beside ours");
   report->callback([report_options] { report_command(*report_options); });
 }
 

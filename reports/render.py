@@ -241,7 +241,7 @@ def run_rows(study):
 
 
 def fmt_number(x, digits=3):
-    if x is None:
+    if x is None or isinstance(x, jinja2.Undefined):
         return "–"
     if isinstance(x, bool):
         return str(x)
@@ -315,7 +315,17 @@ def render(results_path, out):
                              trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = fmt_number
     env.filters["check"] = check_text
-    context = {"results": results, "sections": sections,
+    external = []
+    for k, entry in enumerate(results.get("external", [])):
+        for snap in entry["check"]["snapshots"]:
+            external.append({"source": entry["source"], "command": entry.get("command", ""),
+                             "problem": entry["check"]["problem"], "snap": snap})
+    write_csv(os.path.join(out, "data", "external-snapshots.csv"), [
+        {"source": e["source"], "file": e["snap"]["file"], "problem": e["problem"],
+         "t": e["snap"]["t"], "field": field, "L1": n["L1"], "L2": n["L2"], "Linf": n["Linf"],
+         "offset": n.get("offset")}
+        for e in external for field, n in sorted(e["snap"]["errors"].items())])
+    context = {"results": results, "sections": sections, "external": external,
                "passed": sum(1 for s in results["studies"] if s["passed"]),
                "total": len(results["studies"]),
                "wall": sum(s["wall_seconds"] for s in results["studies"])}

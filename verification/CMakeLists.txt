@@ -34,3 +34,5 @@ foreach(fault kernel-norm dust-rate drag-rate)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection.sh ${fault} ${CMAKE_BINARY_DIR}/fault-${fault})
   set_tests_properties(fault_injection_${fault} PROPERTIES LABELS "long" TIMEOUT 3600)
 endforeach()
+
+add_subdirectory(readers)

@@ -141,5 +141,26 @@ if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>
     [ -s "$tmp/r/$f" ] || { echo "FAIL: report did not write $f"; fail=1; }
   done
 fi
+# check: another code's snapshot (or ours) against the exact solution. A round trip gives the
+# run's own errors; bad files and options are clear errors.
+"$mg" run dustywave --n 32 --K 10,100 --rhod 0.5,0.5 --tmax 0.05 --out "$tmp/w.h5" --json "$tmp/w.json" >/dev/null 2>&1
+"$mg" check dustywave "$tmp/w.h5" --json "$tmp/c.json" >/dev/null 2>&1 ||
+  { echo "FAIL: check of our own snapshot exited non-zero"; fail=1; }
+if [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 -c 'import json, sys
+run = json.load(open(sys.argv[1]))["errors"]
+chk = json.load(open(sys.argv[2]))["snapshots"][0]["errors"]
+sys.exit(0 if run == chk else 1)' "$tmp/w.json" "$tmp/c.json" ||
+    { echo "FAIL: check of a run's snapshot differs from the run's errors"; fail=1; }
+fi
+expect_usage "files" check dustywave
+expect_usage "does not exist" check dustywave "$tmp/none.h5"
+expect_usage "--format" check dustywave "$tmp/w.h5" --format sph
+expect_usage "--K" check dustywave "$tmp/w.h5" --K -1
+expect_usage "two-fluid dust phase" check dustywave "$tmp/w.h5" --K 10,20,30 --rhod 1,1,1
+head -c 3000 "$(dirname "$0")/fixtures/phantom/dustywave_K1000_00001" > "$tmp/cut"
+out=$("$mg" check dustywave "$tmp/cut" 2>&1); rc=$?
+[ $rc -eq 1 ] && grep -q "truncated\|ends inside" <<<"$out" ||
+  { echo "FAIL: a truncated Phantom dump: exit $rc, $out"; fail=1; }
 rm -rf "$tmp"
 exit $fail

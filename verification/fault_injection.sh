@@ -9,17 +9,19 @@ src=$(cd "$(dirname "$0")/.." && pwd)
 build=${2:-$src/build-fault-$fault}
 # The studies each fault must fail, and why:
 case $fault in
-  # Densities 2 % high: every check of a density against its exact value (shock tube, column,
-  # dusty shock); dust diffusion (fixed particles: the rates scale with the kernel). Isothermal
-  # waves do not see it: a uniformly rescaled kernel cancels in the force and their density
-  # errors are of the perturbation.
-  kernel-norm) expected="sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d diffusion-1d diffusion-3d-phantom dustyshock-twofluid" ;;
+  # Densities 2 % high: every density against its exact value (shock tube, column; a wave's
+  # density perturbation is 2 % too large, so its order stalls); the drag rates K/(rho_g rho_d)
+  # are 2 % off, so the dust boxes relax at the wrong rate (and the dt-order study sees a floor).
+  # Velocity-only checks of waves and shocks pass, and fixed-particle diffusion (its rate is
+  # m F (P_a - P_b)/(rho_a rho_b), P ~ rho: the factor cancels).
+  kernel-norm) expected="soundwave-1d-order2 soundwave-3d-close sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2" ;;
   # The one-fluid dust diffuses at half the rate: diffusion against Barenblatt and the TVA
   # wave; equal sub-species still agree with each other (both halved).
   dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-order dustywave-onefluid-tva" ;;
-  # Two-fluid drag at half K: the box relaxes at half the rate, the wave and shock depart
-  # from their exact solutions.
-  drag-rate) expected="dustybox-phantom dustybox-three-phase dustywave-twofluid-reconstruct dustyshock-twofluid" ;;
+  # Two-fluid drag at half K: the boxes relax at half the rate and the wave at K = 1 to 100
+  # departs from its exact solution. Near perfect coupling (K = 1000: the Fig. 4 wave, the
+  # shock, the Phantom case) the solution hardly depends on K, so those studies pass.
+  drag-rate) expected="dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
   *) echo "fault_injection.sh: unknown fault '$fault' (kernel-norm, dust-rate, drag-rate)" >&2; exit 2 ;;
 esac
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DMULTIGRAIN_FAULT="$fault" > /dev/null 2>&1

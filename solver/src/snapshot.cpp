@@ -98,6 +98,21 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
       dataset(root, "eps" + std::to_string(j + 1), s.eps[j], "1",
               "dust fraction rho_d,j/rho of species " + std::to_string(j + 1) +
                   " (one-fluid dust)");
+    // Two-fluid dust phases, each in its own group with the same datasets.
+    for (std::size_t j = 0; j < s.dust_phases.size(); ++j) {
+      const auto& ph = s.dust_phases[j];
+      const std::string group = "dust" + std::to_string(j + 1);
+      Handle g(H5Gcreate2(root, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               "group " + group);
+      for (int d = 0; d < s.dim; ++d) {
+        dataset(g.get(), axes[d], ph.x[d], "length", std::string("dust position, ") + axes[d]);
+        dataset(g.get(), std::string("v") + axes[d], ph.v[d], "length/time",
+                std::string("dust velocity, ") + axes[d]);
+      }
+      dataset(g.get(), "m", ph.m, "mass", "dust particle mass");
+      dataset(g.get(), "h", ph.h, "length", "dust smoothing length");
+      dataset(g.get(), "rho", ph.rho, "mass/length^dim", "dust density (SPH sum over the phase)");
+    }
     check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush");
   });
 }

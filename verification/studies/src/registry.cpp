@@ -264,18 +264,59 @@ std::vector<Study> all_studies() {
        {"v_g", "rho_d"},
        false,
        {{"n", "100"}}});
+  s.push_back({"dustywave-twofluid-drag-strength",
+               "dustywave",
+               "two-fluid DUSTYWAVE (1D, 100 per wavelength, mc) at K = 1, 10, 100, one mixture "
+               "period: the drag strength itself (at K = 1000 the coupled wave hardly depends "
+               "on K)",
+               "quick",
+               {{"n", "100"}, {"tmax", kPeriod}},
+               {axis("K", {"1", "10", "100"})},
+               "",
+               0,
+               {bound("v_g", "L1", 2e-6, "2 % of the amplitude at 100 per wavelength, each K"),
+                bound("v_d", "L1", 2e-6, "as v_g"),
+                bound("rho_d", "L1", 2e-6, "as v_g, for the dust density perturbation")},
+               {"v_g", "v_d"}});
+  s.push_back({"dustywave-twofluid-phantom-fixture",
+               "dustywave",
+               "two-fluid DUSTYWAVE as Phantom's test dump (3D, 24 x 12 x 12 close-packed, "
+               "co-located dust, adiabatic, K = 1000), to t = 0.1",
+               "quick",
+               {{"dim", "3"},
+                {"n", "24"},
+                {"ny", "12"},
+                {"eos", "adiabatic"},
+                {"offset", "0"},
+                {"tmax", "0.1"}},
+               {},
+               "",
+               0,
+               {bound("v_g", "L1", 1e-6,
+                      "1 % of the amplitude: the mc reconstruction removes the over-damping at 24 "
+                      "per wavelength"),
+                conserved("momentum", 1e-12, "pairwise drag and forces")},
+               {"v_g"},
+               false,
+               {},
+               {{"Phantom", "v_g", "L1", 6.743e-6,
+                 "Phantom's own dump of this case (verification/fixtures/phantom), read by "
+                 "multigrain check"}}});
   s.push_back({"dustywave-onefluid-tva",
                "dustywave",
                "one-fluid (MULTIGRAIN) DUSTYWAVE against the two-fluid exact solution: the TVA's "
-               "error shrinks with t_s (K = 10 to 300, n = 200)",
+               "error shrinks with t_s (K = 10 to 100, n = 200)",
                "quick",
                {{"method", "onefluid"}, {"n", "200"}},
-               {axis("K", {"10", "30", "100", "300"})},
+               {axis("K", {"10", "30", "100"})},
                "K",
                0,
                {order("v", "L1", 1.0, 0.3,
                       "the terminal-velocity approximation drops O(t_s) terms: error ~ t_s ~ 1/K "
-                      "until the SPH floor"),
+                      "until the SPH floor (reached near K = 300, 1.5e-7)"),
+                bound("v", "L1", 2e-7,
+                      "0.2 % of the amplitude at K = 100 (t_s = 0.005; 0.1 % measured): the TVA "
+                      "and the SPH dust-diffusion rate together"),
                 conserved("dust_mass", 1e-10, "the dust update is conservative")},
                {"v", "rho_d"}});
   {

@@ -1,0 +1,221 @@
+// `multigrain check <problem> FILE...`: another code's snapshot (Phantom's native or HDF5
+// dumps) or our own, against the same exact solution and in the same norms as `run`. The time
+// and what physical parameters the file carries come from it; the rest are given or default,
+// and the JSON says which came from where.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "multigrain/common/atomic_file.hpp"
+#include "multigrain/readers/readers.hpp"
+#include "multigrain/scenes/scenes.hpp"
+
+namespace multigrain::cli {
+namespace {
+
+using nlohmann::json;
+
+struct CheckCliOptions {
+  std::map<std::string, std::string> params;
+  std::vector<std::string> files;
+  std::string format = "auto", json;
+};
+
+double header_value(const readers::SnapshotFile& f, const std::string& tag, double fallback) {
+  const auto it = f.header.find(tag);
+  return it == f.header.end() || it->second.empty() ? fallback : it->second.front();
+}
+
+/// Parameters a Phantom dump carries for a problem (its header has no drag settings), and the
+/// frame shift that puts its wave in ours: Phantom's DUSTYWAVE starts as A sin(k(x - xmin)) on
+/// [xmin, xmax], ours as A sin(k x) on [0, L).
+std::map<std::string, std::string> phantom_params(const std::string& problem,
+                                                  const readers::SnapshotFile& f, double& x_shift) {
+  std::map<std::string, std::string> p;
+  const auto number = [](double v) { return fmt::format("{}", v); };
+  const bool adiabatic = header_value(f, "ieos", 0) == 2;
+  if (problem == "dustywave" || problem == "soundwave") {
+    p["dim"] = "3";
+    p["eos"] = adiabatic ? "adiabatic" : "isothermal";
+    if (adiabatic) {
+      p["gamma"] = number(header_value(f, "gamma", 5.0 / 3.0));
+      // The adiabatic sound speed of the background, from the mean gas u (c_s^2 = gamma
+      // (gamma - 1) u, Phantom's setup_wave).
+      double mean_u = 0;
+      for (double u : f.snapshot.u) mean_u += u;
+      if (!f.snapshot.u.empty()) {
+        mean_u /= double(f.snapshot.u.size());
+        const double g = header_value(f, "gamma", 5.0 / 3.0);
+        p["cs"] = number(std::sqrt(g * (g - 1) * mean_u));
+      }
+    }
+    if (f.box_known) {
+      p["L"] = number(f.hi[0] - f.lo[0]);
+      x_shift = -f.lo[0];
+    }
+    const double rho0 = header_value(f, "rhozero", 0);
+    if (rho0 > 0) p[problem == "dustywave" ? "rhog" : "rhog"] = number(rho0);
+    // The dust-to-gas ratio from the header's masses: mdust_in/(mtot_in - mdust_in).
+    const double mdust = header_value(f, "mdust_in", 0), mtot = header_value(f, "mtot_in", 0);
+    if (problem == "dustywave" && mdust > 0 && mtot > mdust && rho0 > 0)
+      p["rhod"] = number(rho0 * mdust / (mtot - mdust));
+  }
+  return p;
+}
+
+json totals_json(const solver::Snapshot& s, const readers::SnapshotFile& f) {
+  const auto set_totals = [&](const auto& set) {
+    double mass = 0;
+    std::array<double, 3> momentum{};
+    for (std::size_t a = 0; a < set.m.size(); ++a) {
+      mass += set.m[a];
+      for (int d = 0; d < s.dim; ++d) momentum[std::size_t(d)] += set.m[a] * set.v[d][a];
+    }
+    return json{{"mass", mass},
+                {"momentum", std::vector<double>(momentum.begin(), momentum.begin() + s.dim)}};
+  };
+  json t;
+  t["gas"] = set_totals(s);
+  for (std::size_t j = 0; j < s.dust_phases.size(); ++j)
+    t["dust" + std::to_string(j + 1)] = set_totals(s.dust_phases[j]);
+  if (!s.eps.empty()) {
+    json dust = json::array();
+    for (const auto& eps : s.eps) {
+      double m = 0;
+      for (std::size_t a = 0; a < eps.size(); ++a) m += s.m[a] * eps[a];
+      dust.push_back(m);
+    }
+    t["dust_mass"] = dust;  // per one-fluid species: sum of m eps_j
+    if (f.header.contains("mdust_in")) t["header_mdust_in"] = f.header.at("mdust_in");
+  }
+  return t;
+}
+
+json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std::string>& given,
+                const std::string& path, const std::string& format) {
+  readers::SnapshotFile file = readers::read_snapshot(path, format);
+  std::map<std::string, std::string> params, sources;
+  double x_shift = 0.0;
+  if (file.format == "multigrain") {
+    if (!file.scene.empty() && file.scene != scene.name)
+      throw ParameterError(
+          fmt::format("{} was written by scene '{}', not '{}'", path, file.scene, scene.name));
+    for (const auto& [k, v] : file.params)
+      if (std::any_of(scene.params.begin(), scene.params.end(),
+                      [&](const ParamSpec& s) { return s.name == k; }))
+        params[k] = v;
+  } else {
+    params = phantom_params(scene.name, file, x_shift);
+  }
+  for (auto& [k, v] : params) sources[k] = "file";
+  if (file.snapshot.t > 0) {
+    params["tmax"] = fmt::format("{}", file.snapshot.t);
+    sources["tmax"] = "file (time)";
+  }
+  for (const auto& [k, v] : given) {
+    params[k] = v;
+    sources[k] = "given";
+  }
+  const ParamValues values = ParamValues::parse(scene.params, params);
+  for (const auto& spec : scene.params)
+    if (!sources.contains(spec.name)) sources[spec.name] = "default";
+  const scenes::SceneSetup setup = scene.build(values);
+  solver::Snapshot snap = file.snapshot;
+  if (x_shift != 0.0) {
+    // Into our frame; positions wrapped into [0, L).
+    const double L = values.number("L");
+    const auto shift = [&](std::vector<double>& x) {
+      for (double& v : x) v = std::fmod(std::fmod(v + x_shift, L) + L, L);
+    };
+    shift(snap.x[0]);
+    for (auto& ph : snap.dust_phases) shift(ph.x[0]);
+  }
+  if (snap.dim != setup.physics.dim && snap.dim != 3)
+    throw ParameterError(fmt::format("{} is {}D; the problem was set up in {}D (--dim)", path,
+                                     snap.dim, setup.physics.dim));
+  if (snap.dust_phases.size() != setup.state.dust_phases.size())
+    throw ParameterError(fmt::format(
+        "{} holds {} two-fluid dust phase(s) but the problem has {} (--species, per-phase lists)",
+        path, snap.dust_phases.size(), setup.state.dust_phases.size()));
+  if (snap.eps.size() != setup.state.eps.size())
+    throw ParameterError(fmt::format("{} holds {} one-fluid dust species but the problem has {}",
+                                     path, snap.eps.size(), setup.state.eps.size()));
+  json j;
+  j["file"] = path;
+  j["format"] = file.format;
+  j["t"] = snap.t;
+  j["particles"] = file.counts;
+  nlohmann::json p = json::object();
+  for (const auto& [k, v] : values.as_text()) p[k] = v;
+  j["params"] = p;
+  j["param_sources"] = sources;
+  j["frame"] = {
+      {"x_shift", x_shift},
+      {"note", x_shift != 0.0 ? "x + x_shift, wrapped into [0, L): the file's wave starts "
+                                "at xmin, ours at 0"
+                              : "as in the file"}};
+  j["notes"] = file.notes;
+  json errors = json::object();
+  for (const auto& [name, n] : setup.errors(snap)) {
+    errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
+    if (n.offset != 0.0) errors[name]["offset"] = n.offset;  // reported, not silently removed
+  }
+  j["errors"] = errors;
+  j["totals"] = totals_json(file.snapshot, file);
+  return j;
+}
+
+void check_command(const scenes::SceneInfo& scene, const CLI::App& sub, const CheckCliOptions& o) {
+  const auto given = given_text(sub, o.params);
+  ParamValues::parse(scene.params, given);  // bad parameters before reading any file
+  if (!o.json.empty()) {
+    const std::filesystem::path p(o.json);
+    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+    if (!std::filesystem::is_directory(dir))
+      throw ParameterError(
+          fmt::format("parameter --json: directory '{}' does not exist", dir.string()));
+  }
+  json out;
+  out["problem"] = scene.name;
+  out["snapshots"] = json::array();
+  for (const auto& file : o.files)
+    out["snapshots"].push_back(check_file(scene, given, file, o.format));
+  const std::string text = out.dump(2) + "\n";
+  if (o.json.empty())
+    std::cout << text;
+  else
+    write_text_atomically(o.json, text);
+}
+
+}  // namespace
+
+nlohmann::json check_snapshot(const std::string& problem,
+                              const std::map<std::string, std::string>& given,
+                              const std::string& path, const std::string& format) {
+  const scenes::SceneInfo& scene = scenes::find_scene(problem);
+  ParamValues::parse(scene.params, given);
+  return check_file(scene, given, path, format);
+}
+
+void add_check_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "check",
+      "compare snapshots of any code (Phantom native or HDF5, multigrain) with an exact "
+      "solution, in the norms of run");
+  cmd->require_subcommand(1);
+  for (const auto& scene : scenes::scenes()) {
+    auto* sub = cmd->add_subcommand(scene.name, scene.summary);
+    auto opts = std::make_shared<CheckCliOptions>();
+    add_param_options(*sub, scene.params, opts->params);
+    sub->add_option("files", opts->files, "snapshot files")->required();
+    sub->add_option("--format", opts->format, "auto, phantom, phantom-h5 or multigrain")
+        ->capture_default_str();
+    sub->add_option("--json", opts->json, "write the JSON here instead of stdout");
+    sub->callback([&scene, sub, opts] { check_command(scene, *sub, *opts); });
+  }
+}
+
+}  // namespace multigrain::cli

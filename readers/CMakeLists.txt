@@ -1,0 +1,8 @@
+# Snapshot readers for `multigrain check`: Phantom's native dumps and phantom2hdf5 files, and
+# multigrain's own HDF5 snapshots.
+add_library(multigrain_readers src/phantom.cpp src/readers.cpp src/hdf5_support.cpp)
+add_library(multigrain::readers ALIAS multigrain_readers)
+target_include_directories(multigrain_readers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(multigrain_readers
+  PUBLIC multigrain::solver multigrain::common
+  PRIVATE multigrain_flags fmt::fmt HDF5::HDF5)

@@ -1,0 +1,40 @@
+// Internal to the readers: a read-only HDF5 file behind RAII handles, with HDF5's own error
+// stack kept off the terminal (our messages name the file and the dataset).
+#pragma once
+
+#include <hdf5.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace multigrain::readers::detail {
+
+class H5File {
+ public:
+  explicit H5File(const std::filesystem::path& path);
+  ~H5File();
+  H5File(const H5File&) = delete;
+  H5File& operator=(const H5File&) = delete;
+
+  [[nodiscard]] bool has(const std::string& object) const;
+  /// The names in a group, in HDF5's (alphabetical) order.
+  [[nodiscard]] std::vector<std::string> members(const std::string& group) const;
+  [[nodiscard]] std::vector<std::size_t> shape(const std::string& dataset) const;
+  /// Every value of a numeric dataset, converted to double (row-major).
+  [[nodiscard]] std::vector<double> read(const std::string& dataset) const;
+  [[nodiscard]] std::vector<std::string> attribute_names(const std::string& object) const;
+  [[nodiscard]] std::string string_attribute(const std::string& object,
+                                             const std::string& name) const;
+  [[nodiscard]] double number_attribute(const std::string& object, const std::string& name) const;
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const;
+  hid_t id_ = -1;
+  std::string name_;
+};
+
+/// Whether the file starts with the HDF5 signature.
+bool is_hdf5(const std::filesystem::path& path);
+
+}  // namespace multigrain::readers::detail

@@ -1,0 +1,347 @@
+// Phantom's snapshots: the native dump (Fortran unformatted sequential records with 4-byte
+// markers, little-endian; layout of Phantom's dump_utils module, src/main/utils_dumpfiles.f90)
+// and phantom2hdf5's HDF5 files, both turned into a Snapshot the same way.
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "hdf5_support.hpp"
+#include "multigrain/readers/readers.hpp"
+
+namespace multigrain::readers {
+namespace {
+
+using Arrays = std::map<std::string, std::vector<std::vector<double>>>;
+using Header = std::map<std::string, std::vector<double>>;
+
+/// Reads the records of a Fortran sequential file held in memory, checking each marker pair.
+class RecordReader {
+ public:
+  RecordReader(const std::string& bytes, std::string name)
+      : bytes_(bytes), name_(std::move(name)) {}
+
+  std::string next(const std::string& what) {
+    const std::size_t start = pos_;
+    const std::uint32_t length = marker(what);
+    if (pos_ + length + 4 > bytes_.size())
+      throw std::runtime_error(fmt::format(
+          "{}: truncated record ({}) at byte {}: {} bytes announced, {} left", name_, what, start,
+          length, bytes_.size() - pos_ - std::min<std::size_t>(bytes_.size() - pos_, 4)));
+    std::string payload = bytes_.substr(pos_, length);
+    pos_ += length;
+    if (marker(what) != length)
+      throw std::runtime_error(fmt::format(
+          "{}: record ({}) at byte {} has mismatched length markers", name_, what, start));
+    return payload;
+  }
+  [[nodiscard]] bool done() const { return pos_ >= bytes_.size(); }
+  [[nodiscard]] const std::string& name() const { return name_; }
+
+ private:
+  std::uint32_t marker(const std::string& what) {
+    if (pos_ + 4 > bytes_.size())
+      throw std::runtime_error(
+          fmt::format("{}: file ends inside a record marker ({}) at byte {}", name_, what, pos_));
+    std::uint32_t v;
+    std::memcpy(&v, bytes_.data() + pos_, 4);
+    pos_ += 4;
+    return v;
+  }
+  const std::string& bytes_;
+  std::string name_;
+  std::size_t pos_ = 0;
+};
+
+template <class T>
+T read_at(const std::string& s, std::size_t offset) {
+  T v;
+  std::memcpy(&v, s.data() + offset, sizeof(T));
+  return v;
+}
+
+/// The value of element i of a payload of type k of the 8-type order (default int, int*1,
+/// int*2, int*4, int*8, default real, real*4, real*8).
+double value_of(const std::string& payload, int kind, std::size_t i, int real_size) {
+  switch (kind) {
+    case 0:
+    case 3:
+      return read_at<std::int32_t>(payload, 4 * i);
+    case 1:
+      return read_at<std::int8_t>(payload, i);
+    case 2:
+      return read_at<std::int16_t>(payload, 2 * i);
+    case 4:
+      return double(read_at<std::int64_t>(payload, 8 * i));
+    case 5:
+      return real_size == 8 ? read_at<double>(payload, 8 * i) : read_at<float>(payload, 4 * i);
+    case 6:
+      return read_at<float>(payload, 4 * i);
+    default:
+      return read_at<double>(payload, 8 * i);
+  }
+}
+
+std::string trimmed(const std::string& s) {
+  const auto end = s.find_last_not_of(' ');
+  const auto begin = s.find_first_not_of(' ');
+  return end == std::string::npos ? "" : s.substr(begin, end - begin + 1);
+}
+
+std::vector<std::string> tags_of(const std::string& payload, std::size_t n, const RecordReader& r) {
+  if (payload.size() != 16 * n)
+    throw std::runtime_error(
+        fmt::format("{}: a tag record of {} bytes for {} tags of 16", r.name(), payload.size(), n));
+  std::vector<std::string> tags;
+  for (std::size_t i = 0; i < n; ++i) tags.push_back(trimmed(payload.substr(16 * i, 16)));
+  return tags;
+}
+
+double first(const Header& h, const std::string& tag, const std::string& name) {
+  const auto it = h.find(tag);
+  if (it == h.end() || it->second.empty())
+    throw std::runtime_error(fmt::format("{}: the header has no '{}'", name, tag));
+  return it->second.front();
+}
+
+}  // namespace
+
+/// Phantom's arrays and header as a Snapshot: gas (type 1) as the particles, dust types
+/// (idust ... idust + ndustlarge - 1) as two-fluid phases, one-fluid dust fractions from the
+/// repeated `dustfrac` arrays; densities from h (the dumps store none).
+SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& name,
+                              const std::string& format) {
+  SnapshotFile f;
+  f.format = format;
+  for (const char* tag : {"x", "y", "z", "vx", "vy", "vz", "h"})
+    if (!arrays.contains(tag))
+      throw std::runtime_error(
+          fmt::format("{}: no '{}' array (a Phantom full dump has x, y, z, "
+                      "vx, vy, vz and h)",
+                      name, tag));
+  const std::size_t n = arrays["x"][0].size();
+  for (const auto& [tag, list] : arrays)
+    for (const auto& a : list)
+      if (a.size() != n)
+        throw std::runtime_error(
+            fmt::format("{}: array '{}' has {} values for {} particles", name, tag, a.size(), n));
+  const double hfact = first(header, "hfact", name), t = first(header, "time", name);
+  const auto& mass = header["massoftype"];
+  const int idust = header.contains("idust") ? int(first(header, "idust", name)) : 7;
+  const int nlarge = header.contains("ndustlarge") ? int(first(header, "ndustlarge", name)) : 0;
+  const int nsmall = header.contains("ndustsmall") ? int(first(header, "ndustsmall", name)) : 0;
+  const bool adiabatic = header.contains("ieos") && first(header, "ieos", name) == 2;
+  const auto& fractions = arrays["dustfrac"];
+  if (nsmall > 0 && int(fractions.size()) < nsmall)
+    throw std::runtime_error(fmt::format(
+        "{}: the header has {} one-fluid dust species but the file holds {} dustfrac array(s); "
+        "a file from the stock phantom2hdf5 keeps only the first of repeated arrays: read the "
+        "native dump, or convert it with a converter that writes dustfrac_2 ... dustfrac_{}",
+        name, nsmall, fractions.size(), nsmall));
+  solver::Snapshot& s = f.snapshot;
+  s.dim = 3;
+  s.t = t;
+  s.dust_phases.resize(std::size_t(nlarge));
+  s.eps.resize(std::size_t(nsmall));
+  std::size_t dead = 0, other = 0;
+  const auto& itype = arrays["itype"];
+  for (std::size_t a = 0; a < n; ++a) {
+    const int type = itype.empty() ? 1 : int(itype[0][a]);
+    const double h = arrays["h"][0][a];
+    if (h < 0) {  // Phantom marks dead or inactive particles by a negative h
+      ++dead;
+      continue;
+    }
+    if (type < 1 || std::size_t(type) > mass.size()) {
+      ++other;
+      continue;
+    }
+    const double m = mass[std::size_t(type - 1)];
+    const double rho = m * std::pow(hfact / h, 3);
+    if (type == 1) {
+      for (int d = 0; d < 3; ++d) {
+        s.x[d].push_back(arrays[std::string(1, "xyz"[d])][0][a]);
+        s.v[d].push_back(arrays[std::string("v") + "xyz"[d]][0][a]);
+      }
+      s.m.push_back(m);
+      s.h.push_back(h);
+      s.rho.push_back(rho);
+      if (adiabatic && arrays.contains("u")) s.u.push_back(arrays["u"][0][a]);
+      for (int j = 0; j < nsmall; ++j)
+        s.eps[std::size_t(j)].push_back(fractions[std::size_t(j)][a]);
+    } else if (type >= idust && type < idust + nlarge) {
+      auto& p = s.dust_phases[std::size_t(type - idust)];
+      for (int d = 0; d < 3; ++d) {
+        p.x[d].push_back(arrays[std::string(1, "xyz"[d])][0][a]);
+        p.v[d].push_back(arrays[std::string("v") + "xyz"[d]][0][a]);
+      }
+      p.m.push_back(m);
+      p.h.push_back(h);
+      p.rho.push_back(rho);
+    } else {
+      ++other;
+    }
+  }
+  f.counts["gas (type 1)"] = s.size();
+  for (int j = 0; j < nlarge; ++j)
+    f.counts[fmt::format("dust (type {})", idust + j)] = s.dust_phases[std::size_t(j)].size();
+  f.notes.push_back(fmt::format(
+      "density from h: rho = m (hfact/h)^3 with hfact = {} from the header (the file stores no "
+      "density), as splash does",
+      hfact));
+  if (nsmall > 0)
+    f.notes.push_back(fmt::format("{} one-fluid dust fractions from the dustfrac arrays", nsmall));
+  if (dead > 0) f.notes.push_back(fmt::format("{} particles with h < 0 (dead) skipped", dead));
+  if (other > 0) f.notes.push_back(fmt::format("{} particles of other types skipped", other));
+  if (header.contains("xmin")) {
+    for (int d = 0; d < 3; ++d) {
+      f.lo[std::size_t(d)] = first(header, std::string(1, "xyz"[d]) + "min", name);
+      f.hi[std::size_t(d)] = first(header, std::string(1, "xyz"[d]) + "max", name);
+    }
+    f.box_known = true;
+  }
+  f.header = std::move(header);
+  return f;
+}
+
+SnapshotFile read_phantom_native_bytes(const std::string& bytes, const std::string& name) {
+  RecordReader r(bytes, name);
+  // Record 1: int1 = 60769, r1 = real(int2), int2 = 60878, iversion, int1o = 690706; its
+  // length tells the size of the default real.
+  const std::string first_record = r.next("magic numbers");
+  if (first_record.size() != 24 && first_record.size() != 20)
+    throw std::runtime_error(fmt::format("{}: not a Phantom dump (first record of {} bytes)", name,
+                                         first_record.size()));
+  const int real_size = first_record.size() == 24 ? 8 : 4;
+  if (read_at<std::int32_t>(first_record, 0) != 60769 ||
+      read_at<std::int32_t>(first_record, 4 + real_size) != 60878)
+    throw std::runtime_error(fmt::format(
+        "{}: not a little-endian Phantom dump (magic numbers 60769/60878 not found)", name));
+  const std::string id = r.next("file id");
+  if (id.size() < 2 || id[1] != 'T')
+    throw std::runtime_error(
+        fmt::format("{}: an untagged Phantom dump (file id '{}'), which "
+                    "this reader does not read",
+                    name, trimmed(id.substr(0, 40))));
+  const int sizes[8] = {4, 1, 2, 4, 8, real_size, 4, 8};
+  Header header;
+  std::set<std::string> earlier;  // tags of the sections already read
+  for (int k = 0; k < 8; ++k) {
+    const std::string count = r.next("header count");
+    if (count.size() != 4)
+      throw std::runtime_error(
+          fmt::format("{}: a header count record of {} bytes", name, count.size()));
+    const auto n = read_at<std::int32_t>(count, 0);
+    if (n < 0 || n > 100000)
+      throw std::runtime_error(fmt::format("{}: a header section of {} tags", name, n));
+    if (n == 0) continue;
+    const auto tags = tags_of(r.next("header tags"), std::size_t(n), r);
+    const std::string values = r.next("header values");
+    if (values.size() != std::size_t(n) * std::size_t(sizes[k]))
+      throw std::runtime_error(fmt::format("{}: header values of {} bytes for {} tags of {} bytes",
+                                           name, values.size(), n, sizes[k]));
+    for (std::size_t i = 0; i < std::size_t(n); ++i) {
+      // A tag repeated in a section is an array; the same tag in a later section (the int*8
+      // copies of the counts) is kept apart, as phantom2hdf5 does (suffix _i8).
+      const std::string tag =
+          earlier.contains(tags[i]) ? tags[i] + (k == 4 ? "_i8" : fmt::format("_{}", k)) : tags[i];
+      header[tag].push_back(value_of(values, k, i, real_size));
+    }
+    for (const auto& tag : tags) earlier.insert(tag);
+  }
+  const std::string block_count = r.next("array block count");
+  const auto nblockarrays = read_at<std::int32_t>(block_count, 0);
+  const int nblocks = header.contains("nblocks") ? int(header["nblocks"].front()) : 1;
+  if (nblocks < 1 || nblockarrays < 1 || nblockarrays % nblocks != 0)
+    throw std::runtime_error(
+        fmt::format("{}: {} array blocks for {} MPI blocks", name, nblockarrays, nblocks));
+  const int lengths = nblockarrays / nblocks;
+  Arrays arrays;
+  for (int block = 0; block < nblocks; ++block) {
+    const auto count_of_lengths = static_cast<std::size_t>(lengths);
+    std::vector<std::int64_t> number(count_of_lengths);
+    std::vector<std::array<std::int32_t, 8>> nums(count_of_lengths);
+    for (int j = 0; j < lengths; ++j) {
+      const std::string head = r.next("array block header");
+      if (head.size() != 40)
+        throw std::runtime_error(
+            fmt::format("{}: an array block header of {} bytes (40 expected)", name, head.size()));
+      number[std::size_t(j)] = read_at<std::int64_t>(head, 0);
+      for (int k = 0; k < 8; ++k)
+        nums[std::size_t(j)][std::size_t(k)] = read_at<std::int32_t>(head, 8 + 4 * k);
+    }
+    for (int j = 0; j < lengths; ++j)
+      for (int k = 0; k < 8; ++k)
+        for (int i = 0; i < nums[std::size_t(j)][std::size_t(k)]; ++i) {
+          const auto tag = tags_of(r.next("array tag"), 1, r)[0];
+          const std::string data = r.next("array '" + tag + "'");
+          const auto count = std::size_t(number[std::size_t(j)]);
+          if (data.size() != count * std::size_t(sizes[k]))
+            throw std::runtime_error(fmt::format("{}: array '{}' of {} bytes for {} values of {}",
+                                                 name, tag, data.size(), count, sizes[k]));
+          if (j != 0) continue;  // the particles only (block 2 holds sink particles)
+          std::vector<double> values(count);
+          for (std::size_t a = 0; a < count; ++a) values[a] = value_of(data, k, a, real_size);
+          arrays[tag].push_back(std::move(values));
+        }
+  }
+  return phantom_snapshot(std::move(header), std::move(arrays), name, "phantom");
+}
+
+SnapshotFile read_phantom_native(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return read_phantom_native_bytes(bytes.str(), path.string());
+}
+
+SnapshotFile read_phantom_hdf5(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  detail::H5File file(path);
+  Header header;
+  for (const auto& tag : file.members("header")) header[tag] = file.read("header/" + tag);
+  // Repeated arrays as a patched converter writes them: dustfrac, dustfrac_2, ... (HDF5 lists
+  // names alphabetically, so dustfrac_10 before dustfrac_2: put each tag's repeats in order).
+  std::vector<std::tuple<std::string, int, std::string>> tags;  // base, repeat, dataset
+  for (const auto& tag : file.members("particles")) {
+    std::string base = tag;
+    int repeat = 1;
+    const auto underscore = tag.rfind('_');
+    if (underscore != std::string::npos && underscore + 1 < tag.size() &&
+        tag.find_first_not_of("0123456789", underscore + 1) == std::string::npos) {
+      base = tag.substr(0, underscore);
+      repeat = std::stoi(tag.substr(underscore + 1));
+    }
+    tags.emplace_back(base, repeat, tag);
+  }
+  std::sort(tags.begin(), tags.end());
+  Arrays arrays;
+  for (const auto& [base, repeat, tag] : tags) {
+    const auto dims = file.shape("particles/" + tag);
+    std::vector<double> values = file.read("particles/" + tag);
+    // phantom2hdf5 merges vectors into one (npart, 3) dataset named tag-minus-x + "xyz".
+    if (base.size() >= 3 && base.ends_with("xyz") && dims.size() == 2 && dims[1] == 3) {
+      const std::string stem = base.substr(0, base.size() - 3);
+      for (int d = 0; d < 3; ++d) {
+        std::vector<double> component(dims[0]);
+        for (std::size_t a = 0; a < dims[0]; ++a) component[a] = values[3 * a + std::size_t(d)];
+        arrays[stem + "xyz"[d]].push_back(std::move(component));
+      }
+      continue;
+    }
+    arrays[base].push_back(std::move(values));
+  }
+  return phantom_snapshot(std::move(header), std::move(arrays), name, "phantom-h5");
+}
+
+}  // namespace multigrain::readers
