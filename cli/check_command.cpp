@@ -99,7 +99,7 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
   readers::SnapshotFile file = readers::read_snapshot(path, format);
   std::map<std::string, std::string> params, sources;
   double x_shift = 0.0;
-  if (file.format == "multigrain") {
+  if (file.format == "multigrain" || file.format == "csv") {
     if (!file.scene.empty() && file.scene != scene.name)
       throw ParameterError(
           fmt::format("{} was written by scene '{}', not '{}'", path, file.scene, scene.name));
@@ -211,7 +211,8 @@ void add_check_command(CLI::App& app) {
     auto opts = std::make_shared<CheckCliOptions>();
     add_param_options(*sub, scene.params, opts->params);
     sub->add_option("files", opts->files, "snapshot files")->required();
-    sub->add_option("--format", opts->format, "auto, phantom, phantom-h5 or multigrain")
+    sub->add_option("--format", opts->format,
+                    "auto (by content; .csv by name), phantom, phantom-h5, multigrain or csv")
         ->capture_default_str();
     sub->add_option("--json", opts->json, "write the JSON here instead of stdout");
     sub->callback([&scene, sub, opts] { check_command(scene, *sub, *opts); });

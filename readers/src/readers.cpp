@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "hdf5_support.hpp"
 #include "multigrain/common/params.hpp"
@@ -13,7 +14,8 @@
 namespace multigrain::readers {
 
 const std::vector<std::string>& snapshot_formats() {
-  static const std::vector<std::string> formats = {"auto", "phantom", "phantom-h5", "multigrain"};
+  static const std::vector<std::string> formats = {"auto", "phantom", "phantom-h5", "multigrain",
+                                                   "csv"};
   return formats;
 }
 
@@ -67,11 +69,117 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
   return f;
 }
 
+SnapshotFile read_csv(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open", name));
+  SnapshotFile f;
+  f.format = "csv";
+  solver::Snapshot& s = f.snapshot;
+  std::string line;
+  bool have_time = false;
+  std::vector<std::string> columns;
+  std::size_t line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    if (line[0] == '#') {  // "# t = 0.5" (the time) and free comments
+      const auto eq = line.find('=');
+      std::string key = line.substr(1, eq == std::string::npos ? std::string::npos : eq - 1);
+      key.erase(0, key.find_first_not_of(' '));
+      key.erase(key.find_last_not_of(' ') + 1);
+      if (key == "t" && eq != std::string::npos) {
+        try {
+          s.t = std::stod(line.substr(eq + 1));
+          have_time = true;
+        } catch (const std::exception&) {
+          throw std::runtime_error(
+              fmt::format("{}:{}: the time is not a number", name, line_number));
+        }
+      }
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) {
+      cell.erase(0, cell.find_first_not_of(' '));
+      cell.erase(cell.find_last_not_of(" \r") + 1);
+      cells.push_back(cell);
+    }
+    if (columns.empty()) {
+      columns = cells;
+      for (const char* required : {"x", "vx", "m"})
+        if (std::find(columns.begin(), columns.end(), required) == columns.end())
+          throw std::runtime_error(
+              fmt::format("{}: no '{}' column (the layout: type, x, y, z, "
+                          "vx, vy, vz, m, h, rho, u, eps1 ...)",
+                          name, required));
+      continue;
+    }
+    if (cells.size() != columns.size())
+      throw std::runtime_error(fmt::format("{}:{}: {} values for {} columns", name, line_number,
+                                           cells.size(), columns.size()));
+    std::map<std::string, double> row;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      std::size_t used = 0;
+      double value = 0;
+      try {
+        value = std::stod(cells[c], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != cells[c].size() || cells[c].empty())
+        throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", name,
+                                             line_number, columns[c], cells[c]));
+      row[columns[c]] = value;
+    }
+    const int type = row.contains("type") ? int(row["type"]) : 0;
+    if (type < 0 || type > 100)
+      throw std::runtime_error(
+          fmt::format("{}:{}: type {} (0 gas, 1 ... dust phases)", name, line_number, type));
+    const auto fill = [&](auto& set) {
+      const char* axes[3] = {"x", "y", "z"};
+      for (int d = 0; d < 3; ++d)
+        if (row.contains(axes[d])) {
+          set.x[d].push_back(row[axes[d]]);
+          set.v[d].push_back(row[std::string("v") + axes[d]]);
+        }
+      set.m.push_back(row["m"]);
+      set.h.push_back(row.contains("h") ? row["h"] : 0.0);
+      set.rho.push_back(row.contains("rho") ? row["rho"] : 0.0);
+    };
+    if (type == 0) {
+      fill(s);
+      if (row.contains("u")) s.u.push_back(row["u"]);
+      for (int j = 1; row.contains("eps" + std::to_string(j)); ++j) {
+        if (s.eps.size() < std::size_t(j)) s.eps.resize(std::size_t(j));
+        s.eps[std::size_t(j - 1)].push_back(row["eps" + std::to_string(j)]);
+      }
+    } else {
+      if (s.dust_phases.size() < std::size_t(type)) s.dust_phases.resize(std::size_t(type));
+      fill(s.dust_phases[std::size_t(type - 1)]);
+    }
+  }
+  if (columns.empty()) throw std::runtime_error(fmt::format("{}: no header row", name));
+  if (!have_time) throw std::runtime_error(fmt::format("{}: no '# t = <time>' line", name));
+  s.dim = std::find(columns.begin(), columns.end(), "z") != columns.end()   ? 3
+          : std::find(columns.begin(), columns.end(), "y") != columns.end() ? 2
+                                                                            : 1;
+  if (std::find(columns.begin(), columns.end(), "rho") == columns.end())
+    throw std::runtime_error(fmt::format("{}: no 'rho' column", name));
+  f.counts["gas"] = s.size();
+  for (std::size_t j = 0; j < s.dust_phases.size(); ++j)
+    f.counts["dust phase " + std::to_string(j + 1)] = s.dust_phases[j].size();
+  f.header["time"] = {s.t};
+  return f;
+}
+
 SnapshotFile read_snapshot(const std::filesystem::path& path, const std::string& format) {
   const auto& formats = snapshot_formats();
   if (std::find(formats.begin(), formats.end(), format) == formats.end())
     throw ParameterError(fmt::format(
-        "parameter --format: '{}' is not one of auto, phantom, phantom-h5, multigrain", format));
+        "parameter --format: '{}' is not one of auto, phantom, phantom-h5, multigrain, csv",
+        format));
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw ParameterError(
@@ -79,6 +187,7 @@ SnapshotFile read_snapshot(const std::filesystem::path& path, const std::string&
   if (format == "phantom") return read_phantom_native(path);
   if (format == "phantom-h5") return read_phantom_hdf5(path);
   if (format == "multigrain") return read_multigrain_hdf5(path);
+  if (format == "csv" || (format == "auto" && path.extension() == ".csv")) return read_csv(path);
   if (!detail::is_hdf5(path)) return read_phantom_native(path);
   // HDF5: phantom2hdf5 writes /header and /particles; multigrain a `scene` attribute.
   bool phantom = false;

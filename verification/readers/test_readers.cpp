@@ -17,6 +17,13 @@
 namespace {
 
 using multigrain::readers::SnapshotFile;
+
+/// Shortest round-trip text of a double.
+std::string fmt_full(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
 namespace fs = std::filesystem;
 
 const fs::path kFixtures = fs::path(MULTIGRAIN_FIXTURES_DIR) / "phantom";
@@ -183,6 +190,53 @@ TEST(MultigrainReader, SnapshotsRoundTripWithTheirDustPhasesAndParameters) {
   EXPECT_EQ(back.scene, "dustywave");
   EXPECT_EQ(back.params.at("K"), "10,100");
   expect_same(result.final, back.snapshot);
+  fs::remove(path);
+}
+
+TEST(CsvReader, AnyCodesParticlesInTheDocumentedLayoutGiveTheRunsErrors) {
+  const auto setup =
+      multigrain::scenes::build_scene("dustywave", {{"n", "24"}, {"K", "10"}, {"tmax", "0.05"}});
+  multigrain::solver::RunOptions options;
+  options.tmax = setup.tmax;
+  const auto result = multigrain::solver::run(setup.physics, setup.state, options);
+  const auto& s = result.final;
+  const fs::path path = fs::temp_directory_path() / "multigrain-any-code.csv";
+  {
+    std::ofstream out(path);
+    out << "# written by some other code\n# t = " << fmt_full(s.t) << "\n";
+    out << "type,x,vx,m,h,rho\n";
+    for (std::size_t a = 0; a < s.size(); ++a)
+      out << 0 << "," << fmt_full(s.x[0][a]) << "," << fmt_full(s.v[0][a]) << ","
+          << fmt_full(s.m[a]) << "," << fmt_full(s.h[a]) << "," << fmt_full(s.rho[a]) << "\n";
+    const auto& d = s.dust_phases[0];
+    for (std::size_t a = 0; a < d.size(); ++a)
+      out << 1 << "," << fmt_full(d.x[0][a]) << "," << fmt_full(d.v[0][a]) << ","
+          << fmt_full(d.m[a]) << "," << fmt_full(d.h[a]) << "," << fmt_full(d.rho[a]) << "\n";
+  }
+  const SnapshotFile back = multigrain::readers::read_snapshot(path);
+  EXPECT_EQ(back.format, "csv");
+  EXPECT_EQ(back.snapshot.dim, 1);
+  const auto a = setup.errors(s), b = setup.errors(back.snapshot);
+  for (const auto& [field, n] : a) {
+    EXPECT_EQ(n.L1, b.at(field).L1) << field;
+    EXPECT_EQ(n.Linf, b.at(field).Linf) << field;
+  }
+  // Bad rows are errors naming the line and the column.
+  {
+    std::ofstream out(path);
+    out << "# t = 1\nx,vx,m,rho\n0.5,0,1,abc\n";
+  }
+  try {
+    multigrain::readers::read_snapshot(path);
+    ADD_FAILURE();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(":3: column 'rho'"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream out(path);
+    out << "x,vx,m,rho\n0.5,0,1,1\n";
+  }
+  EXPECT_THROW(multigrain::readers::read_snapshot(path), std::runtime_error);  // no time
   fs::remove(path);
 }
 

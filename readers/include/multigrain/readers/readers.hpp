@@ -16,7 +16,7 @@ namespace multigrain::readers {
 
 struct SnapshotFile {
   solver::Snapshot snapshot;  // gas (or mixture) particles, and any two-fluid dust phases
-  std::string format;         // "phantom", "phantom-h5" or "multigrain"
+  std::string format;         // "phantom", "phantom-h5", "multigrain" or "csv"
   /// Header values by tag; a repeated tag (an array, e.g. massoftype, grainsize) keeps all.
   std::map<std::string, std::vector<double>> header;
   /// Scene parameters the file carries (multigrain's `parameters` group; none for Phantom).
@@ -44,5 +44,10 @@ SnapshotFile read_phantom_native(const std::filesystem::path& path);
 SnapshotFile read_phantom_native_bytes(const std::string& bytes, const std::string& name);
 SnapshotFile read_phantom_hdf5(const std::filesystem::path& path);
 SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path);
+/// The CSV layout for any other code: a line "# t = <time>", a header row, then one row per
+/// particle. Columns: type (0 gas, j >= 1 the j-th two-fluid dust phase; absent: all gas), x
+/// (y, z: the dimension is the last present), vx (vy, vz), m, rho (required), h, u, eps1 ...
+/// (one-fluid dust fractions). Other columns are ignored.
+SnapshotFile read_csv(const std::filesystem::path& path);
 
 }  // namespace multigrain::readers
