@@ -67,6 +67,26 @@ TEST_P(DustyBoxDrag, ThreePhasesFollowTheNSpeciesRelaxation) {
   EXPECT_LT(momentum_drift(o), 1e-12);
 }
 
+TEST_P(DustyBoxDrag, CrossListsSurviveAnInPlaceRebuildThatWrapsPositions) {
+  // Phases drifting through the periodic box at different speeds, at a small Courant factor:
+  // the density pass rebuilds a set's list in place (h outgrew it), wrapping positions into the
+  // box. The cross lists' periodic images must then be rebuilt too; they were not, and one
+  // gas-dust pair across the boundary was lost for a step (one phase-1 particle 4.8e-4 off
+  // after step 72, against 2.3e-7 for the rest).
+  const auto o = run_scene("dustybox", {{"dim", "1"},
+                                        {"n", "64"},
+                                        {"kernel", "quintic"},
+                                        {"K", "0.1,1,10"},
+                                        {"rhod", "1,1,1"},
+                                        {"vd", "1,0.5,-1"},
+                                        {"ccour", "0.1"},
+                                        {"drag", GetParam()}});
+  double err = 0.0;
+  for (const char* c : {"v_g", "v_d1", "v_d2", "v_d3"}) err = std::max(err, o.errors.at(c).Linf);
+  std::printf("three phases at Courant 0.1, %s: max |v - exact| = %.2e\n", GetParam(), err);
+  EXPECT_LT(err, 1e-5);
+}
+
 INSTANTIATE_TEST_SUITE_P(ExplicitAndImplicit, DustyBoxDrag,
                          ::testing::Values("explicit", "implicit"));
 

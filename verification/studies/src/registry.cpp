@@ -215,10 +215,6 @@ std::vector<Study> all_studies() {
         bound("v_d3", "Linf", 1e-4, "as v_g"),
         conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
        {}});
-  // --core-skin 0: with the default core of the two-level list, one phase-1 particle picks up a
-  // wrong drag kick of 4e-4 near step 72 of the 0.1 run (implicit drag and phases moving
-  // relative to each other only; explicit drag and core-skin 0 are clean). Open defect, noted
-  // for its own issue; this study measures the drag update's order without it.
   s.push_back({"dustybox-three-phase-dt-order2",
                "dustybox",
                "three-phase DUSTYBOX (K = 0.1, 1, 10; 1D, 64, quintic), implicit drag, Courant "

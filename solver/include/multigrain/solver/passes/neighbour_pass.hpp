@@ -55,6 +55,11 @@ class NeighbourPass {
     PassTimer::Scope s(timer, "neighbours");
     wrap_positions(p, box);
     rebuild(p, box);
+    // Wrapping moved some particles by a period: the periodic images that lists into this set
+    // hold (the two-fluid cross lists) are stale, as after a sort. Counting it as one made the
+    // cross lists rebuild; without it a gas-dust pair across the boundary was lost for a step
+    // (a 4e-4 kick on one dust particle in the three-phase DUSTYBOX study at Courant 0.1).
+    ++sorts_;
   }
 
   /// Whether the pair loops may visit only the core: true if it covers every particle's h.
@@ -83,7 +88,8 @@ class NeighbourPass {
   [[nodiscard]] long builds() const {
     return builds_;
   }
-  /// Builds that re-sorted the set (its particle order changed: lists into it are stale).
+  /// Builds that re-sorted the set or wrapped its positions into the box (its order or its
+  /// positions' periodic images changed: lists into it are stale).
   [[nodiscard]] long sorts() const {
     return sorts_;
   }
