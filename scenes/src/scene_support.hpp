@@ -76,5 +76,7 @@ std::vector<ParamSpec> dustywave_params();
 SceneSetup dustyshock(const ParamValues& v);
 std::vector<ParamSpec> dustyshock_params();
 std::vector<ParamSpec> diffusion_params();
+SceneSetup settling(const ParamValues& v);
+std::vector<ParamSpec> settling_params();
 
 }  // namespace multigrain::scenes::detail

@@ -151,6 +151,12 @@ std::string describe(const Check& c) {
                          c.value - c.tolerance, c.value);
     case CheckKind::kConservation:
       return fmt::format("{} drift <= {:.3g}", c.field, c.value);
+    case CheckKind::kListBound: {
+      std::string which;
+      for (int k : c.items) which += (which.empty() ? "" : ",") + std::to_string(k);
+      return fmt::format("|{}{}| <= {:.3g}", c.field, which.empty() ? "" : "[" + which + "]",
+                         c.value);
+    }
     case CheckKind::kSameAcrossRuns:
       return c.value == 0
                  ? fmt::format("{} identical across runs", c.field.empty() ? "all errors" : c.field)
@@ -204,6 +210,25 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
           r.passed = std::isfinite(r.measured) &&
                      (check.kind == CheckKind::kBound ? r.measured <= check.value
                                                       : r.measured >= check.value);
+          r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
+          break;
+        }
+        case CheckKind::kListBound: {
+          const RunRecord* run = finest(study, group);
+          r.measured = NAN;
+          if (!run->failed() && run->summary.contains(check.field)) {
+            const json& list = run->summary[check.field];
+            r.measured = 0.0;
+            for (std::size_t k = 0; k < list.size(); ++k) {
+              const bool wanted = check.items.empty() ||
+                                  std::find(check.items.begin(), check.items.end(), int(k + 1)) !=
+                                      check.items.end();
+              if (!wanted) continue;
+              const double value = list[k].is_number() ? std::abs(list[k].get<double>()) : INFINITY;
+              r.measured = std::max(r.measured, value);
+            }
+          }
+          r.passed = std::isfinite(r.measured) && r.measured <= check.value;
           r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
           break;
         }
@@ -465,8 +490,8 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
     for (const CheckResult& c : r.checks) {
       json jc;
       const Check& k = *c.check;
-      static const char* kinds[] = {"bound", "at_least", "order", "conservation",
-                                    "same_across_runs"};
+      static const char* kinds[] = {"bound",        "at_least",         "order",
+                                    "conservation", "same_across_runs", "list_bound"};
       jc["kind"] = kinds[int(k.kind)];
       jc["description"] = describe(k);
       jc["field"] = k.field;
@@ -474,6 +499,7 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
       jc["expected"] = k.value;
       jc["tolerance"] = k.tolerance;
       jc["where"] = k.where;
+      if (!k.items.empty()) jc["items"] = k.items;
       jc["reason"] = k.reason;
       jc["group"] = c.group;
       jc["measured"] = std::isfinite(c.measured) ? json(c.measured) : json(nullptr);

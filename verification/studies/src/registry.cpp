@@ -24,6 +24,10 @@ Check order(std::string field, std::string norm, double expected, double toleran
 Check conserved(std::string quantity, double value, std::string reason) {
   return {CheckKind::kConservation, std::move(quantity), "", value, 0.0, {}, std::move(reason)};
 }
+Check list_bound(std::string list, std::vector<int> items, double value, std::string reason) {
+  return {CheckKind::kListBound, std::move(list), "", value, 0.0, {},
+          std::move(reason),     std::move(items)};
+}
 Check same(std::string field, std::string norm, double relative, std::string reason) {
   return {CheckKind::kSameAcrossRuns, std::move(field), std::move(norm), relative, 0.0, {},
           std::move(reason)};
@@ -332,6 +336,31 @@ std::vector<Study> all_studies() {
                   same("rho_g", "L1", 1e-10, "as v")},
                  {"v"}});
   }
+  s.push_back(
+      {"settling-1d",
+       "settling",
+       "the paper's Figs. 2-3: ten grain sizes (0.1 µm to 1 mm) settling in a disc column "
+       "at 50 au, 1D, 400 particles, 15 orbits, one-fluid, Epstein drag",
+       "quick",
+       {{"n", "400"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {8, 9}, 0.02,
+                   "the 130 µm and 360 µm fronts within 2 % of the distance fallen (1.0 and "
+                   "0.6 % measured)"),
+        list_bound("front_rel_error", {6, 7}, 0.05,
+                   "17 and 46 µm: within 5 % (2.3 and 2.1 % measured); they have fallen "
+                   "only 0.8 and 1.2 H, a few particle spacings of the thin top (the "
+                   "fronts of the grains below 10 µm have not yet left the top particle)"),
+        list_bound("front_rel_error", {10}, 0.05,
+                   "the largest grains: St > 1 above ~2 H, where the terminal-velocity "
+                   "approximation no longer holds (the paper: better than a few per cent "
+                   "except the largest; 1.8 % measured)"),
+        conserved("dust_mass", 1e-8,
+                  "theta is evolved, not eps: each species' mass kept to the time "
+                  "integration error (1.5e-9 measured for the largest)")},
+       {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "multigrain/common/params.hpp"
 #include "multigrain/common/table.hpp"
 
 namespace multigrain::analytic {
@@ -169,5 +170,11 @@ class SettlingColumn {
   std::vector<double> zc_, rho_g_, dpdz_face_, y_, threshold_, a_;
   std::vector<double> rho_, w_, rec_;  // scratch
 };
+
+/// The disc column's command-line parameters (--mstar, --R, --HR, --rhog0, --rhograin, --zmax,
+/// --smin, --smax, --species, --sizes, --dtg), shared with the SPH settling scene.
+std::vector<ParamSpec> settling_disc_param_specs();
+/// The disc from validated values (sizes in µm on the command line, cm in SettlingDisc).
+SettlingDisc settling_disc_from(const ParamValues& values);
 
 }  // namespace multigrain::analytic

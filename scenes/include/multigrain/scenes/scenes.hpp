@@ -60,6 +60,9 @@ struct SceneSetup {
   std::function<Comparisons(const Snapshot&)> compare;
   /// Error norms against the exact solution: the norms of `compare`.
   std::function<std::map<std::string, Norms>(const Snapshot&)> errors;
+  /// Further per-species results beside the norms (e.g. settling fronts), as named lists; may
+  /// be empty.
+  std::function<std::map<std::string, std::vector<double>>(const Snapshot&)> extra_results;
   /// Sets `compare` and the `errors` derived from it.
   void set_compare(std::function<Comparisons(const Snapshot&)> comparison);
 };

@@ -37,6 +37,8 @@ enum class CheckKind {
   kConservation,    // conservation drift <= value on every run
   kSameAcrossRuns,  // the error of `field` (every field if empty) agrees across the runs of
                     // each group to `value` relative (0: bit for bit)
+  kListBound,       // max |entry| of the run summary's list `field` (e.g. front_rel_error) over
+                    // `items` (1-based; all if empty) <= value, on the finest run of each group
 };
 
 struct Check {
@@ -51,6 +53,8 @@ struct Check {
   std::map<std::string, std::string> where;
   /// Why this is the expectation (e.g. "second order: smooth flow, cubic kernel").
   std::string reason;
+  /// kListBound: the entries judged (1-based), all if empty.
+  std::vector<int> items;
 };
 
 /// A number another code reached on the same problem, in our norm of `field`.
