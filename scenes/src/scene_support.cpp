@@ -240,11 +240,22 @@ std::map<std::string, Norms> error_norms(const Comparisons& comparisons) {
 
 FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
                                  std::vector<double> exact) {
-  double bias = 0.0;
-  for (std::size_t i = 0; i < simulated.size(); ++i) bias += simulated[i] - exact[i];
-  bias /= double(std::max<std::size_t>(simulated.size(), 1));
-  for (double& x : simulated) x -= bias;
-  return {std::move(coordinate), std::move(simulated), std::move(exact), bias};
+  // The lattice's SPH density is its background times (1 + b), and so is the perturbation on
+  // it: the perturbation relative to the unperturbed SPH density is compared with the exact
+  // one relative to its background, rho_sim -> mean_exact + (rho_sim - mean_sim) mean_exact /
+  // mean_sim. (Removing only the offset left b A, 1.8e-7 for A = 1e-4 in 1D: the floor of
+  // the sound wave's density convergence.)
+  const double count = double(std::max<std::size_t>(simulated.size(), 1));
+  double mean_sim = 0.0, mean_exact = 0.0;
+  for (std::size_t i = 0; i < simulated.size(); ++i) {
+    mean_sim += simulated[i];
+    mean_exact += exact[i];
+  }
+  mean_sim /= count;
+  mean_exact /= count;
+  const double scale = mean_sim != 0.0 ? mean_exact / mean_sim : 1.0;
+  for (double& x : simulated) x = mean_exact + (x - mean_sim) * scale;
+  return {std::move(coordinate), std::move(simulated), std::move(exact), mean_sim - mean_exact};
 }
 
 void SceneSetup::set_compare(std::function<Comparisons(const Snapshot&)> comparison) {

@@ -41,11 +41,11 @@ using Comparisons = std::map<std::string, FieldComparison>;
 
 /// The norms of every compared field.
 std::map<std::string, Norms> error_norms(const Comparisons& comparisons);
-/// A comparison of a field whose background differs from the exact one by a constant (the SPH
+/// A comparison of a field whose background differs from the exact one by a factor (the SPH
 /// density of a lattice is biased by ~0.2 % of its background, far above a linear wave's
-/// amplitude): the particle mean of simulated - exact is removed and kept as `offset`, so the
-/// norms measure the perturbation. For a uniform lattice this is its unperturbed SPH density to
-/// O(amplitude x bias).
+/// amplitude): the perturbation about the particle mean, relative to that mean, is compared
+/// with the exact one relative to its mean, and the difference of the means is kept as
+/// `offset`. For a uniform lattice the mean is its unperturbed SPH density to O(amplitude^2).
 FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
                                  std::vector<double> exact);
 
