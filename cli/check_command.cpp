@@ -3,7 +3,9 @@
 // and what physical parameters the file carries come from it; the rest are given or default,
 // and the JSON says which came from where.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -63,7 +65,57 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
     if (problem == "dustywave" && mdust > 0 && mtot > mdust && rho0 > 0)
       p["rhod"] = number(rho0 * mdust / (mtot - mdust));
   }
+  if (problem == "settling") {
+    // Phantom's dustsettle: code units udist, umass, utime (cgs); y is the vertical axis. The
+    // disc's R and H/R are not in the dump (give --R, --HR if not 50 au and 0.05); the rest
+    // is. Sizes to µm, densities to g/cm^3, the dust-to-gas ratio per species from mdust_in.
+    p["dim"] = "3";
+    const double udist = header_value(f, "udist", 1.0), umass = header_value(f, "umass", 1.0);
+    const double udens = umass / (udist * udist * udist);
+    if (header_value(f, "rhozero", 0) > 0)
+      p["rhog0"] = number(header_value(f, "rhozero", 0) * udens);
+    const auto sizes = f.header.find("grainsize"), dens = f.header.find("graindens"),
+               mdust = f.header.find("mdust_in");
+    if (sizes != f.header.end() && !sizes->second.empty()) {
+      std::vector<double> um;
+      for (double s : sizes->second) um.push_back(s * udist / 1e-4);
+      p["sizes"] = fmt::format("{}", fmt::join(um, ","));
+    }
+    if (dens != f.header.end() && !dens->second.empty()) {
+      for (double d : dens->second)
+        if (d != dens->second.front())
+          throw ParameterError(
+              "the dump's grain densities differ between species; the settling "
+              "reference takes one (--rhograin)");
+      p["rhograin"] = number(dens->second.front() * udens);
+    }
+    const double mtot = header_value(f, "mtot_in", 0);
+    if (mdust != f.header.end() && mtot > 0) {
+      double dust = 0;
+      for (double m : mdust->second) dust += m;
+      std::vector<double> ratio;
+      for (double m : mdust->second) ratio.push_back(m / (mtot - dust));
+      p["dtg"] = fmt::format("{}", fmt::join(ratio, ","));
+    }
+  }
   return p;
+}
+
+/// Phantom's settling column in our code units and axes: z (ours, in H) from y (Phantom's
+/// vertical, in udist), time in 1/Omega from utime; x and y stay horizontal.
+void phantom_settling_frame(solver::Snapshot& s, const readers::SnapshotFile& f,
+                            const ParamValues& values, std::map<std::string, double>& frame) {
+  const double au = 1.495978707e13, gm_sun = 1.3271244e26;  // as the analytic library
+  const double R = values.number("R") * au, H = values.number("HR") * R;
+  const double omega = std::sqrt(values.number("mstar") * gm_sun / (R * R * R));
+  const double udist = header_value(f, "udist", 1.0), utime = header_value(f, "utime", 1.0);
+  std::swap(s.x[1], s.x[2]);
+  std::swap(s.v[1], s.v[2]);
+  for (int d = 0; d < 3; ++d)
+    for (double& x : s.x[d]) x *= udist / H;
+  s.t *= utime * omega;
+  frame["length_unit_H_per_udist"] = udist / H;
+  frame["time_unit_per_utime"] = utime * omega;
 }
 
 json totals_json(const solver::Snapshot& s, const readers::SnapshotFile& f) {
@@ -111,7 +163,11 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     params = phantom_params(scene.name, file, x_shift);
   }
   for (auto& [k, v] : params) sources[k] = "file";
-  if (file.snapshot.t > 0) {
+  const auto has_param = [&](const std::string& name) {
+    return std::any_of(scene.params.begin(), scene.params.end(),
+                       [&](const ParamSpec& s) { return s.name == name; });
+  };
+  if (file.snapshot.t > 0 && has_param("tmax")) {
     params["tmax"] = fmt::format("{}", file.snapshot.t);
     sources["tmax"] = "file (time)";
   }
@@ -124,6 +180,9 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     if (!sources.contains(spec.name)) sources[spec.name] = "default";
   const scenes::SceneSetup setup = scene.build(values);
   solver::Snapshot snap = file.snapshot;
+  std::map<std::string, double> frame_scales;
+  if (scene.name == "settling" && file.format.starts_with("phantom"))
+    phantom_settling_frame(snap, file, values, frame_scales);
   if (x_shift != 0.0) {
     // Into our frame; positions wrapped into [0, L).
     const double L = values.number("L");
@@ -157,6 +216,9 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
       {"note", x_shift != 0.0 ? "x + x_shift, wrapped into [0, L): the file's wave starts "
                                 "at xmin, ours at 0"
                               : "as in the file"}};
+  for (const auto& [k, v] : frame_scales) j["frame"][k] = v;
+  if (!frame_scales.empty())
+    j["frame"]["note"] = "Phantom's y (vertical) is our z, lengths in H, time in 1/Omega";
   j["notes"] = file.notes;
   json errors = json::object();
   for (const auto& [name, n] : setup.errors(snap)) {
@@ -164,6 +226,8 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     if (n.offset != 0.0) errors[name]["offset"] = n.offset;  // reported, not silently removed
   }
   j["errors"] = errors;
+  if (setup.extra_results)
+    for (const auto& [name, list] : setup.extra_results(snap)) j[name] = list;
   j["totals"] = totals_json(file.snapshot, file);
   return j;
 }
