@@ -9,13 +9,13 @@ src=$(cd "$(dirname "$0")/.." && pwd)
 build=${2:-$src/build-fault-$fault}
 # The studies each fault must fail, and why:
 case $fault in
-  # Densities 2 % high: every density against its exact value (shock tube, column; a wave's
-  # density perturbation is 2 % too large, so its order stalls); the drag rates K/(rho_g rho_d)
-  # are 2 % off, so the dust boxes relax at the wrong rate (and the dt-order study sees a floor)
-  # and the wave at K = 1 to 100 departs from its exact solution.
-  # Velocity-only checks of waves and shocks pass, and fixed-particle diffusion (its rate is
-  # m F (P_a - P_b)/(rho_a rho_b), P ~ rho: the factor cancels).
-  kernel-norm) expected="soundwave-1d-order2 soundwave-3d-close sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
+  # Densities 2 % high: every density against its exact value (shock tube, column); the drag
+  # rates K/(rho_g rho_d) are 2 % off, so the dust boxes relax at the wrong rate (the dt-order
+  # study sees a floor) and the wave at K = 1 to 100 departs from its exact solution. Isothermal
+  # sound waves pass (a uniformly rescaled kernel cancels in the force, and their densities are
+  # compared relative to the lattice's own mean), and so does fixed-particle diffusion (its rate
+  # is m F (P_a - P_b)/(rho_a rho_b) with P ~ rho: the factor cancels).
+  kernel-norm) expected="sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
   # The one-fluid dust diffuses (and settles) at half the rate: diffusion against Barenblatt,
   # the TVA wave, the settling fronts; equal sub-species still agree with each other (both
   # halved).

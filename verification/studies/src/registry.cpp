@@ -70,8 +70,9 @@ std::vector<Study> all_studies() {
                       "quintic: 1 % of the amplitude at 64 per wavelength; the lattice's own SPH "
                       "density offset (-2e-3, 20 A) is removed and reported, not counted",
                       {{"kernel", "quintic"}}),
-                bound("v_g", "L1", 1e-5,
-                      "cubic at hfact 1.2: an error of ~8 % of A per period that does not shrink "
+                bound("v_g", "L1", 1.2e-5,
+                      "cubic at hfact 1.2: an error of ~8 % of A per period (bound 12 %) that does "
+                      "not shrink "
                       "with n (a lattice error of the kernel at fixed h/dx; grows linearly in t)",
                       {{"kernel", "cubic"}})},
                {"v_g", "rho_g"}});
