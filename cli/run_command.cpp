@@ -78,6 +78,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   const double max_wall = parse_max_wall(opts.max_wall);
   const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
   const scenes::SceneSetup setup = scene.build(values);
+  for (const auto& w : setup.warnings) fmt::print(stderr, "multigrain: warning: {}\n", w);
   solver::RunOptions ro;
   ro.tmax = setup.tmax;
   if (max_steps > 0) ro.max_steps = max_steps;

@@ -82,6 +82,15 @@ SceneSetup settling(const ParamValues& v) {
   for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
   s.tmax = v.number("orbits") * 2 * kPi;
   s.coordinate = "z";
+  for (std::size_t j = 0; j < disc.species(); ++j) {
+    const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * rho0) * omega;
+    const double valid = stokes_mid >= 1.0 ? 0.0 : std::sqrt(2.0 * std::log(1.0 / stokes_mid));
+    if (valid < zmax)
+      s.warnings.push_back(fmt::format(
+          "species {} ({:.3g} um): the terminal-velocity approximation fails above |z| = {:.2f} H "
+          "(Stokes number tau Omega > 1 there; {:.2g} at the midplane)",
+          j + 1, disc.sizes_cm[j] / 1e-4, valid, stokes_mid));
+  }
   const std::size_t species = disc.species();
   // The reference column, integrated once per snapshot time it is asked for (15 orbits of the
   // default disc: ~0.5 s on 400 cells).
@@ -139,10 +148,21 @@ SceneSetup settling(const ParamValues& v) {
       resolved[j] = all_resolved ? 1.0 : 0.0;
       relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
     }
+    // Where the terminal-velocity approximation holds: the Stokes number tau_j Omega of the
+    // initial column below 1 (tau_j grows as 1/rho towards the top). Above that height the
+    // one-fluid result, and the PDE reference that shares its approximation, are not physics.
+    std::vector<double> valid_below(species);
+    for (std::size_t j = 0; j < species; ++j) {
+      const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * (1.0 + dtg_total)) * omega;
+      valid_below[j] = stokes_mid >= 1.0
+                           ? 0.0
+                           : std::min(disc.zmax, std::sqrt(2.0 * std::log(1.0 / stokes_mid)));
+    }
     return std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
                                                       {"front_height", height},
                                                       {"front_height_exact", exact},
-                                                      {"front_resolved", resolved}};
+                                                      {"front_resolved", resolved},
+                                                      {"tva_valid_below", valid_below}};
   };
   return s;
 }

@@ -40,6 +40,7 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
       if (n.offset != 0.0) errors[name]["offset"] = n.offset;
     }
   j["errors"] = errors;
+  j["warnings"] = setup.warnings;
   if (setup.extra_results)
     for (const auto& [name, list] : setup.extra_results(r.final)) j[name] = list;
   const auto& a = r.totals_initial;

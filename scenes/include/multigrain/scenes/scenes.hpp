@@ -63,6 +63,8 @@ struct SceneSetup {
   /// Further per-species results beside the norms (e.g. settling fronts), as named lists; may
   /// be empty.
   std::function<std::map<std::string, std::vector<double>>(const Snapshot&)> extra_results;
+  /// Where the set-up leaves the validity of its model (printed by `run`, kept in its JSON).
+  std::vector<std::string> warnings;
   /// Sets `compare` and the `errors` derived from it.
   void set_compare(std::function<Comparisons(const Snapshot&)> comparison);
 };
