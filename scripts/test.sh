@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
-# Builds everything and runs the test suite (all labels except `long`; pass -L long for the long studies).
+# Builds everything and runs the test suite: every label but `long` on the release build, then
+# the unit tests under AddressSanitizer and UndefinedBehaviorSanitizer (the debug preset).
+# With arguments (e.g. -L long) only the release tests, with those ctest arguments.
+# MULTIGRAIN_SKIP_SANITIZERS=1 skips the sanitizer stage (CI does not).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-if [ $# -eq 0 ]; then set -- -LE long; fi
-exec ctest --test-dir build --output-on-failure -j "$(nproc)" "$@"
+if [ $# -gt 0 ]; then
+  exec ctest --test-dir build --output-on-failure -j "$(nproc)" "$@"
+fi
+ctest --test-dir build --output-on-failure -j "$(nproc)" -LE long
+if [ "${MULTIGRAIN_SKIP_SANITIZERS:-0}" = 1 ]; then exit 0; fi
+echo "multigrain: the unit tests under ASan + UBSan (debug preset, build-debug/)" >&2
+cmake --preset debug >/dev/null
+cmake --build --preset debug -j "$(nproc)"
+exec ctest --test-dir build-debug --output-on-failure -j "$(nproc)" -L unit
