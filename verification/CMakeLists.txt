@@ -1,7 +1,12 @@
 # Tests: `unit` (components against exact truths), `verification` (solutions and convergence
 # against exact solutions), `long` (long studies, not in CI's default set).
+# Debug test builds trap floating-point exceptions (fp_traps.cpp); the release build does not.
+option(MULTIGRAIN_FP_TRAPS "Trap invalid, divide-by-zero and overflow in the tests" OFF)
 function(multigrain_test name labels)
   add_executable(${name} ${ARGN})
+  if(MULTIGRAIN_FP_TRAPS)
+    target_sources(${name} PRIVATE ${MULTIGRAIN_VERIFICATION_DIR}/fp_traps.cpp)
+  endif()
   target_link_libraries(${name} PRIVATE GTest::gtest_main multigrain_flags ${MULTIGRAIN_TEST_LIBS})
   target_include_directories(${name} PRIVATE ${MULTIGRAIN_VERIFICATION_DIR})
   gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 120)
@@ -19,6 +24,10 @@ foreach(src ${ANALYTIC_TESTS})
   endif()
 endforeach()
 target_link_libraries(analytic_test_params PRIVATE multigrain::common)
+
+if(MULTIGRAIN_FP_TRAPS)
+  multigrain_test(test_fp_traps unit test_fp_traps.cpp)
+endif()
 
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:multigrain>)
 set_tests_properties(cli_contract PROPERTIES LABELS "unit;cli")
