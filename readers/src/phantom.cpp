@@ -214,6 +214,14 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
 }
 
 SnapshotFile read_phantom_native_bytes(const std::string& bytes, const std::string& name) {
+  // A Phantom dump opens with a 20- or 24-byte record (below): anything else is another file.
+  if (bytes.size() >= 4) {
+    const auto first_length = read_at<std::uint32_t>(bytes, 0);
+    if (first_length != 20 && first_length != 24)
+      throw std::runtime_error(fmt::format(
+          "{}: not a Phantom dump (its first record marker announces {} bytes, not 20 or 24)", name,
+          first_length));
+  }
   RecordReader r(bytes, name);
   // Record 1: int1 = 60769, r1 = real(int2), int2 = 60878, iversion, int1o = 690706; its
   // length tells the size of the default real.

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Bad input, as a table: each row is the exit code, a pattern the message must contain, and the
+# arguments. Every case runs in an empty directory, with output paths pointing there, and must
+# leave no file behind (no half-written snapshot, JSON or report), never crash (exit 1 or 2
+# only), and never print a NaN.
+set -u
+mg="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+fixtures="$(cd "$(dirname "$0")" && pwd)/fixtures/phantom"
+work=$(mktemp -d)
+inputs=$(mktemp -d)
+trap 'rm -rf "$work" "$inputs"' EXIT
+# Prepared bad files (outside the checked directory).
+head -c 3000 "$fixtures/dustywave_K1000_00001" > "$inputs/truncated"
+head -c 100 /dev/urandom > "$inputs/noise"
+: > "$inputs/empty"
+printf '# t = 1\nx,vx,m,rho\n0.5,0,1,abc\n' > "$inputs/bad.csv"
+printf 'x,vx,m,rho\n0.5,0,1,1\n' > "$inputs/notime.csv"
+printf '# t = 1\ny,vy\n0.5,0\n' > "$inputs/nox.csv"
+mkdir "$inputs/adir"
+fail=0
+count=0
+while IFS='|' read -r code pattern args; do
+  [ -z "$code" ] && continue
+  case "$code" in \#*) continue ;; esac
+  count=$((count + 1))
+  eval "set -- $args"
+  out=$(cd "$work" && "$mg" "$@" 2>&1 </dev/null)
+  rc=$?
+  if [ "$rc" != "$code" ]; then echo "FAIL [$args]: exit $rc, expected $code: $out" | head -3; fail=1; fi
+  if ! grep -q -- "$pattern" <<<"$out"; then echo "FAIL [$args]: message lacks '$pattern': $out" | head -3; fail=1; fi
+  # A NaN in the output is a failure, unless the input itself was one (echoed in the message).
+  if grep -qiw "nan" <<<"$out" && ! grep -qiw "nan" <<<"$args"; then echo "FAIL [$args]: printed nan"; fail=1; fi
+  if [ -n "$(ls -A "$work")" ]; then echo "FAIL [$args]: left $(ls -A "$work")"; fail=1; rm -rf "${work:?}"/*; fi
+done <<EOF_TABLE
+# malformed numbers
+2|--n|run soundwave --n abc
+2|--n|run soundwave --n 2.5
+2|--K|run dustywave --K 1e
+2|--tmax|run soundwave --tmax nan
+2|--tmax|run soundwave --tmax inf
+2|--amp|analytic soundwave --amp 0x1p3q
+2|--t|analytic dustywave --t 1,abc
+2|--x|analytic dustywave --x 0:1
+# out-of-range values
+2|--n|run soundwave --n 2
+2|--tmax|run soundwave --tmax -1
+2|--K|run dustywave --K 0
+2|--K|analytic dustywave --K -1
+2|--amp|run dustywave --amp 0.5
+2|--hfact|run soundwave --hfact 0.5
+2|--ccour|run soundwave --ccour 1.5
+2|--cdust|run diffusion --cdust 0
+2|--threads|run soundwave --threads -1
+2|--dim|run soundwave --dim 2
+2|--tmax|run sod --tmax 0.5
+2|--eps|run diffusion --eps 1.5
+2|--zmax|run settling --zmax 9
+2|--smax|run settling --smin 10 --smax 1
+2|--jobs|verify --jobs -3
+2|--set|verify --set medium
+# unknown problems, scenes, options, kernels, choices
+2|unknown problem 'nosuchproblem'|analytic nosuchproblem
+2|unknown scene 'nosuchscene'|run nosuchscene
+2|did you mean 'dustywave'|run dustywav
+2|unknown option '--nonsense'|run soundwave --nonsense 3
+2|unknown command|frobnicate
+2|--kernel|run soundwave --kernel gaussian
+2|--reconstruct|run dustywave --reconstruct cubic
+2|--drag|run dustybox --drag semi
+2|--eos|run dustywave --eos polytropic
+2|--only|verify --only '('
+2|--only|verify --only ^no-such-study$
+# mismatched species lists and inconsistent options
+2|same length|run dustybox --K 1,2 --rhod 1,1,1
+2|same length|analytic dustywave --K 1,3 --rhod 1,1,1
+2|--sizes|run dustybox --sizes 1e-3 --K 1
+2|--supersonic|run dustybox --sizes 1e-3,2e-3
+2|--eos|run dustywave --method onefluid --eos adiabatic
+2|--reconstruct|run dustywave --method onefluid --reconstruct off
+2|--ny|run soundwave --dim 3 --lattice close --ny 7
+2|--n|run sod --n 100
+# runaway runs refused before they start
+2|--drag|run dustywave --drag explicit --K 1e9
+2|--max-steps|run soundwave --max-steps 0
+2|--max-wall|run soundwave --max-wall -1
+# missing, unreadable, truncated or corrupt snapshot files
+2|does not exist|check dustywave $inputs/none.h5
+2|does not exist|check dustywave $inputs/adir
+1|truncated|check dustywave $inputs/truncated
+1|not a Phantom dump|check dustywave $inputs/noise
+1|file ends|check dustywave $inputs/empty
+1|column 'rho'|check dustywave $inputs/bad.csv --format csv
+1|no '# t|check dustywave $inputs/notime.csv --format csv
+1|no 'x' column|check dustywave $inputs/nox.csv --format csv
+2|--format|check dustywave $inputs/noise --format sph
+2|two-fluid dust phase|check dustywave $fixtures/dustywave_K1000_00001 --K 1,2 --rhod 1,1
+# unwritable output paths
+2|does not exist|run soundwave --out /nonexistent-dir/x.h5
+2|is a directory|run soundwave --out $inputs/adir
+2|does not exist|run soundwave --json /nonexistent-dir/x.json
+2|does not exist|verify --only ^diffusion-equal-split$ --json /nonexistent-dir/v.json
+2|does not exist|check dustywave $fixtures/dustywave_K1000_00001 --json /nonexistent-dir/c.json
+EOF_TABLE
+echo "bad_inputs: $count cases"
+[ "$count" -ge 40 ] || { echo "FAIL: only $count cases"; fail=1; }
+exit $fail
