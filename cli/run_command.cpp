@@ -20,7 +20,7 @@ namespace {
 
 struct RunCliOptions {
   std::map<std::string, std::string> params;
-  std::string out, json, max_steps, max_wall;
+  std::string out, json, max_steps, max_wall, dt_min;
 };
 
 /// A run limit (--max-steps, --max-wall): absent (0), or the whole text converted by `convert`
@@ -51,6 +51,11 @@ double parse_max_wall(const std::string& text) {
       "max-wall", text, [](const std::string& s, std::size_t* n) { return std::stod(s, n); },
       [](double v) { return v > 0.0 && std::isfinite(v); }, "a number of seconds in (0, inf)");
 }
+double parse_dt_min(const std::string& text) {
+  return parse_limit<double>(
+      "dt-min", text, [](const std::string& s, std::size_t* n) { return std::stod(s, n); },
+      [](double v) { return v > 0.0 && std::isfinite(v); }, "a time step in (0, inf)");
+}
 
 /// An output path must be writable before any work is done: its directory exists and is a
 /// writable directory, and the path itself is not a directory.
@@ -76,6 +81,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   check_output_path("json", opts.json);
   const long max_steps = parse_max_steps(opts.max_steps);
   const double max_wall = parse_max_wall(opts.max_wall);
+  const double dt_min = parse_dt_min(opts.dt_min);
   const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
   const scenes::SceneSetup setup = scene.build(values);
   for (const auto& w : setup.warnings) fmt::print(stderr, "multigrain: warning: {}\n", w);
@@ -83,6 +89,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   ro.tmax = setup.tmax;
   if (max_steps > 0) ro.max_steps = max_steps;
   ro.max_wall_seconds = max_wall;
+  ro.dt_floor = dt_min;
   // Progress on a terminal: time reached, steps, and the wall time left at the current pace,
   // at most once a second, on one line that the end of the run clears.
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
@@ -159,6 +166,9 @@ void add_run_command(CLI::App& app) {
                     "--out (or multigrain-<scene>-stopped.h5) and exiting 1");
     sub->add_option("--max-wall", opts->max_wall,
                     "stop after this many seconds of wall time (> 0), as --max-steps");
+    sub->add_option("--dt-min", opts->dt_min,
+                    "stop as a collapse when the time step falls below this (> 0; default "
+                    "1e-9 of the first step), naming the pass whose bound set it");
     sub->callback([&scene, sub, opts] { run_scene(scene, *sub, *opts); });
   }
 }

@@ -83,6 +83,7 @@ done <<EOF_TABLE
 2|--drag|run dustywave --drag explicit --K 1e9
 2|--max-steps|run soundwave --max-steps 0
 2|--max-wall|run soundwave --max-wall -1
+2|--dt-min|run soundwave --dt-min 0
 # missing, unreadable, truncated or corrupt snapshot files
 2|does not exist|check dustywave $inputs/none.h5
 2|does not exist|check dustywave $inputs/adir

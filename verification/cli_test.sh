@@ -119,6 +119,13 @@ rc=$?
 grep -q "the last good state (t = 8.*step 300) is in $tmp/fail.h5" "$tmp/fail.err" ||
   { echo "FAIL: runtime failure message: $(cat "$tmp/fail.err")"; fail=1; }
 [ -s "$tmp/fail.h5" ] || { echo "FAIL: a runtime failure left no last good state"; fail=1; }
+# A collapsing time step stops the run, names the bound that set it, and leaves the last good
+# state.
+"$mg" run dustywave --drag explicit --dt-min 1e-3 --out "$tmp/collapse.h5" >/dev/null 2>"$tmp/collapse.err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "time step collapsed.*set by the drag bound" "$tmp/collapse.err" &&
+  [ -s "$tmp/collapse.h5" ] ||
+  { echo "FAIL: time-step collapse: exit $rc, $(cat "$tmp/collapse.err")"; fail=1; }
 expect_usage "--max-steps" run soundwave --max-steps 0
 expect_usage "--max-steps" run soundwave --max-steps 2.5
 expect_usage "--max-wall" run soundwave --max-wall -1

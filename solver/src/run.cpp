@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -140,16 +141,28 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   Snapshot last_good = result.initial;
+  double floor = opt.dt_floor;  // 0: set from the first step (below)
   try {
     while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
       if (opt.max_wall_seconds > 0 && wall() >= opt.max_wall_seconds) {
         result.stopped_by = "max-wall";
         break;
       }
-      double dt = sph.timestep();
+      const auto [bound, limited_by] = sph.timestep_limit();
+      double dt = bound;
+      // By default a collapse is a step nine orders of magnitude below the first.
+      if (floor <= 0 && dt > 0 && std::isfinite(dt)) floor = 1e-9 * dt;
       if (!(dt > 0) || !std::isfinite(dt))
-        throw std::runtime_error("time step is not positive and finite (dt = " +
-                                 std::to_string(dt) + ") at t = " + std::to_string(sph.time()));
+        throw std::runtime_error(
+            "time step is not positive and finite (dt = " + std::to_string(dt) + ", set by the " +
+            limited_by + " bound) at t = " + std::to_string(sph.time()));
+      if (dt < floor && sph.time() + dt < std::min(opt.tmax, next_output) * (1.0 - 1e-14)) {
+        char text[160];
+        std::snprintf(text, sizeof text, "dt = %.3g, below the floor %.3g", dt, floor);
+        throw std::runtime_error(std::string("time step collapsed: ") + text + " (set by the " +
+                                 limited_by + " bound) at t = " + std::to_string(sph.time()) +
+                                 " after " + std::to_string(sph.steps()) + " steps");
+      }
       // Land exactly on tmax (and output times) without a tiny final step.
       const double remaining = std::min(opt.tmax, next_output) - sph.time();
       const bool lands = dt >= remaining;

@@ -36,6 +36,10 @@ struct RunOptions {
   long max_steps = 100000000;
   /// Wall-clock limit in seconds (0: none), checked after each step.
   double max_wall_seconds = 0.0;
+  /// The smallest time step a run may take (0: 1e-9 of the first step); a bound below it stops the
+  /// run as a collapse, naming the pass that set it (steps that land on tmax or an output are
+  /// exempt).
+  double dt_floor = 0.0;
   /// Called with the state at t = 0 and at the end (and every output_every, if > 0).
   std::function<void(const Snapshot&)> on_snapshot;
   double output_every = 0.0;

@@ -157,11 +157,20 @@ class Solver {
 
   /// Global time step: the minimum of the bounds of the passes that ran, and the integrator's
   /// force condition for moving particles.
-  [[nodiscard]] double timestep() const {
-    double dt = phys_.fixed_particles ? kNoBound : leapfrog_.bound(p_);
-    if (two_fluid_) dt = std::min(dt, two_fluid_->bound());
-    for (const auto& [name, bound] : bounds_) dt = std::min(dt, bound);
-    return dt;
+  [[nodiscard]] double timestep() const { return timestep_limit().first; }
+
+  /// The time step and what set it: a pass's bound by the pass's name ("force": Courant and
+  /// viscosity; "dust", "drag", ...), "acceleration" (the leapfrog's force condition) or
+  /// "dust phases" (their accelerations).
+  [[nodiscard]] std::pair<double, std::string> timestep_limit() const {
+    std::pair<double, std::string> limit{kNoBound, "none"};
+    const auto consider = [&](double dt, const std::string& name) {
+      if (dt < limit.first) limit = {dt, name};
+    };
+    if (!phys_.fixed_particles) consider(leapfrog_.bound(p_), "acceleration");
+    if (two_fluid_) consider(two_fluid_->bound(), "dust phases");
+    for (const auto& [name, bound] : bounds_) consider(bound, name);
+    return limit;
   }
 
   /// Builds the list and evaluates every derivative at the initial state.
