@@ -235,13 +235,7 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
 void check_command(const scenes::SceneInfo& scene, const CLI::App& sub, const CheckCliOptions& o) {
   const auto given = given_text(sub, o.params);
   ParamValues::parse(scene.params, given);  // bad parameters before reading any file
-  if (!o.json.empty()) {
-    const std::filesystem::path p(o.json);
-    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(dir))
-      throw ParameterError(
-          fmt::format("parameter --json: directory '{}' does not exist", dir.string()));
-  }
+  check_output_path("json", o.json);
   json out;
   out["problem"] = scene.name;
   out["snapshots"] = json::array();

@@ -19,6 +19,10 @@ void add_param_options(CLI::App& app, const std::vector<ParamSpec>& specs,
 std::map<std::string, std::string> given_text(const CLI::App& app,
                                               const std::map<std::string, std::string>& storage);
 
+/// An output path must be writable before any work is done: its directory exists and is a
+/// writable directory, and the path itself is not a directory (ParameterError naming --option).
+void check_output_path(const std::string& option, const std::string& path);
+
 /// `multigrain check`'s JSON for one snapshot (for the report's external-snapshot section).
 nlohmann::json check_snapshot(const std::string& problem,
                               const std::map<std::string, std::string>& given,

@@ -84,13 +84,7 @@ void verify_command(const VerifyCli& o) {
   options.jobs = o.jobs;
   options.cache = o.cache;
   studies::select(o.set, o.only);  // usage errors before any work
-  if (!o.json.empty()) {
-    const std::filesystem::path p(o.json);
-    const auto dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-    if (!std::filesystem::is_directory(dir))
-      throw ParameterError(
-          fmt::format("parameter --json: directory '{}' does not exist", dir.string()));
-  }
+  check_output_path("json", o.json);
   options.progress = progress_printer();
   const auto results = studies::verify(options);
   clear_progress();

@@ -57,25 +57,6 @@ double parse_dt_min(const std::string& text) {
       [](double v) { return v > 0.0 && std::isfinite(v); }, "a time step in (0, inf)");
 }
 
-/// An output path must be writable before any work is done: its directory exists and is a
-/// writable directory, and the path itself is not a directory.
-void check_output_path(const std::string& option, const std::string& path) {
-  if (path.empty()) return;
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (fs::is_directory(target, ec))
-    throw ParameterError(
-        fmt::format("parameter --{}: '{}' is a directory, not a file", option, path));
-  if (!fs::is_directory(dir, ec))
-    throw ParameterError(
-        fmt::format("parameter --{}: directory '{}' does not exist", option, dir.string()));
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw ParameterError(
-        fmt::format("parameter --{}: directory '{}' is not writable", option, dir.string()));
-}
-
 void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCliOptions& opts) {
   check_output_path("out", opts.out);
   check_output_path("json", opts.json);
@@ -151,6 +132,25 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
 }
 
 }  // namespace
+
+/// An output path must be writable before any work is done: its directory exists and is a
+/// writable directory, and the path itself is not a directory.
+void check_output_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (fs::is_directory(target, ec))
+    throw ParameterError(
+        fmt::format("parameter --{}: '{}' is a directory, not a file", option, path));
+  if (!fs::is_directory(dir, ec))
+    throw ParameterError(
+        fmt::format("parameter --{}: directory '{}' does not exist", option, dir.string()));
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw ParameterError(
+        fmt::format("parameter --{}: directory '{}' is not writable", option, dir.string()));
+}
 
 void add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "run an SPH scene and print its JSON summary");

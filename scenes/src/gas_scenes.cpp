@@ -168,41 +168,8 @@ SceneSetup settling_gas(const ParamValues& v) {
   InitialState& st = s.state;
   st.dim = phys.dim;
   // Gaussian column rho = rho0 exp(-z^2/2H^2) (the paper's eq. 43) on [-zmax, zmax].
-  auto cumulative = [&](double z) {
-    return rho0 * H * std::sqrt(kPi / 2) *
-           (std::erf(z / (std::sqrt(2.0) * H)) + std::erf(zmax / (std::sqrt(2.0) * H)));
-  };
+  const int zaxis = gaussian_column(phys, n, rho0, H, zmax, v.number("Lxy") * H, st);
   auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
-  const double column_mass = cumulative(zmax);  // per unit area
-  const int zaxis = phys.dim - 1;
-  double m;
-  if (phys.dim == 1) {
-    // Uniform spacing on [-zmax, zmax], then stretched to the Gaussian.
-    m = column_mass / n;
-    st.periodic = {false, false, false};
-    const auto line = make_lattice(1, LatticeKind::kCubic, {n, 1, 1}, 2 * zmax / n, {-zmax, 0, 0});
-    st.x = line.x;
-    stretch_map(st.x[0], -zmax, zmax, cumulative, density);
-  } else {
-    // Layers whose in-plane count follows the local spacing (nearly isotropic everywhere).
-    const double Lxy = v.number("Lxy") * H;
-    const auto column = make_stratified_column(
-        Lxy, n, zmax, [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
-    m = column.mass;
-    st.x = column.points.x;
-    st.periodic = {true, true, false};
-    for (int d = 0; d < 2; ++d) {
-      st.lo[d] = 0;
-      st.hi[d] = Lxy;
-    }
-  }
-  st.lo[zaxis] = -zmax;
-  st.hi[zaxis] = zmax;
-  const std::size_t np = st.x[0].size();
-  st.m.assign(np, m);
-  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
-  st.h.resize(np);
-  for (std::size_t i = 0; i < np; ++i) st.h[i] = initial_h(phys, m, density(st.x[zaxis][i]));
   s.tmax = v.number("orbits") * 2 * kPi / omega;
   const double zcheck = v.number("zcheck") * H;
   s.coordinate = "z";

@@ -106,6 +106,46 @@ std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double
   return x;
 }
 
+int gaussian_column(const Physics& phys, int n, double rho0, double H, double zmax, double Lxy,
+                    InitialState& st) {
+  st.dim = phys.dim;
+  auto cumulative = [&](double z) {
+    return rho0 * H * std::sqrt(kPi / 2) *
+           (std::erf(z / (std::sqrt(2.0) * H)) + std::erf(zmax / (std::sqrt(2.0) * H)));
+  };
+  auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
+  const double column_mass = cumulative(zmax);  // per unit area
+  const int zaxis = phys.dim - 1;
+  double m;
+  if (phys.dim == 1) {
+    // Uniform spacing on [-zmax, zmax], then stretched to the Gaussian.
+    m = column_mass / n;
+    st.periodic = {false, false, false};
+    const auto line = make_lattice(1, LatticeKind::kCubic, {n, 1, 1}, 2 * zmax / n, {-zmax, 0, 0});
+    st.x = line.x;
+    stretch_map(st.x[0], -zmax, zmax, cumulative, density);
+  } else {
+    // Layers whose in-plane count follows the local spacing (nearly isotropic everywhere).
+    const auto column = make_stratified_column(
+        Lxy, n, zmax, [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
+    m = column.mass;
+    st.x = column.points.x;
+    st.periodic = {true, true, false};
+    for (int d = 0; d < 2; ++d) {
+      st.lo[d] = 0;
+      st.hi[d] = Lxy;
+    }
+  }
+  st.lo[zaxis] = -zmax;
+  st.hi[zaxis] = zmax;
+  const std::size_t np = st.x[0].size();
+  st.m.assign(np, m);
+  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
+  st.h.resize(np);
+  for (std::size_t i = 0; i < np; ++i) st.h[i] = initial_h(phys, m, density(st.x[zaxis][i]));
+  return zaxis;
+}
+
 void shock_tube_gas(const ParamValues& v, const Physics& phys, InitialState& st) {
   const double gamma = v.number("gamma"), rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
   const double PL = v.number("PL"), PR = v.number("PR");

@@ -27,6 +27,12 @@ solver::LatticePoints wave_lattice(const ParamValues& v, int dim, int n, double 
 /// h = hfact (m/rho)^(1/dim) for the physics' kernel.
 double initial_h(const solver::Physics& phys, double m, double rho);
 
+/// A hydrostatic isothermal column rho = rho0 exp(-z^2/2H^2) on [-zmax, zmax] in st: in 1D n
+/// equal-mass particles placed by the mass coordinate (open ends); in 3D layers of a stratified
+/// lattice, n across the periodic Lxy x Lxy box at the midplane; masses, zero velocities, h.
+/// Returns the vertical axis.
+int gaussian_column(const solver::Physics& phys, int n, double rho0, double H, double zmax,
+                    double Lxy, InitialState& st);
 /// The periodic pair of shock tubes of the sod and dustyshock scenes on [-1, 1): equal-mass
 /// particles (mass rhoL/n) on [-1, 0) at the left density and on [0, 1) at the right, at (i +
 /// 1/2 + shift) spacings, the last of each state at i + 1/2 so that none crosses an interface.

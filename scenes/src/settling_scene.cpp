@@ -43,42 +43,10 @@ SceneSetup settling(const ParamValues& v) {
   for (double d : disc.dtg) dtg_total += d;
   const double rho0 = 1.0 + dtg_total;  // midplane mixture density, code units
   const double zmax = disc.zmax;
-  const int n = int(v.integer("n"));
   InitialState& st = s.state;
-  st.dim = phys.dim;
-  auto cumulative = [&](double z) {
-    return rho0 * std::sqrt(kPi / 2) *
-           (std::erf(z / std::sqrt(2.0)) + std::erf(zmax / std::sqrt(2.0)));
-  };
-  auto density = [rho0](double z) { return rho0 * std::exp(-0.5 * z * z); };
-  const double column_mass = cumulative(zmax);
-  const int zaxis = phys.dim - 1;
-  double m;
-  if (phys.dim == 1) {
-    m = column_mass / n;
-    st.periodic = {false, false, false};
-    const auto line = make_lattice(1, LatticeKind::kCubic, {n, 1, 1}, 2 * zmax / n, {-zmax, 0, 0});
-    st.x = line.x;
-    stretch_map(st.x[0], -zmax, zmax, cumulative, density);
-  } else {
-    const double Lxy = v.number("Lxy");
-    const auto column = make_stratified_column(
-        Lxy, n, zmax, [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
-    m = column.mass;
-    st.x = column.points.x;
-    st.periodic = {true, true, false};
-    for (int d = 0; d < 2; ++d) {
-      st.lo[d] = 0;
-      st.hi[d] = Lxy;
-    }
-  }
-  st.lo[zaxis] = -zmax;
-  st.hi[zaxis] = zmax;
-  const std::size_t np = st.x[0].size();
-  st.m.assign(np, m);
-  for (int d = 0; d < phys.dim; ++d) st.v[d].assign(np, 0.0);
-  st.h.resize(np);
-  for (std::size_t i = 0; i < np; ++i) st.h[i] = initial_h(phys, m, density(st.x[zaxis][i]));
+  const int zaxis =
+      gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zmax, v.number("Lxy"), st);
+  const std::size_t np = st.size();
   for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
   s.tmax = v.number("orbits") * 2 * kPi;
   s.coordinate = "z";
