@@ -59,7 +59,7 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
       x_shift = -f.lo[0];
     }
     const double rho0 = header_value(f, "rhozero", 0);
-    if (rho0 > 0) p[problem == "dustywave" ? "rhog" : "rhog"] = number(rho0);
+    if (rho0 > 0) p["rhog"] = number(rho0);
     // The dust-to-gas ratio from the header's masses: mdust_in/(mtot_in - mdust_in).
     const double mdust = header_value(f, "mdust_in", 0), mtot = header_value(f, "mtot_in", 0);
     if (problem == "dustywave" && mdust > 0 && mtot > mdust && rho0 > 0)

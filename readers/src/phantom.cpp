@@ -154,9 +154,27 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
   s.eps.resize(std::size_t(nsmall));
   std::size_t dead = 0, other = 0;
   const auto& itype = arrays["itype"];
+  // The arrays looked up once, not per particle.
+  std::array<const std::vector<double>*, 3> position, velocity;
+  for (int d = 0; d < 3; ++d) {
+    position[std::size_t(d)] = &arrays[std::string(1, "xyz"[d])][0];
+    velocity[std::size_t(d)] = &arrays[std::string("v") + "xyz"[d]][0];
+  }
+  const std::vector<double>& smoothing = arrays["h"][0];
+  const std::vector<double>* energy = adiabatic && arrays.contains("u") ? &arrays["u"][0] : nullptr;
+  // Particle a appended to a set (the gas or a dust phase: the same fields).
+  const auto append = [&](auto& set, std::size_t a, double m, double h, double rho) {
+    for (std::size_t d = 0; d < 3; ++d) {
+      set.x[d].push_back((*position[d])[a]);
+      set.v[d].push_back((*velocity[d])[a]);
+    }
+    set.m.push_back(m);
+    set.h.push_back(h);
+    set.rho.push_back(rho);
+  };
   for (std::size_t a = 0; a < n; ++a) {
     const int type = itype.empty() ? 1 : int(itype[0][a]);
-    const double h = arrays["h"][0][a];
+    const double h = smoothing[a];
     if (h < 0) {  // Phantom marks dead or inactive particles by a negative h
       ++dead;
       continue;
@@ -168,25 +186,12 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
     const double m = mass[std::size_t(type - 1)];
     const double rho = m * std::pow(hfact / h, 3);
     if (type == 1) {
-      for (int d = 0; d < 3; ++d) {
-        s.x[d].push_back(arrays[std::string(1, "xyz"[d])][0][a]);
-        s.v[d].push_back(arrays[std::string("v") + "xyz"[d]][0][a]);
-      }
-      s.m.push_back(m);
-      s.h.push_back(h);
-      s.rho.push_back(rho);
-      if (adiabatic && arrays.contains("u")) s.u.push_back(arrays["u"][0][a]);
+      append(s, a, m, h, rho);
+      if (energy) s.u.push_back((*energy)[a]);
       for (int j = 0; j < nsmall; ++j)
         s.eps[std::size_t(j)].push_back(fractions[std::size_t(j)][a]);
     } else if (type >= idust && type < idust + nlarge) {
-      auto& p = s.dust_phases[std::size_t(type - idust)];
-      for (int d = 0; d < 3; ++d) {
-        p.x[d].push_back(arrays[std::string(1, "xyz"[d])][0][a]);
-        p.v[d].push_back(arrays[std::string("v") + "xyz"[d]][0][a]);
-      }
-      p.m.push_back(m);
-      p.h.push_back(h);
-      p.rho.push_back(rho);
+      append(s.dust_phases[std::size_t(type - idust)], a, m, h, rho);
     } else {
       ++other;
     }
