@@ -31,14 +31,45 @@ double header_value(const readers::SnapshotFile& f, const std::string& tag, doub
   return it == f.header.end() || it->second.empty() ? fallback : it->second.front();
 }
 
-/// Parameters a Phantom dump carries for a problem (its header has no drag settings), and the
-/// frame shift that puts its wave in ours: Phantom's DUSTYWAVE starts as A sin(k(x - xmin)) on
-/// [xmin, xmax], ours as A sin(k x) on [0, L).
+double set_mass(const std::vector<double>& m) {
+  double total = 0;
+  for (double v : m) total += v;
+  return total;
+}
+
+/// Mean x velocity of a set weighted by mass (its x momentum over its mass).
+double mean_vx(const std::vector<double>& m, const std::vector<double>& vx) {
+  double p = 0;
+  for (std::size_t a = 0; a < m.size(); ++a) p += m[a] * vx[a];
+  return p / set_mass(m);
+}
+
+/// Parameters a Phantom dump carries for a problem (its header has no drag settings: K, t_s
+/// and the initial states of the shock tubes must be given, or take our defaults, which are
+/// Phantom's), and the frame shift that puts its wave in ours: Phantom's DUSTYWAVE starts as
+/// A sin(k(x - xmin)) on [xmin, xmax], ours as A sin(k x) on [0, L). Sources for the JSON's
+/// param_sources go into `how` where a value is derived rather than read.
 std::map<std::string, std::string> phantom_params(const std::string& problem,
-                                                  const readers::SnapshotFile& f, double& x_shift) {
+                                                  const readers::SnapshotFile& f, double& x_shift,
+                                                  std::map<std::string, std::string>& how) {
   std::map<std::string, std::string> p;
   const auto number = [](double v) { return fmt::format("{}", v); };
   const bool adiabatic = header_value(f, "ieos", 0) == 2;
+  const bool isothermal = header_value(f, "ieos", 0) == 1;
+  // Phantom's isothermal sound speed: c_s^2 = polyk = (2/3) RK2 (readwrite_dumps_common's
+  // read_headeropts_eos).
+  const double polyk = 2.0 / 3.0 * header_value(f, "RK2", 0);
+  const auto isothermal_cs = [&] {
+    if (isothermal && polyk > 0) {
+      p["cs"] = number(std::sqrt(polyk));
+      how["cs"] = "file (sqrt(2/3 RK2), Phantom's polyk)";
+    }
+  };
+  const auto& s = f.snapshot;
+  const double gas_mass = set_mass(s.m);
+  double dust_mass = 0;
+  for (const auto& phase : s.dust_phases) dust_mass += set_mass(phase.m);
+  const double mdust = header_value(f, "mdust_in", 0), mtot = header_value(f, "mtot_in", 0);
   if (problem == "dustywave" || problem == "soundwave") {
     p["dim"] = "3";
     p["eos"] = adiabatic ? "adiabatic" : "isothermal";
@@ -52,8 +83,10 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
         mean_u /= double(f.snapshot.u.size());
         const double g = header_value(f, "gamma", 5.0 / 3.0);
         p["cs"] = number(std::sqrt(g * (g - 1) * mean_u));
+        how["cs"] = "file (sqrt(gamma (gamma - 1) <u>), the background's adiabatic c_s)";
       }
     }
+    isothermal_cs();
     if (f.box_known) {
       p["L"] = number(f.hi[0] - f.lo[0]);
       x_shift = -f.lo[0];
@@ -61,9 +94,64 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
     const double rho0 = header_value(f, "rhozero", 0);
     if (rho0 > 0) p["rhog"] = number(rho0);
     // The dust-to-gas ratio from the header's masses: mdust_in/(mtot_in - mdust_in).
-    const double mdust = header_value(f, "mdust_in", 0), mtot = header_value(f, "mtot_in", 0);
     if (problem == "dustywave" && mdust > 0 && mtot > mdust && rho0 > 0)
       p["rhod"] = number(rho0 * mdust / (mtot - mdust));
+  }
+  if (problem == "dustybox" && f.box_known && gas_mass > 0) {
+    // Phantom's setup_dustybox: uniform gas and dust phases filling the periodic box, so each
+    // density is the set's mass over the box volume.
+    p["dim"] = "3";
+    const double volume = (f.hi[0] - f.lo[0]) * (f.hi[1] - f.lo[1]) * (f.hi[2] - f.lo[2]);
+    p["rhog"] = number(gas_mass / volume);
+    how["rhog"] = "file (gas mass / box volume)";
+    std::vector<double> rhod, vd;
+    for (const auto& phase : s.dust_phases) rhod.push_back(set_mass(phase.m) / volume);
+    if (!rhod.empty()) {
+      p["rhod"] = fmt::format("{}", fmt::join(rhod, ","));
+      how["rhod"] = "file (each dust type's mass / box volume)";
+    }
+    if (s.t == 0.0 && !s.dust_phases.empty()) {
+      p["vg"] = number(mean_vx(s.m, s.v[0]));
+      for (const auto& phase : s.dust_phases) vd.push_back(mean_vx(phase.m, phase.v[0]));
+      p["vd"] = fmt::format("{}", fmt::join(vd, ","));
+      how["vg"] = how["vd"] = "file (mean velocities at t = 0)";
+    } else if (dust_mass > 0 && f.header.contains("totmom_in")) {
+      // Later dumps: Phantom's setup starts the gas at rest and every dust phase at one
+      // velocity, so the initial momentum (|P| in the header, its sign from the particles',
+      // which drag conserves) over the dust mass is that velocity.
+      double px = gas_mass * mean_vx(s.m, s.v[0]);
+      for (const auto& phase : s.dust_phases)
+        px += set_mass(phase.m) * mean_vx(phase.m, phase.v[0]);
+      p["vg"] = "0";
+      p["vd"] = number(std::copysign(header_value(f, "totmom_in", 0), px) / dust_mass);
+      how["vg"] = "file (Phantom's setup_dustybox starts the gas at rest)";
+      how["vd"] =
+          "file (totmom_in / dust mass: every phase starts at one velocity, as Phantom's "
+          "setup_dustybox)";
+    }
+    isothermal_cs();
+  }
+  if (problem == "sod" || problem == "dustyshock") {
+    // Phantom's setup_shock: the interface at x = 0 (xshock = (xleft + xright)/2 with its
+    // default xleft = -0.5, xright = 0.5), ours at 0 too; its boundary particles lie outside
+    // |x| < 0.5, where we do not compare. The states themselves are not in the dump.
+    if (f.header.contains("gamma")) p["gamma"] = number(header_value(f, "gamma", 5.0 / 3.0));
+    if (problem == "dustyshock") {
+      if (mdust > 0 && mtot > mdust) {
+        p["dtg"] = number(mdust / (mtot - mdust));
+        how["dtg"] = "file (mdust_in / (mtot_in - mdust_in))";
+      } else if (dust_mass > 0 && gas_mass > 0) {
+        p["dtg"] = number(dust_mass / gas_mass);
+        how["dtg"] = "file (dust mass / gas mass)";
+      }
+    }
+  }
+  if (problem == "diffusion") {
+    // Phantom's dustydiffuse: a box centred on the dusty region, as ours.
+    p["dim"] = "3";
+    if (f.box_known) p["L"] = number(f.hi[0] - f.lo[0]);
+    if (!s.eps.empty()) p["species"] = number(double(s.eps.size()));
+    isothermal_cs();
   }
   if (problem == "settling") {
     // Phantom's dustsettle: code units udist, umass, utime (cgs); y is the vertical axis. The
@@ -75,10 +163,10 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
     if (header_value(f, "rhozero", 0) > 0)
       p["rhog0"] = number(header_value(f, "rhozero", 0) * udens);
     const auto sizes = f.header.find("grainsize"), dens = f.header.find("graindens"),
-               mdust = f.header.find("mdust_in");
+               mdust_list = f.header.find("mdust_in");
     if (sizes != f.header.end() && !sizes->second.empty()) {
       std::vector<double> um;
-      for (double s : sizes->second) um.push_back(s * udist / 1e-4);
+      for (double size : sizes->second) um.push_back(size * udist / 1e-4);
       p["sizes"] = fmt::format("{}", fmt::join(um, ","));
     }
     if (dens != f.header.end() && !dens->second.empty()) {
@@ -89,12 +177,11 @@ std::map<std::string, std::string> phantom_params(const std::string& problem,
               "reference takes one (--rhograin)");
       p["rhograin"] = number(dens->second.front() * udens);
     }
-    const double mtot = header_value(f, "mtot_in", 0);
-    if (mdust != f.header.end() && mtot > 0) {
+    if (mdust_list != f.header.end() && mtot > 0) {
       double dust = 0;
-      for (double m : mdust->second) dust += m;
+      for (double m : mdust_list->second) dust += m;
       std::vector<double> ratio;
-      for (double m : mdust->second) ratio.push_back(m / (mtot - dust));
+      for (double m : mdust_list->second) ratio.push_back(m / (mtot - dust));
       p["dtg"] = fmt::format("{}", fmt::join(ratio, ","));
     }
   }
@@ -149,7 +236,7 @@ json totals_json(const solver::Snapshot& s, const readers::SnapshotFile& f) {
 json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std::string>& given,
                 const std::string& path, const std::string& format) {
   readers::SnapshotFile file = readers::read_snapshot(path, format);
-  std::map<std::string, std::string> params, sources;
+  std::map<std::string, std::string> params, sources, derived;
   double x_shift = 0.0;
   if (file.format == "multigrain" || file.format == "csv") {
     if (!file.scene.empty() && file.scene != scene.name)
@@ -160,9 +247,9 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
                       [&](const ParamSpec& s) { return s.name == k; }))
         params[k] = v;
   } else {
-    params = phantom_params(scene.name, file, x_shift);
+    params = phantom_params(scene.name, file, x_shift, derived);
   }
-  for (auto& [k, v] : params) sources[k] = "file";
+  for (auto& [k, v] : params) sources[k] = derived.contains(k) ? derived[k] : "file";
   const auto has_param = [&](const std::string& name) {
     return std::any_of(scene.params.begin(), scene.params.end(),
                        [&](const ParamSpec& s) { return s.name == name; });
@@ -199,6 +286,10 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     throw ParameterError(fmt::format(
         "{} holds {} two-fluid dust phase(s) but the problem has {} (--species, per-phase lists)",
         path, snap.dust_phases.size(), setup.state.dust_phases.size()));
+  if (!setup.state.u.empty() && snap.u.empty())
+    throw ParameterError(fmt::format(
+        "{} holds no internal energy (an isothermal run?) but problem '{}' is adiabatic here", path,
+        scene.name));
   if (snap.eps.size() != setup.state.eps.size())
     throw ParameterError(fmt::format("{} holds {} one-fluid dust species but the problem has {}",
                                      path, snap.eps.size(), setup.state.eps.size()));
