@@ -2,16 +2,20 @@
 // `--out FILE.h5` writes the final snapshot (atomically).
 #include <fmt/format.h>
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
+#include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
 #include "multigrain/studies/studies.hpp"
 
@@ -20,8 +24,74 @@ namespace {
 
 struct RunCliOptions {
   std::map<std::string, std::string> params;
-  std::string out, json, max_steps, max_wall, dt_min;
+  std::string out, json, max_steps, max_wall, dt_min, checkpoint, checkpoint_every, restart;
 };
+
+/// Set by SIGTERM or SIGINT during a run: the run stops at its next checkpoint (or after the
+/// step, without --checkpoint). The handler is one-shot, so a second signal ends the program.
+std::atomic<bool> stop_signal{false};
+extern "C" void request_stop(int) {
+  stop_signal.store(true);
+}
+
+/// Installs request_stop for SIGTERM and SIGINT while it lives.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    stop_signal.store(false);
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGTERM, &action, &old_term_);
+    sigaction(SIGINT, &action, &old_int_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  struct sigaction old_term_ {
+  }, old_int_{};
+};
+
+/// Parameters that a restart may change: the end time and the thread count (results do not
+/// depend on it).
+bool restart_may_change(const std::string& name) {
+  return name == "tmax" || name == "threads";
+}
+
+/// The checkpoint's particles as the initial state of `setup` (same scene and parameters).
+void take_checkpoint_particles(const solver::Snapshot& c, solver::InitialState& state) {
+  if (c.dim != state.dim || c.size() != state.size() ||
+      c.dust_phases.size() != state.dust_phases.size() || c.eps.size() != state.eps.size())
+    throw ParameterError(
+        "parameter --restart: the checkpoint's particles do not match its own scene and "
+        "parameters (a file from another version of multigrain?)");
+  for (int d = 0; d < c.dim; ++d) {
+    state.x[d] = c.x[d];
+    state.v[d] = c.v[d];
+  }
+  state.m = c.m;
+  state.h = c.h;
+  state.u = c.u;
+  state.eps = c.eps;
+  for (std::size_t j = 0; j < c.dust_phases.size(); ++j) {
+    const auto& from = c.dust_phases[j];
+    auto& to = state.dust_phases[j];
+    if (from.size() != to.size())
+      throw ParameterError("parameter --restart: dust phase sizes differ from the scene's");
+    for (int d = 0; d < c.dim; ++d) {
+      to.x[d] = from.x[d];
+      to.v[d] = from.v[d];
+    }
+    to.m = from.m;
+    to.h = from.h;
+  }
+}
 
 /// A run limit (--max-steps, --max-wall): absent (0), or the whole text converted by `convert`
 /// and accepted by `valid`, else an error naming the parameter and the allowed range.
@@ -63,8 +133,57 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   const long max_steps = parse_max_steps(opts.max_steps);
   const double max_wall = parse_max_wall(opts.max_wall);
   const double dt_min = parse_dt_min(opts.dt_min);
-  const ParamValues values = ParamValues::parse(scene.params, given_text(sub, opts.params));
-  const scenes::SceneSetup setup = scene.build(values);
+  check_output_path("checkpoint", opts.checkpoint);
+  const long checkpoint_every =
+      opts.checkpoint_every.empty()
+          ? 10 * solver::kCheckpointEvery
+          : parse_limit<long>(
+                "checkpoint-every", opts.checkpoint_every,
+                [](const std::string& t, std::size_t* n) { return std::stol(t, n); },
+                [](long v) { return v >= 1 && v % solver::kCheckpointEvery == 0; },
+                fmt::format("a positive multiple of {} steps", solver::kCheckpointEvery));
+  if (!opts.checkpoint_every.empty() && opts.checkpoint.empty())
+    throw ParameterError("parameter --checkpoint-every needs --checkpoint FILE");
+  std::map<std::string, std::string> given = given_text(sub, opts.params);
+  // A restart continues the checkpoint's own run: its scene and parameters (only the end time
+  // and the thread count may change).
+  std::optional<readers::SnapshotFile> checkpoint;
+  if (!opts.restart.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(opts.restart, ec))
+      throw ParameterError(
+          fmt::format("parameter --restart: '{}' does not exist or is not a file", opts.restart));
+    checkpoint = readers::read_multigrain_hdf5(opts.restart);
+    if (checkpoint->scene != scene.name)
+      throw ParameterError(
+          fmt::format("parameter --restart: {} is a checkpoint of scene '{}', not '{}'",
+                      opts.restart, checkpoint->scene, scene.name));
+    if (checkpoint->snapshot.restart.empty())
+      throw ParameterError(fmt::format(
+          "parameter --restart: {} is a snapshot without restart data, not a checkpoint (write "
+          "checkpoints with --checkpoint FILE)",
+          opts.restart));
+    for (const auto& [name, text] : given) {
+      const auto it = checkpoint->params.find(name);
+      if (!restart_may_change(name) && (it == checkpoint->params.end() || it->second != text))
+        throw ParameterError(fmt::format(
+            "parameter --{}: a restart continues with the checkpoint's parameters ({} = {}); "
+            "only --tmax and --threads may change",
+            name, name, it == checkpoint->params.end() ? "its default" : it->second));
+    }
+    std::map<std::string, std::string> merged = checkpoint->params;
+    for (const auto& [name, text] : given) merged[name] = text;
+    given = merged;
+  }
+  const ParamValues values = ParamValues::parse(scene.params, given);
+  scenes::SceneSetup setup = scene.build(values);
+  if (checkpoint) {
+    take_checkpoint_particles(checkpoint->snapshot, setup.state);
+    if (checkpoint->snapshot.t >= setup.tmax * (1.0 - 1e-14))
+      throw ParameterError(fmt::format(
+          "parameter --tmax: {} is not after the checkpoint's time {} (give a later --tmax)",
+          setup.tmax, checkpoint->snapshot.t));
+  }
   for (const auto& w : setup.warnings) fmt::print(stderr, "multigrain: warning: {}\n", w);
   solver::RunOptions ro;
   ro.tmax = setup.tmax;
@@ -108,6 +227,13 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
       failure_note = fmt::format("; the last good state could not be written: {}", e.what());
     }
   };
+  if (checkpoint) ro.resume = &checkpoint->snapshot;
+  if (!opts.checkpoint.empty())
+    ro.on_checkpoint = [&](const solver::Snapshot& c) {
+      if (c.step % checkpoint_every == 0) solver::write_hdf5(opts.checkpoint, c, meta);
+    };
+  const StopOnSignal stop_on_signal;
+  ro.stop_requested = &stop_signal;
   solver::RunResult result;
   try {
     result = solver::run(setup.physics, setup.state, ro);
@@ -123,6 +249,15 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
     std::cout << text;
   else
     write_text_atomically(opts.json, text);
+  if (result.stopped_by == "signal")
+    throw std::runtime_error(
+        opts.checkpoint.empty()
+            ? fmt::format(
+                  "stopped by a signal at t = {:.6g} after {} steps; the last state is in {}",
+                  result.final.t, result.steps, out)
+            : fmt::format("stopped by a signal at the checkpoint at t = {:.6g}, step {}: continue "
+                          "with --restart {} (the last state is also in {})",
+                          result.final.t, result.steps, opts.checkpoint, out));
   if (!result.stopped_by.empty())
     throw std::runtime_error(fmt::format(
         "stopped at t = {:.6g} of --tmax {:.6g} after {} steps: --{} {} reached; the last state "
@@ -169,6 +304,16 @@ void add_run_command(CLI::App& app) {
     sub->add_option("--dt-min", opts->dt_min,
                     "stop as a collapse when the time step falls below this (> 0; default "
                     "1e-9 of the first step), naming the pass whose bound set it");
+    sub->add_option("--checkpoint", opts->checkpoint,
+                    "write a checkpoint (a snapshot with restart data, atomically) to this HDF5 "
+                    "file every --checkpoint-every steps; SIGTERM or SIGINT then stops the run "
+                    "at the next checkpoint");
+    sub->add_option("--checkpoint-every", opts->checkpoint_every,
+                    fmt::format("steps between checkpoints (a positive multiple of {}; default {})",
+                                solver::kCheckpointEvery, 10 * solver::kCheckpointEvery));
+    sub->add_option("--restart", opts->restart,
+                    "continue from a checkpoint (its scene and parameters; --tmax and --threads "
+                    "may change): the result is the uninterrupted run's, bit for bit");
     sub->callback([&scene, sub, opts] { run_scene(scene, *sub, *opts); });
   }
 }

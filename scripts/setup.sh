@@ -5,7 +5,8 @@ packages=(build-essential cmake ninja-build ccache pkg-config
   libgsl-dev libeigen3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
-  python3-matplotlib python3-jinja2)
+  python3-matplotlib python3-jinja2
+  clang libclang-rt-14-dev)  # clang and libFuzzer: the fuzz targets (verification/fuzz)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -47,3 +47,11 @@ foreach(fault kernel-norm dust-rate drag-rate)
 endforeach()
 
 add_subdirectory(readers)
+add_subdirectory(fuzz)
+
+# Value-for-value comparison of two snapshots, and the SIGTERM/SIGKILL restart test.
+add_executable(snapshot_diff snapshot_diff.cpp)
+target_link_libraries(snapshot_diff PRIVATE multigrain::readers multigrain_flags)
+add_test(NAME restart_after_kill
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:multigrain> $<TARGET_FILE:snapshot_diff>)
+set_tests_properties(restart_after_kill PROPERTIES LABELS "verification" TIMEOUT 900)

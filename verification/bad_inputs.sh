@@ -17,6 +17,9 @@ printf '# t = 1\nx,vx,m,rho\n0.5,0,1,abc\n' > "$inputs/bad.csv"
 printf 'x,vx,m,rho\n0.5,0,1,1\n' > "$inputs/notime.csv"
 printf '# t = 1\ny,vy\n0.5,0\n' > "$inputs/nox.csv"
 mkdir "$inputs/adir"
+"$mg" run soundwave --dim 1 --n 32 --tmax 0.1 --out "$inputs/snap.h5" --json "$inputs/snap.json"
+"$mg" run soundwave --dim 1 --n 32 --tmax 100 --max-steps 150 --checkpoint "$inputs/ck.h5" \
+  --checkpoint-every 100 --out "$inputs/stopped.h5" --json "$inputs/ck.json" 2>/dev/null
 fail=0
 count=0
 while IFS='|' read -r code pattern args; do
@@ -95,6 +98,16 @@ done <<EOF_TABLE
 1|no 'x' column|check dustywave $inputs/nox.csv --format csv
 2|--format|check dustywave $inputs/noise --format sph
 2|two-fluid dust phase|check dustywave $fixtures/dustywave_K1000_00001 --K 1,2 --rhod 1,1
+# restarts and checkpoints
+2|does not exist|run soundwave --restart $inputs/none.h5
+2|not a checkpoint|run soundwave --restart $inputs/snap.h5
+2|scene 'soundwave'|run dustywave --restart $inputs/ck.h5
+2|only --tmax and --threads|run soundwave --restart $inputs/ck.h5 --n 64
+2|not after the checkpoint|run soundwave --restart $inputs/ck.h5 --tmax 0.01
+1|not an HDF5|run soundwave --restart $inputs/noise
+2|--checkpoint-every|run soundwave --checkpoint c.h5 --checkpoint-every 150
+2|needs --checkpoint|run soundwave --checkpoint-every 100
+2|does not exist|run soundwave --checkpoint /nonexistent-dir/c.h5
 # unwritable output paths
 2|does not exist|run soundwave --out /nonexistent-dir/x.h5
 2|is a directory|run soundwave --out $inputs/adir

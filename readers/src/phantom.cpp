@@ -113,6 +113,17 @@ double first(const Header& h, const std::string& tag, const std::string& name) {
   return it->second.front();
 }
 
+/// A header count or index as an int, checked (a corrupt file may hold any real there).
+int header_int(const Header& h, const std::string& tag, int fallback, int lo, int hi,
+               const std::string& name) {
+  if (!h.contains(tag)) return fallback;
+  const double v = first(h, tag, name);
+  if (!(v >= lo && v <= hi) || v != std::floor(v))
+    throw std::runtime_error(
+        fmt::format("{}: header '{}' = {} (a whole number in [{}, {}])", name, tag, v, lo, hi));
+  return int(v);
+}
+
 }  // namespace
 
 /// Phantom's arrays and header as a Snapshot: gas (type 1) as the particles, dust types
@@ -136,9 +147,22 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
             fmt::format("{}: array '{}' has {} values for {} particles", name, tag, a.size(), n));
   const double hfact = first(header, "hfact", name), t = first(header, "time", name);
   const auto& mass = header["massoftype"];
-  const int idust = header.contains("idust") ? int(first(header, "idust", name)) : 7;
-  const int nlarge = header.contains("ndustlarge") ? int(first(header, "ndustlarge", name)) : 0;
-  const int nsmall = header.contains("ndustsmall") ? int(first(header, "ndustsmall", name)) : 0;
+  const int idust = header_int(header, "idust", 7, 1, 1000, name);
+  const int nlarge = header_int(header, "ndustlarge", 0, 0, 1000, name);
+  const int nsmall = header_int(header, "ndustsmall", 0, 0, 1000, name);
+  // Values another code wrote as NaN or infinity are named, not passed on into the errors.
+  for (const char* tag : {"x", "y", "z", "vx", "vy", "vz", "h", "u", "dustfrac"}) {
+    if (!arrays.contains(tag)) continue;
+    for (const auto& a : arrays[tag])
+      for (std::size_t i = 0; i < a.size(); ++i)
+        if (!std::isfinite(a[i]))
+          throw std::runtime_error(
+              fmt::format("{}: array '{}' holds a non-finite value ({}) at particle {}", name, tag,
+                          a[i], i + 1));
+  }
+  if (!std::isfinite(hfact) || hfact <= 0 || !std::isfinite(t))
+    throw std::runtime_error(
+        fmt::format("{}: header hfact = {}, time = {} (finite, hfact > 0)", name, hfact, t));
   const bool adiabatic = header.contains("ieos") && first(header, "ieos", name) == 2;
   const auto& fractions = arrays["dustfrac"];
   if (nsmall > 0 && int(fractions.size()) < nsmall)
@@ -184,6 +208,10 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
       continue;
     }
     const double m = mass[std::size_t(type - 1)];
+    if (!(m > 0) || !std::isfinite(m) || h == 0)
+      throw std::runtime_error(
+          fmt::format("{}: particle {} of type {} has mass {} and h {} (both must be positive)",
+                      name, a + 1, type, m, h));
     const double rho = m * std::pow(hfact / h, 3);
     if (type == 1) {
       append(s, a, m, h, rho);
@@ -273,8 +301,11 @@ SnapshotFile read_phantom_native_bytes(const std::string& bytes, const std::stri
   }
   const std::string block_count = r.next("array block count");
   const auto nblockarrays = read_at<std::int32_t>(block_count, 0);
-  const int nblocks = header.contains("nblocks") ? int(header["nblocks"].front()) : 1;
-  if (nblocks < 1 || nblockarrays < 1 || nblockarrays % nblocks != 0)
+  const int nblocks = header_int(header, "nblocks", 1, 1, 1000000, name);
+  // Each array-block header is a 48-byte record, so a count the rest of the file cannot hold
+  // is corrupt (found by fuzzing: a count of 2^31 asked for 15 GB).
+  if (nblocks < 1 || nblockarrays < 1 || nblockarrays % nblocks != 0 ||
+      std::size_t(nblockarrays) > bytes.size() / 48)
     throw std::runtime_error(
         fmt::format("{}: {} array blocks for {} MPI blocks", name, nblockarrays, nblocks));
   const int lengths = nblockarrays / nblocks;
@@ -289,6 +320,10 @@ SnapshotFile read_phantom_native_bytes(const std::string& bytes, const std::stri
         throw std::runtime_error(
             fmt::format("{}: an array block header of {} bytes (40 expected)", name, head.size()));
       number[std::size_t(j)] = read_at<std::int64_t>(head, 0);
+      if (number[std::size_t(j)] < 0 || std::uint64_t(number[std::size_t(j)]) > bytes.size())
+        throw std::runtime_error(
+            fmt::format("{}: an array block of {} particles in a file of {} bytes", name,
+                        number[std::size_t(j)], bytes.size()));
       for (int k = 0; k < 8; ++k)
         nums[std::size_t(j)][std::size_t(k)] = read_at<std::int32_t>(head, 8 + 4 * k);
     }

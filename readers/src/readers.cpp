@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -62,6 +63,11 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
     read_set("dust" + std::to_string(j) + "/", phase);
     s.dust_phases.push_back(std::move(phase));
   }
+  if (file.has("restart")) {  // a checkpoint (multigrain run --checkpoint)
+    for (const auto& name : file.members("restart")) s.restart[name] = file.read("restart/" + name);
+    for (const auto& name : file.attribute_names("restart"))
+      s.restart_numbers[name] = file.number_attribute("restart", name);
+  }
   f.counts["gas"] = s.size();
   for (std::size_t j = 0; j < s.dust_phases.size(); ++j)
     f.counts["dust phase " + std::to_string(j + 1)] = s.dust_phases[j].size();
@@ -70,9 +76,15 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
 }
 
 SnapshotFile read_csv(const std::filesystem::path& path) {
-  const std::string name = path.string();
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open", name));
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
+  std::ostringstream text;
+  text << file.rdbuf();
+  return read_csv_text(text.str(), path.string());
+}
+
+SnapshotFile read_csv_text(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
   SnapshotFile f;
   f.format = "csv";
   solver::Snapshot& s = f.snapshot;
@@ -108,12 +120,29 @@ SnapshotFile read_csv(const std::filesystem::path& path) {
     }
     if (columns.empty()) {
       columns = cells;
+      const auto has = [&](const std::string& c) {
+        return std::find(columns.begin(), columns.end(), c) != columns.end();
+      };
       for (const char* required : {"x", "vx", "m"})
-        if (std::find(columns.begin(), columns.end(), required) == columns.end())
+        if (!has(required))
           throw std::runtime_error(
               fmt::format("{}: no '{}' column (the layout: type, x, y, z, "
                           "vx, vy, vz, m, h, rho, u, eps1 ...)",
                           name, required));
+      // The dimension is the last axis present; every axis below it, and each axis's
+      // velocity, must be there too (found by fuzzing: x and z without y).
+      s.dim = has("z") ? 3 : has("y") ? 2 : 1;
+      for (int d = 0; d < 3; ++d) {
+        const std::string axis(1, "xyz"[d]);
+        if (d < s.dim && !has(axis))
+          throw std::runtime_error(fmt::format("{}: a '{}' column but no '{}' column", name,
+                                               std::string(1, "xyz"[s.dim - 1]), axis));
+        if (has("v" + axis) != (d < s.dim))
+          throw std::runtime_error(fmt::format(
+              "{}: {}D positions need the velocity columns {} (and no others): '{}' is {}", name,
+              s.dim, std::string("vx,vy,vz").substr(0, std::size_t(4 * s.dim - 1)), "v" + axis,
+              d < s.dim ? "missing" : "extra"));
+      }
       continue;
     }
     if (cells.size() != columns.size())
@@ -131,19 +160,23 @@ SnapshotFile read_csv(const std::filesystem::path& path) {
       if (used != cells[c].size() || cells[c].empty())
         throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", name,
                                              line_number, columns[c], cells[c]));
+      if (!std::isfinite(value))
+        throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not finite", name,
+                                             line_number, columns[c], cells[c]));
       row[columns[c]] = value;
     }
-    const int type = row.contains("type") ? int(row["type"]) : 0;
-    if (type < 0 || type > 100)
+    const double type_value = row.contains("type") ? row["type"] : 0.0;
+    if (!(type_value >= 0 && type_value <= 100) || type_value != std::floor(type_value))
       throw std::runtime_error(
-          fmt::format("{}:{}: type {} (0 gas, 1 ... dust phases)", name, line_number, type));
+          fmt::format("{}:{}: type {} (a whole number: 0 gas, 1 ... 100 dust phases)", name,
+                      line_number, type_value));
+    const int type = int(type_value);
     const auto fill = [&](auto& set) {
       const char* axes[3] = {"x", "y", "z"};
-      for (int d = 0; d < 3; ++d)
-        if (row.contains(axes[d])) {
-          set.x[d].push_back(row[axes[d]]);
-          set.v[d].push_back(row[std::string("v") + axes[d]]);
-        }
+      for (int d = 0; d < s.dim; ++d) {
+        set.x[d].push_back(row.at(axes[d]));
+        set.v[d].push_back(row.at(std::string("v") + axes[d]));
+      }
       set.m.push_back(row["m"]);
       set.h.push_back(row.contains("h") ? row["h"] : 0.0);
       set.rho.push_back(row.contains("rho") ? row["rho"] : 0.0);
@@ -162,9 +195,6 @@ SnapshotFile read_csv(const std::filesystem::path& path) {
   }
   if (columns.empty()) throw std::runtime_error(fmt::format("{}: no header row", name));
   if (!have_time) throw std::runtime_error(fmt::format("{}: no '# t = <time>' line", name));
-  s.dim = std::find(columns.begin(), columns.end(), "z") != columns.end()   ? 3
-          : std::find(columns.begin(), columns.end(), "y") != columns.end() ? 2
-                                                                            : 1;
   if (std::find(columns.begin(), columns.end(), "rho") == columns.end())
     throw std::runtime_error(fmt::format("{}: no 'rho' column", name));
   f.counts["gas"] = s.size();

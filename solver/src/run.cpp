@@ -68,6 +68,80 @@ Snapshot snapshot_of(const Solver& sph) {
   return s;
 }
 
+/// A set's per-particle array (`components` values each) in original particle order.
+template <int Dim>
+std::vector<double> in_original_order(const ParticleSet<Dim>& p, const std::vector<double>& v,
+                                      std::size_t components) {
+  std::vector<double> out(v.size());
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (std::size_t c = 0; c < components; ++c)
+      out[p.id[a] * components + c] = v[a * components + c];
+  return out;
+}
+
+/// The exact arrays a set needs beyond its snapshot: accelerations, field values and rates.
+template <int Dim>
+void add_restart_arrays(const ParticleSet<Dim>& p, const std::string& prefix, Snapshot& s) {
+  for (int d = 0; d < Dim; ++d)
+    s.restart[prefix + ".a" + std::to_string(d)] = in_original_order(p, p.a[d], 1);
+  s.restart[prefix + ".rho"] = in_original_order(p, p.rho, 1);
+  s.restart[prefix + ".omega"] = in_original_order(p, p.omega, 1);
+  for (const auto& f : p.fields) {
+    s.restart[prefix + ".value." + f.name] = in_original_order(p, f.value, f.components);
+    s.restart[prefix + ".rate." + f.name] = in_original_order(p, f.rate, f.components);
+  }
+}
+
+/// Puts a checkpoint's arrays back into a set that holds its particles in original order.
+template <int Dim>
+void restore_restart_arrays(ParticleSet<Dim>& p, const std::string& prefix, const Snapshot& s) {
+  const auto take = [&](const std::string& name, std::vector<double>& into) {
+    const auto it = s.restart.find(prefix + "." + name);
+    if (it == s.restart.end() || it->second.size() != into.size())
+      throw std::invalid_argument("checkpoint: restart array '" + prefix + "." + name +
+                                  "' is missing or of the wrong length");
+    into = it->second;
+  };
+  for (int d = 0; d < Dim; ++d) take("a" + std::to_string(d), p.a[d]);
+  take("rho", p.rho);
+  take("omega", p.omega);
+  for (auto& f : p.fields) {
+    take("value." + f.name, f.value);
+    take("rate." + f.name, f.rate);
+  }
+}
+
+double restart_number(const Snapshot& s, const std::string& name) {
+  const auto it = s.restart_numbers.find(name);
+  if (it == s.restart_numbers.end())
+    throw std::invalid_argument("checkpoint: restart number '" + name + "' is missing");
+  return it->second;
+}
+
+void add_totals(const Totals& t, Snapshot& s) {
+  s.restart_numbers["totals.mass"] = t.mass;
+  for (int d = 0; d < 3; ++d)
+    s.restart_numbers["totals.momentum" + std::to_string(d)] = t.momentum[d];
+  s.restart_numbers["totals.energy"] = t.energy;
+  s.restart_numbers["totals.momentum_scale"] = t.momentum_scale;
+  s.restart_numbers["totals.dust_species"] = double(t.dust_mass.size());
+  for (std::size_t j = 0; j < t.dust_mass.size(); ++j)
+    s.restart_numbers["totals.dust_mass" + std::to_string(j)] = t.dust_mass[j];
+}
+
+Totals totals_of_checkpoint(const Snapshot& s) {
+  Totals t;
+  t.mass = restart_number(s, "totals.mass");
+  for (int d = 0; d < 3; ++d)
+    t.momentum[d] = restart_number(s, "totals.momentum" + std::to_string(d));
+  t.energy = restart_number(s, "totals.energy");
+  t.momentum_scale = restart_number(s, "totals.momentum_scale");
+  t.dust_mass.resize(std::size_t(restart_number(s, "totals.dust_species")));
+  for (std::size_t j = 0; j < t.dust_mass.size(); ++j)
+    t.dust_mass[j] = restart_number(s, "totals.dust_mass" + std::to_string(j));
+  return t;
+}
+
 template <int Dim, class Shape>
 RunResult run_with(const Physics& physics, const InitialState& init, const RunOptions& opt) {
   Box<Dim> box;
@@ -128,20 +202,61 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   for (std::size_t j = 0; broken_start.empty() && j < dust.size(); ++j)
     broken_start = first_non_finite(dust[j], "dust phase " + std::to_string(j + 1));
   if (!broken_start.empty()) throw std::invalid_argument("initial state: " + broken_start);
+  const Snapshot* resume = opt.resume;
+  if (resume) {
+    restore_restart_arrays(p, "gas", *resume);
+    for (std::size_t j = 0; j < dust.size(); ++j)
+      restore_restart_arrays(dust[j], "dust" + std::to_string(j + 1), *resume);
+  }
   const auto start = std::chrono::steady_clock::now();
   Solver<Dim, Shape> sph(physics, box, std::move(p), std::move(dust));
-  sph.initialise();
   RunResult result;
-  result.initial = snapshot_of<Dim>(sph);
-  result.totals_initial = totals(result.initial, physics);
-  if (opt.on_snapshot) opt.on_snapshot(result.initial);
   double next_output = opt.output_every > 0 ? opt.output_every : INFINITY;
+  double floor = opt.dt_floor;  // 0: set from the first step (below)
   result.dt_min = INFINITY;
+  result.dt_max = 0.0;
+  if (resume) {
+    std::map<std::string, double> bounds;
+    for (const auto& [name, value] : resume->restart_numbers)
+      if (name.starts_with("bound.")) bounds[name.substr(6)] = value;
+    std::vector<double> dust_mass;
+    for (std::size_t j = 0;
+         resume->restart_numbers.contains("dust_initial_mass" + std::to_string(j)); ++j)
+      dust_mass.push_back(resume->restart_numbers.at("dust_initial_mass" + std::to_string(j)));
+    sph.resume(resume->t, resume->step, std::move(bounds), std::move(dust_mass));
+    result.initial = snapshot_of<Dim>(sph);
+    result.totals_initial = totals_of_checkpoint(*resume);
+    if (opt.dt_floor <= 0) floor = restart_number(*resume, "run.dt_floor");
+    if (opt.output_every > 0) next_output = restart_number(*resume, "run.next_output");
+    result.dt_min = restart_number(*resume, "run.dt_min");
+    result.dt_max = restart_number(*resume, "run.dt_max");
+  } else {
+    sph.initialise();
+    result.initial = snapshot_of<Dim>(sph);
+    result.totals_initial = totals(result.initial, physics);
+    if (opt.on_snapshot) opt.on_snapshot(result.initial);
+  }
+  // The state at a checkpoint, with what a resumed run needs beyond the snapshot.
+  const auto checkpoint_of = [&] {
+    Snapshot c = snapshot_of<Dim>(sph);
+    add_restart_arrays(sph.particles(), "gas", c);
+    for (std::size_t j = 0; j < sph.dust_phases(); ++j)
+      add_restart_arrays(sph.dust_phase(j), "dust" + std::to_string(j + 1), c);
+    for (const auto& [name, value] : sph.bounds()) c.restart_numbers["bound." + name] = value;
+    const auto dust_mass = sph.dust_initial_mass();
+    for (std::size_t j = 0; j < dust_mass.size(); ++j)
+      c.restart_numbers["dust_initial_mass" + std::to_string(j)] = dust_mass[j];
+    add_totals(result.totals_initial, c);
+    c.restart_numbers["run.dt_floor"] = floor;
+    c.restart_numbers["run.next_output"] = next_output;
+    c.restart_numbers["run.dt_min"] = result.dt_min;
+    c.restart_numbers["run.dt_max"] = result.dt_max;
+    return c;
+  };
   auto wall = [&start] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   Snapshot last_good = result.initial;
-  double floor = opt.dt_floor;  // 0: set from the first step (below)
   try {
     while (sph.time() < opt.tmax * (1.0 - 1e-14) && sph.steps() < opt.max_steps) {
       if (opt.max_wall_seconds > 0 && wall() >= opt.max_wall_seconds) {
@@ -183,8 +298,18 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
         throw std::runtime_error(broken + " after step " + std::to_string(sph.steps()) +
                                  " (t = " + std::to_string(sph.time()) +
                                  ", dt = " + std::to_string(dt) + "): the run went unstable");
-      if (checkpoint && opt.on_failure) last_good = snapshot_of<Dim>(sph);
+      const bool stop = opt.stop_requested && opt.stop_requested->load();
+      if (checkpoint) {
+        sph.prepare_checkpoint();
+        if (opt.on_failure) last_good = snapshot_of<Dim>(sph);
+        if (opt.on_checkpoint) opt.on_checkpoint(checkpoint_of());
+        sph.refresh();  // as a run resumed from this checkpoint starts
+      }
       if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
+      if (stop && (checkpoint || !opt.on_checkpoint)) {
+        result.stopped_by = "signal";
+        break;
+      }
       if (sph.time() >= next_output * (1.0 - 1e-14)) {
         sph.synchronise();  // (a no-op: such a step lands)
         if (opt.on_snapshot) opt.on_snapshot(snapshot_of<Dim>(sph));

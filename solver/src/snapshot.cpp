@@ -113,6 +113,14 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
       dataset(g.get(), "h", ph.h, "length", "dust smoothing length");
       dataset(g.get(), "rho", ph.rho, "mass/length^dim", "dust density (SPH sum over the phase)");
     }
+    if (!s.restart.empty() || !s.restart_numbers.empty()) {
+      Handle g(H5Gcreate2(root, "restart", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               "group restart");
+      for (const auto& [name, values] : s.restart)
+        dataset(g.get(), name, values, "", "restart data (multigrain run --restart)");
+      for (const auto& [name, value] : s.restart_numbers)
+        number_attribute(g.get(), name, value, H5T_NATIVE_DOUBLE);
+    }
     check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush");
   });
 }

@@ -1,6 +1,12 @@
 // Parameter parsing: lists, ranges, broadcasting, and error messages that name the parameter.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "multigrain/common/atomic_file.hpp"
 #include "multigrain/common/params.hpp"
 
 using namespace multigrain;
@@ -62,4 +68,36 @@ TEST(Params, SpeciesBroadcastAndMismatch) {
   EXPECT_EQ(species_list(v, "rhod", 3), (std::vector<double>{1, 1, 1}));
   v = ParamValues::parse(s, {{"K", "1,2,3"}, {"rhod", "1,2"}});
   EXPECT_THROW(species_count(v, {"K", "rhod"}), ParameterError);
+}
+
+// Atomic writing replaces a regular file through a temporary and a rename, but writes a device
+// or a pipe in place: renaming over /dev/null (as root) had replaced the device with a file.
+TEST(AtomicFile, ReplacesRegularFilesAndWritesDevicesInPlace) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "atomic-file-test";
+  fs::create_directories(dir);
+  const fs::path file = dir / "out.json";
+  multigrain::write_text_atomically(file, "first\n");
+  multigrain::write_text_atomically(file, "second\n");
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "second");
+  std::size_t left = 0;
+  for (const auto& e : fs::directory_iterator(dir)) left += e.path() != file;
+  EXPECT_EQ(left, 0u) << "a temporary file was left behind";
+  const fs::path fifo = dir / "pipe";
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread reader([&] {
+    std::ifstream pipe(fifo);
+    std::getline(pipe, line);
+  });
+  multigrain::write_text_atomically(fifo, "through the pipe\n");
+  reader.join();
+  EXPECT_EQ(line, "through the pipe");
+  EXPECT_TRUE(fs::is_fifo(fifo)) << "the pipe was replaced by a file";
+  multigrain::write_text_atomically("/dev/null", "discarded\n");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  fs::remove_all(dir);
 }

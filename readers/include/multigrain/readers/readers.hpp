@@ -49,5 +49,7 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path);
 /// (y, z: the dimension is the last present), vx (vy, vz), m, rho (required), h, u, eps1 ...
 /// (one-fluid dust fractions). Other columns are ignored.
 SnapshotFile read_csv(const std::filesystem::path& path);
+/// The CSV layout from text in memory (`name` for messages; the fuzz target's entry).
+SnapshotFile read_csv_text(const std::string& text, const std::string& name);
 
 }  // namespace multigrain::readers

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <functional>
 #include <map>
 #include <string>
@@ -49,10 +50,22 @@ struct RunOptions {
   /// Called with the last good state (see kCheckpointEvery) and the message when the run fails
   /// (a pass's runtime error, or a non-finite value), before the error is rethrown.
   std::function<void(const Snapshot& last_good, const std::string& what)> on_failure;
+  /// Called at every checkpoint (every kCheckpointEvery steps, after Solver::canonicalise)
+  /// with a snapshot that carries the restart data (Snapshot::restart).
+  std::function<void(const Snapshot&)> on_checkpoint;
+  /// A checkpoint to continue from (multigrain run --restart): the initial state's particles
+  /// are its particles, and it carries the rest (Snapshot::restart). The continued run then
+  /// reproduces the uninterrupted one bit for bit.
+  const Snapshot* resume = nullptr;
+  /// Set (by a SIGTERM handler, say) to stop the run: at the next checkpoint when
+  /// on_checkpoint is set (so that the last checkpoint is the stopping state), else after the
+  /// current step. The result's stopped_by is then "signal".
+  const std::atomic<bool>* stop_requested = nullptr;
 };
 
-/// Every this many steps the state is completed (Solver::step) and kept as the last good state
-/// for RunOptions::on_failure; a fixed count, so results do not depend on the machine.
+/// Every this many steps the state is completed (Solver::step), made canonical (a checkpoint:
+/// Solver::canonicalise) and kept as the last good state for RunOptions::on_failure; a fixed
+/// count, so results do not depend on the machine or on whether the run was restarted.
 inline constexpr long kCheckpointEvery = 100;
 
 /// Conserved totals: mass, momentum (vector), energy (kinetic + thermal + external potential).
@@ -73,7 +86,8 @@ struct RunResult {
   long neighbour_builds = 0;        // list builds (the list is reused while its skin lasts)
   Totals totals_initial, totals_final;
   double dt_min = 0.0, dt_max = 0.0;
-  /// Why the run ended before tmax: "" (it reached tmax), "max-steps" or "max-wall".
+  /// Why the run ended before tmax: "" (it reached tmax), "max-steps", "max-wall" or
+  /// "signal" (RunOptions::stop_requested).
   std::string stopped_by;
 };
 

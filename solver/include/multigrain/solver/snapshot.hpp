@@ -24,6 +24,12 @@ struct Snapshot {
     [[nodiscard]] std::size_t size() const { return m.size(); }
   };
   std::vector<Phase> dust_phases;
+  /// Restart data, in checkpoints only (RunOptions::on_checkpoint): exact arrays the fields
+  /// above do not hold (accelerations, field rates, theta_j), in original particle order, by
+  /// name ("gas.a0", "gas.rate.u", "dust1.a0", ...), and numbers (time-step bounds, the
+  /// run's own state). Written to the HDF5 group "restart".
+  std::map<std::string, std::vector<double>> restart;
+  std::map<std::string, double> restart_numbers;
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 

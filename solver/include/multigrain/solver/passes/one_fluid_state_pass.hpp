@@ -128,6 +128,18 @@ class OneFluidStatePass {
       for (std::size_t j = 0; j < ns; ++j) tt[j] -= mean_tau;
     }
   }
+
+ public:
+  /// The dust mass per species the guard compares against (empty before the first accepted
+  /// evaluation), and its restoration when a checkpointed run resumes.
+  [[nodiscard]] const std::vector<double>& initial_mass() const {
+    return initial_mass_;
+  }
+  void set_initial_mass(std::vector<double> mass) {
+    initial_mass_ = std::move(mass);
+  }
+
+ private:
   /// Sum of m eps_j per species against its value at the first accepted evaluation.
   void check_dust_mass(const ParticleSet<Dim>& p) {
     const std::size_t n = p.size(), ns = model_.species();
