@@ -50,10 +50,10 @@ endif()
 
 # A deliberate fault for the studies' own test (verification/fault_injection.sh); never set
 # otherwise. See solver/include/multigrain/solver/fault_injection.hpp.
-set(MULTIGRAIN_FAULT "" CACHE STRING "Inject a fault: kernel-norm, dust-rate or drag-rate (tests only)")
+set(MULTIGRAIN_FAULT "" CACHE STRING "Inject a fault: kernel-norm, dust-rate, drag-rate or density-slow (tests only)")
 if(MULTIGRAIN_FAULT)
-  if(NOT MULTIGRAIN_FAULT MATCHES "^(kernel-norm|dust-rate|drag-rate)$")
-    message(FATAL_ERROR "MULTIGRAIN_FAULT must be kernel-norm, dust-rate or drag-rate, not '${MULTIGRAIN_FAULT}'")
+  if(NOT MULTIGRAIN_FAULT MATCHES "^(kernel-norm|dust-rate|drag-rate|density-slow)$")
+    message(FATAL_ERROR "MULTIGRAIN_FAULT must be kernel-norm, dust-rate, drag-rate or density-slow, not '${MULTIGRAIN_FAULT}'")
   endif()
   string(TOUPPER "${MULTIGRAIN_FAULT}" fault)
   string(REPLACE "-" "_" fault "${fault}")

@@ -14,10 +14,13 @@
 #include "calibration.hpp"
 #include "multigrain/solver/lattice.hpp"
 #include "multigrain/solver/solver.hpp"
+#include "solver_setup.hpp"
 
 namespace {
 
 using namespace multigrain::solver;
+using multigrain::bench::make_solver;
+using multigrain::bench::support_pairs;
 
 /// ns_per_pair of `pairs` pairs per iteration, and the same as a multiple of the calibration
 /// loop's ns per pair (x_calibration).
@@ -37,68 +40,6 @@ void BM_Calibration(benchmark::State& state) {
   }
   pair_counters(state, double(loop.pairs()));
   state.counters["rho0"] = loop.density_of(0);
-}
-
-template <int Dim>
-Solver<Dim, CubicSpline> make_solver(int per_side, int threads, bool gradients = false,
-                                     std::size_t dust_species = 0) {
-  const double dx = 1.0 / per_side;
-  const auto lat =
-      make_lattice(Dim, LatticeKind::kCubic, {per_side, per_side, per_side}, dx, {0, 0, 0});
-  Box<Dim> box;
-  Physics phys;
-  phys.dim = Dim;
-  phys.threads = threads;
-  phys.velocity_gradients = gradients;
-  if (dust_species > 0) {
-    std::vector<double> tau(dust_species);
-    for (std::size_t j = 0; j < dust_species; ++j)
-      tau[j] =
-          1e-4 * std::pow(10.0, double(j) / double(std::max<std::size_t>(dust_species - 1, 1)));
-    phys.dust = OneFluid{ConstTau{tau}};
-  }
-  ParticleSet<Dim> p;
-  register_fields(phys, p);
-  p.resize(lat.x[0].size());
-  // One-fluid dust: eps = 0.1 shared by the species, with stopping times spread over a decade.
-  if (Field* theta = p.find(kDustTheta))
-    for (auto& value : theta->value) value = std::asin(std::sqrt(0.1 / double(dust_species)));
-  for (int d = 0; d < Dim; ++d) {
-    box.lo[d] = lat.lo[d];
-    box.hi[d] = lat.hi[d];
-    box.periodic[d] = true;
-    p.x[d] = lat.x[d];
-    for (std::size_t i = 0; i < p.size(); ++i)  // a smooth velocity field: viscosity is active
-      p.v[d][i] = 0.01 * std::sin(2 * M_PI * p.x[(d + 1) % Dim][i]);
-  }
-  const double m = std::pow(dx, Dim);
-  std::fill(p.m.begin(), p.m.end(), m);
-  std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
-  omp_set_num_threads(threads);
-  Solver<Dim, CubicSpline> sph(phys, box, std::move(p));
-  sph.initialise();
-  return sph;
-}
-
-/// Pairs strictly inside the kernel support max(h_a, h_b) (the "particle-neighbour pairs").
-template <int Dim>
-double support_pairs(const Solver<Dim, CubicSpline>& sph) {
-  const auto& p = sph.particles();
-  const auto& l = sph.neighbours();
-  const auto period = image_periods(sph.box());
-  double count = 0;
-  for (std::size_t a = 0; a < p.size(); ++a)
-    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k) {
-      const auto b = l.indices[k];
-      double r2 = 0;
-      for (int d = 0; d < Dim; ++d) {
-        const double dx = p.x[d][a] - p.x[d][b] - NeighbourList::image(l.images[k], d) * period[d];
-        r2 += dx * dx;
-      }
-      const double R = 2.0 * std::max(p.h[a], p.h[b]);
-      count += r2 < R * R;
-    }
-  return count;
 }
 
 template <int Dim>
@@ -174,43 +115,8 @@ void BM_OneFluidStep(benchmark::State& state) {
 /// (0), stiff-safe (state.range(3) = 1) or explicit drag. ns_per_pair counts gas-dust pairs of
 /// the cross list; particles_per_s counts gas and dust.
 void BM_TwoFluidStep(benchmark::State& state) {
-  const int per_side = int(state.range(0)), threads = int(state.range(1));
-  const double dx = 1.0 / per_side;
-  Box<3> box;
-  for (int d = 0; d < 3; ++d) {
-    box.lo[d] = 0;
-    box.hi[d] = 1;
-    box.periodic[d] = true;
-  }
-  auto lattice_set = [&](double shift) {
-    const auto lat = make_lattice(3, LatticeKind::kCubic, {per_side, per_side, per_side}, dx,
-                                  {shift, shift, shift});
-    ParticleSet<3> p;
-    p.resize(lat.x[0].size());
-    for (int d = 0; d < 3; ++d) {
-      p.x[d] = lat.x[d];
-      for (auto& x : p.x[d]) x = box.wrap(d, x);
-      for (std::size_t i = 0; i < p.size(); ++i)
-        p.v[d][i] = 0.01 * std::sin(2 * M_PI * p.x[(d + 1) % 3][i]);
-    }
-    std::fill(p.m.begin(), p.m.end(), dx * dx * dx);
-    std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
-    return p;
-  };
-  Physics phys;
-  phys.dim = 3;
-  phys.threads = threads;
-  phys.viscosity.reset();
-  TwoFluid model;
-  model.drag = ConstK{{1000.0}};
-  model.reconstruct = state.range(2) ? Reconstruction::kMc : Reconstruction::kOff;
-  model.integration = state.range(3) ? DragIntegration::kImplicit : DragIntegration::kExplicit;
-  phys.dust = model;
-  omp_set_num_threads(threads);
-  std::vector<ParticleSet<3>> dust;
-  dust.push_back(lattice_set(0.5 * dx));
-  Solver<3, CubicSpline> sph(phys, box, lattice_set(0.0), std::move(dust));
-  sph.initialise();
+  auto sph = multigrain::bench::make_two_fluid_solver(int(state.range(0)), int(state.range(1)),
+                                                      state.range(2) != 0, state.range(3) != 0);
   const double dt = 0.5 * sph.timestep();
   // As run() steps between outputs: implicit drag relaxes once per step (Solver::step).
   for (auto _ : state) sph.step(dt, false);

@@ -6,7 +6,8 @@ packages=(build-essential cmake ninja-build ccache pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   python3-matplotlib python3-jinja2
-  clang libclang-rt-14-dev)  # clang and libFuzzer: the fuzz targets (verification/fuzz)
+  clang libclang-rt-14-dev  # clang and libFuzzer: the fuzz targets (verification/fuzz)
+  valgrind)  # cachegrind: the instruction counts of benchmarks/compare.py
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -16,3 +16,4 @@ set(MULTIGRAIN_TEST_LIBS multigrain::scenes multigrain::solver multigrain::analy
 multigrain_test(solver_test_two_fluid verification test_two_fluid.cpp)
 set(MULTIGRAIN_TEST_LIBS multigrain::scenes multigrain::solver multigrain::readers)
 multigrain_test(solver_test_restart unit test_restart.cpp)
+multigrain_test(solver_test_restart_3d verification test_restart_3d.cpp)

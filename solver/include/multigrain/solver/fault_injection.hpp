@@ -4,6 +4,8 @@
 // has factors of exactly 1 (folded away by the compiler).
 #pragma once
 
+#include <cstddef>
+
 namespace multigrain::solver::fault {
 
 #if defined(MULTIGRAIN_FAULT_KERNEL_NORM)
@@ -20,6 +22,14 @@ inline constexpr double kDustRate = 1.0;
 inline constexpr double kDragRate = 0.5;  // the two-fluid drag coefficient K halved
 #else
 inline constexpr double kDragRate = 1.0;
+#endif
+
+#if defined(MULTIGRAIN_FAULT_DENSITY_SLOW)
+// The density pass repeats its sum for every 5th particle: ~20 % more work, no other change
+// (benchmarks/compare.py must flag it, in instructions and in time).
+inline constexpr std::size_t kDensityRepeatEvery = 5;
+#else
+inline constexpr std::size_t kDensityRepeatEvery = 0;
 #endif
 
 }  // namespace multigrain::solver::fault

@@ -73,8 +73,13 @@ class TwoFluidPhases {
   /// re-sorted or the drift and growth of h have used up their skin.
   void evaluate_phases(ParticleSet<Dim>& gas, const NeighbourPass<Dim>& gas_nb, const Box<Dim>& box,
                        PassTimer& timer) {
-    for (auto& ph : phases_) {
-      ph.density.run(ph.set, box, ph.neighbours, timer);
+    for (std::size_t j = 0; j < phases_.size(); ++j) {
+      auto& ph = phases_[j];
+      try {
+        ph.density.run(ph.set, box, ph.neighbours, timer);
+      } catch (const std::runtime_error& e) {  // which set: the particle ids are per set
+        throw std::runtime_error("dust phase " + std::to_string(j + 1) + " " + e.what());
+      }
       if (ph.gradients) ph.gradients->run(ph.set, box, ph.neighbours, timer);
     }
     PassTimer::Scope s(timer, "neighbours.cross");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/pairs/geometry.hpp"
 #include "multigrain/solver/passes/neighbour_pass.hpp"
@@ -61,6 +62,9 @@ class DensityPass {
                                  std::to_string(p.id[a]) + " at (" + where +
                                  "), h = " + std::to_string(p.h[a]));
       }
+      if constexpr (fault::kDensityRepeatEvery > 0)
+        for (std::size_t a = 0; a < n; a += fault::kDensityRepeatEvery)
+          (void)iterate_h(p, box, list, a);
       if (!any_outgrown) {
         nb.decide_core(p);
         return kNoBound;

@@ -1,0 +1,83 @@
+// The restart check shared by test_restart.cpp and test_restart_3d.cpp: run a scene, keep its
+// checkpoint at a step, write and read it as `run --restart` does, continue from it, and
+// compare the two final states value for value.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "multigrain/readers/readers.hpp"
+#include "multigrain/scenes/scenes.hpp"
+#include "multigrain/solver/run.hpp"
+
+namespace restart_test {
+
+using multigrain::solver::Snapshot;
+
+/// The first field in which two snapshots differ, or "".
+inline std::string first_difference(const Snapshot& a, const Snapshot& b) {
+  if (a.t != b.t) return "t";
+  if (a.step != b.step) return "step";
+  for (int d = 0; d < a.dim; ++d) {
+    if (a.x[d] != b.x[d]) return "x" + std::to_string(d);
+    if (a.v[d] != b.v[d]) return "v" + std::to_string(d);
+  }
+  if (a.h != b.h) return "h";
+  if (a.rho != b.rho) return "rho";
+  if (a.u != b.u) return "u";
+  if (a.eps != b.eps) return "eps";
+  for (std::size_t j = 0; j < a.dust_phases.size(); ++j) {
+    const auto &p = a.dust_phases[j], &q = b.dust_phases[j];
+    for (int d = 0; d < a.dim; ++d)
+      if (p.x[d] != q.x[d] || p.v[d] != q.v[d]) return "dust phase " + std::to_string(j + 1);
+    if (p.h != q.h || p.rho != q.rho) return "dust phase h/rho " + std::to_string(j + 1);
+  }
+  return "";
+}
+
+inline void expect_restart_reproduces(const std::string& scene_name,
+                                      const std::map<std::string, std::string>& params,
+                                      long at_step) {
+  const auto& scene = multigrain::scenes::find_scene(scene_name);
+  const auto values = multigrain::ParamValues::parse(scene.params, params);
+  const auto setup = scene.build(values);
+  multigrain::solver::RunOptions options;
+  options.tmax = setup.tmax;
+  Snapshot checkpoint;
+  options.on_checkpoint = [&](const Snapshot& c) {
+    if (c.step == at_step) checkpoint = c;
+  };
+  const auto full = multigrain::solver::run(setup.physics, setup.state, options);
+  ASSERT_GT(full.steps, at_step + 50) << "the run must go on past the checkpoint";
+  ASSERT_EQ(checkpoint.step, at_step);
+  // Through the file, as `run --restart` reads it.
+  const auto path = std::filesystem::path(::testing::TempDir()) / (scene_name + "-checkpoint.h5");
+  multigrain::solver::write_hdf5(path, checkpoint, {scene_name, values.as_text(), "test"});
+  const auto file = multigrain::readers::read_multigrain_hdf5(path);
+  auto state = setup.state;
+  for (int d = 0; d < state.dim; ++d) {
+    state.x[d] = file.snapshot.x[d];
+    state.v[d] = file.snapshot.v[d];
+  }
+  state.h = file.snapshot.h;
+  state.u = file.snapshot.u;
+  state.eps = file.snapshot.eps;
+  for (std::size_t j = 0; j < state.dust_phases.size(); ++j) {
+    for (int d = 0; d < state.dim; ++d) {
+      state.dust_phases[j].x[d] = file.snapshot.dust_phases[j].x[d];
+      state.dust_phases[j].v[d] = file.snapshot.dust_phases[j].v[d];
+    }
+    state.dust_phases[j].h = file.snapshot.dust_phases[j].h;
+  }
+  multigrain::solver::RunOptions resumed_options;
+  resumed_options.tmax = setup.tmax;
+  resumed_options.resume = &file.snapshot;
+  const auto resumed = multigrain::solver::run(setup.physics, state, resumed_options);
+  EXPECT_EQ(resumed.steps, full.steps);
+  EXPECT_EQ(first_difference(full.final, resumed.final), "") << scene_name;
+  EXPECT_EQ(resumed.totals_initial.energy, full.totals_initial.energy);
+  EXPECT_EQ(resumed.dt_min, full.dt_min);
+}
+
+}  // namespace restart_test
