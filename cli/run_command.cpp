@@ -64,35 +64,6 @@ bool restart_may_change(const std::string& name) {
   return name == "tmax" || name == "threads";
 }
 
-/// The checkpoint's particles as the initial state of `setup` (same scene and parameters).
-void take_checkpoint_particles(const solver::Snapshot& c, solver::InitialState& state) {
-  if (c.dim != state.dim || c.size() != state.size() ||
-      c.dust_phases.size() != state.dust_phases.size() || c.eps.size() != state.eps.size())
-    throw ParameterError(
-        "parameter --restart: the checkpoint's particles do not match its own scene and "
-        "parameters (a file from another version of multigrain?)");
-  for (int d = 0; d < c.dim; ++d) {
-    state.x[d] = c.x[d];
-    state.v[d] = c.v[d];
-  }
-  state.m = c.m;
-  state.h = c.h;
-  state.u = c.u;
-  state.eps = c.eps;
-  for (std::size_t j = 0; j < c.dust_phases.size(); ++j) {
-    const auto& from = c.dust_phases[j];
-    auto& to = state.dust_phases[j];
-    if (from.size() != to.size())
-      throw ParameterError("parameter --restart: dust phase sizes differ from the scene's");
-    for (int d = 0; d < c.dim; ++d) {
-      to.x[d] = from.x[d];
-      to.v[d] = from.v[d];
-    }
-    to.m = from.m;
-    to.h = from.h;
-  }
-}
-
 /// A run limit (--max-steps, --max-wall): absent (0), or the whole text converted by `convert`
 /// and accepted by `valid`, else an error naming the parameter and the allowed range.
 template <class T, class Convert, class Valid>
@@ -178,7 +149,11 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   const ParamValues values = ParamValues::parse(scene.params, given);
   scenes::SceneSetup setup = scene.build(values);
   if (checkpoint) {
-    take_checkpoint_particles(checkpoint->snapshot, setup.state);
+    try {
+      solver::take_checkpoint_particles(checkpoint->snapshot, setup.state);
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(std::string("parameter --restart: ") + e.what());
+    }
     if (checkpoint->snapshot.t >= setup.tmax * (1.0 - 1e-14))
       throw ParameterError(fmt::format(
           "parameter --tmax: {} is not after the checkpoint's time {} (give a later --tmax)",

@@ -301,8 +301,18 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
       const bool stop = opt.stop_requested && opt.stop_requested->load();
       if (checkpoint) {
         sph.prepare_checkpoint();
-        if (opt.on_failure) last_good = snapshot_of<Dim>(sph);
-        if (opt.on_checkpoint) opt.on_checkpoint(checkpoint_of());
+        // One snapshot serves both: the checkpoint is also the last good state.
+        if (opt.on_checkpoint) {
+          Snapshot c = checkpoint_of();
+          opt.on_checkpoint(c);
+          if (opt.on_failure) {
+            c.restart.clear();  // the failure snapshot stays a plain snapshot
+            c.restart_numbers.clear();
+            last_good = std::move(c);
+          }
+        } else if (opt.on_failure) {
+          last_good = snapshot_of<Dim>(sph);
+        }
         sph.refresh();  // as a run resumed from this checkpoint starts
       }
       if (opt.on_step) opt.on_step(sph.time(), sph.steps(), wall());
@@ -378,6 +388,34 @@ Totals totals(const Snapshot& s, const Physics& physics) {
   for (std::size_t j = 0; j < s.eps.size(); ++j)
     for (std::size_t a = 0; a < s.size(); ++a) t.dust_mass[j] += s.m[a] * s.eps[j][a];
   return t;
+}
+
+void take_checkpoint_particles(const Snapshot& c, InitialState& state) {
+  if (c.dim != state.dim || c.size() != state.size() ||
+      c.dust_phases.size() != state.dust_phases.size() || c.eps.size() != state.eps.size())
+    throw std::invalid_argument(
+        "the checkpoint's particles do not match its own scene and parameters (a file from "
+        "another version of multigrain?)");
+  for (int d = 0; d < c.dim; ++d) {
+    state.x[d] = c.x[d];
+    state.v[d] = c.v[d];
+  }
+  state.m = c.m;
+  state.h = c.h;
+  state.u = c.u;
+  state.eps = c.eps;
+  for (std::size_t j = 0; j < c.dust_phases.size(); ++j) {
+    const auto& from = c.dust_phases[j];
+    auto& to = state.dust_phases[j];
+    if (from.size() != to.size())
+      throw std::invalid_argument("dust phase sizes differ from the scene's");
+    for (int d = 0; d < c.dim; ++d) {
+      to.x[d] = from.x[d];
+      to.v[d] = from.v[d];
+    }
+    to.m = from.m;
+    to.h = from.h;
+  }
 }
 
 RunResult run(const Physics& physics, const InitialState& initial, const RunOptions& options) {

@@ -55,21 +55,8 @@ inline void expect_restart_reproduces(const std::string& scene_name,
   const auto path = std::filesystem::path(::testing::TempDir()) / (scene_name + "-checkpoint.h5");
   multigrain::solver::write_hdf5(path, checkpoint, {scene_name, values.as_text(), "test"});
   const auto file = multigrain::readers::read_multigrain_hdf5(path);
-  auto state = setup.state;
-  for (int d = 0; d < state.dim; ++d) {
-    state.x[d] = file.snapshot.x[d];
-    state.v[d] = file.snapshot.v[d];
-  }
-  state.h = file.snapshot.h;
-  state.u = file.snapshot.u;
-  state.eps = file.snapshot.eps;
-  for (std::size_t j = 0; j < state.dust_phases.size(); ++j) {
-    for (int d = 0; d < state.dim; ++d) {
-      state.dust_phases[j].x[d] = file.snapshot.dust_phases[j].x[d];
-      state.dust_phases[j].v[d] = file.snapshot.dust_phases[j].v[d];
-    }
-    state.dust_phases[j].h = file.snapshot.dust_phases[j].h;
-  }
+  auto state = setup.state;  // as run --restart builds it
+  multigrain::solver::take_checkpoint_particles(file.snapshot, state);
   multigrain::solver::RunOptions resumed_options;
   resumed_options.tmax = setup.tmax;
   resumed_options.resume = &file.snapshot;

@@ -50,8 +50,8 @@ struct RunOptions {
   /// Called with the last good state (see kCheckpointEvery) and the message when the run fails
   /// (a pass's runtime error, or a non-finite value), before the error is rethrown.
   std::function<void(const Snapshot& last_good, const std::string& what)> on_failure;
-  /// Called at every checkpoint (every kCheckpointEvery steps, after Solver::canonicalise)
-  /// with a snapshot that carries the restart data (Snapshot::restart).
+  /// Called at every checkpoint (every kCheckpointEvery steps, between Solver::prepare_checkpoint
+  /// and refresh) with a snapshot that carries the restart data (Snapshot::restart).
   std::function<void(const Snapshot&)> on_checkpoint;
   /// A checkpoint to continue from (multigrain run --restart): the initial state's particles
   /// are its particles, and it carries the rest (Snapshot::restart). The continued run then
@@ -64,8 +64,9 @@ struct RunOptions {
 };
 
 /// Every this many steps the state is completed (Solver::step), made canonical (a checkpoint:
-/// Solver::canonicalise) and kept as the last good state for RunOptions::on_failure; a fixed
-/// count, so results do not depend on the machine or on whether the run was restarted.
+/// Solver::prepare_checkpoint and refresh) and kept as the last good state for
+/// RunOptions::on_failure; a fixed count, so results do not depend on the machine or on whether the
+/// run was restarted.
 inline constexpr long kCheckpointEvery = 100;
 
 /// Conserved totals: mass, momentum (vector), energy (kinetic + thermal + external potential).
@@ -96,5 +97,10 @@ struct RunResult {
 Totals totals(const Snapshot& s, const Physics& physics);
 
 RunResult run(const Physics& physics, const InitialState& initial, const RunOptions& options);
+
+/// A checkpoint's particles (positions, velocities, masses, h, u, dust fractions and phases)
+/// into the initial state that its own scene and parameters build, for RunOptions::resume;
+/// std::invalid_argument when the counts differ.
+void take_checkpoint_particles(const Snapshot& checkpoint, InitialState& state);
 
 }  // namespace multigrain::solver

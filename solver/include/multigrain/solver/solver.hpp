@@ -221,62 +221,20 @@ class Solver {
     ++steps_;
   }
 
-  /// A checkpoint: the state put in a form that depends only on what a snapshot with restart
-  /// data holds, so that resume() from that snapshot continues bit for bit as this run does.
-  /// The drag relaxation is completed, every set goes back to its original order, the lists
-  /// are built afresh and the derived state (densities, sound speeds, gradients, prepared drag)
-  /// is re-evaluated; the accelerations, field rates and time-step bounds of the step's own
-  /// evaluation are kept (the leapfrog's next half-kick uses them).
-  /// In two halves, so that the checkpoint is taken between them: prepare_checkpoint() leaves
-  /// the state a checkpoint holds (completed, original order), refresh() does what resume()
-  /// does with it.
-  void canonicalise() {
-    prepare_checkpoint();
-    refresh();
-  }
+  /// A checkpoint, in two halves so that the checkpoint is taken between them, put in a form
+  /// that depends only on what a snapshot with restart data holds, so that resume() from that
+  /// snapshot continues bit for bit as this run does. prepare_checkpoint() completes the drag
+  /// relaxation and puts every set back in its original order (the state a checkpoint holds);
+  /// refresh() builds the lists afresh and re-evaluates the derived state (densities, sound
+  /// speeds, gradients, prepared drag), keeping the accelerations, field rates and time-step
+  /// bounds of the step's own evaluation (the leapfrog's next half-kick uses them).
   void prepare_checkpoint() {
     synchronise();
     restore_original_order(p_);
     if (two_fluid_)
       for (auto& ph : two_fluid_->phases()) restore_original_order(ph.set);
   }
-  void refresh() { reevaluate(); }
-
-  /// Continues a checkpointed run: the particles (original order) carry the checkpoint's
-  /// positions, velocities, h, fields, accelerations and field rates; this restores the time,
-  /// the step count, the bounds and the dust-mass reference, then does what canonicalise() did.
-  void resume(double t, long steps, std::map<std::string, double> bounds,
-              std::vector<double> dust_initial_mass) {
-    t_ = t;
-    steps_ = steps;
-    bounds_ = std::move(bounds);
-    if (dust_state_) dust_state_->set_initial_mass(std::move(dust_initial_mass));
-    reevaluate();
-  }
-
-  /// The one-fluid dust-mass reference (restart data; empty without one-fluid dust).
-  [[nodiscard]] std::vector<double> dust_initial_mass() const {
-    return dust_state_ ? dust_state_->initial_mass() : std::vector<double>{};
-  }
-  /// The dust phases' sets, for restoring their accelerations on resume.
-  [[nodiscard]] ParticleSet<Dim>& dust_phase(std::size_t j) { return two_fluid_->phases()[j].set; }
-
-  /// Completes a step taken with `complete` false: its last drag relaxation.
-  void synchronise() {
-    if (deferred_relax_ == 0.0) return;
-    two_fluid_->relax(drag_gas(), box_, deferred_relax_, 0.0, timer_);
-    deferred_relax_ = 0.0;
-  }
-
- private:
-  static void restore_original_order(ParticleSet<Dim>& set) {
-    std::vector<std::uint32_t> perm(set.size());
-    for (std::size_t a = 0; a < set.size(); ++a) perm[set.id[a]] = static_cast<std::uint32_t>(a);
-    permute(set, perm);
-  }
-  /// Fresh lists and derived state at the current state, keeping the accelerations, the field
-  /// rates and the bounds (see canonicalise).
-  void reevaluate() {
+  void refresh() {
     build_neighbours_pass();
     if (two_fluid_) two_fluid_->build(box_, timer_);
     const auto keep = [](const ParticleSet<Dim>& set) {
@@ -300,6 +258,38 @@ class Solver {
       for (std::size_t j = 0; j < phases.size(); ++j)
         put_back(two_fluid_->phases()[j].set, phases[j]);
     bounds_ = bounds;
+  }
+
+  /// Continues a checkpointed run: the particles (original order) carry the checkpoint's
+  /// positions, velocities, h, fields, accelerations and field rates; this restores the time,
+  /// the step count, the bounds and the dust-mass reference, then refreshes as the
+  /// checkpointed run did.
+  void resume(double t, long steps, std::map<std::string, double> bounds,
+              std::vector<double> dust_initial_mass) {
+    t_ = t;
+    steps_ = steps;
+    bounds_ = std::move(bounds);
+    if (dust_state_) dust_state_->set_initial_mass(std::move(dust_initial_mass));
+    refresh();
+  }
+
+  /// The one-fluid dust-mass reference (restart data; empty without one-fluid dust).
+  [[nodiscard]] std::vector<double> dust_initial_mass() const {
+    return dust_state_ ? dust_state_->initial_mass() : std::vector<double>{};
+  }
+
+  /// Completes a step taken with `complete` false: its last drag relaxation.
+  void synchronise() {
+    if (deferred_relax_ == 0.0) return;
+    two_fluid_->relax(drag_gas(), box_, deferred_relax_, 0.0, timer_);
+    deferred_relax_ = 0.0;
+  }
+
+ private:
+  static void restore_original_order(ParticleSet<Dim>& set) {
+    std::vector<std::uint32_t> perm(set.size());
+    for (std::size_t a = 0; a < set.size(); ++a) perm[set.id[a]] = static_cast<std::uint32_t>(a);
+    permute(set, perm);
   }
   /// Every derivative pass at the current positions, velocities and fields (the list exists).
   /// The leapfrog evaluates only at its predicted state, which differs from the kept one by
