@@ -205,7 +205,10 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   if (checkpoint) ro.resume = &checkpoint->snapshot;
   if (!opts.checkpoint.empty())
     ro.on_checkpoint = [&](const solver::Snapshot& c) {
-      if (c.step % checkpoint_every == 0) solver::write_hdf5(opts.checkpoint, c, meta);
+      // A stop request is honoured at this checkpoint (RunOptions::stop_requested), so it is
+      // written whatever the cadence: the stopping state is the file the message names.
+      if (c.step % checkpoint_every == 0 || stop_signal.load())
+        solver::write_hdf5(opts.checkpoint, c, meta);
     };
   const StopOnSignal stop_on_signal;
   ro.stop_requested = &stop_signal;

@@ -32,11 +32,12 @@ wait_for() { for _ in $(seq 600); do [ -e "$1" ] && return 0; sleep 0.05; done; 
 steps=$(/usr/bin/python3 -c "import json; print(json.load(open('full.json'))['steps'])")
 echo "uninterrupted: $steps steps"
 
-# SIGTERM: the run stops at its next checkpoint, says so, and exits 1.
-"$M" run "${args[@]}" --checkpoint term.h5 --checkpoint-every 100 --out term-out.h5 \
-  --json term.json 2>term.err &
+# SIGTERM: the run stops at its next checkpoint (every 100 steps), writes it there even
+# though the cadence (the default, 1000 steps) would not, says so, and exits 1.
+"$M" run "${args[@]}" --checkpoint term.h5 --out term-out.h5 --json term.json 2>term.err &
 pid=$!
-wait_for term.h5
+sleep 1.5
+[ ! -e term.h5 ] || fail "SIGTERM: a checkpoint before the default cadence"
 kill -TERM $pid
 status=0
 wait $pid || status=$?
