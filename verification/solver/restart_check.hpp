@@ -15,27 +15,6 @@ namespace restart_test {
 
 using multigrain::solver::Snapshot;
 
-/// The first field in which two snapshots differ, or "".
-inline std::string first_difference(const Snapshot& a, const Snapshot& b) {
-  if (a.t != b.t) return "t";
-  if (a.step != b.step) return "step";
-  for (int d = 0; d < a.dim; ++d) {
-    if (a.x[d] != b.x[d]) return "x" + std::to_string(d);
-    if (a.v[d] != b.v[d]) return "v" + std::to_string(d);
-  }
-  if (a.h != b.h) return "h";
-  if (a.rho != b.rho) return "rho";
-  if (a.u != b.u) return "u";
-  if (a.eps != b.eps) return "eps";
-  for (std::size_t j = 0; j < a.dust_phases.size(); ++j) {
-    const auto &p = a.dust_phases[j], &q = b.dust_phases[j];
-    for (int d = 0; d < a.dim; ++d)
-      if (p.x[d] != q.x[d] || p.v[d] != q.v[d]) return "dust phase " + std::to_string(j + 1);
-    if (p.h != q.h || p.rho != q.rho) return "dust phase h/rho " + std::to_string(j + 1);
-  }
-  return "";
-}
-
 inline void expect_restart_reproduces(const std::string& scene_name,
                                       const std::map<std::string, std::string>& params,
                                       long at_step) {
@@ -62,7 +41,7 @@ inline void expect_restart_reproduces(const std::string& scene_name,
   resumed_options.resume = &file.snapshot;
   const auto resumed = multigrain::solver::run(setup.physics, state, resumed_options);
   EXPECT_EQ(resumed.steps, full.steps);
-  EXPECT_EQ(first_difference(full.final, resumed.final), "") << scene_name;
+  EXPECT_EQ(multigrain::solver::first_difference(full.final, resumed.final), "") << scene_name;
   EXPECT_EQ(resumed.totals_initial.energy, full.totals_initial.energy);
   EXPECT_EQ(resumed.dt_min, full.dt_min);
 }

@@ -40,6 +40,11 @@ struct SnapshotMetadata {
   std::string units = "code units (G-free, scene-defined); see scene help";
 };
 
+/// The first field in which two snapshots differ, value for value (time, step, dimension,
+/// every particle array, the dust phases, the restart data), as a name ("x0", "dust phase 1
+/// v0", "restart gas.a0"), or "" when they are identical. For the restart tests.
+std::string first_difference(const Snapshot& a, const Snapshot& b);
+
 /// Writes an HDF5 file (atomically: temporary file, then rename). Datasets carry `units` and
 /// `description` attributes; the root carries time, step, scene, parameters and code version.
 void write_hdf5(const std::filesystem::path& path, const Snapshot& s, const SnapshotMetadata& meta);
