@@ -173,8 +173,9 @@ void BM_DragPass(benchmark::State& state) {
     grad->run(*set, box, *nb, timer);
   }
   CrossList gd;
-  build_cross_neighbours(gas, dust, box, 2.0, 0.1, gd);
-  const CrossList dg = transpose(gd, dust.size());
+  build_cross_neighbours(gas, dust, box, 2.0, 0.1, gd, 0.01);  // skins as the solver's
+  CrossList dg = transpose(gd, dust.size());
+  decide_core(gd, dg, gas.h, dust.h);  // as the solver after a build: the core covers
   TwoFluid model;
   model.drag = ConstK{{1000.0}};
   model.reconstruct = reconstruct ? Reconstruction::kMc : Reconstruction::kOff;

@@ -61,6 +61,15 @@ struct Mixture {
     }
     cs.assign(gas.size(), 1.0);
   }
+  /// The cross lists again with a core (the solver's skins), the pair loops in it if `core`.
+  void use_core(bool core) {
+    for (std::size_t j = 0; j < dust.size(); ++j) {
+      build_cross_neighbours(gas, dust[j], box, 2.0, 0.1, gd[j], 0.01);
+      dg[j] = transpose(gd[j], dust[j].size());
+      decide_core(gd[j], dg[j], gas.h, dust[j].h);
+      if (!core) gd[j].core_only = dg[j].core_only = false;
+    }
+  }
   std::vector<typename DragPass<Dim, CubicSpline>::Phase> phases(const double* grad = nullptr) {
     std::vector<typename DragPass<Dim, CubicSpline>::Phase> ph;
     for (std::size_t j = 0; j < dust.size(); ++j) ph.push_back({&dust[j], &gd[j], &dg[j], grad});
@@ -335,4 +344,57 @@ TEST(DragImplicit, ThreePhasesRelaxAtSecondOrderTowardsTheExactSolution) {
   EXPECT_GT(std::log2(e_coarse / e_fine), 1.8);
   EXPECT_LT(e_fine, 2e-4);
   EXPECT_GT(e_same_order, 10.0 * e_fine);
+}
+
+TEST(DragCore, PairLoopsInTheCrossListCoreGiveTheWholeListsResult) {
+  // The cross lists' core holds every pair within the support while it covers both sets, so
+  // visiting only it (as the solver does) must change nothing but the order of additions of
+  // zeros: explicit rates with drag heating, and the implicit update with heating and MC
+  // reconstruction, two phases, random velocities and slopes.
+  const std::vector<double> rho_d{0.3, 2.0};
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<double> grad(9 * 8 * 8 * 8);
+  for (double& g : grad) g = gauss(rng);
+  for (auto integration : {DragIntegration::kExplicit, DragIntegration::kImplicit}) {
+    std::array<std::vector<double>, 2> result;
+    std::size_t core_entries = 0, entries = 0;
+    for (bool core : {false, true}) {
+      Mixture<3> mix(8, 1.0, rho_d, true);
+      mix.use_core(core);
+      ASSERT_EQ(mix.gd[0].core_only, core);
+      core_entries = mix.gd[0].core_end.back() - mix.gd[0].offsets[mix.gas.size() - 1];
+      entries = mix.gd[0].offsets.back() - mix.gd[0].offsets[mix.gas.size() - 1];
+      std::mt19937_64 vrng(5);
+      for (auto* s : {&mix.gas, &mix.dust[0], &mix.dust[1]})
+        for (int d = 0; d < 3; ++d)
+          for (auto& v : s->v[d]) v = gauss(vrng);
+      Field& u = mix.gas.add_field(kThermalEnergy, 1);
+      for (auto* s : {&mix.gas, &mix.dust[0], &mix.dust[1]})
+        for (int d = 0; d < 3; ++d) std::fill(s->a[d].begin(), s->a[d].end(), 0.0);
+      DragPass<3, CubicSpline> drag(constant_k({10.0, 100.0}, Reconstruction::kMc, integration),
+                                    0.9, 1.0);
+      if (integration == DragIntegration::kExplicit)
+        mix.accelerate(drag, &u, grad.data());
+      else
+        mix.relax(drag, &u, 0.01, grad.data());
+      for (auto* s : {&mix.gas, &mix.dust[0], &mix.dust[1]})
+        for (int d = 0; d < 3; ++d)
+          for (std::size_t a = 0; a < s->size(); ++a)
+            result[core].push_back(integration == DragIntegration::kExplicit ? s->a[d][a]
+                                                                             : s->v[d][a]);
+      for (std::size_t a = 0; a < mix.gas.size(); ++a)
+        result[core].push_back(integration == DragIntegration::kExplicit ? u.rate[a] : u.value[a]);
+    }
+    EXPECT_LT(core_entries, entries);  // the last gas particle's entries: the skin is skipped
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t i = 0; i < result[0].size(); ++i) {
+      worst = std::max(worst, std::abs(result[1][i] - result[0][i]));
+      scale = std::max(scale, std::abs(result[0][i]));
+    }
+    std::printf("%s: core against whole list, max difference %.2e of %.2e\n",
+                integration == DragIntegration::kExplicit ? "explicit" : "implicit", worst, scale);
+    EXPECT_LT(worst, 1e-13 * scale);
+    EXPECT_GT(scale, 0.0);
+  }
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 
 #include "multigrain/solver/lattice.hpp"
 #include "multigrain/solver/lists/cross_list.hpp"
@@ -210,7 +211,7 @@ void expect_same_cross_lists(const ParticleSet<Dim>& A, const ParticleSet<Dim>& 
   build_cross_neighbours(A, B, box, 2.0, 0.1, fast);
   brute_force_cross_neighbours(A, B, box, 2.0, 0.1, slow);
   ASSERT_EQ(fast.offsets, slow.offsets);
-  EXPECT_EQ(fast.indices, slow.indices);  // same order too: entries of a sorted by (b, image)
+  EXPECT_EQ(fast.indices, slow.indices);  // same order too: core, then rest, by (b, image)
   EXPECT_EQ(fast.images, slow.images);
   EXPECT_GT(fast.pairs(), A.size());  // not vacuous
   brute_force_cross_neighbours(B, A, box, 2.0, 0.1, reverse);
@@ -261,6 +262,78 @@ TEST(Neighbours1D, CrossListPeriodicAndOpenEqualBruteForce) {
   }
 }
 
+namespace {
+
+/// Two sets streaming through each other in a unit periodic box: each step moves every particle
+/// by `stream` along x plus Gaussian noise (unwrapped, as the integrator leaves positions
+/// between builds) and scales its h by a random factor; `moved` keeps each displacement since
+/// the last build.
+struct Streaming {
+  std::mt19937_64 rng;
+  std::normal_distribution<double> step;
+  std::uniform_real_distribution<double> grow;
+  std::array<std::vector<double>, 3> moved_gas, moved_dust;
+
+  Streaming(unsigned seed, double noise, double grow_lo, double grow_hi, std::size_t n_gas,
+            std::size_t n_dust)
+      : rng(seed), step(0.0, noise), grow(grow_lo, grow_hi) {
+    restart(n_gas, n_dust);
+  }
+  void restart(std::size_t n_gas, std::size_t n_dust) {
+    for (int d = 0; d < 3; ++d) {
+      moved_gas[d].assign(n_gas, 0.0);
+      moved_dust[d].assign(n_dust, 0.0);
+    }
+  }
+  /// Moves both sets (the gas by +stream, the dust by -stream); returns the drift bound of
+  /// their pairs since the build, the sum of the largest displacements.
+  double advance(ParticleSet<3>& gas, ParticleSet<3>& dust, double stream) {
+    return move(gas, moved_gas, stream) + move(dust, moved_dust, -stream);
+  }
+
+ private:
+  double move(ParticleSet<3>& p, std::array<std::vector<double>, 3>& moved, double stream) {
+    double worst = 0.0;
+    for (std::size_t a = 0; a < p.size(); ++a) {
+      double d2 = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        const double dx = step(rng) + (d == 0 ? stream : 0.0);
+        p.x[d][a] += dx;
+        moved[d][a] += dx;
+        d2 += moved[d][a] * moved[d][a];
+      }
+      p.h[a] *= grow(rng);
+      worst = std::max(worst, std::sqrt(d2));
+    }
+    return worst;
+  }
+};
+
+/// The first gas-dust pair within R max(h_a, h_b) now (brute force over the 27 nearest images
+/// of a unit periodic box) that is not among `listed` (per gas particle, sorted), as text; empty
+/// if every pair is listed.
+std::string first_unlisted_pair(
+    const std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>>& listed,
+    const ParticleSet<3>& gas, const ParticleSet<3>& dust) {
+  for (std::size_t a = 0; a < gas.size(); ++a)
+    for (std::size_t b = 0; b < dust.size(); ++b)
+      for (int i = -1; i <= 1; ++i)
+        for (int j = -1; j <= 1; ++j)
+          for (int k = -1; k <= 1; ++k) {
+            const double dx = gas.x[0][a] - dust.x[0][b] - i, dy = gas.x[1][a] - dust.x[1][b] - j,
+                         dz = gas.x[2][a] - dust.x[2][b] - k;
+            const double R = 2.0 * std::max(gas.h[a], dust.h[b]);
+            if (dx * dx + dy * dy + dz * dz >= R * R) continue;
+            const std::pair<std::uint32_t, std::uint32_t> e{std::uint32_t(b),
+                                                            NeighbourList::pack({i, j, k})};
+            if (!std::binary_search(listed[a].begin(), listed[a].end(), e))
+              return "pair (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+          }
+  return "";
+}
+
+}  // namespace
+
 TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
   // The sets stream through each other (opposite mean velocities, with noise), so pairs close
   // in by the skin within a few steps; while the list covers every h of both sets with the
@@ -272,34 +345,12 @@ TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
   box.periodic = {true, true, true};
   auto gas = random_particles<3>(400, box, 21);
   auto dust = random_particles<3>(300, box, 22);
-  std::mt19937_64 rng(23);
-  std::normal_distribution<double> step(0.0, 0.0001);
-  std::uniform_real_distribution<double> grow(0.999, 1.0015);
+  Streaming flow(23, 1e-4, 0.999, 1.0015, gas.size(), dust.size());
   CrossList list;
   build_cross_neighbours(gas, dust, box, 2.0, 0.1, list);
-  std::array<std::vector<double>, 3> moved_gas, moved_dust;
-  for (int d = 0; d < 3; ++d) {
-    moved_gas[d].assign(gas.size(), 0.0);
-    moved_dust[d].assign(dust.size(), 0.0);
-  }
   int reused = 0, rebuilt = 0;
   for (int s = 0; s < 60; ++s) {
-    auto move = [&](ParticleSet<3>& p, std::array<std::vector<double>, 3>& moved, double stream) {
-      double worst = 0.0;
-      for (std::size_t a = 0; a < p.size(); ++a) {
-        double d2 = 0.0;
-        for (int d = 0; d < 3; ++d) {
-          const double dx = step(rng) + (d == 0 ? stream : 0.0);
-          p.x[d][a] += dx;  // unwrapped between builds, as the integrator does
-          moved[d][a] += dx;
-          d2 += moved[d][a] * moved[d][a];
-        }
-        p.h[a] *= grow(rng);
-        worst = std::max(worst, std::sqrt(d2));
-      }
-      return worst;
-    };
-    list.drift = move(gas, moved_gas, 6e-4) + move(dust, moved_dust, -6e-4);
+    list.drift = flow.advance(gas, dust, 6e-4);
     bool covered = true;
     for (std::size_t a = 0; a < gas.size(); ++a) covered = covered && list.covers_a(a, gas.h[a]);
     for (std::size_t b = 0; b < dust.size(); ++b) covered = covered && list.covers_b(b, dust.h[b]);
@@ -308,32 +359,73 @@ TEST(VerletList, CrossListReusedWhileItsSkinLastsHoldsEveryPair) {
         for (int d = 0; d < 3; ++d)
           for (auto& x : p->x[d]) x = box.wrap(d, x);
       build_cross_neighbours(gas, dust, box, 2.0, 0.1, list);
-      for (int d = 0; d < 3; ++d) {
-        moved_gas[d].assign(gas.size(), 0.0);
-        moved_dust[d].assign(dust.size(), 0.0);
-      }
+      flow.restart(gas.size(), dust.size());
       ++rebuilt;
       continue;
     }
     ++reused;
-    // Every pair in the support now (27 nearest images) must be an entry of the old list.
-    const auto listed = entry_sets<3>(list);
-    for (std::size_t a = 0; a < gas.size(); ++a)
-      for (std::size_t b = 0; b < dust.size(); ++b)
-        for (int i = -1; i <= 1; ++i)
-          for (int j = -1; j <= 1; ++j)
-            for (int k = -1; k <= 1; ++k) {
-              const double dx = gas.x[0][a] - dust.x[0][b] - i, dy = gas.x[1][a] - dust.x[1][b] - j,
-                           dz = gas.x[2][a] - dust.x[2][b] - k;
-              const double R = 2.0 * std::max(gas.h[a], dust.h[b]);
-              if (dx * dx + dy * dy + dz * dz >= R * R) continue;
-              const std::pair<std::uint32_t, std::uint32_t> e{std::uint32_t(b),
-                                                              NeighbourList::pack({i, j, k})};
-              ASSERT_TRUE(std::binary_search(listed[a].begin(), listed[a].end(), e))
-                  << "step " << s << ": pair (" << a << ", " << b << ") missing";
-            }
+    // Every pair in the support now must be an entry of the old list.
+    const std::string missing = first_unlisted_pair(entry_sets<3>(list), gas, dust);
+    ASSERT_TRUE(missing.empty()) << "step " << s << ": " << missing << " missing";
   }
   std::printf("cross list: %d steps reused the list, %d rebuilt it\n", reused, rebuilt);
   EXPECT_GT(reused, 5);
   EXPECT_GT(rebuilt, 1);
+}
+
+TEST(VerletList, CrossListCoreHoldsEveryPairWhileItCoversBothSetsAndTransposesAsACore) {
+  // Two sets drifting slowly through each other with growing h: the cross list's core (r <
+  // R (1 + core_skin) max(h) at the build) must hold every pair now within R max(h_a, h_b)
+  // whenever decide_core lets the pair loops stay in it, and a pair must be in the core on
+  // both sides of the transpose or on neither (the drag pass evaluates a pair on one side and
+  // reads it on the other).
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  auto gas = random_particles<3>(400, box, 41);
+  auto dust = random_particles<3>(300, box, 42);
+  Streaming flow(43, 5e-5, 0.9995, 1.001, gas.size(), dust.size());
+  CrossList ab;
+  build_cross_neighbours(gas, dust, box, 2.0, 0.1, ab, 0.05);
+  CrossList ba = transpose(ab, dust.size());
+  std::size_t core_entries = 0;
+  for (std::size_t a = 0; a < gas.size(); ++a)
+    for (auto k = ab.offsets[a]; k < ab.offsets[a + 1]; ++k) {
+      const std::uint32_t b = ab.indices[k];
+      const auto t = ba.target[k];
+      ASSERT_GE(t, ba.offsets[b]);
+      ASSERT_LT(t, ba.offsets[b + 1]);
+      ASSERT_EQ(k < ab.core_end[a], t < ba.core_end[b]) << "entry " << k;
+      core_entries += k < ab.core_end[a];
+    }
+  ASSERT_GT(core_entries, gas.size());
+  ASSERT_LT(core_entries, ab.pairs());  // not vacuous: the skin holds entries outside the core
+  int in_core = 0, out_of_core = 0;
+  for (int s = 0; s < 40; ++s) {
+    ab.drift = flow.advance(gas, dust, 2e-4);
+    bool covered = true;
+    for (std::size_t a = 0; a < gas.size(); ++a) covered = covered && ab.covers_a(a, gas.h[a]);
+    for (std::size_t b = 0; b < dust.size(); ++b) covered = covered && ab.covers_b(b, dust.h[b]);
+    if (!covered) break;
+    decide_core(ab, ba, gas.h, dust.h);
+    ASSERT_EQ(ab.core_only, ba.core_only);
+    if (!ab.core_only) {
+      ++out_of_core;
+      continue;
+    }
+    ++in_core;
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> core(gas.size());
+    for (std::size_t a = 0; a < gas.size(); ++a) {
+      for (auto k = ab.offsets[a]; k < ab.end(a); ++k)
+        core[a].emplace_back(ab.indices[k], ab.images[k]);
+      std::sort(core[a].begin(), core[a].end());
+    }
+    const std::string missing = first_unlisted_pair(core, gas, dust);
+    ASSERT_TRUE(missing.empty()) << "step " << s << ": " << missing << " outside the core";
+  }
+  std::printf("cross-list core: %d steps in the core, %d on the whole list\n", in_core,
+              out_of_core);
+  EXPECT_GT(in_core, 2);
+  EXPECT_GT(out_of_core, 0);
 }

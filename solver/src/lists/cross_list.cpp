@@ -99,19 +99,39 @@ std::uint32_t negated(std::uint32_t code) {
   return NeighbourList::pack({-s[0], -s[1], -s[2]});
 }
 
-/// Fills `list` from the entries of each a (sorted here), starting it with the build's h.
+/// Fills `list` from the entries of each a (sorted here: the core, then the rest, each by b
+/// and image), starting it with the build's h; the entries' images refer to A's and B's
+/// positions as they are.
 template <int Dim>
 void fill(std::vector<std::vector<Entry>>& entries, const ParticleSet<Dim>& A,
-          const ParticleSet<Dim>& B, double kernel_radius, double skin, CrossList& list) {
+          const ParticleSet<Dim>& B, const Box<Dim>& box, double kernel_radius, double skin,
+          double core_skin, CrossList& list) {
   list.kernel_radius = kernel_radius;
   list.skin = skin;
+  list.core_skin = core_skin;
+  list.core_only = false;
   list.drift = 0.0;
   list.h_built_a = A.h;
   list.h_built_b = B.h;
   list.offsets.assign(A.size() + 1, 0);
+  list.core_end.assign(A.size(), 0);
+  const auto period = image_periods(box);
+  const double core_reach = kernel_radius * (1.0 + core_skin);
   for (std::size_t a = 0; a < A.size(); ++a) {
-    std::sort(entries[a].begin(), entries[a].end());
-    list.offsets[a + 1] = list.offsets[a] + entries[a].size();
+    auto& e = entries[a];
+    std::sort(e.begin(), e.end());
+    const auto rest = std::stable_partition(e.begin(), e.end(), [&](const Entry& entry) {
+      const auto [b, code] = entry;
+      double r2 = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        const double dx = A.x[d][a] - B.x[d][b] - NeighbourList::image(code, d) * period[d];
+        r2 += dx * dx;
+      }
+      const double r = core_reach * std::max(A.h[a], B.h[b]);
+      return r2 < r * r;
+    });
+    list.core_end[a] = list.offsets[a] + std::uint64_t(rest - e.begin());
+    list.offsets[a + 1] = list.offsets[a] + e.size();
   }
   list.indices.resize(list.offsets.back());
   list.images.resize(list.offsets.back());
@@ -147,8 +167,8 @@ ParticleSet<Dim> wrapped(const ParticleSet<Dim>& p, const Box<Dim>& box,
 
 template <int Dim>
 void build_cross_neighbours(const ParticleSet<Dim>& A_in, const ParticleSet<Dim>& B_in,
-                            const Box<Dim>& box, double kernel_radius, double skin,
-                            CrossList& list) {
+                            const Box<Dim>& box, double kernel_radius, double skin, CrossList& list,
+                            double core_skin) {
   // The sets' positions may be unwrapped (their own lists keep them so between builds): search
   // with wrapped copies, then shift each entry's image back to the positions as they are.
   std::vector<std::array<int, 3>> shift_a, shift_b;
@@ -170,13 +190,13 @@ void build_cross_neighbours(const ParticleSet<Dim>& A_in, const ParticleSet<Dim>
       for (int d = 0; d < Dim; ++d) s[d] += shift_a[a][d] - shift_b[b][d];
       code = NeighbourList::pack(s);
     }
-  fill(entries, A_in, B_in, kernel_radius, skin, list);
+  fill(entries, A_in, B_in, box, kernel_radius, skin, core_skin, list);
 }
 
 template <int Dim>
 void brute_force_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<Dim>& B,
                                   const Box<Dim>& box, double kernel_radius, double skin,
-                                  CrossList& list) {
+                                  CrossList& list, double core_skin) {
   const double reach = kernel_radius * (1.0 + skin);
   const auto period = image_periods(box);
   std::array<int, 3> extent{0, 0, 0};
@@ -205,41 +225,66 @@ void brute_force_cross_neighbours(const ParticleSet<Dim>& A, const ParticleSet<D
             if (r2 < r * r) entries[a].emplace_back(std::uint32_t(b), NeighbourList::pack(s));
           }
     }
-  fill(entries, A, B, kernel_radius, skin, list);
+  fill(entries, A, B, box, kernel_radius, skin, core_skin, list);
 }
 
 CrossList transpose(const CrossList& ab, std::size_t b_count) {
   CrossList ba;
   ba.kernel_radius = ab.kernel_radius;
   ba.skin = ab.skin;
+  ba.core_skin = ab.core_skin;
+  ba.core_only = ab.core_only;
   ba.drift = ab.drift;
   ba.h_built_a = ab.h_built_b;
   ba.h_built_b = ab.h_built_a;
+  const std::size_t a_count = ab.offsets.size() - 1;
+  // Core membership is a property of the pair (its criterion is symmetric): each b's core is
+  // the transpose of the a-side cores, placed first.
+  std::vector<std::uint64_t> core_count(b_count, 0);
   ba.offsets.assign(b_count + 1, 0);
-  for (std::uint32_t b : ab.indices) ++ba.offsets[b + 1];
+  for (std::size_t a = 0; a < a_count; ++a)
+    for (std::uint64_t k = ab.offsets[a]; k < ab.offsets[a + 1]; ++k) {
+      const std::uint32_t b = ab.indices[k];
+      ++ba.offsets[b + 1];
+      if (k < ab.core_end[a]) ++core_count[b];
+    }
   for (std::size_t b = 0; b < b_count; ++b) ba.offsets[b + 1] += ba.offsets[b];
+  ba.core_end.resize(b_count);
+  for (std::size_t b = 0; b < b_count; ++b) ba.core_end[b] = ba.offsets[b] + core_count[b];
   ba.indices.resize(ab.pairs());
   ba.images.resize(ab.pairs());
   ba.source.resize(ab.pairs());
   ba.target.resize(ab.pairs());
-  std::vector<std::uint64_t> at(ba.offsets.begin(), ba.offsets.end() - 1);
-  // Walking a in order fills each b's entries ordered by a (and by image within one a).
-  for (std::size_t a = 0; a + 1 < ab.offsets.size(); ++a)
+  std::vector<std::uint64_t> at_core(ba.offsets.begin(), ba.offsets.end() - 1);
+  std::vector<std::uint64_t> at_rest(ba.core_end);
+  // Walking a in order fills each b's core and rest, each ordered by a (and by image within
+  // one a).
+  for (std::size_t a = 0; a < a_count; ++a)
     for (std::uint64_t k = ab.offsets[a]; k < ab.offsets[a + 1]; ++k) {
       const std::uint32_t b = ab.indices[k];
-      ba.indices[at[b]] = std::uint32_t(a);
-      ba.source[at[b]] = k;
-      ba.target[k] = at[b];
-      ba.images[at[b]++] = negated(ab.images[k]);
+      const std::uint64_t to = k < ab.core_end[a] ? at_core[b]++ : at_rest[b]++;
+      ba.indices[to] = std::uint32_t(a);
+      ba.source[to] = k;
+      ba.target[k] = to;
+      ba.images[to] = negated(ab.images[k]);
     }
   return ba;
 }
 
+void decide_core(CrossList& ab, CrossList& ba, const std::vector<double>& h_a,
+                 const std::vector<double>& h_b) {
+  bool core = ab.core_end.size() == h_a.size();
+  for (std::size_t a = 0; core && a < h_a.size(); ++a) core = ab.core_covers_a(a, h_a[a]);
+  for (std::size_t b = 0; core && b < h_b.size(); ++b) core = ab.core_covers_b(b, h_b[b]);
+  ab.core_only = ba.core_only = core;
+}
+
 #define MULTIGRAIN_INSTANTIATE(D)                                                             \
   template void build_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&,       \
-                                          const Box<D>&, double, double, CrossList&);         \
+                                          const Box<D>&, double, double, CrossList&, double); \
   template void brute_force_cross_neighbours<D>(const ParticleSet<D>&, const ParticleSet<D>&, \
-                                                const Box<D>&, double, double, CrossList&);
+                                                const Box<D>&, double, double, CrossList&,    \
+                                                double);
 MULTIGRAIN_INSTANTIATE(1)
 MULTIGRAIN_INSTANTIATE(2)
 MULTIGRAIN_INSTANTIATE(3)

@@ -40,7 +40,8 @@ class TwoFluidPhases {
       : model_(model),
         drag_(model, phys.drag_factor,
               phys.adiabatic() ? std::get<Adiabatic>(phys.gas).gamma : 1.0),
-        skin_(phys.neighbour_skin) {
+        skin_(phys.neighbour_skin),
+        core_skin_(phys.neighbour_core_skin) {
     if (dust.size() != model.phases())
       throw std::invalid_argument("two-fluid dust: " + std::to_string(dust.size()) +
                                   " dust particle sets for " + std::to_string(model.phases()) +
@@ -96,9 +97,14 @@ class TwoFluidPhases {
       for (std::size_t b = 0; valid && b < ph.set.size(); ++b)
         valid = list.covers_b(b, ph.set.h[b]);
     }
-    if (valid) return;
+    if (valid) {
+      // Every pair loop of the drag reads only the core while it covers both sets.
+      for (auto& ph : phases_) decide_core(ph.gas_to_dust, ph.dust_to_gas, gas.h, ph.set.h);
+      return;
+    }
     for (auto& ph : phases_) {
-      build_cross_neighbours(gas, ph.set, box, K::radius, skin_, ph.gas_to_dust);
+      build_cross_neighbours(gas, ph.set, box, K::radius, skin_, ph.gas_to_dust, core_skin_);
+      decide_core(ph.gas_to_dust, ph.gas_to_dust, gas.h, ph.set.h);
       ph.dust_to_gas = transpose(ph.gas_to_dust, ph.set.size());
       ph.sorts_at_cross = ph.neighbours.sorts();
       for (auto& m : ph.moved) m.assign(ph.set.size(), 0.0);
@@ -189,7 +195,7 @@ class TwoFluidPhases {
 
   TwoFluid model_;
   Drag drag_;
-  double skin_;
+  double skin_, core_skin_;
   std::vector<Phase> phases_;
   std::optional<GravityPass<Dim>> gravity_;
   std::array<std::vector<double>, Dim> gas_moved_;

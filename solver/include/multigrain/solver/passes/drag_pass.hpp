@@ -1,5 +1,6 @@
 // Two-fluid gas-dust drag between the gas set and each dust phase's set (the paper's eqs. 9-12
-// with the velocity reconstruction 44-47; pairs/drag.hpp), over the cross lists of the sets.
+// with the velocity reconstruction 44-47; pairs/drag.hpp), over the cross lists of the sets
+// (their cores while these cover both sets: a quarter of a list's entries lie in its skin).
 //
 // Pair coefficient k_ai = nu D_ai(h) / ((rho_a + rho_i) t_s^ai), with D the double-hump kernel
 // normalised in nu dimensions and h = max(h_a, h_i): the larger smoothing length, as Phantom
@@ -290,8 +291,11 @@ class DragPass {
   };
   static Entries entries(const Side& sd, std::size_t s, Scratch& w) {
     const std::uint64_t begin = sd.list->offsets[s];
-    Entries en{sd.list->offsets[s + 1] - begin, sd.list->indices.data() + begin,
-               sd.list->images.data() + begin, {}, {}};
+    Entries en{sd.list->end(s) - begin,
+               sd.list->indices.data() + begin,
+               sd.list->images.data() + begin,
+               {},
+               {}};
     for (int d = 0; d < Dim; ++d) {
       en.pos[d] = sd.other->x[d].data();
       en.xs[d] = sd.self->x[d][s];
@@ -668,7 +672,7 @@ class DragPass {
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       double q = 0.0;
-      for (std::uint64_t e = list.offsets[a]; e < list.offsets[a + 1]; ++e) q += pair_heat[e];
+      for (std::uint64_t e = list.offsets[a]; e < list.end(a); ++e) q += pair_heat[e];
       double dv2 = 0.0;
       for (int d = 0; d < Dim; ++d) dv2 += dv_gas_[d][a] * dv_gas_[d][a];
       heat_[a] += q - 0.5 * dv2;

@@ -120,59 +120,108 @@ class ForcePass {
         }
         const std::uint64_t begin = offsets[a];
         const std::size_t count = ends[a] - begin;
-        if (scratch.size() < (Dim + 3) * count) scratch.resize((Dim + 3) * count);
-        std::array<double*, Dim> sep;
-        for (int d = 0; d < Dim; ++d) sep[d] = scratch.data() + d * count;
-        double* const inv_r_of = scratch.data() + Dim * count;
-        double* const Fa_of = inv_r_of + count;
-        double* const Fb_of = Fa_of + count;
-        // Stage 1, vectorised over the neighbours: separations, 1/r (0 outside both supports)
-        // and the kernel gradients F_ab(h_a), F_ab(h_b). Taking the square root and division
-        // out of the scalar stage removes their latency from its dependency chain.
-#pragma omp simd
-        for (std::size_t j = 0; j < count; ++j) {
-          const std::uint32_t b = idx[begin + j];
-          double dx[Dim];
-          const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
-          for (int d = 0; d < Dim; ++d) sep[d][j] = dx[d];
-          const double inv_hb = inv_h[b];
-          const double r = std::sqrt(r2);
-          inv_r_of[j] = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
-          Fa_of[j] = gna * Shape::df(r * inv_ha);
-          Fb_of[j] = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
-        }
-        // Stage 2, scalar: velocities, pressures, viscosity and the sums.
-        for (std::size_t j = 0; j < count; ++j) {
-          const double inv_r = inv_r_of[j];
-          if (inv_r == 0.0) continue;
-          const std::uint32_t b = idx[begin + j];
-          double dx[Dim];
-          for (int d = 0; d < Dim; ++d) dx[d] = sep[d][j];
-          double vdotr = 0.0;
-          for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-          vdotr *= inv_r;
-          const double Fa = Fa_of[j], Fb = Fb_of[j];
-          double ta = pfa, tb = pfac[b];
-          if constexpr (kViscosity) {
-            const double approach = std::min(vdotr, 0.0);
-            const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
-            const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
-            ta = pairs::pressure_term(ta, qfa, vsa, approach);
-            tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
-            min_approach = std::min(min_approach, approach);
-          } else {
-            min_approach = std::min(min_approach, vdotr);
+        if constexpr (Dim > 1) {
+          // One vectorised loop over the neighbours (about 60 in 3D): separations, 1/r (0
+          // outside both supports), the kernel gradients F_ab(h_a), F_ab(h_b), velocities,
+          // pressures, viscosity and the sums. An entry outside both supports has 1/r = 0 and
+          // F_a = F_b = 0, so every term of it is 0 without a branch. Two stages through a
+          // scratch, the second scalar, cost 7.6 against 5.4 ns per pair here. The pair terms
+          // repeat the 1D loop's: taken out into a shared function, GCC 12 stopped
+          // vectorising this loop (13.8 ns per pair).
+#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
+          for (std::size_t j = 0; j < count; ++j) {
+            const std::uint32_t b = idx[begin + j];
+            double dx[Dim];
+            const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
+            const double inv_hb = inv_h[b];
+            const double r = std::sqrt(r2);
+            const double inv_r =
+                pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
+            const double Fa = gna * Shape::df(r * inv_ha);
+            const double Fb = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
+            double vdotr = 0.0;
+            for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+            vdotr *= inv_r;
+            double ta = pfa, tb = pfac[b];
+            if constexpr (kViscosity) {
+              const double approach = std::min(vdotr, 0.0);
+              const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
+              const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
+              ta = pairs::pressure_term(ta, qfa, vsa, approach);
+              tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
+              min_approach = std::min(min_approach, approach);
+            } else {
+              min_approach = std::min(min_approach, vdotr);
+            }
+            const double mb = mass[b];
+            const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
+            acc0 -= fscalar * dx[0];
+            if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
+            if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
+            if constexpr (kAdiabatic) {
+              du += pairs::energy_rate(mb, ta, vdotr, Fa);
+              if constexpr (kConductivity)
+                du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
+                                               u[a], u[b], Fa / omega[a], Fb / omega[b]);
+            }
           }
-          const double mb = mass[b];
-          const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
-          acc0 -= fscalar * dx[0];
-          if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
-          if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
-          if constexpr (kAdiabatic) {
-            du += pairs::energy_rate(mb, ta, vdotr, Fa);
-            if constexpr (kConductivity)
-              du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b], u[a],
-                                             u[b], Fa / omega[a], Fb / omega[b]);
+        } else {
+          // About 5 neighbours in 1D: here a single vector loop cost 25 % more than these two
+          // stages (10.5 against 8.4 ns per pair).
+          if (scratch.size() < (Dim + 3) * count) scratch.resize((Dim + 3) * count);
+          std::array<double*, Dim> sep;
+          for (int d = 0; d < Dim; ++d) sep[d] = scratch.data() + d * count;
+          double* const inv_r_of = scratch.data() + Dim * count;
+          double* const Fa_of = inv_r_of + count;
+          double* const Fb_of = Fa_of + count;
+          // Stage 1, vectorised over the neighbours: separations, 1/r (0 outside both supports)
+          // and the kernel gradients F_ab(h_a), F_ab(h_b). Taking the square root and division
+          // out of the scalar stage removes their latency from its dependency chain.
+#pragma omp simd
+          for (std::size_t j = 0; j < count; ++j) {
+            const std::uint32_t b = idx[begin + j];
+            double dx[Dim];
+            const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
+            for (int d = 0; d < Dim; ++d) sep[d][j] = dx[d];
+            const double inv_hb = inv_h[b];
+            const double r = std::sqrt(r2);
+            inv_r_of[j] = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
+            Fa_of[j] = gna * Shape::df(r * inv_ha);
+            Fb_of[j] = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
+          }
+          // Stage 2, scalar: velocities, pressures, viscosity and the sums.
+          for (std::size_t j = 0; j < count; ++j) {
+            const double inv_r = inv_r_of[j];
+            if (inv_r == 0.0) continue;
+            const std::uint32_t b = idx[begin + j];
+            double dx[Dim];
+            for (int d = 0; d < Dim; ++d) dx[d] = sep[d][j];
+            double vdotr = 0.0;
+            for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+            vdotr *= inv_r;
+            const double Fa = Fa_of[j], Fb = Fb_of[j];
+            double ta = pfa, tb = pfac[b];
+            if constexpr (kViscosity) {
+              const double approach = std::min(vdotr, 0.0);
+              const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
+              const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
+              ta = pairs::pressure_term(ta, qfa, vsa, approach);
+              tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
+              min_approach = std::min(min_approach, approach);
+            } else {
+              min_approach = std::min(min_approach, vdotr);
+            }
+            const double mb = mass[b];
+            const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
+            acc0 -= fscalar * dx[0];
+            if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
+            if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
+            if constexpr (kAdiabatic) {
+              du += pairs::energy_rate(mb, ta, vdotr, Fa);
+              if constexpr (kConductivity)
+                du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
+                                               u[a], u[b], Fa / omega[a], Fb / omega[b]);
+            }
           }
         }
         const double acc[3] = {acc0, acc1, acc2};
