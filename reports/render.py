@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Renders `multigrain verify` results (results.json) into the validation report.
 
-Usage: render.py RESULTS_JSON OUT_DIR
+Usage: render.py RESULTS_JSON OUT_DIR [SCALING_CSV]
 
 Writes OUT_DIR/index.html (self-contained: figures embedded), OUT_DIR/report.md (figures as
-files under figures/), and under data/ the numbers behind every figure as CSV. Every file is
+files under figures/), and under data/ the numbers behind every figure as CSV. SCALING_CSV
+(default: the committed benchmarks/baseline/scaling.csv, if present) is the pass-scaling data
+of benchmarks/scaling.py, plotted in a performance section. Every file is
 written to a temporary name and renamed, so an interrupted render leaves the previous report.
 """
 import base64
@@ -202,6 +204,38 @@ def work_precision(study):
     return fig_bytes(fig), rows, cheapest
 
 
+SCALING_CSV = os.path.join(os.path.dirname(HERE), "benchmarks", "baseline", "scaling.csv")
+
+
+def scaling_figure(path):
+    """Cost per particle per call of each 3D pass against N (benchmarks/scaling.py's CSV), one
+    and two threads, with the fitted exponents; (None, None, []) without the file."""
+    if not path or not os.path.exists(path):
+        return None, None, []
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fits = []
+    for k, name in enumerate(dict.fromkeys(r["pass"] for r in rows)):
+        for threads, style in (("1", "-"), ("2", "--")):
+            mine = [r for r in rows if r["pass"] == name and r["threads"] == threads]
+            pts = [r for r in mine if float(r["particles"]) > 0]  # particles = 0: the fit
+            if not pts:
+                continue
+            ns = [float(r["particles"]) for r in pts]
+            ts = [float(r["ns_per_particle"]) for r in pts]
+            alpha = next((float(r["alpha"]) for r in mine if r["alpha"]), float("nan"))
+            fits.append({"pass": name, "threads": threads, "alpha": alpha})
+            ax.loglog(ns, ts, style + "o", color=f"C{k}", ms=4,
+                      label=f"{name}, {threads} thread{'s' if threads != '1' else ''}, α = {alpha:.3f}")
+    ax.set_xlabel("particles N")
+    ax.set_ylabel("ns per particle per call")
+    ax.set_title("3D passes: cost per particle against N (flat = O(N))")
+    ax.legend(fontsize=7)
+    png = fig_bytes(fig)
+    return png, rows, fits
+
+
 def write_csv(path, rows):
     if not rows:
         return
@@ -269,7 +303,7 @@ def measured_text(c):
     return f"{c['norm']} {c['field']} {check_text(c)}{group}"
 
 
-def render(results_path, out):
+def render(results_path, out, scaling_csv=SCALING_CSV):
     with open(results_path) as f:
         results = json.load(f)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
@@ -325,7 +359,15 @@ def render(results_path, out):
          "t": e["snap"]["t"], "field": field, "L1": n["L1"], "L2": n["L2"], "Linf": n["Linf"],
          "offset": n.get("offset")}
         for e in external for field, n in sorted(e["snap"]["errors"].items())])
+    scaling = None
+    png, rows, fits = scaling_figure(scaling_csv)
+    if png:
+        scaling = {"file": "figures/scaling.png", "data": "data/scaling.csv", "fits": fits,
+                   "uri": "data:image/png;base64," + base64.b64encode(png).decode()}
+        write_atomically(os.path.join(out, scaling["file"]), png, "wb")
+        write_csv(os.path.join(out, scaling["data"]), rows)
     context = {"results": results, "sections": sections, "external": external,
+               "scaling": scaling,
                "passed": sum(1 for s in results["studies"] if s["passed"]),
                "total": len(results["studies"]),
                "wall": sum(s["wall_seconds"] for s in results["studies"])}
@@ -336,6 +378,6 @@ def render(results_path, out):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
-    render(sys.argv[1], sys.argv[2])
+    render(sys.argv[1], sys.argv[2], *sys.argv[3:])

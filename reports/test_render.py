@@ -67,6 +67,31 @@ class RenderTest(unittest.TestCase):
         with open(os.path.join(self.dir, name)) as f:
             return f.read()
 
+    def test_scaling_section_plots_the_committed_data(self):
+        path = os.path.join(self.dir, "scaling.csv")
+        # As benchmarks/scaling.py writes it: the points, then a row with particles = 0 holding
+        # the fitted exponent.
+        rows = [{"pass": "density", "threads": t, "particles": n, "ms_per_call": 0.0,
+                 "ns_per_particle": 100.0 + n / 1e6 if n else 0, "speedup_vs_1_thread": 1.0,
+                 "alpha": "" if n else (0.987 if t == 1 else 0.912),
+                 "alpha_stderr": ""} for t in (1, 2) for n in (10 ** 3, 10 ** 6, 0)]
+        render.write_csv(path, rows)
+        out = os.path.join(self.dir, "with-scaling")
+        render.render(os.path.join(self.dir, "results.json"), out, path)
+        self.assertTrue(os.path.getsize(os.path.join(out, "figures/scaling.png")) > 0)
+        with open(os.path.join(out, "data/scaling.csv")) as f:
+            self.assertEqual(len(list(csv.DictReader(f))), 6)
+        with open(os.path.join(out, "report.md")) as f:
+            md = f.read()
+        self.assertIn("density (1 thread) 0.987", md)
+        self.assertIn("density (2 threads) 0.912", md)
+        # Without the file: no section, no figure.
+        bare = os.path.join(self.dir, "bare")
+        render.render(os.path.join(self.dir, "results.json"), bare, os.path.join(self.dir, "none"))
+        self.assertFalse(os.path.exists(os.path.join(bare, "figures/scaling.png")))
+        with open(os.path.join(bare, "report.md")) as f:
+            self.assertNotIn("Performance", f.read())
+
     def test_every_file_is_written(self):
         for name in ("index.html", "report.md", "figures/good-study-convergence.png",
                      "figures/good-study-profile.png", "figures/good-study-work-precision.png",
