@@ -238,7 +238,7 @@ BENCHMARK_TEMPLATE(BM_GasStep, 3, true)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_OneFluidStep, 3)
-    ->ArgsProduct({{10, 47}, {1, 2}, {1, 10}})
+    ->ArgsProduct({{10, 47}, {1, 2}, {1, 2, 5, 10, 20}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_TwoFluidStep)
