@@ -79,8 +79,9 @@ class CalibrationLoop {
     }
   }
 
-  /// ns per pair of one sum: the median of `repeats` timed sums (as pairloop.cpp: 7).
-  double ns_per_pair(int repeats = 7) {
+  /// ns per pair of one sum: the median of `repeats` timed sums (as pairloop.cpp: 7), or with
+  /// `fastest` the fastest of them.
+  double ns_per_pair(int repeats = 7, bool fastest = false) {
     std::vector<double> seconds;
     for (int r = 0; r < repeats; ++r) {
       const auto start = std::chrono::steady_clock::now();
@@ -89,7 +90,7 @@ class CalibrationLoop {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
     std::sort(seconds.begin(), seconds.end());
-    return seconds[seconds.size() / 2] * 1e9 / double(pairs());
+    return seconds[fastest ? 0 : seconds.size() / 2] * 1e9 / double(pairs());
   }
 
  private:
@@ -105,11 +106,14 @@ class CalibrationLoop {
   std::vector<int> neighbours_;
 };
 
-/// The calibration of this process: measured once, at first use (about half a second).
+/// The calibration of this process: measured once, at first use (about a second), as the
+/// fastest of 15 sums. Another job on the machine only ever slows a sum, so the fastest is the
+/// least disturbed; the median of 7 that this used before put one A/B run's force pass at
+/// 0.43x against 0.66x from the same run's own calibration benchmark.
 inline double calibration_ns_per_pair() {
   static const double ns = [] {
     CalibrationLoop loop;
-    return loop.ns_per_pair();
+    return loop.ns_per_pair(15, true);
   }();
   return ns;
 }
