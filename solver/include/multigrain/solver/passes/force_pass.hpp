@@ -76,7 +76,8 @@ class ForcePass {
             const EosPass<Dim, Shape>& eos) {
     const std::size_t n = p.size();
     vsig_.resize(n);
-    const double alpha = alpha_, beta = beta_, alpha_u = alpha_u_;
+    const double alpha = alpha_, beta = beta_;
+    const Coefficients hydro{alpha_, beta_, alpha_u_};
     // Hoisted: K::norm() is a function-local static, whose guard check inside the pair loop
     // cost a load and a branch per pair and kept pointers from staying in registers.
     const double knorm = K::norm();
@@ -105,14 +106,20 @@ class ForcePass {
     const std::uint64_t* ends = nb.ends();
 #pragma omp parallel if (n > kSerialBelow)
     {
-      // Per-thread scratch for the geometry of one particle's neighbours (see stage 1).
+      // Per-thread scratch for the geometry of one particle's neighbours (1D's two stages).
       std::vector<double> scratch;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
         double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0;
         double du = 0.0, min_approach = 0.0;  // most negative v_ab.r_hat: the signal speed
-        const double inv_ha = inv_h[a], gna = gnorm[a], pfa = pfac[a], qfa = qfac[a];
-        const double ca = cs[a];
+        const double inv_ha = inv_h[a], gna = gnorm[a];
+        const Particle pa{pfac[a],
+                          qfac[a],
+                          cs[a],
+                          kConductivity ? press[a] : 0.0,
+                          kConductivity ? rho[a] : 0.0,
+                          kConductivity ? u[a] : 0.0,
+                          kConductivity ? omega[a] : 0.0};
         std::array<double, Dim> xa, va;
         for (int d = 0; d < Dim; ++d) {
           xa[d] = pos[d][a];
@@ -125,9 +132,7 @@ class ForcePass {
           // outside both supports), the kernel gradients F_ab(h_a), F_ab(h_b), velocities,
           // pressures, viscosity and the sums. An entry outside both supports has 1/r = 0 and
           // F_a = F_b = 0, so every term of it is 0 without a branch. Two stages through a
-          // scratch, the second scalar, cost 7.6 against 5.4 ns per pair here. The pair terms
-          // repeat the 1D loop's: taken out into a shared function, GCC 12 stopped
-          // vectorising this loop (13.8 ns per pair).
+          // scratch, the second scalar, cost 7.6 against 5.4 ns per pair here.
 #pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
           for (std::size_t j = 0; j < count; ++j) {
             const std::uint32_t b = idx[begin + j];
@@ -141,29 +146,17 @@ class ForcePass {
             const double Fb = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
             double vdotr = 0.0;
             for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-            vdotr *= inv_r;
-            double ta = pfa, tb = pfac[b];
-            if constexpr (kViscosity) {
-              const double approach = std::min(vdotr, 0.0);
-              const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
-              const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
-              ta = pairs::pressure_term(ta, qfa, vsa, approach);
-              tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
-              min_approach = std::min(min_approach, approach);
-            } else {
-              min_approach = std::min(min_approach, vdotr);
-            }
-            const double mb = mass[b];
-            const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
-            acc0 -= fscalar * dx[0];
-            if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
-            if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
-            if constexpr (kAdiabatic) {
-              du += pairs::energy_rate(mb, ta, vdotr, Fa);
-              if constexpr (kConductivity)
-                du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
-                                               u[a], u[b], Fa / omega[a], Fb / omega[b]);
-            }
+            const PairTerms t = pair_terms<kAdiabatic, kViscosity, kConductivity>(
+                pa,
+                {pfac[b], qfac[b], cs[b], kConductivity ? press[b] : 0.0,
+                 kConductivity ? rho[b] : 0.0, kConductivity ? u[b] : 0.0,
+                 kConductivity ? omega[b] : 0.0},
+                mass[b], vdotr * inv_r, inv_r, Fa, Fb, hydro);
+            min_approach = std::min(min_approach, t.approach);
+            acc0 -= t.f * dx[0];
+            acc1 -= t.f * dx[1];
+            if constexpr (Dim > 2) acc2 -= t.f * dx[2];
+            du += t.du;
           }
         } else {
           // About 5 neighbours in 1D: here a single vector loop cost 25 % more than these two
@@ -196,32 +189,18 @@ class ForcePass {
             const std::uint32_t b = idx[begin + j];
             double dx[Dim];
             for (int d = 0; d < Dim; ++d) dx[d] = sep[d][j];
+            const double Fa = Fa_of[j], Fb = Fb_of[j];
             double vdotr = 0.0;
             for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-            vdotr *= inv_r;
-            const double Fa = Fa_of[j], Fb = Fb_of[j];
-            double ta = pfa, tb = pfac[b];
-            if constexpr (kViscosity) {
-              const double approach = std::min(vdotr, 0.0);
-              const double vsa = pairs::signal_speed(alpha, beta, ca, approach);
-              const double vsb = pairs::signal_speed(alpha, beta, cs[b], approach);
-              ta = pairs::pressure_term(ta, qfa, vsa, approach);
-              tb = pairs::pressure_term(tb, qfac[b], vsb, approach);
-              min_approach = std::min(min_approach, approach);
-            } else {
-              min_approach = std::min(min_approach, vdotr);
-            }
-            const double mb = mass[b];
-            const double fscalar = pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r);
-            acc0 -= fscalar * dx[0];
-            if constexpr (Dim > 1) acc1 -= fscalar * dx[1];
-            if constexpr (Dim > 2) acc2 -= fscalar * dx[2];
-            if constexpr (kAdiabatic) {
-              du += pairs::energy_rate(mb, ta, vdotr, Fa);
-              if constexpr (kConductivity)
-                du += pairs::conductivity_rate(mb, alpha_u, press[a], press[b], rho[a], rho[b],
-                                               u[a], u[b], Fa / omega[a], Fb / omega[b]);
-            }
+            const PairTerms t = pair_terms<kAdiabatic, kViscosity, kConductivity>(
+                pa,
+                {pfac[b], qfac[b], cs[b], kConductivity ? press[b] : 0.0,
+                 kConductivity ? rho[b] : 0.0, kConductivity ? u[b] : 0.0,
+                 kConductivity ? omega[b] : 0.0},
+                mass[b], vdotr * inv_r, inv_r, Fa, Fb, hydro);
+            min_approach = std::min(min_approach, t.approach);
+            acc0 -= t.f * dx[0];
+            du += t.du;
           }
         }
         const double acc[3] = {acc0, acc1, acc2};
@@ -230,11 +209,49 @@ class ForcePass {
         // v_sig = max over pairs of max(alpha c_a - beta v.r, c_a - beta v.r) for approaching
         // pairs (c_a - 2 v.r without viscosity), and at least c_a: one min per pair suffices.
         if constexpr (kViscosity)
-          vsig[a] = std::max(alpha, 1.0) * ca - beta * min_approach;
+          vsig[a] = std::max(alpha, 1.0) * pa.cs - beta * min_approach;
         else
-          vsig[a] = ca - 2.0 * min_approach;
+          vsig[a] = pa.cs - 2.0 * min_approach;
       }
     }
+  }
+
+  /// What the pair terms read of one particle: P/(Omega rho^2), 1/(Omega rho), c_s, and for
+  /// the conductivity P, rho, u and Omega (0 without it); plain values, gathered by the loop.
+  struct Particle {
+    double pfac, qfac, cs, P, rho, u, omega;
+  };
+  struct Coefficients {
+    double alpha, beta, alpha_u;
+  };
+  /// One pair's share, dv_a/dt|_b = -f r_ab, du_a/dt|_b, and the projected velocity the signal
+  /// speed takes its minimum over (capped at 0 with viscosity).
+  struct PairTerms {
+    double f, du, approach;
+  };
+  /// The pair physics of eqs. 38-40 (pairs/hydro.hpp), from v_ab . r_hat, 1/|r_ab| and the
+  /// kernel gradients F_ab(h_a), F_ab(h_b): the 3D and 1D loops share it. The result is built
+  /// in one return: filled member by member, it stayed in memory and GCC 12 did not vectorise
+  /// the 3D loop (12.5 against 5.2 ns per pair).
+  template <bool kAdiabatic, bool kViscosity, bool kConductivity>
+  [[gnu::always_inline]] static PairTerms pair_terms(const Particle& pa, const Particle& pb,
+                                                     double mb, double vdotr, double inv_r,
+                                                     double Fa, double Fb, const Coefficients& c) {
+    double approach = vdotr, ta = pa.pfac, tb = pb.pfac, du = 0.0;
+    if constexpr (kViscosity) {
+      approach = std::min(vdotr, 0.0);
+      ta = pairs::pressure_term(ta, pa.qfac, pairs::signal_speed(c.alpha, c.beta, pa.cs, approach),
+                                approach);
+      tb = pairs::pressure_term(tb, pb.qfac, pairs::signal_speed(c.alpha, c.beta, pb.cs, approach),
+                                approach);
+    }
+    if constexpr (kAdiabatic) {
+      du = pairs::energy_rate(mb, ta, vdotr, Fa);
+      if constexpr (kConductivity)
+        du += pairs::conductivity_rate(mb, c.alpha_u, pa.P, pb.P, pa.rho, pb.rho, pa.u, pb.u,
+                                       Fa / pa.omega, Fb / pb.omega);
+    }
+    return {pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r), du, approach};
   }
 
   bool adiabatic_;
