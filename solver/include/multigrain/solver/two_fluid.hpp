@@ -97,21 +97,19 @@ class TwoFluidPhases {
       for (std::size_t b = 0; valid && b < ph.set.size(); ++b)
         valid = list.covers_b(b, ph.set.h[b]);
     }
-    if (valid) {
-      // Every pair loop of the drag reads only the core while it covers both sets.
-      for (auto& ph : phases_) decide_core(ph.gas_to_dust, ph.dust_to_gas, gas.h, ph.set.h);
-      return;
+    if (!valid) {
+      for (auto& ph : phases_) {
+        build_cross_neighbours(gas, ph.set, box, K::radius, skin_, ph.gas_to_dust, core_skin_);
+        ph.dust_to_gas = transpose(ph.gas_to_dust, ph.set.size());
+        ph.sorts_at_cross = ph.neighbours.sorts();
+        for (auto& m : ph.moved) m.assign(ph.set.size(), 0.0);
+      }
+      for (auto& m : gas_moved_) m.assign(gas.size(), 0.0);
+      gas_sorts_at_cross_ = gas_nb.sorts();
+      ++cross_builds_;
     }
-    for (auto& ph : phases_) {
-      build_cross_neighbours(gas, ph.set, box, K::radius, skin_, ph.gas_to_dust, core_skin_);
-      decide_core(ph.gas_to_dust, ph.gas_to_dust, gas.h, ph.set.h);
-      ph.dust_to_gas = transpose(ph.gas_to_dust, ph.set.size());
-      ph.sorts_at_cross = ph.neighbours.sorts();
-      for (auto& m : ph.moved) m.assign(ph.set.size(), 0.0);
-    }
-    for (auto& m : gas_moved_) m.assign(gas.size(), 0.0);
-    gas_sorts_at_cross_ = gas_nb.sorts();
-    ++cross_builds_;
+    // Every pair loop of the drag reads only the core while it covers both sets.
+    for (auto& ph : phases_) decide_core(ph.gas_to_dust, ph.dust_to_gas, gas.h, ph.set.h);
   }
 
   /// Dust accelerations (gravity, and the explicit drag on both sides) after the drag pairs are
