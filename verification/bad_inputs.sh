@@ -78,7 +78,9 @@ done <<EOF_TABLE
 2|same length|analytic dustywave --K 1,3 --rhod 1,1,1
 2|--sizes|run dustybox --sizes 1e-3 --K 1
 2|--supersonic|run dustybox --sizes 1e-3,2e-3
-2|--eos|run dustywave --method onefluid --eos adiabatic
+2|--dust-energy-flux|run dustywave --method onefluid --eos adiabatic --dust-energy-flux heat
+2|--visc-eps-factor|run dustyshock --visc-eps-factor on
+2|--dust-flux-limit|run settling --dust-flux-limit maybe
 2|--reconstruct|run dustywave --method onefluid --reconstruct off
 2|--ny|run soundwave --dim 3 --lattice close --ny 7
 2|--n|run sod --n 100

@@ -65,7 +65,10 @@ expect_error "only one of --K, --tau and --ts" run dustywave --tau 0.1 --ts 0.2
 expect_error "--supersonic" run dustybox --sizes 1 --dim 3
 expect_error "--sizes" run dustybox --sizes 1 --K 2
 expect_error "--graindens" run dustybox --sizes 1 --dim 1 --graindens -3
-expect_error "--eos" run dustywave --method onefluid --eos adiabatic
+expect_error "--visc-eps-factor: applies to --method onefluid" run dustywave --visc-eps-factor on
+expect_error "--dust-flux-limit: applies to --method onefluid" run dustywave --dust-flux-limit on
+expect_error "--species: applies to --method onefluid" run dustyshock --species 2
+expect_error "--drag: applies to --method twofluid" run dustyshock --method onefluid --drag explicit
 expect_error "--reconstruct: applies to --method twofluid" run dustywave --method onefluid --reconstruct off
 expect_error "--offset" run dustywave --method onefluid --offset 0
 # Usage errors exit 2 with our own words (what was not recognised, what is allowed, the nearest

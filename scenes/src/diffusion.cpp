@@ -36,7 +36,8 @@ SceneSetup diffusion(const ParamValues& v) {
   phys.viscosity.reset();  // nothing moves
   phys.fixed_particles = true;
   const auto species = std::size_t(v.integer("species"));
-  phys.dust = OneFluid{ConstTs{std::vector<double>(species, exact_setup.ts)}};
+  phys.dust = OneFluid{ConstTs{std::vector<double>(species, exact_setup.ts)},
+                       v.choice("dust-flux-limit") == "on"};
   const double L = v.number("L");
   s.tmax = v.number("tmax");
   if (exact.front(s.tmax) >= 0.5 * L)
@@ -109,6 +110,7 @@ std::vector<ParamSpec> diffusion_params() {
       positive("cs", "1", "velocity", "sound speed"),
       integer("species", "1", "number of equal dust sub-species sharing eps", 1, 100),
       positive("tmax", "10", "time", "end time"),
+      dust_flux_limit_param("off"),
   };
   append(p, numerics_params("0", "0"));
   return p;

@@ -198,20 +198,19 @@ SceneSetup dustywave(const ParamValues& v) {
   const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
   const bool one_fluid = v.choice("method") == "onefluid";
   if (one_fluid) {
-    if (adiabatic)
-      throw ParameterError(
-          "parameter --eos: adiabatic is not available with --method onefluid (one-fluid "
-          "mixtures are isothermal so far); use --eos isothermal or --method twofluid");
-    for (const char* two_fluid_only : {"reconstruct", "drag", "cdrag", "offset"})
-      if (v.was_given(two_fluid_only))
-        throw ParameterError(fmt::format(
-            "parameter --{}: applies to --method twofluid only (mixture particles have no "
-            "drag pairs)",
-            two_fluid_only));
+    refuse_other_method_params(
+        v, {{"reconstruct", "mc"}, {"drag", "implicit"}, {"cdrag", "0.9"}, {"offset", "1"}},
+        "twofluid", "mixture particles have no drag pairs");
     // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
     // are compared with one exact solution.
-    phys.dust = OneFluid{given_drag_law(v, K)};
+    phys.dust =
+        OneFluid{given_drag_law(v, K), v.choice("dust-flux-limit") == "on",
+                 v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
   } else {
+    refuse_other_method_params(
+        v,
+        {{"dust-flux-limit", "off"}, {"visc-eps-factor", "off"}, {"dust-energy-flux", "enthalpy"}},
+        "onefluid", "mixture particles");
     phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
   int n = int(v.integer("n"));
@@ -269,10 +268,13 @@ SceneSetup dustywave(const ParamValues& v) {
   if (adiabatic) {
     // Isentropic start, as the analytic problem: c_s^2 = gamma P/rho_g, du = (gamma - 1) u0 A sin
     // kx.
+    // One-fluid: u holds u~ = (1 - eps) u_g (eq. 24).
     const double u0 = cs * cs / (gamma * (gamma - 1.0));
+    double gas_fraction = 1.0;
+    for (const auto& e : st.eps) gas_fraction -= e.front();
     st.u.resize(st.size());
     for (std::size_t i = 0; i < st.size(); ++i)
-      st.u[i] = u0 * (1 + (gamma - 1) * A * std::sin(k * st.x[0][i]));
+      st.u[i] = gas_fraction * u0 * (1 + (gamma - 1) * A * std::sin(k * st.x[0][i]));
   }
   for (std::size_t j = 0; j < phases && !one_fluid; ++j) {
     InitialState::Phase phase;
@@ -356,8 +358,8 @@ std::vector<ParamSpec> dustywave_params() {
              "3D lattice: close-packed (fcc, as Phantom; needs even --ny) or cubic"),
       choice("method", "twofluid", {"twofluid", "onefluid"},
              "dust method: gas and dust particles coupled by drag, or mixture particles with dust "
-             "fractions in the terminal-velocity approximation (MULTIGRAIN; isothermal; errors "
-             "rho_g, rho_d..., and v the mixture velocity against the exact barycentric one)"),
+             "fractions in the terminal-velocity approximation (MULTIGRAIN; errors rho_g, "
+             "rho_d..., and v the mixture velocity against the exact barycentric one)"),
       integer("species", "0",
               "number of dust phases (0: from the longest per-phase list; lists of one value "
               "are used for every phase)",
@@ -381,6 +383,9 @@ std::vector<ParamSpec> dustywave_params() {
               "two-fluid: dust particles offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1.4142135623730951", "time",
                "end time (default: one mixture period sqrt(2) L/c_s for rho_d = rho_g)"),
+      dust_flux_limit_param("off"),
+      visc_eps_factor_param(),
+      dust_energy_flux_param(),
   };
   append(p, coupled_drag_specs("1000"));
   append(p, numerics_params("0", "0"));

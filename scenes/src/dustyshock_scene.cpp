@@ -1,4 +1,5 @@
-// Two-fluid dust scene dustyshock (1D) against the perfect-coupling Riemann solution.
+// Dust scene dustyshock (1D), two-fluid or one-fluid, against the perfect-coupling Riemann
+// solution.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -27,8 +28,58 @@ SceneSetup dustyshock(const ParamValues& v) {
   phys.drag_factor = v.number("cdrag");
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), dtg = v.number("dtg"),
                K = v.number("K");
-  phys.dust = two_fluid_model(v, {K});
+  const bool one_fluid = v.choice("method") == "onefluid";
   InitialState& st = s.state;
+  s.tmax = v.number("tmax");
+  check_shock_tube_tmax(s.tmax, gamma);
+  std::map<std::string, std::string> exact_params;
+  const auto text = v.as_text();
+  for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})
+    exact_params[name] = text.at(name);
+  if (one_fluid) {
+    refuse_other_method_params(v, {{"reconstruct", "mc"}, {"drag", "implicit"}, {"cdrag", "0.9"}},
+                               "twofluid", "mixture particles have no drag pairs");
+    // Mixture particles (Hutchison et al. 2018, §4.1: the shock with the one-fluid method): the
+    // gas tube's particles carrying the dust too, mass and density (1 + dtg) times the gas's (h
+    // unchanged), eps = dtg/(1 + dtg) and u~ = (1 - eps) u_g (eq. 24); the drag K of the
+    // two-fluid tube, as the constant-K law (t~_s = eps (1 - eps) rho/K, eq. 33); with --species
+    // N, N equal sub-species of the same grains (eps_j = eps/N, K_j = K/N: the same tau).
+    const auto species = std::size_t(v.integer("species"));
+    phys.dust =
+        OneFluid{ConstK{std::vector<double>(species, K / double(species))}, false,
+                 v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+    shock_tube_gas(v, phys, st);
+    const double eps = dtg / (1 + dtg);
+    for (auto& m : st.m) m *= 1 + dtg;
+    for (auto& u : st.u) u *= 1 - eps;
+    for (std::size_t j = 0; j < species; ++j) st.eps.emplace_back(st.size(), eps / double(species));
+    s.set_compare([exact_params](const Snapshot& snap) {
+      const auto& problem = analytic::find_problem("dustyshock");
+      const auto values = ParamValues::parse(problem.params, exact_params);
+      std::vector<double> xs, rho_g, rho_d, vel;
+      for (std::size_t i = 0; i < snap.size(); ++i)
+        if (std::abs(snap.x[0][i]) < 0.5) {
+          xs.push_back(snap.x[0][i]);
+          double e = 0.0;
+          for (const auto& eps_j : snap.eps) e += eps_j[i];
+          rho_g.push_back((1 - e) * snap.rho[i]);
+          rho_d.push_back(e * snap.rho[i]);
+          vel.push_back(snap.v[0][i]);
+        }
+      const auto ref = problem.evaluate(values, snap.t, xs);
+      Comparisons c;
+      c["rho_g"] = {xs, rho_g, ref.column("rho_g")};
+      c["rho_d"] = {xs, rho_d, ref.column("rho_d")};
+      // Perfect coupling: the gas, the dust and the mixture share one velocity.
+      c["v"] = {xs, vel, ref.column("v_g")};
+      return c;
+    });
+    return s;
+  }
+  refuse_other_method_params(
+      v, {{"visc-eps-factor", "off"}, {"species", "1"}, {"dust-energy-flux", "enthalpy"}},
+      "onefluid", "mixture particles");
+  phys.dust = two_fluid_model(v, {K});
   shock_tube_gas(v, phys, st);
   // The dust at the dust-to-gas ratio of each state, half a spacing from the gas.
   InitialState::Phase dust;
@@ -37,14 +88,8 @@ SceneSetup dustyshock(const ParamValues& v) {
   dust.v[0].assign(st.size(), 0.0);
   dust.h = st.h;
   st.dust_phases.push_back(std::move(dust));
-  s.tmax = v.number("tmax");
-  check_shock_tube_tmax(s.tmax, gamma);
   const double rho_min = std::min(rhoL, rhoR);
   refuse_endless_explicit_drag(phys, mixture_stopping_time(rho_min, dtg * rho_min, K), s.tmax);
-  std::map<std::string, std::string> exact_params;
-  const auto text = v.as_text();
-  for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})
-    exact_params[name] = text.at(name);
   s.set_compare([exact_params](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustyshock");
     const auto values = ParamValues::parse(problem.params, exact_params);
@@ -78,14 +123,19 @@ SceneSetup dustyshock(const ParamValues& v) {
 std::vector<ParamSpec> dustyshock_params() {
   std::vector<ParamSpec> p = {
       integer("n", "400", "gas particles per unit length in the left (dense) state", 16, 10000000),
-      choice("method", "twofluid", {"twofluid"},
-             "dust method (the one-fluid shock comes with the MULTIGRAIN scenes)"),
+      choice("method", "twofluid", {"twofluid", "onefluid"},
+             "dust method: gas and dust particles coupled by drag, or mixture particles with a "
+             "dust fraction in the terminal-velocity approximation (errors rho_g, rho_d and v, "
+             "the mixture velocity)"),
       number("gamma", "1.6666666666666667", "", "adiabatic index", 1.0, 1e3, true, false),
       positive("rhoL", "1", "density", "left gas density"),
       positive("rhoR", "0.125", "density", "right gas density"),
       positive("PL", "1", "pressure", "left pressure"),
       positive("PR", "0.1", "pressure", "right pressure"),
       positive("dtg", "1", "", "dust-to-gas ratio in both states"),
+      integer("species", "1",
+              "one-fluid: equal dust sub-species of the same grains sharing dtg (K_j = K/N)", 1,
+              100),
       positive("K", "1000", "density/time", "drag coefficient"),
       choice("reconstruct", "mc", {"off", "linear", "mc"},
              "drag velocity reconstruction: none, unlimited, MC-limited"),
@@ -94,6 +144,8 @@ std::vector<ParamSpec> dustyshock_params() {
       number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
       number("alphau", "1", "", "artificial conductivity alpha_u (0 = off)", 0.0, 10.0),
       positive("tmax", "0.2", "time", "end time (<= 0.28)"),
+      visc_eps_factor_param(),
+      dust_energy_flux_param(),
   };
   append(p, numerics_params("1", "2"));
   return p;

@@ -62,6 +62,37 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   phys.threads = int(v.integer("threads"));
 }
 
+ParamSpec dust_flux_limit_param(const std::string& default_value) {
+  return choice("dust-flux-limit", default_value, {"on", "off"},
+                "one-fluid dust: cap every stopping time at h/c_s (the flux limiter of Ballabio "
+                "et al. 2018): keeps the dust step from collapsing where tau grows (low density), "
+                "and changes the result only where tau > h/c_s");
+}
+
+ParamSpec visc_eps_factor_param() {
+  return choice("visc-eps-factor", "off", {"on", "off"},
+                "one-fluid dust: multiply the artificial viscosity by the gas fraction 1 - eps "
+                "(as the paper's eq. 40; open upstream, Phantom issue 857)");
+}
+
+ParamSpec dust_energy_flux_param() {
+  return choice("dust-energy-flux", "enthalpy", {"enthalpy", "energy"},
+                "adiabatic one-fluid dust: what the gas carries as it moves against the dust, its "
+                "enthalpy u + P/rho_g (with the pressure work and the drag heating) or its "
+                "internal energy u alone (Price & Laibe 2015, as Phantom: first-order error in "
+                "t_s)");
+}
+
+void refuse_other_method_params(const ParamValues& v,
+                                const std::vector<std::pair<const char*, const char*>>& names,
+                                const char* method, const char* why) {
+  const auto text = v.as_text();
+  for (const auto& [name, default_text] : names)
+    if (v.was_given(name) && text.at(name) != default_text)
+      throw ParameterError(
+          fmt::format("parameter --{}: applies to --method {} only ({})", name, method, why));
+}
+
 void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from) {
   for (auto& s : from) to.push_back(std::move(s));
 }

@@ -17,6 +17,20 @@ inline constexpr double kPi = std::numbers::pi;
 std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
                                        const std::string& default_beta);
 void apply_numerics(const ParamValues& v, solver::Physics& phys);
+/// --dust-flux-limit on|off of the one-fluid scenes (solver::OneFluid::limit_flux), with the
+/// scene's default.
+ParamSpec dust_flux_limit_param(const std::string& default_value);
+/// --visc-eps-factor on|off of the one-fluid scenes (solver::OneFluid::viscosity_gas_fraction).
+ParamSpec visc_eps_factor_param();
+/// --dust-energy-flux enthalpy|energy of the adiabatic one-fluid scenes
+/// (solver::OneFluid::energy_flux_enthalpy).
+ParamSpec dust_energy_flux_param();
+/// Throws ParameterError for the first of `names` (name, default text) that was given a value
+/// other than its default, saying it applies to `method` only. A snapshot's or checkpoint's
+/// parameters carry every value, defaults included, as given: those must pass.
+void refuse_other_method_params(const ParamValues& v,
+                                const std::vector<std::pair<const char*, const char*>>& names,
+                                const char* method, const char* why);
 void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
 /// --dim of a scene built in 1D and 3D; ParameterError naming the scene for 2.
 int dimension_1_or_3(const ParamValues& v, const char* scene);

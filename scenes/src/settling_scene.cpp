@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -14,6 +15,66 @@
 namespace multigrain::scenes::detail {
 
 using namespace multigrain::solver;
+
+namespace {
+
+/// The dust fractions of a 3D column averaged over each height: eps_j(z) = sum_b m_b eps_j,b
+/// w(|z| - |z_b|, h_b) / sum_b m_b w(|z| - |z_b|, h_b) with w the 1D cubic spline (support
+/// 2 h_b), on a grid of heights |z| from the top particle down to the midplane, the two sides
+/// folded together (the column is symmetric). A mass-weighted lateral average, smoothed over
+/// the particles' own resolution.
+struct LateralProfile {
+  double dz = 0.0;
+  std::vector<double> z;                 // grid heights, top first
+  std::vector<std::vector<double>> eps;  // per species, on the grid
+  /// Where eps_j, going up from the midplane, first falls below `half` (linear between grid
+  /// points), and whether it does below the top (false: dusty up to the top). From below,
+  /// because the few dusty particles stranded above the front (see extra_results) would stop a
+  /// search from the top early.
+  [[nodiscard]] std::pair<double, bool> front(std::size_t j, double half) const {
+    const auto& e = eps[j];
+    if (z.empty()) return {0.0, false};
+    if (e.back() < half) return {0.0, true};
+    for (std::size_t k = z.size() - 1; k-- > 0;)
+      if (e[k] < half)
+        return {z[k + 1] + (half - e[k + 1]) * (z[k] - z[k + 1]) / (e[k] - e[k + 1]), true};
+    return {z[0], false};
+  }
+};
+
+LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
+  const std::size_t n = snap.size(), ns = snap.eps.size();
+  LateralProfile p;
+  double top = 0.0, h_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    top = std::max(top, std::abs(snap.x[zaxis][i]));
+    h_min = std::min(h_min, snap.h[i]);
+  }
+  p.dz = 0.1 * h_min;
+  const auto cells = std::size_t(top / p.dz) + 1;
+  p.eps.assign(ns, std::vector<double>(cells, 0.0));
+  std::vector<double> weight(cells, 0.0);
+  for (std::size_t k = 0; k < cells; ++k) p.z.push_back(top - double(k) * p.dz);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double zi = std::abs(snap.x[zaxis][i]), hi = snap.h[i];
+    // Grid points within 2 h of the particle: top - k dz in [zi - 2h, zi + 2h].
+    const double k_lo = std::max(0.0, std::ceil((top - zi - 2 * hi) / p.dz));
+    const double k_hi = std::min(double(cells - 1), std::floor((top - zi + 2 * hi) / p.dz));
+    for (auto k = std::size_t(k_lo); double(k) <= k_hi; ++k) {
+      const double q = std::abs(p.z[k] - zi) / hi;
+      const double w =
+          (q < 1 ? 1 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * std::pow(2 - q, 3)) * snap.m[i] / hi;
+      weight[k] += w;
+      for (std::size_t j = 0; j < ns; ++j) p.eps[j][k] += w * snap.eps[j][i];
+    }
+  }
+  for (std::size_t j = 0; j < ns; ++j)
+    for (std::size_t k = 0; k < cells; ++k)
+      p.eps[j][k] = weight[k] > 0 ? p.eps[j][k] / weight[k] : 0.0;
+  return p;
+}
+
+}  // namespace
 
 /// Dust settling (Price & Laibe 2015, MNRAS 451, 813, §4.5; Hutchison, Price & Laibe 2018,
 /// MNRAS 476, 2186, §4.2): an isothermal gas column rho_g = rho_g0 exp(-z^2/2H^2) in vertical
@@ -38,7 +99,8 @@ SceneSetup settling(const ParamValues& v) {
   phys.gravity = VerticalGravity{1.0};
   std::vector<double> sizes;
   for (double s_cm : disc.sizes_cm) sizes.push_back(s_cm / H);
-  phys.dust = OneFluid{Epstein{sizes, disc.rho_grain / disc.rho_g0, false}};
+  phys.dust = OneFluid{Epstein{sizes, disc.rho_grain / disc.rho_g0, false},
+                       v.choice("dust-flux-limit") == "on"};
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
   const double rho0 = 1.0 + dtg_total;  // midplane mixture density, code units
@@ -81,16 +143,48 @@ SceneSetup settling(const ParamValues& v) {
     return c;
   });
   // The settling front of each species: where eps_j, coming down from the depleted top, first
-  // reaches half its initial value (linear between the two particles that bracket it, on each
-  // side of the midplane, averaged), against the grain that started at the top (the single-grain
-  // ODE), relative to the distance that grain has fallen. A species whose topmost particle is
-  // still dusty has not yet left a particle spacing: its front is unresolved (0 in
-  // front_resolved, the height that of the top particle).
+  // reaches half the height of the reference's jump there (its eps_j 0.05 H below its front: the
+  // dust behind an Epstein front is concentrated above its initial value, up to twice, and a
+  // threshold of half the initial value would sit low on a smoothed step, biasing the front
+  // upwards by a fraction of the smoothing width), against the grain that started at the top
+  // (the single-grain ODE), relative to the distance that grain has fallen. In 1D, linear between
+  // the two particles that bracket it, on each side of the midplane, averaged; a species whose
+  // topmost particle is still dusty has not yet left a particle spacing: its front is unresolved (0
+  // in front_resolved, the height that of the top particle). In 3D the particles of one height
+  // scatter in eps_j (a dusty particle whose neighbours have lost their dust keeps it: the
+  // pair flux of eq. 41 is proportional to sin theta_a sin theta_b), so the front is taken on
+  // the laterally averaged profile (lateral_dust_profile), and dust_above_front gives the
+  // share of each species' dust above the exact front (zero in the exact solution; in SPH the
+  // front's width and any stranded dust).
   s.extra_results = [disc, H, omega, zaxis, species, dtg_total](const Snapshot& snap) {
     const analytic::SettlingFront front(disc);
-    std::vector<double> relative(species), height(species), exact(species), resolved(species);
+    std::vector<double> relative(species), height(species), exact(species), resolved(species),
+        above(species);
+    const LateralProfile profile =
+        snap.dim == 3 ? lateral_dust_profile(snap, zaxis) : LateralProfile{};
+    analytic::SettlingColumnSetup column_setup;
+    column_setup.disc = disc;
+    analytic::SettlingColumn reference(column_setup);
+    reference.advance(snap.t / omega);
     for (std::size_t j = 0; j < species; ++j) {
-      const double half = 0.5 * disc.dtg[j] / (1.0 + dtg_total);
+      const double z_exact = front.front_height(j, snap.t / omega) / H;
+      const double half = 0.5 * reference.eps(j, std::max(z_exact - 0.05, 0.0) * H);
+      // The share of species j's dust above the exact front (none in the exact solution).
+      double dust_above = 0.0, dust_all = 0.0;
+      for (std::size_t i = 0; i < snap.size(); ++i) {
+        const double md = snap.m[i] * snap.eps[j][i];
+        dust_all += md;
+        if (std::abs(snap.x[zaxis][i]) > z_exact) dust_above += md;
+      }
+      above[j] = dust_all > 0 ? dust_above / dust_all : 0.0;
+      exact[j] = z_exact;
+      if (snap.dim == 3) {
+        const auto [z_front, found] = profile.front(j, half);
+        height[j] = z_front;
+        resolved[j] = found ? 1.0 : 0.0;
+        relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
+        continue;
+      }
       double sum = 0.0;
       bool all_resolved = true;
       for (const double side : {1.0, -1.0}) {
@@ -110,9 +204,7 @@ SceneSetup settling(const ParamValues& v) {
         const auto [z_out, eps_out] = column[k - 1];  // depleted, above it
         sum += z_in + (half - eps_in) * (z_out - z_in) / (eps_out - eps_in);
       }
-      const double z_exact = front.front_height(j, snap.t / omega) / H;
       height[j] = 0.5 * sum;
-      exact[j] = z_exact;
       resolved[j] = all_resolved ? 1.0 : 0.0;
       relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
     }
@@ -126,11 +218,10 @@ SceneSetup settling(const ParamValues& v) {
                            ? 0.0
                            : std::min(disc.zmax, std::sqrt(2.0 * std::log(1.0 / stokes_mid)));
     }
-    return std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
-                                                      {"front_height", height},
-                                                      {"front_height_exact", exact},
-                                                      {"front_resolved", resolved},
-                                                      {"tva_valid_below", valid_below}};
+    return std::map<std::string, std::vector<double>>{
+        {"front_rel_error", relative}, {"front_height", height},
+        {"front_height_exact", exact}, {"front_resolved", resolved},
+        {"dust_above_front", above},   {"tva_valid_below", valid_below}};
   };
   return s;
 }
@@ -146,6 +237,7 @@ std::vector<ParamSpec> settling_params() {
                        "dust method (MULTIGRAIN mixture particles)"),
                 positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
                 positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
+                dust_flux_limit_param("on"),
             });
   append(p, numerics_params("1", "2"));
   return p;

@@ -35,12 +35,7 @@ void Physics::validate() const {
   require(force_factor > 0 && force_factor <= 1, "parameter --cforce must be in (0, 1]");
   require(dust_factor > 0 && dust_factor <= 1, "parameter --cdust must be in (0, 1]");
   require(drag_factor > 0 && drag_factor <= 1, "parameter --cdrag must be in (0, 1]");
-  if (const auto* one = one_fluid()) {
-    require(!adiabatic(),
-            "one-fluid dust needs --eos isothermal (adiabatic dust diffusion of "
-            "the thermal energy is not implemented)");
-    one->validate();
-  }
+  if (const auto* one = one_fluid()) one->validate();
   if (const auto* two = std::get_if<TwoFluid>(&dust)) two->validate();
   require(dust_mass_tolerance > 0 && dust_mass_tolerance <= 1,
           "parameter --dust-mass-tol must be in (0, 1]");

@@ -40,20 +40,30 @@ double lattice_moment_1d(double dx, double m, double h, double rho) {
   return sum;
 }
 
-/// Particles of a 1D periodic lattice carrying eps(x) in `species` equal parts.
-Solver<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
-                                         OneFluid dust) {
-  const double dx = 1.0 / n;
+/// The periodic unit interval, and the physics of fixed particles on it carrying `dust`.
+Box<1> unit_ring() {
   Box<1> box;
   box.lo = {0};
   box.hi = {1};
   box.periodic = {true};
-  const std::size_t ns = dust.species();
+  return box;
+}
+Physics fixed_line(OneFluid dust) {
   Physics phys;
   phys.dim = 1;
   phys.fixed_particles = true;
   phys.h_tolerance = 1e-12;
   phys.dust = std::move(dust);
+  return phys;
+}
+
+/// Particles of a 1D periodic lattice carrying eps(x) in `species` equal parts.
+Solver<1, CubicSpline> lattice_with_dust(int n, const std::function<double(double)>& eps,
+                                         OneFluid dust) {
+  const double dx = 1.0 / n;
+  const Box<1> box = unit_ring();
+  const std::size_t ns = dust.species();
+  const Physics phys = fixed_line(std::move(dust));
   ParticleSet<1> p;
   register_fields(phys, p);
   p.resize(std::size_t(n));
@@ -152,16 +162,18 @@ namespace {
 
 /// The stopping-time coefficients t~_s,j of the state pass for one particle of density rho with
 /// dust fractions eps_j.
-std::vector<double> coefficients(const StoppingLaw& law, double rho,
-                                 const std::vector<double>& eps) {
+/// With limit_flux, the particle's smoothing length h and sound speed cs set the cap h/cs.
+std::vector<double> coefficients(const StoppingLaw& law, double rho, const std::vector<double>& eps,
+                                 bool limit_flux = false, double h = 1.0, double cs = 1.0) {
   ParticleSet<1> p;
   p.add_field(kDustTheta, eps.size());
   p.resize(1);
   p.m[0] = 1.0;
   p.rho[0] = rho;
+  p.h[0] = h;
   for (std::size_t j = 0; j < eps.size(); ++j)
     p.field(kDustTheta).value[j] = std::asin(std::sqrt(eps[j]));
-  OneFluidStatePass<1> state(OneFluid{law}, 1e-3, 0.5, 1.0);
+  OneFluidStatePass<1> state(OneFluid{law, limit_flux}, 1e-3, 0.5, Isothermal{cs});
   PassTimer timer;
   state.run(p, true, timer);
   return state.tts;
@@ -197,6 +209,36 @@ TEST(StoppingTimeLaws, EpsteinGrainsHaveTheirStoppingTimeFromSizeAndDensity) {
   const auto by_tau = coefficients(ConstTau{tau}, rho, eps);
   for (std::size_t j = 0; j < 2; ++j)
     EXPECT_NEAR(by_size[j], by_tau[j], 1e-14 * std::abs(by_tau[j])) << "species " << j;
+}
+
+TEST(StoppingTimeLaws, TheFluxLimiterCapsEachStoppingTimeAtTheSoundCrossingTimeOfTheKernel) {
+  // Ballabio et al. 2018, §2.3: tau_j -> min(tau_j, h/c_s) before t~_s,j = tau_j - sum_k eps_k
+  // tau_k is formed (eq. 33); the --ts law caps t~_s itself. h = 0.6, c_s = 2: cap 0.3. Epstein
+  // tau_j = rho_grain s_j/(rho sqrt(8/pi) c_s): one grain below the cap, one far above it.
+  const double rho = 0.02, grain = 3.0, h = 0.6, cs = 2.0, cap = h / cs;
+  const std::vector<double> eps{0.01, 0.004}, sizes{1e-4, 0.5};
+  std::vector<double> tau, capped;
+  for (double s : sizes) {
+    tau.push_back(grain * s / (rho * std::sqrt(8.0 / std::numbers::pi) * cs));
+    capped.push_back(std::min(tau.back(), cap));
+  }
+  ASSERT_LT(tau[0], cap);
+  ASSERT_GT(tau[1], 10 * cap);
+  const auto expected = [&](const std::vector<double>& t) {
+    std::vector<double> out;
+    const double mean = eps[0] * t[0] + eps[1] * t[1];
+    for (double tj : t) out.push_back(tj - mean);
+    return out;
+  };
+  const auto off = coefficients(Epstein{sizes, grain, false}, rho, eps, false, h, cs);
+  const auto on = coefficients(Epstein{sizes, grain, false}, rho, eps, true, h, cs);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_NEAR(off[j], expected(tau)[j], 1e-13 * tau[1]) << "species " << j;
+    EXPECT_NEAR(on[j], expected(capped)[j], 1e-14) << "species " << j;
+  }
+  const auto ts = coefficients(ConstTs{{0.1, 7.0}}, rho, eps, true, h, cs);
+  EXPECT_EQ(ts[0], 0.1);
+  EXPECT_EQ(ts[1], cap);
 }
 
 TEST(StoppingTimeLaws, DifferentGrainsFollowEquation33) {
@@ -257,6 +299,63 @@ TEST(OneFluidDust, TenEqualSubSpeciesHaveTheOneSpeciesRateToRoundOff) {
     EXPECT_GT(scale, 0.0);
     EXPECT_LT(worst, 1e-12 * scale) << c.name;  // measured 6e-15: sums in another order
   }
+}
+
+TEST(OneFluidDust, ParticlesTheDustLeavesStayEmptyAndThetaNeverNegative) {
+  // Dust drifts up the pressure gradient (eq. 36). On a fixed 1D lattice whose density varies
+  // by a factor 3, the dust leaves the low-density particles; the pair fluxes of eq. 41 go as
+  // sqrt(eps_a), so these particles empty in finite time and theta reaches zero with a
+  // non-zero rate. Held at zero (Field::lower_bound), an emptied particle stays empty and the
+  // dust gathers at the density maximum. Without the bound theta goes negative and the
+  // particle, its pair fluxes reversed, gathers dust against the pressure gradient.
+  const int n = 64;
+  const Physics phys = fixed_line(OneFluid{ConstTs{{2.0}}});
+  ParticleSet<1> p;
+  register_fields(phys, p);
+  p.resize(std::size_t(n));
+  const double a = 0.5, pi2 = 2 * std::numbers::pi;
+  for (int i = 0; i < n; ++i) {
+    const double u = (i + 0.5) / n;
+    p.x[0][i] = u + a * std::sin(pi2 * u) / pi2;  // rho ~ 1/(1 + a cos 2 pi u): 2/3 to 2
+    p.m[i] = 1.0 / n;
+    p.h[i] = 1.2 / n;
+    p.field(kDustTheta).value[std::size_t(i)] = std::asin(std::sqrt(0.01));
+  }
+  Solver<1, CubicSpline> sph(phys, unit_ring(), std::move(p));
+  sph.initialise();
+  const auto dust_mass = [&] {
+    double sum = 0.0;
+    for (std::size_t b = 0; b < std::size_t(n); ++b)
+      sum +=
+          sph.particles().m[b] * std::pow(std::sin(sph.particles().field(kDustTheta).value[b]), 2);
+    return sum;
+  };
+  const double mass0 = dust_mass();
+  double theta_min = 1.0;
+  std::size_t emptied = 0;
+  for (int step = 0; step < 20000; ++step) {
+    sph.step(sph.timestep());
+    for (double th : sph.particles().field(kDustTheta).value) theta_min = std::min(theta_min, th);
+  }
+  // The particle at the density minimum (u = 1/2) and the one at the maximum (u = 0).
+  const auto& sp = sph.particles();
+  double eps_min_rho = 0.0, eps_max_rho = 0.0, rho_lo = 1e300, rho_hi = 0.0;
+  for (std::size_t b = 0; b < std::size_t(n); ++b) {
+    const double e = std::pow(std::sin(sp.field(kDustTheta).value[b]), 2);
+    if (e == 0.0) ++emptied;
+    if (sp.rho[b] < rho_lo) rho_lo = sp.rho[b], eps_min_rho = e;
+    if (sp.rho[b] > rho_hi) rho_hi = sp.rho[b], eps_max_rho = e;
+  }
+  const double drift = std::abs(dust_mass() - mass0) / mass0;
+  std::printf(
+      "t = %.3g: %zu of %d particles emptied; eps %.3g at rho = %.3g, %.3g at rho = %.3g; "
+      "min theta %.3g; dust mass drift %.2e\n",
+      sph.time(), emptied, n, eps_min_rho, rho_lo, eps_max_rho, rho_hi, theta_min, drift);
+  EXPECT_GE(theta_min, 0.0);
+  EXPECT_GT(emptied, 4u);
+  EXPECT_EQ(eps_min_rho, 0.0);
+  EXPECT_GT(eps_max_rho, 0.02);  // gathered at the pressure maximum
+  EXPECT_LT(drift, 1e-3);
 }
 
 TEST(OneFluidDust, TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError) {
@@ -467,12 +566,152 @@ TEST(OneFluidDustyWave, TenEqualSubSpeciesGiveTheOneSpeciesWave) {
   EXPECT_LT(ten.errors.at("v").L1 / 1e-4, 0.01);
 }
 
-TEST(OneFluidDustyWave, AdiabaticOneFluidIsRefusedWithAMessage) {
-  const auto message = test_support::parameter_error_message([] {
-    build_scene("dustywave", {{"method", "onefluid"}, {"eos", "adiabatic"}});
-  });
-  EXPECT_NE(message.find("--eos"), std::string::npos) << message;
-  EXPECT_NE(message.find("onefluid"), std::string::npos) << message;
+namespace {
+/// |E_end - E_0| / |E_0| of a run (kinetic + thermal + potential).
+double energy_drift(const RunResult& r) {
+  return std::abs(r.totals_final.energy - r.totals_initial.energy) /
+         std::abs(r.totals_initial.energy);
+}
+}  // namespace
+
+TEST(OneFluidDustyWave, AdiabaticMixtureCarriesTheExactAdiabaticWave) {
+  // Adiabatic gas (gamma = 5/3) with mixture particles: u~ = (1 - eps) u_g, P = (gamma - 1) rho u~
+  // (eq. 24), eq. 39 and the gas's enthalpy flux relative to the barycentre (OneFluidDustPass).
+  // Against the exact two-fluid adiabatic wave at 200 per wavelength: the TVA error shrinks with
+  // t_s as in the isothermal case (K = 10, 30, 100: measured 0.070, 0.012, 0.0011 of A), and at
+  // K = 1000 it is as small as the two-fluid method's; total energy is conserved. With the
+  // internal-energy flux of Price & Laibe 2015 (--dust-energy-flux energy) the error is of first
+  // order in t_s: at K = 100 measured 0.017, 15 times the enthalpy form's.
+  auto run = [](const std::string& method, const std::string& K, const std::string& flux) {
+    std::map<std::string, std::string> p{
+        {"method", method}, {"K", K}, {"n", "200"}, {"eos", "adiabatic"}};
+    if (method == "onefluid") p["dust-energy-flux"] = flux;
+    const auto o = run_scene("dustywave", p);
+    const double worst = test_support::worst(o.errors, &scenes::Norms::L1) / 1e-4;
+    std::printf("adiabatic dustywave %s K = %s (%s): worst L1 %.4f of A; energy drift %.2e\n",
+                method.c_str(), K.c_str(), flux.c_str(), worst, energy_drift(o.run));
+    return std::pair{worst, energy_drift(o.run)};
+  };
+  const auto [e10, d10] = run("onefluid", "10", "enthalpy");
+  const auto [e30, d30] = run("onefluid", "30", "enthalpy");
+  const auto [e100, d100] = run("onefluid", "100", "enthalpy");
+  const auto [e1000, d1000] = run("onefluid", "1000", "enthalpy");
+  const auto [two, d_two] = run("twofluid", "1000", "");
+  const auto [pl15, d_pl15] = run("onefluid", "100", "energy");
+  EXPECT_GT(e10, 3.0 * e30);
+  EXPECT_GT(e30, 3.0 * e100);
+  EXPECT_LT(e1000, 1.3 * two);
+  EXPECT_GT(pl15, 5.0 * e100);
+  for (double drift : {d10, d30, d100, d1000, d_pl15}) EXPECT_LT(drift, 1e-10);
+}
+
+TEST(OneFluidDust, ThermalEnergyFollowsTheGasFractionWhereTheGasEnergyIsUniform) {
+  // du~/dt's dust term (OneFluidDustPass) is the divergence of the gas's enthalpy flux, f u_g F
+  // with f = gamma (or of its energy flux, f = 1, --dust-energy-flux energy): with a uniform gas
+  // energy u_g it is f u_g div F/rho = -f u_g deps/dt exactly; and sum m du~/dt = 0 to round-off
+  // for any u (the pair terms are antisymmetric). Fixed particles, so the dust term is all of
+  // du~/dt. Two species on a 1D lattice.
+  const int n = 64;
+  const double u_gas = 1.7, pi2 = 2 * std::numbers::pi, gamma = 5.0 / 3.0;
+  for (const auto& [uniform, enthalpy] :
+       std::vector<std::pair<bool, bool>>{{true, true}, {true, false}, {false, true}}) {
+    const double f = enthalpy ? gamma : 1.0;
+    OneFluid dust{ConstTs{{0.1, 0.03}}};
+    dust.energy_flux_enthalpy = enthalpy;
+    Physics phys = fixed_line(dust);
+    phys.gas = Adiabatic{gamma};
+    ParticleSet<1> p;
+    register_fields(phys, p);
+    p.resize(std::size_t(n));
+    for (int i = 0; i < n; ++i) {
+      const double x = (i + 0.5) / n;
+      p.x[0][i] = x;
+      p.m[i] = 1.0 / n;
+      p.h[i] = 1.2 / n;
+      const double e1 = 0.1 * (1 + 0.5 * std::sin(pi2 * x)),
+                   e2 = 0.05 * (1 - 0.5 * std::cos(pi2 * x));
+      p.field(kDustTheta).of(std::size_t(i))[0] = std::asin(std::sqrt(e1));
+      p.field(kDustTheta).of(std::size_t(i))[1] = std::asin(std::sqrt(e2));
+      const double ug = uniform ? u_gas : u_gas * (1 + 0.3 * std::sin(2 * pi2 * x));
+      p.field(kThermalEnergy).value[std::size_t(i)] = (1 - e1 - e2) * ug;
+    }
+    Solver<1, CubicSpline> sph(phys, unit_ring(), std::move(p));
+    sph.initialise();
+    const auto& sp = sph.particles();
+    const Field &theta = sp.field(kDustTheta), &u = sp.field(kThermalEnergy);
+    double worst = 0.0, scale = 0.0, total = 0.0, total_scale = 0.0;
+    for (std::size_t a = 0; a < std::size_t(n); ++a) {
+      double deps = 0.0;
+      for (std::size_t j = 0; j < 2; ++j)
+        deps += std::sin(2 * theta.of(a)[j]) * theta.rate[a * 2 + j];
+      worst = std::max(worst, std::abs(u.rate[a] + f * u_gas * deps));
+      scale = std::max(scale, std::abs(f * u_gas * deps));
+      total += sp.m[a] * u.rate[a];
+      total_scale += sp.m[a] * std::abs(u.rate[a]);
+    }
+    std::printf(
+        "%s u_g, f = %.3g: max |du~/dt + f u_g deps/dt| %.2e of %.2e; sum m du~/dt %.2e "
+        "of %.2e\n",
+        uniform ? "uniform" : "varying", f, worst, scale, total, total_scale);
+    ASSERT_GT(scale, 0.0);
+    if (uniform) {
+      EXPECT_LT(worst, 1e-12 * scale);
+    }
+    EXPECT_LT(std::abs(total), 1e-13 * total_scale);
+  }
+}
+
+TEST(OneFluidDustyShock, MatchesThePerfectCouplingShockWithAndWithoutTheGasFractionInViscosity) {
+  // Hutchison et al. 2018, §4.1: the dusty shock (dust-to-gas ratio 1, K = 1000, adiabatic) with
+  // mixture particles against the perfect-coupling Riemann solution (sound speed c~_s), with
+  // the viscosity as Phantom writes it and multiplied by 1 - eps (the paper's eq. 40).
+  for (const char* factor : {"off", "on"}) {
+    const auto o = run_scene("dustyshock", {{"method", "onefluid"}, {"visc-eps-factor", factor}});
+    std::printf(
+        "one-fluid dustyshock, visc-eps-factor %s: L1 rho_g %.4f rho_d %.4f v %.4f; "
+        "energy drift %.2e\n",
+        factor, o.errors.at("rho_g").L1, o.errors.at("rho_d").L1, o.errors.at("v").L1,
+        energy_drift(o.run));
+    for (const char* f : {"rho_g", "rho_d", "v"}) EXPECT_LT(o.errors.at(f).L1, 0.02) << f;
+    EXPECT_LT(energy_drift(o.run), 1e-4);
+  }
+}
+
+TEST(OneFluidDustyShock, TenEqualSubSpeciesGiveTheOneSpeciesShockToTheTimeIntegrationError) {
+  // The paper's Fig. 1 on DUSTYSHOCK: one species against ten equal sub-species of the same
+  // grains (eps_j = eps/10, K_j = K/10). Their rates agree to round-off (the rate test above),
+  // but theta and theta_j = asin(sqrt(sin^2 theta / 10)) carry different truncation errors of
+  // the integrator: in a shock, where theta changes at first order, the fields differ at that
+  // order (in the linear wave, by its square: 1e-10). Measured: the difference falls as dt^2
+  // (Courant factor 0.3, 0.15), both runs match the exact shock.
+  auto difference = [](const std::string& ccour, const std::string& cforce) {
+    const std::map<std::string, std::string> p{
+        {"method", "onefluid"}, {"ccour", ccour}, {"cforce", cforce}};
+    auto p10 = p;
+    p10["species"] = "10";
+    const auto one = run_scene("dustyshock", p), ten = run_scene("dustyshock", p10);
+    const auto& a = one.run.final;
+    const auto& b = ten.run.final;
+    EXPECT_EQ(a.size(), b.size());
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      double total = 0.0;
+      for (const auto& e : b.eps) total += e[i];
+      worst = std::max({worst, std::abs(a.v[0][i] - b.v[0][i]),  // velocities of order 1
+                        std::abs(a.rho[i] - b.rho[i]) / a.rho[i],
+                        std::abs(a.eps[0][i] - total) / a.eps[0][i],
+                        std::abs(a.u[i] - b.u[i]) / a.u[i]});
+    }
+    std::printf(
+        "dustyshock at ccour %s: ten sub-species against one, worst relative difference "
+        "%.2e; v L1 %.4f and %.4f\n",
+        ccour.c_str(), worst, one.errors.at("v").L1, ten.errors.at("v").L1);
+    EXPECT_LT(ten.errors.at("v").L1, 0.02);
+    return worst;
+  };
+  const double coarse = difference("0.3", "0.25"), fine = difference("0.15", "0.125");
+  EXPECT_LT(coarse, 1e-5);        // measured 4.0e-6
+  EXPECT_GT(coarse / fine, 3.0);  // second order: measured 3.5
 }
 
 TEST(OneFluidDust, GasSceneNeverEntersTheDustPass) {
@@ -493,12 +732,18 @@ TEST(OneFluidDust, BadParametersAreClearErrors) {
   EXPECT_NE(message({{"eps", "1.5"}}).find("--eps"), std::string::npos);
   EXPECT_NE(message({{"cdust", "2"}}).find("--cdust"), std::string::npos);
   EXPECT_NE(message({{"tmax", "100"}}).find("--tmax"), std::string::npos);
-  // Adiabatic gas with one-fluid dust is refused with a message, not run wrongly.
-  Physics phys;
-  phys.gas = Adiabatic{};
-  phys.dust = OneFluid{ConstTs{{0.1}}};
-  EXPECT_NE(parameter_error_message([&] { phys.validate(); }).find("isothermal"),
-            std::string::npos);
+  EXPECT_NE(message({{"dust-flux-limit", "maybe"}}).find("--dust-flux-limit"), std::string::npos);
+  // One-fluid parameters given to a two-fluid run are refused, not ignored.
+  for (const auto& [scene, param] :
+       std::vector<std::pair<std::string, std::string>>{{"dustywave", "dust-flux-limit"},
+                                                        {"dustywave", "visc-eps-factor"},
+                                                        {"dustyshock", "visc-eps-factor"},
+                                                        {"dustyshock", "species"}}) {
+    const auto m = parameter_error_message([&] {
+      build_scene(scene, {{"method", "twofluid"}, {param, param == "species" ? "2" : "on"}});
+    });
+    EXPECT_NE(m.find("--" + param), std::string::npos) << scene << " " << m;
+  }
 }
 
 TEST(OneFluidDust, SameBitsWithOneAndTwoThreads) {

@@ -347,21 +347,40 @@ std::vector<Study> all_studies() {
        {},
        "",
        0,
-       {list_bound("front_rel_error", {8, 9}, 0.02,
-                   "the 130 µm and 360 µm fronts within 2 % of the distance fallen (1.0 and "
-                   "0.6 % measured)"),
-        list_bound("front_rel_error", {6, 7}, 0.05,
-                   "17 and 46 µm: within 5 % (2.3 and 2.1 % measured); they have fallen "
-                   "only 0.8 and 1.2 H, a few particle spacings of the thin top (the "
-                   "fronts of the grains below 10 µm have not yet left the top particle)"),
+       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
+                   "(0.35, 0.09 and 0.07 % measured; the front where eps_j falls to half the "
+                   "reference's value behind it)"),
+        list_bound("front_rel_error", {6}, 0.03,
+                   "17 µm: within 3 % (1.2 % measured); it has fallen only 0.8 H, a few "
+                   "particle spacings of the thin top (the fronts of the grains below 10 µm "
+                   "have not yet left the top particle)"),
         list_bound("front_rel_error", {10}, 0.05,
                    "the largest grains: St > 1 above ~2 H, where the terminal-velocity "
                    "approximation no longer holds (the paper: better than a few per cent "
-                   "except the largest; 1.8 % measured)"),
+                   "except the largest; 2.1 % measured with the dust-flux limiter)"),
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
-                  "integration error (1.5e-9 measured for the largest)")},
+                  "integration error (1.4e-9 measured for the largest)")},
        {"eps4", "eps6", "eps8", "eps10"}});
+  s.push_back(
+      {"settling-3d",
+       "settling",
+       "the paper's Figs. 2-3 in 3D: ten grain sizes settling in a periodic 0.5 H x 0.5 H "
+       "column (2562 particles, 8 across at the midplane), 15 orbits, dust-flux limiter on",
+       "quick",
+       {{"dim", "3"}, {"n", "8"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {7, 8, 9, 10}, 0.05,
+                   "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of "
+                   "the distance fallen at this coarse resolution (3.5, 1.8, 1.2 and 1.6 % "
+                   "measured; 3.1, 2.2, 2.0 and 1.5 % with 16 across)"),
+        conserved("dust_mass", 1e-5,
+                  "each species' dust mass kept to the time integration error (3e-7 measured "
+                  "for the largest grains)")},
+       {"eps6", "eps8", "eps10"}});
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "

@@ -79,10 +79,27 @@ struct NoDust {
 
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
 /// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as
-/// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36). Isothermal gas only for now: with an
-/// adiabatic gas the thermal energy needs its own diffusion term (Price & Laibe 2015).
+/// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36). With an adiabatic gas the thermal-energy
+/// field holds u~ = (1 - eps) u_g (eq. 24: P = (gamma - 1) rho u~), evolved by eq. 39 plus the
+/// dust-diffusion term of Price & Laibe 2015 (see OneFluidDustPass).
 struct OneFluid {
   StoppingLaw law = ConstTs{};
+  /// The dust-flux limiter of Ballabio et al. 2018 (MNRAS 477, 2766, §2.3; Phantom's
+  /// ilimitdustflux): every stopping time capped at the local sound-crossing time of the kernel,
+  /// tau_j <= h/c_s (t~_s,j <= h/c_s for the --ts law), before t~_s,j is formed. Where tau_j
+  /// exceeds h/c_s the grain is not in the terminal-velocity regime on the scale of the
+  /// kernel anyway, and the cap keeps the parabolic dust step, ~h^2/(eps t~ c_s^2), at least
+  /// ~h/(eps c_s), no shorter than the Courant step: at the top of a disc column, where tau ~
+  /// 1/rho grows, the step otherwise collapses. It reduces the dust flux only where it acts.
+  bool limit_flux = false;
+  /// Artificial viscosity multiplied by the gas fraction (1 - eps_a), as the paper writes q
+  /// (Hutchison et al. 2018, eq. 40); whether it belongs is open upstream (Phantom issue 857).
+  bool viscosity_gas_fraction = false;
+  /// Adiabatic: what the gas carries as it moves against the dust relative to the barycentre
+  /// (OneFluidDustPass): its enthalpy u + P/rho_g = gamma u (true), which includes the pressure
+  /// work of that motion and the drag heating, or its internal energy u alone (Price & Laibe
+  /// 2015, as Phantom), which drops them: an error of first order in t_s.
+  bool energy_flux_enthalpy = true;
   [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
   /// Throws ParameterError naming the offending setting.
   void validate() const;

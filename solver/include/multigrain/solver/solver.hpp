@@ -47,6 +47,13 @@ void register_fields(const Physics& physics, ParticleSet<Dim>& set) {
   if (physics.adiabatic() && !set.find(kThermalEnergy)) set.add_field(kThermalEnergy, 1);
   if (const std::size_t ns = physics.dust_species(); ns > 0 && !set.find(kDustTheta))
     set.add_field(kDustTheta, ns);
+  // theta_j = asin sqrt(eps_j) >= 0. The rate of eq. 41 does not vanish at theta = 0 (a particle
+  // the dust leaves is emptied in finite time), so a step may carry theta below zero; there the
+  // signed sin theta of eq. 41 reverses every pair flux of the particle: it draws dust from its
+  // neighbours against the pressure gradient, its eps grows and its pressure falls, a runaway
+  // (seen in 3D settling: eps = 0.16 at one particle among neighbours at 0.01, then theta at
+  // -0.5). Held at zero, the emptied particle stays empty.
+  if (Field* theta = set.find(kDustTheta)) theta->lower_bound = 0.0;
 }
 
 template <int Dim, class Shape>
@@ -64,7 +71,7 @@ class Solver {
         neighbours_(K::radius, phys_.neighbour_skin, phys_.neighbour_core_skin),
         density_(phys_.hfact > 0 ? phys_.hfact : Shape::default_hfact, phys_.h_tolerance,
                  phys_.h_max_iterations),
-        eos_(phys_.gas),
+        eos_(phys_.gas, phys_.one_fluid() && phys_.one_fluid()->viscosity_gas_fraction),
         leapfrog_(phys_.force_factor) {
     phys_.validate();
     if (const auto* two = std::get_if<TwoFluid>(&phys_.dust)) {
@@ -89,11 +96,11 @@ class Solver {
         throw std::invalid_argument("field '" + f.name + "' is not sized for the particles");
     if (phys_.velocity_gradients) gradients_.emplace();
     if (const OneFluid* one = phys_.one_fluid()) {
-      dust_state_.emplace(*one, phys_.dust_mass_tolerance, phys_.theta_margin,
-                          std::get<Isothermal>(phys_.gas).cs);
+      dust_state_.emplace(*one, phys_.dust_mass_tolerance, phys_.theta_margin, phys_.gas);
       const double span =
           phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
-      dust_.emplace(std::get<Isothermal>(phys_.gas).cs, phys_.dust_factor, span);
+      dust_.emplace(phys_.gas, phys_.dust_factor, span, !phys_.fixed_particles,
+                    one->energy_flux_enthalpy);
     }
     if (!phys_.fixed_particles) force_.emplace(phys_);
     if (phys_.gravity && !phys_.fixed_particles) gravity_.emplace(*phys_.gravity);

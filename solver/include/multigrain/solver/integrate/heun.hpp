@@ -6,6 +6,7 @@
 // of the real axis.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "multigrain/solver/passes/pass.hpp"
@@ -33,7 +34,8 @@ class Heun {
         start_[k] = f.value;
         k1_[k] = f.rate;
 #pragma omp parallel for schedule(static) if (m > kSerialBelow)
-        for (std::size_t i = 0; i < m; ++i) f.value[i] = start_[k][i] + dt * k1_[k][i];
+        for (std::size_t i = 0; i < m; ++i)
+          f.value[i] = std::max(start_[k][i] + dt * k1_[k][i], f.lower_bound);
       }
     }
     evaluate(false);
@@ -44,7 +46,8 @@ class Heun {
         const std::size_t m = f.value.size();
         const double *y0 = start_[k].data(), *k1 = k1_[k].data();
 #pragma omp parallel for schedule(static) if (m > kSerialBelow)
-        for (std::size_t i = 0; i < m; ++i) f.value[i] = y0[i] + 0.5 * dt * (k1[i] + f.rate[i]);
+        for (std::size_t i = 0; i < m; ++i)
+          f.value[i] = std::max(y0[i] + 0.5 * dt * (k1[i] + f.rate[i]), f.lower_bound);
       }
     }
     evaluate(true);

@@ -53,8 +53,8 @@ class Leapfrog {
       double *value = f.value.data(), *rate = f.rate.data();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
       for (std::size_t i = 0; i < m; ++i) {
-        const double half = value[i] + 0.5 * dt * rate[i];
-        value[i] = half + 0.5 * dt * rate[i];
+        const double half = std::max(value[i] + 0.5 * dt * rate[i], f.lower_bound);
+        value[i] = std::max(half + 0.5 * dt * rate[i], f.lower_bound);
         rate[i] = half;
       }
     }
@@ -91,7 +91,8 @@ class Leapfrog {
       const std::size_t m = f.value.size();
       const double* half = field_half_[k].data();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
-      for (std::size_t i = 0; i < m; ++i) f.value[i] = half[i] + 0.5 * dt * f.rate[i];
+      for (std::size_t i = 0; i < m; ++i)
+        f.value[i] = std::max(half[i] + 0.5 * dt * f.rate[i], f.lower_bound);
     }
   }
 

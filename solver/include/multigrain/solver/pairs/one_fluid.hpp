@@ -30,7 +30,9 @@ inline double dust_species_factor(double sin_b, double tts_a, double tts_b) {
 inline double dust_species_term(double species_factor, double pair_factor) {
   return species_factor * pair_factor;
 }
-/// dtheta_j,a/dt from the summed species terms (eq. 41).
+/// dtheta_j,a/dt from the summed species terms (eq. 41). It does not vanish as theta_j,a -> 0:
+/// the pair fluxes of eq. 41 go as sqrt(eps_j,a) and empty a particle in finite time, so theta
+/// reaches zero with a non-zero rate; the integrators keep it there (Field::lower_bound).
 inline double dust_theta_rate(double species_sum, double cos_a) {
   return -fault::kDustRate * species_sum / (2.0 * cos_a);
 }

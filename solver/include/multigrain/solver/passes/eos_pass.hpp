@@ -24,7 +24,9 @@ class EosPass {
             {"eos.P", "eos.cs", "eos.pfac", "eos.qfac", "eos.inv_h", "eos.gnorm"}};
   }
 
-  explicit EosPass(GasLaw gas) : gas_(gas) {}
+  /// viscosity_gas_fraction: q scaled by (1 - eps_a) (OneFluid::viscosity_gas_fraction).
+  explicit EosPass(GasLaw gas, bool viscosity_gas_fraction = false)
+      : gas_(gas), viscosity_gas_fraction_(viscosity_gas_fraction) {}
 
   /// eps: the dust fraction per particle (one-fluid dust), or nullptr for pure gas.
   double run(const ParticleSet<Dim>& p, const double* eps, PassTimer& timer) {
@@ -58,10 +60,13 @@ class EosPass {
       const double gas_fraction = eps ? 1.0 - eps[a] : 1.0;
       P[a] = cs_iso * cs_iso * gas_fraction * rho;
       cs[a] = cs_iso;
-      factors(p, a, rho);
+      factors(p, a, rho, viscosity_gas_fraction_ ? gas_fraction : 1.0);
     }
   }
-  void loop(const ParticleSet<Dim>& p, const double*, const Adiabatic& ad) {
+  /// With one-fluid dust u holds u~ = (1 - eps) u_g, so P = (gamma - 1) rho u~ (eq. 24) and the
+  /// sound speed sqrt(gamma P/rho) is the mixture's, c~_s = sqrt(1 - eps) c_s, the speed of its
+  /// waves in the terminal-velocity limit: the Courant condition and the viscosity use it.
+  void loop(const ParticleSet<Dim>& p, const double* eps, const Adiabatic& ad) {
     const std::size_t n = p.size();
     const double gamma = ad.gamma;
     const double* u = p.field(kThermalEnergy).value.data();
@@ -70,17 +75,18 @@ class EosPass {
       const double rho = p.rho[a];
       P[a] = (gamma - 1.0) * rho * u[a];  // eq. 24
       cs[a] = std::sqrt(gamma * P[a] / rho);
-      factors(p, a, rho);
+      factors(p, a, rho, viscosity_gas_fraction_ && eps ? 1.0 - eps[a] : 1.0);
     }
   }
-  void factors(const ParticleSet<Dim>& p, std::size_t a, double rho) {
+  void factors(const ParticleSet<Dim>& p, std::size_t a, double rho, double q_scale) {
     pfac[a] = P[a] / (p.omega[a] * rho * rho);
-    qfac[a] = 1.0 / (p.omega[a] * rho);
+    qfac[a] = q_scale / (p.omega[a] * rho);
     inv_h[a] = 1.0 / p.h[a];
     gnorm[a] = K::norm() / (K::h_power(p.h[a]) * p.h[a]);
   }
 
   GasLaw gas_;
+  bool viscosity_gas_fraction_;
 };
 
 }  // namespace multigrain::solver

@@ -12,11 +12,29 @@
 // Lambda >= -1). The bound returned is dust_factor span/Lambda, so dust_factor <= 1 is stable.
 // This replaces the h^2/(eps t~ c_s^2) form of the paper's eq. 42, whose C0 = 0.25 is above the
 // bound (about h^2/(6 eps t~ c_s^2) on a 3D cubic-spline lattice; a 1D run at 0.25 blows up).
+//
+// Adiabatic mixtures. The gas moves against the dust relative to the barycentre, rho_g (v_g - v)
+// = -sum_j eps_j t~_s,j grad P =: -F (eq. 28). Its energy equation rho_g (du/dt + (v_g - v).grad
+// u) = -P div v_g + (drag heating K |v_d - v_g|^2 = eps t_s |grad P|^2/rho_g for one species)
+// gives, with u~ = (1 - eps) u and P div(F/rho_g) + F.grad P/rho_g = div(P F/rho_g),
+//   rho du~/dt = -P div v + div((u + P/rho_g) F),
+// the gas's enthalpy flux (OneFluid::energy_flux_enthalpy; u + P/rho_g = gamma u). Price &
+// Laibe 2015 (MNRAS 451, 813, their thermal energy equation; Phantom) keep only div(u F): they
+// drop the pressure work of the relative motion (linear in the perturbation) and the drag
+// heating (quadratic), an error of first order in t_s (the one-fluid adiabatic DUSTYWAVE: at K =
+// 100, 15x the enthalpy form's). The first term is eq. 39 (the force pass); the second is the
+// dust flux of eq. 41 weighted by the pair's mean gas enthalpy (or energy): du~_a/dt += sum_j
+// sum_b D_ab,j f (u_a + u_b)/2 (f = gamma or 1), where deps_j,a/dt = -sum_b D_ab,j. m_a D_ab,j is
+// antisymmetric, so the total energy is conserved by it to round-off. Here P = (gamma - 1) rho u~
+// depends on u~, not on eps: the stiff mode is u~'s, with the same Gershgorin bound and c_s^2
+// replaced per pair by (gamma - 1) f (u_a + u_b)/2.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "multigrain/solver/kernels.hpp"
@@ -34,14 +52,22 @@ class OneFluidDustPass {
   using K = Kernel<Shape, Dim>;
   static PassInfo info() {
     return {"dust",
-            {"x", "m", "rho", "theta", "eos.P", "eos.inv_h", "eos.gnorm", "one_fluid.sin_theta",
-             "one_fluid.tts", "neighbours.list"},
-            {"theta.rate"}};
+            {"x", "m", "rho", "theta", "u", "eos.P", "eos.inv_h", "eos.gnorm",
+             "one_fluid.sin_theta", "one_fluid.tts", "neighbours.list"},
+            {"theta.rate", "u.rate"}};
   }
 
-  /// cs: the isothermal sound speed; span: the stability interval of the integrator (above).
-  OneFluidDustPass(double cs, double dust_factor, double span)
-      : cs2_(cs * cs), dust_factor_(dust_factor), span_(span) {}
+  /// span: the stability interval of the integrator (above). energy_accumulates: an adiabatic
+  /// gas's du~/dt was set by an earlier pass (the force pass), so the dust term adds to it;
+  /// else the dust term is all of it (fixed particles).
+  /// enthalpy_flux: OneFluid::energy_flux_enthalpy.
+  OneFluidDustPass(GasLaw gas, double dust_factor, double span, bool energy_accumulates,
+                   bool enthalpy_flux)
+      : gas_(gas),
+        dust_factor_(dust_factor),
+        span_(span),
+        energy_accumulates_(energy_accumulates),
+        enthalpy_flux_(enthalpy_flux) {}
 
   double run(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
              const EosPass<Dim, Shape>& eos, const OneFluidStatePass<Dim>& state,
@@ -61,22 +87,43 @@ class OneFluidDustPass {
     const double *inv_h = eos.inv_h.data(), *gnorm = eos.gnorm.data(), *mass = p.m.data(),
                  *rho = p.rho.data(), *press = eos.P.data();
     const double *sin_theta = state.sin_theta.data(), *tts = state.tts.data();
+    const std::size_t stride = state.stride;
+    // Adiabatic: the gas's own thermal energy u = u~/(1 - eps) per particle, and du~/dt.
+    const auto* adiabatic = std::get_if<Adiabatic>(&gas_);
+    double* energy_rate = nullptr;
+    double cs2 = 1.0;
+    if (const auto* iso = std::get_if<Isothermal>(&gas_)) cs2 = iso->cs * iso->cs;
+    if (adiabatic) {
+      Field& energy = p.field(kThermalEnergy);
+      energy_rate = energy.rate.data();
+      gas_energy_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) gas_energy_[a] = energy.value[a] / (1.0 - state.eps[a]);
+    }
+    const double* u_gas = gas_energy_.data();
+    const double gamma_minus_1 = adiabatic ? adiabatic->gamma - 1.0 : 0.0;
+    const double flux_factor = adiabatic && enthalpy_flux_ ? adiabatic->gamma : 1.0;
     double lambda = 0.0;  // largest Gershgorin bound over particles (a max: thread-independent)
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda)
     {
-      std::vector<double> rate(ns), weight;
+      std::vector<double> rate(stride), weight, pair_c, pair_d, pair_cu;
+      std::vector<std::uint32_t> pair_b;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
-        std::fill(rate.begin(), rate.end(), 0.0);
-        double stiffness = 0.0;
-        const double* sin_a = sin_theta + a * ns;
+        const double* sin_a = sin_theta + a * stride;
         const double inv_ha = inv_h[a], gna = gnorm[a], Pa = press[a], rho_a = rho[a];
-        const double* tts_a = tts + a * ns;
+        const double* tts_a = tts + a * stride;
         std::array<double, Dim> xa;
         for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
         const std::uint64_t begin = offsets[a];
         const std::size_t count = ends[a] - begin;
-        if (weight.size() < count) weight.resize(count);
+        if (weight.size() < count) {
+          weight.resize(count);
+          pair_c.resize(count);
+          pair_d.resize(count);
+          pair_cu.resize(count);
+          pair_b.resize(count);
+        }
         double* const w = weight.data();
         // Stage 1, vectorised over the neighbours (as in the force loop): m_b Fbar_ab / |r_ab|,
         // zero outside both supports.
@@ -94,37 +141,102 @@ class OneFluidDustPass {
           const double mb = mass[b];  // loaded unconditionally: a masked load stops vectorising
           w[j] = inside ? mb * Fbar / r : 0.0;
         }
-        // Stage 2: the species sums.
+        // Stage 2: the pairs inside a support, with their two pair factors: c for the rates
+        // and d (the weight's share of the Gershgorin bound) for the stiffness.
+        std::size_t live = 0;
         for (std::size_t j = 0; j < count; ++j) {
-          const double mF = w[j];
-          if (mF == 0.0) continue;
+          if (w[j] == 0.0) continue;
           const std::uint32_t b = idx[begin + j];
           const double rho_b = rho[b];
-          const double pair_weight = pairs::dust_pair_weight(mF, rho_a, rho_b);
-          const double c = pairs::dust_pair_factor(pair_weight, Pa, press[b]);
-          const double* sin_b = sin_theta + b * ns;
-          const double* tts_b = tts + b * ns;
-          double coupling = 0.0;
-#pragma omp simd reduction(+ : coupling)
-          for (std::size_t k = 0; k < ns; ++k) {
-            const double g = pairs::dust_species_factor(sin_b[k], tts_a[k], tts_b[k]);
-            rate[k] += pairs::dust_species_term(g, c);
-            coupling += pairs::dust_coupling_term(sin_a[k], g);
+          const double pair_weight = pairs::dust_pair_weight(w[j], rho_a, rho_b);
+          pair_c[live] = pairs::dust_pair_factor(pair_weight, Pa, press[b]);
+          pair_d[live] = pairs::dust_stiffness_term(pair_weight, rho_a, rho_b, 1.0);
+          if (adiabatic) {
+            const double u_mean = flux_factor * 0.5 * (u_gas[a] + u_gas[b]);
+            pair_cu[live] = pair_c[live] * u_mean;
+            pair_d[live] *= gamma_minus_1 * u_mean;
           }
-          stiffness += pairs::dust_stiffness_term(pair_weight, rho_a, rho_b, coupling);
+          pair_b[live] = b;
+          ++live;
+        }
+        // Stage 3: the species sums, a vector of species at a time over the pairs, so the
+        // sums stay in registers: rate_k = sum_b c_b g_bk and the stiffness sum_k sin theta_k,a
+        // sum_b d_b g_bk (= sum_b d_b sum_k sin theta_k,a g_bk: the coupling of eq. 41's
+        // Jacobian, pairs::dust_coupling_term, summed in the other order).
+        const PairFactors f{live, pair_b.data(), pair_c.data(), pair_d.data(), pair_cu.data()};
+        const Species sp{sin_theta, tts, stride, tts_a, sin_a};
+        constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
+        const auto [stiffness, energy_sum] =
+            adiabatic ? (stride == 1 ? species_sums<1, true>(f, sp, rate.data())
+                                     : species_sums<kLanes, true>(f, sp, rate.data()))
+                      : (stride == 1 ? species_sums<1, false>(f, sp, rate.data())
+                                     : species_sums<kLanes, false>(f, sp, rate.data()));
+        if (adiabatic) {
+          // du~_a/dt += sum_j sum_b D_ab,j u_ab with D_ab,j = sin theta_j,a c_b g_bj (above).
+          if (energy_accumulates_)
+            energy_rate[a] += energy_sum;
+          else
+            energy_rate[a] = energy_sum;
         }
         const double* theta = theta_field.of(a);
         double* dtheta = theta_field.rate.data() + a * ns;
         for (std::size_t k = 0; k < ns; ++k)
           dtheta[k] = pairs::dust_theta_rate(rate[k], std::cos(theta[k]));
-        lambda = std::max(lambda, cs2_ * stiffness);
+        lambda = std::max(lambda, cs2 * stiffness);
       }
     }
     return lambda > 0 ? dust_factor_ * span_ / lambda : kNoBound;
   }
 
  private:
-  double cs2_, dust_factor_, span_;
+  /// One particle's pairs inside a support (stage 2 of run()): neighbour, the rate factor c,
+  /// the stiffness factor d and, adiabatic, c times the pair's mean gas enthalpy (or energy).
+  struct PairFactors {
+    std::size_t live;
+    const std::uint32_t* b;
+    const double *c, *d, *cu;
+  };
+  /// Every particle's species arrays (dust_state's layout) and particle a's own rows.
+  struct Species {
+    const double *sin_theta, *tts;
+    std::size_t stride;
+    const double *tts_a, *sin_a;
+  };
+  /// Stage 3 of run() for one particle, Lanes species at a time (the stride is a multiple of
+  /// Lanes): fills rate[k]; returns the stiffness and (kEnergy) sum_j sin theta_j,a sum_b cu_b
+  /// g_bj, the dust term of du~_a/dt.
+  template <std::size_t Lanes, bool kEnergy>
+  static std::pair<double, double> species_sums(const PairFactors& f, const Species& sp,
+                                                double* rate) {
+    double stiffness = 0.0, energy = 0.0;
+    for (std::size_t k0 = 0; k0 < sp.stride; k0 += Lanes) {
+      double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes];
+      for (std::size_t l = 0; l < Lanes; ++l) tts_ak[l] = sp.tts_a[k0 + l];
+      for (std::size_t q = 0; q < f.live; ++q) {
+        const double* sin_b = sp.sin_theta + std::size_t(f.b[q]) * sp.stride + k0;
+        const double* tts_b = sp.tts + std::size_t(f.b[q]) * sp.stride + k0;
+        const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
+#pragma omp simd
+        for (std::size_t l = 0; l < Lanes; ++l) {
+          const double g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
+          sum_rate[l] += pairs::dust_species_term(g, c);
+          sum_coupling[l] += d * g;
+          if constexpr (kEnergy) sum_energy[l] += pairs::dust_species_term(g, cu);
+        }
+      }
+      for (std::size_t l = 0; l < Lanes; ++l) {
+        rate[k0 + l] = sum_rate[l];
+        stiffness += pairs::dust_coupling_term(sp.sin_a[k0 + l], sum_coupling[l]);
+        if constexpr (kEnergy) energy += sp.sin_a[k0 + l] * sum_energy[l];
+      }
+    }
+    return {stiffness, energy};
+  }
+
+  GasLaw gas_;
+  double dust_factor_, span_;
+  bool energy_accumulates_, enthalpy_flux_;
+  std::vector<double> gas_energy_;  // u = u~/(1 - eps) per particle (adiabatic)
 };
 
 }  // namespace multigrain::solver

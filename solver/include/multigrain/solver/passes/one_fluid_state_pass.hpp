@@ -5,7 +5,9 @@
 // theta wanders far outside [0, pi/2], or a species' dust mass drifts beyond its tolerance.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -29,12 +31,12 @@ class OneFluidStatePass {
             {"one_fluid.eps", "one_fluid.sin_theta", "one_fluid.tts"}};
   }
 
-  /// cs: the isothermal sound speed (Epstein drag's thermal speed).
-  OneFluidStatePass(OneFluid model, double mass_tolerance, double theta_margin, double cs)
+  /// gas: the gas law, for the gas sound speed (Epstein drag's thermal speed, the flux cap).
+  OneFluidStatePass(OneFluid model, double mass_tolerance, double theta_margin, GasLaw gas)
       : model_(std::move(model)),
         mass_tolerance_(mass_tolerance),
         theta_margin_(theta_margin),
-        cs_(cs) {}
+        gas_(gas) {}
 
   /// accepted: the state is one the integrator keeps (not an intermediate predictor), so the
   /// dust-mass tolerance applies to it.
@@ -42,15 +44,17 @@ class OneFluidStatePass {
     PassTimer::Scope s(timer, "dust_state");
     const std::size_t n = p.size(), ns = model_.species();
     const Field& theta_field = p.field(kDustTheta);
+    stride = species_stride(ns);
     eps.resize(n);
-    sin_theta.resize(n * ns);
-    tts.resize(n * ns);
+    // Padding lanes stay zero: they add nothing to the dust pass's species sums.
+    sin_theta.assign(n * stride, 0.0);
+    tts.assign(n * stride, 0.0);
     long bad = -1, wandering = -1;
     const double theta_lo = -theta_margin_, theta_hi = 0.5 * std::numbers::pi + theta_margin_;
 #pragma omp parallel for schedule(static) reduction(max : bad, wandering) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       const double* theta = theta_field.of(a);
-      double* sn = sin_theta.data() + a * ns;
+      double* sn = sin_theta.data() + a * stride;
       double e = 0.0;
       for (std::size_t j = 0; j < ns; ++j) {
         sn[j] = std::sin(theta[j]);
@@ -76,23 +80,49 @@ class OneFluidStatePass {
           "bound?)",
           j + 1, p.id[a], theta_field.of(a)[j], theta_lo, theta_hi));
     }
+    const auto* adiabatic = std::get_if<Adiabatic>(&gas_);
+    u_tilde_ = adiabatic ? p.field(kThermalEnergy).value.data() : nullptr;
+    gamma_ = adiabatic ? adiabatic->gamma : 1.0;
+    cs_ = adiabatic ? 0.0 : std::get<Isothermal>(gas_).cs;
     std::visit([&](const auto& law) { stopping_times(p, law); }, model_.law);
     if (accepted) check_dust_mass(p);
     return kNoBound;
   }
 
+  /// The species stride of sin_theta and tts: the species count, rounded up to the dust
+  /// pass's vector width (kSpeciesLanes) beyond one species, so that its species sums are
+  /// whole vectors with no remainder.
+  static constexpr std::size_t kSpeciesLanes = 4;
+  static constexpr std::size_t species_stride(std::size_t ns) {
+    return ns == 1 ? 1 : (ns + kSpeciesLanes - 1) / kSpeciesLanes * kSpeciesLanes;
+  }
+
   // Outputs, read by the EOS and dust passes.
   std::vector<double> eps;        // total dust fraction per particle
-  std::vector<double> sin_theta;  // sin theta_j, particle-major
-  std::vector<double> tts;        // t~_s,j, particle-major
+  std::vector<double> sin_theta;  // sin theta_j, particle-major, `stride` per particle
+  std::vector<double> tts;        // t~_s,j, particle-major, `stride` per particle
+  std::size_t stride = 1;
 
  private:
   // Stopping times (physics.md, "stopping-time conventions"; eq. 33 in the tau form).
   void stopping_times(const ParticleSet<Dim>& p, const ConstTs& law) {
     const std::size_t n = p.size(), ns = law.value.size();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
-    for (std::size_t a = 0; a < n; ++a)
-      for (std::size_t j = 0; j < ns; ++j) tts[a * ns + j] = law.value[j];
+    for (std::size_t a = 0; a < n; ++a) {
+      const double cap = flux_cap(p, a);
+      for (std::size_t j = 0; j < ns; ++j) tts[a * stride + j] = std::min(law.value[j], cap);
+    }
+  }
+  /// The gas sound speed at particle a: the isothermal c_s, or sqrt(gamma (gamma - 1) u_g) with
+  /// u_g = u~/(1 - eps) the gas's own thermal energy (eq. 24).
+  [[nodiscard]] double gas_sound_speed(std::size_t a) const {
+    return u_tilde_ ? std::sqrt(gamma_ * (gamma_ - 1.0) * u_tilde_[a] / (1.0 - eps[a])) : cs_;
+  }
+  /// The largest stopping time the dust-flux limiter allows at particle a (OneFluid::
+  /// limit_flux; Ballabio et al. 2018): h_a/c_s, or no cap.
+  [[nodiscard]] double flux_cap(const ParticleSet<Dim>& p, std::size_t a) const {
+    return model_.limit_flux ? p.h[a] / gas_sound_speed(a)
+                             : std::numeric_limits<double>::infinity();
   }
   void stopping_times(const ParticleSet<Dim>& p, const ConstTau& law) {
     tau_law(p, law.value, [&](std::size_t, std::size_t j, double) { return law.value[j]; });
@@ -105,10 +135,10 @@ class OneFluidStatePass {
   }
   void stopping_times(const ParticleSet<Dim>& p, const Epstein& law) {
     // tau_j = rho_grain s_j/(rho v_th) with the total density rho (physics.md §4, as Phantom and
-    // the analytic settling reference), v_th = sqrt(8/pi) c_s for the isothermal gas.
-    const double v_th = std::sqrt(8.0 / std::numbers::pi) * cs_;
+    // the analytic settling reference), v_th = sqrt(8/(pi gamma)) c_s (gamma = 1 isothermal).
+    const double v_th_over_cs = std::sqrt(8.0 / (std::numbers::pi * gamma_));
     tau_law(p, law.value, [&](std::size_t a, std::size_t j, double) {
-      return law.grain_density * law.value[j] / (p.rho[a] * v_th);
+      return law.grain_density * law.value[j] / (p.rho[a] * v_th_over_cs * gas_sound_speed(a));
     });
   }
   /// t~_s,j = tau_j - sum_k eps_k tau_k.
@@ -117,12 +147,13 @@ class OneFluidStatePass {
     const std::size_t n = p.size(), ns = values.size();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
-      const double* sn = sin_theta.data() + a * ns;
-      double* tt = tts.data() + a * ns;
+      const double* sn = sin_theta.data() + a * stride;
+      double* tt = tts.data() + a * stride;
+      const double cap = flux_cap(p, a);
       double mean_tau = 0.0;  // sum_k eps_k tau_k
       for (std::size_t j = 0; j < ns; ++j) {
         const double eps_j = sn[j] * sn[j];
-        tt[j] = tau(a, j, eps_j);
+        tt[j] = std::min(tau(a, j, eps_j), cap);
         mean_tau += eps_j * tt[j];
       }
       for (std::size_t j = 0; j < ns; ++j) tt[j] -= mean_tau;
@@ -146,7 +177,7 @@ class OneFluidStatePass {
     std::vector<double> mass(ns, 0.0);
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t j = 0; j < ns; ++j) {
-        const double sn = sin_theta[a * ns + j];
+        const double sn = sin_theta[a * stride + j];
         mass[j] += p.m[a] * (sn * sn);
       }
     if (initial_mass_.empty()) {
@@ -159,21 +190,25 @@ class OneFluidStatePass {
       if (!(drift <= mass_tolerance_)) {
         // Name the particle whose eps_j is largest: where a runaway shows first.
         std::size_t worst = 0;
+        const auto eps_j = [&](std::size_t a) {
+          return sin_theta[a * stride + j] * sin_theta[a * stride + j];
+        };
         for (std::size_t a = 1; a < n; ++a)
-          if (sin_theta[a * ns + j] * sin_theta[a * ns + j] >
-              sin_theta[worst * ns + j] * sin_theta[worst * ns + j])
-            worst = a;
+          if (eps_j(a) > eps_j(worst)) worst = a;
         throw std::runtime_error(fmt::format(
             "dust: the dust mass of species {} drifted by {:.3g} (relative; the tolerance is "
             "{:.3g}); largest eps_{} = {:.6g} at particle {}",
-            j + 1, drift, mass_tolerance_, j + 1,
-            sin_theta[worst * ns + j] * sin_theta[worst * ns + j], p.id[worst]));
+            j + 1, drift, mass_tolerance_, j + 1, eps_j(worst), p.id[worst]));
       }
     }
   }
 
   OneFluid model_;
-  double mass_tolerance_, theta_margin_, cs_;
+  double mass_tolerance_, theta_margin_;
+  GasLaw gas_;
+  // Of the current run(): the isothermal c_s, or the thermal energies u~ and gamma.
+  double cs_ = 0.0, gamma_ = 1.0;
+  const double* u_tilde_ = nullptr;
   std::vector<double> initial_mass_;
 };
 

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -25,6 +26,8 @@ struct Field {
   std::size_t components = 1;
   std::vector<double> value;
   std::vector<double> rate;
+  /// The integrators keep every value at or above this (theta_j >= 0; see register_fields).
+  double lower_bound = -std::numeric_limits<double>::infinity();
   [[nodiscard]] double* of(std::size_t a) { return value.data() + a * components; }
   [[nodiscard]] const double* of(std::size_t a) const { return value.data() + a * components; }
 };
