@@ -217,6 +217,18 @@ SceneSetup dustywave(const ParamValues& v) {
   if (n == 0) n = phys.dim == 1 ? 100 : 64;
   if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));
   const double dx = L / n, k = 2 * kPi / L;
+  if (one_fluid) {
+    // The terminal-velocity approximation holds for k c_s tau_j << 1 (tau_j = rho_d,j/K_j, the
+    // grain's stopping time): its error grows as (k c_s tau)^2 (measured at 200 per wavelength,
+    // rho_d = rho_g: 0.2 % of A at k c_s tau = 0.063, 1 % at 0.21, 7 % at 0.63). Warn beyond 0.2.
+    for (std::size_t j = 0; j < phases; ++j)
+      if (const double kct = k * cs * rho_d[j] / K[j]; kct > 0.2)
+        s.warnings.push_back(fmt::format(
+            "species {}: k c_s tau = {:.3g} > 0.2, where the terminal-velocity approximation of "
+            "--method onefluid errs by more than ~1 % of the amplitude (~ (k c_s tau)^2; "
+            "--method twofluid has no such error)",
+            j + 1, kct));
+  }
   const auto lattice = wave_lattice(v, phys.dim, n, dx);
   double cross_section = 1.0;
   for (int d = 1; d < phys.dim; ++d) cross_section *= lattice.hi[d] - lattice.lo[d];

@@ -358,6 +358,59 @@ TEST(OneFluidDust, ParticlesTheDustLeavesStayEmptyAndThetaNeverNegative) {
   EXPECT_LT(drift, 1e-3);
 }
 
+TEST(OneFluidDust, StressRunsNeverGiveANaNANegativeFractionOrATotalAboveOne) {
+  // The stress range: eps_j down to 1e-12, the total up to 0.99, stopping times from
+  // 1e-8 up to where the terminal-velocity approximation fails (the code warns there), 1 to 20
+  // species, isothermal and adiabatic. Every run ends with finite errors, every eps_j in [0, 1),
+  // their sum below 1, and each species' dust mass kept.
+  const std::vector<std::pair<std::string, std::map<std::string, std::string>>> cases{
+      {"diffusion", {{"dim", "1"}, {"n", "100"}, {"eps", "1e-12"}, {"tmax", "1"}}},
+      {"diffusion", {{"dim", "1"}, {"n", "100"}, {"eps", "0.99"}, {"tmax", "0.1"}}},
+      {"dustywave", {{"method", "onefluid"}, {"rhod", "99"}, {"tau", "0.001"}}},
+      {"dustywave", {{"method", "onefluid"}, {"tau", "1e-8"}}},
+      {"dustywave", {{"method", "onefluid"}, {"tau", "0.3"}}},
+      {"dustywave",
+       {{"method", "onefluid"}, {"species", "20"}, {"rhod", "0.05"}, {"tau", "1e-3:1e-1:20"}}},
+      {"dustywave", {{"method", "onefluid"}, {"rhod", "1e-12,1"}, {"tau", "0.001"}}},
+      {"dustywave", {{"method", "onefluid"}, {"eos", "adiabatic"}, {"rhod", "99"}, {"K", "1e4"}}},
+      {"dustyshock", {{"method", "onefluid"}, {"dtg", "99"}, {"tmax", "0.1"}}},
+      {"dustyshock", {{"method", "onefluid"}, {"dtg", "1e-10"}, {"tmax", "0.1"}}},
+  };
+  for (const auto& [scene, params] : cases) {
+    std::string label = scene;
+    for (const auto& [k, v] : params) label += " --" + k + " " + v;
+    const auto setup = build_scene(scene, params);
+    const auto o = run_scene(scene, params);
+    double lowest = 1.0, highest_total = 0.0, worst_drift = 0.0;
+    for (std::size_t i = 0; i < o.run.final.size(); ++i) {
+      double total = 0.0;
+      for (const auto& e : o.run.final.eps) {
+        ASSERT_TRUE(std::isfinite(e[i])) << label;
+        lowest = std::min(lowest, e[i]);
+        total += e[i];
+      }
+      highest_total = std::max(highest_total, total);
+    }
+    const auto& m0 = o.run.totals_initial.dust_mass;
+    const auto& m1 = o.run.totals_final.dust_mass;
+    for (std::size_t j = 0; j < m0.size(); ++j)
+      worst_drift = std::max(worst_drift, std::abs(m1[j] - m0[j]) / m0[j]);
+    std::printf(
+        "%s: %ld steps; eps_j >= %.3g, total <= %.6f, dust mass drift %.1e; %zu "
+        "warnings\n",
+        label.c_str(), o.run.steps, lowest, highest_total, worst_drift, setup.warnings.size());
+    for (const auto& [field, norms] : o.errors) EXPECT_TRUE(std::isfinite(norms.L1)) << label;
+    EXPECT_GE(lowest, 0.0) << label;
+    EXPECT_LT(highest_total, 1.0) << label;
+    EXPECT_LT(worst_drift, 1e-6) << label;
+    // The approximation's limit (k c_s tau > 0.2, tau > 0.032 here) is announced where it is
+    // passed, and only there: tau = 0.3, and the 20 species up to tau = 0.1.
+    const bool beyond =
+        params.count("tau") && (params.at("tau") == "0.3" || params.at("tau") == "1e-3:1e-1:20");
+    EXPECT_EQ(!setup.warnings.empty(), beyond) << label;
+  }
+}
+
 TEST(OneFluidDust, TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError) {
   // Integrated in theta_j (not eps_j), the sub-species and the single species carry different
   // O(dt^2) truncation errors; their difference must shrink at that order, under every law.
