@@ -210,6 +210,14 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
       if (c.step % checkpoint_every == 0 || stop_signal.load())
         solver::write_hdf5(opts.checkpoint, c, meta);
     };
+  // The scene's intermediate outputs, summarised as they come (not kept as snapshots).
+  nlohmann::json outputs = nlohmann::json::array();
+  if (setup.output_every > 0) {
+    ro.output_every = setup.output_every;
+    ro.on_snapshot = [&](const solver::Snapshot& snap) {
+      if (snap.t > 0) outputs.push_back(studies::output_summary(setup, snap));
+    };
+  }
   const StopOnSignal stop_on_signal;
   ro.stop_requested = &stop_signal;
   solver::RunResult result;
@@ -222,7 +230,9 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   clear_progress();
   const std::string out = result.stopped_by.empty() ? opts.out : out_or("stopped");
   if (!out.empty()) solver::write_hdf5(out, result.final, meta);
-  const std::string text = studies::run_summary(scene.name, values, setup, result).dump(2) + "\n";
+  nlohmann::json summary = studies::run_summary(scene.name, values, setup, result);
+  if (!outputs.empty()) summary["outputs"] = outputs;
+  const std::string text = summary.dump(2) + "\n";
   if (opts.json.empty())
     std::cout << text;
   else

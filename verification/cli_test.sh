@@ -184,5 +184,16 @@ ok = abs(s["t"] - 2 * math.pi) < 1e-3 and len(s["front_rel_error"]) == 10 and \
      all(("eps%d" % k) in s["errors"] for k in range(1, 11))
 sys.exit(0 if ok else 1)' "$tmp/s.json" || { echo "FAIL: check settling: $(head -c 300 "$tmp/s.json")"; fail=1; }
 fi
+# Settling's intermediate outputs: errors and fronts at each of --outputs equally spaced times,
+# the last at the end, equal to the run's own final results.
+"$mg" run settling --n 60 --species 3 --orbits 0.4 --outputs 2 --json "$tmp/o.json" 2>/dev/null ||
+  { echo "FAIL: settling with --outputs exited non-zero"; fail=1; }
+python3 -c 'import json, math, sys
+d = json.load(open(sys.argv[1]))
+o = d.get("outputs", [])
+ok = len(o) == 2 and abs(o[0]["t"] - 0.4 * math.pi) < 1e-9 and abs(o[1]["t"] - d["t_end"]) < 1e-12 \
+     and o[1]["front_rel_error"] == d["front_rel_error"] and o[1]["errors"] == d["errors"] \
+     and len(o[0]["front_rel_error"]) == 3 and "eps3" in o[0]["errors"]
+sys.exit(0 if ok else 1)' "$tmp/o.json" || { echo "FAIL: settling outputs: $(head -c 300 "$tmp/o.json")"; fail=1; }
 rm -rf "$tmp"
 exit $fail

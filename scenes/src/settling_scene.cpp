@@ -111,6 +111,8 @@ SceneSetup settling(const ParamValues& v) {
   const std::size_t np = st.size();
   for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
   s.tmax = v.number("orbits") * 2 * kPi;
+  if (const auto outputs = v.integer("outputs"); outputs > 0)
+    s.output_every = s.tmax / double(outputs);
   s.coordinate = "z";
   for (std::size_t j = 0; j < disc.species(); ++j) {
     const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * rho0) * omega;
@@ -237,6 +239,10 @@ std::vector<ParamSpec> settling_params() {
                        "dust method (MULTIGRAIN mixture particles)"),
                 positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
                 positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
+                integer("outputs", "5",
+                        "equally spaced times up to --orbits at which the JSON's \"outputs\" give "
+                        "the errors and fronts (0: the end only)",
+                        0, 1000),
                 dust_flux_limit_param("on"),
             });
   append(p, numerics_params("1", "2"));

@@ -9,6 +9,29 @@
 
 namespace multigrain::studies {
 
+nlohmann::json errors_json(const scenes::SceneSetup& setup, const solver::Snapshot& snap) {
+  nlohmann::json errors = nlohmann::json::object();
+  if (setup.errors)
+    for (const auto& [name, n] : setup.errors(snap)) {
+      if (n.count == 0)  // no particle in the measured region: no error, not a zero error
+        errors[name] = {{"L1", nullptr}, {"L2", nullptr}, {"Linf", nullptr}, {"points", 0}};
+      else
+        errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
+      if (n.offset != 0.0) errors[name]["offset"] = n.offset;
+    }
+  return errors;
+}
+
+nlohmann::json output_summary(const scenes::SceneSetup& setup, const solver::Snapshot& snap) {
+  nlohmann::json j;
+  j["t"] = snap.t;
+  j["step"] = snap.step;
+  j["errors"] = errors_json(setup, snap);
+  if (setup.extra_results)
+    for (const auto& [name, list] : setup.extra_results(snap)) j[name] = list;
+  return j;
+}
+
 nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
                            const scenes::SceneSetup& setup, const solver::RunResult& r) {
   nlohmann::json j;
@@ -30,16 +53,7 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
   j["dt_min"] = r.dt_min;
   j["dt_max"] = r.dt_max;
   j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
-  nlohmann::json errors = nlohmann::json::object();
-  if (setup.errors)
-    for (const auto& [name, n] : setup.errors(r.final)) {
-      if (n.count == 0)  // no particle in the measured region: no error, not a zero error
-        errors[name] = {{"L1", nullptr}, {"L2", nullptr}, {"Linf", nullptr}, {"points", 0}};
-      else
-        errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
-      if (n.offset != 0.0) errors[name]["offset"] = n.offset;
-    }
-  j["errors"] = errors;
+  j["errors"] = errors_json(setup, r.final);
   j["warnings"] = setup.warnings;
   if (setup.extra_results)
     for (const auto& [name, list] : setup.extra_results(r.final)) j[name] = list;

@@ -63,6 +63,9 @@ struct SceneSetup {
   /// Further per-species results beside the norms (e.g. settling fronts), as named lists; may
   /// be empty.
   std::function<std::map<std::string, std::vector<double>>(const Snapshot&)> extra_results;
+  /// > 0: the run's JSON also gives the errors and extra results at every multiple of this time
+  /// up to tmax ("outputs"; the run's steps land on them).
+  double output_every = 0.0;
   /// Where the set-up leaves the validity of its model (printed by `run`, kept in its JSON).
   std::vector<std::string> warnings;
   /// Sets `compare` and the `errors` derived from it.

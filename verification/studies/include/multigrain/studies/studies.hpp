@@ -136,6 +136,12 @@ std::vector<StudyResult> verify(const VerifyOptions& options);
 /// Every number behind every verdict.
 nlohmann::json to_json(const std::vector<StudyResult>& results, const VerifyOptions& options);
 
+/// The error norms of a snapshot against the scene's exact solution, as run_summary's "errors".
+nlohmann::json errors_json(const scenes::SceneSetup& setup, const solver::Snapshot& snap);
+/// One entry of a run's "outputs" (SceneSetup::output_every): time, step, errors and the
+/// scene's extra results at that snapshot.
+nlohmann::json output_summary(const scenes::SceneSetup& setup, const solver::Snapshot& snap);
+
 /// The JSON summary of a run (design.md's keys), shared by `multigrain run` and the studies.
 nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
                            const scenes::SceneSetup& setup, const solver::RunResult& r);
