@@ -338,6 +338,40 @@ std::vector<Study> all_studies() {
                  {"v"}});
   }
   s.push_back(
+      {"dustywave-onefluid-adiabatic",
+       "dustywave",
+       "adiabatic one-fluid DUSTYWAVE (gamma 5/3, K = 100, 200 per wavelength): the gas "
+       "carrying its enthalpy, or its internal energy alone (Price & Laibe 2015, as "
+       "Phantom), as it moves against the dust",
+       "quick",
+       {{"method", "onefluid"}, {"eos", "adiabatic"}, {"K", "100"}, {"n", "200"}},
+       {axis("dust-energy-flux", {"enthalpy", "energy"})},
+       "",
+       0,
+       {bound("v", "L1", 2e-7,
+              "enthalpy: within 0.2 % of A of the exact adiabatic wave (0.06 % "
+              "measured; the internal-energy form: 1.7 %, an error of first order in t_s)",
+              {{"dust-energy-flux", "enthalpy"}}),
+        bound("rho_g", "L1", 2e-7, "as v (0.11 % measured)", {{"dust-energy-flux", "enthalpy"}}),
+        conserved("energy", 1e-10, "the dust term of du~/dt is a pairwise flux")},
+       {"v", "rho_g"}});
+  s.push_back({"dustyshock-onefluid",
+               "dustyshock",
+               "one-fluid DUSTYSHOCK (dust-to-gas ratio 1, K = 1000, adiabatic) against the "
+               "perfect-coupling shock, with and without the gas fraction in the viscosity",
+               "quick",
+               {{"method", "onefluid"}},
+               {axis("visc-eps-factor", {"off", "on"})},
+               "",
+               0,
+               {bound("v", "L1", 0.02,
+                      "within 2 % (L1 over |x| < 0.5, velocities of order 1; 0.63 % off, 0.51 % "
+                      "on measured)"),
+                bound("rho_g", "L1", 0.02, "as v (0.59 % and 0.56 %)"),
+                bound("rho_d", "L1", 0.02, "as v (0.58 % and 0.55 %)"),
+                conserved("energy", 1e-4, "time integration (1.5e-5 measured)")},
+               {"v", "rho_g", "rho_d"}});
+  s.push_back(
       {"settling-1d",
        "settling",
        "the paper's Figs. 2-3: ten grain sizes (0.1 µm to 1 mm) settling in a disc column "
