@@ -36,8 +36,10 @@ SceneSetup diffusion(const ParamValues& v) {
   phys.viscosity.reset();  // nothing moves
   phys.fixed_particles = true;
   const auto species = std::size_t(v.integer("species"));
-  phys.dust = OneFluid{ConstTs{std::vector<double>(species, exact_setup.ts)},
-                       v.choice("dust-flux-limit") == "on"};
+  OneFluid dust{ConstTs{std::vector<double>(species, exact_setup.ts)},
+                v.choice("dust-flux-limit") == "on"};
+  dust.normalise_moment = v.choice("dust-moment") == "normalised";
+  phys.dust = dust;
   const double L = v.number("L");
   s.tmax = v.number("tmax");
   if (exact.front(s.tmax) >= 0.5 * L)
@@ -111,6 +113,7 @@ std::vector<ParamSpec> diffusion_params() {
       integer("species", "1", "number of equal dust sub-species sharing eps", 1, 100),
       positive("tmax", "10", "time", "end time"),
       dust_flux_limit_param("off"),
+      dust_moment_param(),
   };
   append(p, numerics_params("0", "0"));
   return p;

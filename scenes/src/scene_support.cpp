@@ -83,6 +83,13 @@ ParamSpec dust_energy_flux_param() {
                 "t_s)");
 }
 
+ParamSpec dust_moment_param() {
+  return choice("dust-moment", "plain", {"plain", "normalised"},
+                "one-fluid dust: the SPH dust operator as is, or divided pair by pair by the "
+                "particles' second moment of the kernel gradient (removes its lattice bias, 2 % "
+                "in 1D)");
+}
+
 void refuse_other_method_params(const ParamValues& v,
                                 const std::vector<std::pair<const char*, const char*>>& names,
                                 const char* method, const char* why) {

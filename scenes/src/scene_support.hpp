@@ -25,6 +25,8 @@ ParamSpec visc_eps_factor_param();
 /// --dust-energy-flux enthalpy|energy of the adiabatic one-fluid scenes
 /// (solver::OneFluid::energy_flux_enthalpy).
 ParamSpec dust_energy_flux_param();
+/// --dust-moment plain|normalised of the one-fluid scenes (solver::OneFluid::normalise_moment).
+ParamSpec dust_moment_param();
 /// Throws ParameterError for the first of `names` (name, default text) that was given a value
 /// other than its default, saying it applies to `method` only. A snapshot's or checkpoint's
 /// parameters carry every value, defaults included, as given: those must pass.

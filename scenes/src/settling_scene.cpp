@@ -99,8 +99,10 @@ SceneSetup settling(const ParamValues& v) {
   phys.gravity = VerticalGravity{1.0};
   std::vector<double> sizes;
   for (double s_cm : disc.sizes_cm) sizes.push_back(s_cm / H);
-  phys.dust = OneFluid{Epstein{sizes, disc.rho_grain / disc.rho_g0, false},
-                       v.choice("dust-flux-limit") == "on"};
+  OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false},
+                v.choice("dust-flux-limit") == "on"};
+  dust.normalise_moment = v.choice("dust-moment") == "normalised";
+  phys.dust = dust;
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
   const double rho0 = 1.0 + dtg_total;  // midplane mixture density, code units
@@ -244,6 +246,7 @@ std::vector<ParamSpec> settling_params() {
                         "the errors and fronts (0: the end only)",
                         0, 1000),
                 dust_flux_limit_param("on"),
+                dust_moment_param(),
             });
   append(p, numerics_params("1", "2"));
   return p;

@@ -487,6 +487,36 @@ TEST(DustDiffusion, OneDimensionalBarenblattConvergesWithTheLatticeDiffusivity) 
   EXPECT_LT(errs.back(), 2e-5);  // measured 1.2e-5 at n = 400
 }
 
+TEST(DustDiffusion, MomentNormalisedOperatorConvergesToTheExactBarenblattIn1D) {
+  // --dust-moment normalised (OneFluidDustPass): each pair weight divided by the particles' mean
+  // second moment of the kernel gradient removes the 1D lattice bias (eta M above), so the L1
+  // error against the Barenblatt solution with the true eta converges (measured 1.35e-4,
+  // 4.3e-5, 1.27e-5 at 100, 200, 400) where the plain operator's stalls at the bias (1.61e-4,
+  // 1.14e-4, 1.03e-4); each species' dust mass is still conserved.
+  std::vector<double> ns{100, 200, 400}, errs;
+  double plain_400 = 0.0;
+  for (double n : ns) {
+    const std::map<std::string, std::string> p{
+        {"dim", "1"}, {"n", std::to_string(int(n))}, {"tmax", "1"}, {"dust-moment", "normalised"}};
+    const auto o = run_scene("diffusion", p);
+    errs.push_back(o.errors.at("eps").L1);
+    const auto& m0 = o.run.totals_initial.dust_mass;
+    const auto& m1 = o.run.totals_final.dust_mass;
+    EXPECT_LT(std::abs(m1[0] - m0[0]) / m0[0], 1e-6);
+    if (n == 400) {
+      auto q = p;
+      q["dust-moment"] = "plain";
+      plain_400 = run_scene("diffusion", q).errors.at("eps").L1;
+    }
+    std::printf("n = %3d: L1 against the exact eta, moment-normalised %.3e\n", int(n), errs.back());
+  }
+  const double order = test_support::fitted_order(ns, errs);
+  std::printf("fitted order %.3f; plain operator at n = 400: %.3e\n", order, plain_400);
+  EXPECT_GT(order, 1.4);
+  EXPECT_LT(errs.back(), 2e-5);
+  EXPECT_GT(plain_400, 4 * errs.back());
+}
+
 TEST(DustMass, DriftOfTheThetaIntegrationIsSecondOrderInTheTimeStep) {
   std::vector<double> drift;
   for (const char* c : {"0.4", "0.2"}) {

@@ -100,6 +100,10 @@ struct OneFluid {
   /// work of that motion and the drag heating, or its internal energy u alone (Price & Laibe
   /// 2015, as Phantom), which drops them: an error of first order in t_s.
   bool energy_flux_enthalpy = true;
+  /// The dust operator divided, pair by pair, by the mean second moment of the kernel gradient
+  /// of the two particles (OneFluidDustPass): removes the lattice bias of the plain operator
+  /// (2 % in 1D at hfact 1.2).
+  bool normalise_moment = false;
   [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
   /// Throws ParameterError naming the offending setting.
   void validate() const;

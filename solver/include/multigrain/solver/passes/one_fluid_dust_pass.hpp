@@ -60,14 +60,16 @@ class OneFluidDustPass {
   /// span: the stability interval of the integrator (above). energy_accumulates: an adiabatic
   /// gas's du~/dt was set by an earlier pass (the force pass), so the dust term adds to it;
   /// else the dust term is all of it (fixed particles).
-  /// enthalpy_flux: OneFluid::energy_flux_enthalpy.
+  /// enthalpy_flux: OneFluid::energy_flux_enthalpy; normalise_moment: OneFluid::
+  /// normalise_moment.
   OneFluidDustPass(GasLaw gas, double dust_factor, double span, bool energy_accumulates,
-                   bool enthalpy_flux)
+                   bool enthalpy_flux, bool normalise_moment = false)
       : gas_(gas),
         dust_factor_(dust_factor),
         span_(span),
         energy_accumulates_(energy_accumulates),
-        enthalpy_flux_(enthalpy_flux) {}
+        enthalpy_flux_(enthalpy_flux),
+        normalise_moment_(normalise_moment) {}
 
   double run(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
              const EosPass<Dim, Shape>& eos, const OneFluidStatePass<Dim>& state,
@@ -103,6 +105,39 @@ class OneFluidDustPass {
     const double* u_gas = gas_energy_.data();
     const double gamma_minus_1 = adiabatic ? adiabatic->gamma - 1.0 : 0.0;
     const double flux_factor = adiabatic && enthalpy_flux_ ? adiabatic->gamma : 1.0;
+    // The moment-normalised operator (OneFluid::normalise_moment): each particle's second moment
+    // of the kernel gradient, M_a = -(1/nu) sum_b (m_b/rho_b) Fbar_ab |r_ab| (1 in the
+    // continuum; 1.022 on a 1D lattice at hfact 1.2, so the plain operator diffuses 2 % fast
+    // there), and every pair weight divided by (M_a + M_b)/2: exact for a quadratic on a
+    // lattice, still symmetric, so each species' dust mass stays conserved to round-off. (Its
+    // Fbar is written out as in stage 1: shared through a function, the 1-species step was
+    // 2.7 % slower, A/B.)
+    const double* moment = nullptr;
+    if (normalise_moment_) {
+      moment_.resize(n);
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        const double inv_ha = inv_h[a], gna = gnorm[a];
+        std::array<double, Dim> xa;
+        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+        double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
+          const std::uint32_t b = idx[j];
+          double dx[Dim];
+          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+          const double inv_hb = inv_h[b];
+          const bool inside = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius);
+          const double r = std::sqrt(r2);
+          const double Fbar =
+              0.5 * (gna * Shape::df(r * inv_ha) +
+                     pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
+          sum += inside ? mass[b] / rho[b] * Fbar * r : 0.0;
+        }
+        moment_[a] = -sum / Dim;
+      }
+      moment = moment_.data();
+    }
     double lambda = 0.0;  // largest Gershgorin bound over particles (a max: thread-independent)
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda)
     {
@@ -148,7 +183,8 @@ class OneFluidDustPass {
           if (w[j] == 0.0) continue;
           const std::uint32_t b = idx[begin + j];
           const double rho_b = rho[b];
-          const double pair_weight = pairs::dust_pair_weight(w[j], rho_a, rho_b);
+          double pair_weight = pairs::dust_pair_weight(w[j], rho_a, rho_b);
+          if (moment) pair_weight /= 0.5 * (moment[a] + moment[b]);
           pair_c[live] = pairs::dust_pair_factor(pair_weight, Pa, press[b]);
           pair_d[live] = pairs::dust_stiffness_term(pair_weight, rho_a, rho_b, 1.0);
           if (adiabatic) {
@@ -235,8 +271,10 @@ class OneFluidDustPass {
 
   GasLaw gas_;
   double dust_factor_, span_;
-  bool energy_accumulates_, enthalpy_flux_;
-  std::vector<double> gas_energy_;  // u = u~/(1 - eps) per particle (adiabatic)
+  bool energy_accumulates_, enthalpy_flux_, normalise_moment_;
+  std::vector<double> gas_energy_;
+  std::vector<double>
+      moment_;  // M_a (normalise_moment)  // u = u~/(1 - eps) per particle (adiabatic)
 };
 
 }  // namespace multigrain::solver
