@@ -17,9 +17,10 @@ case $fault in
   # is m F (P_a - P_b)/(rho_a rho_b) with P ~ rho: the factor cancels).
   kernel-norm) expected="sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
   # The one-fluid dust diffuses (and settles) at half the rate: diffusion against Barenblatt,
-  # the TVA wave, the settling fronts; equal sub-species still agree with each other (both
-  # halved).
-  dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-order dustywave-onefluid-tva settling-1d" ;;
+  # the TVA wave, the settling fronts (1D and 3D); equal sub-species still agree with each other
+  # (both halved). The adiabatic wave at K = 100 and the shock at K = 1000 are too near perfect
+  # coupling to notice.
+  dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-order dustywave-onefluid-tva settling-1d settling-3d" ;;
   # Two-fluid drag at half K: the boxes relax at half the rate and the wave at K = 1 to 100
   # departs from its exact solution. Near perfect coupling (K = 1000: the Fig. 4 wave, the
   # shock, the Phantom case) the solution hardly depends on K, so those studies pass.
