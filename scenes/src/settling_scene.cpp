@@ -6,6 +6,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <utility>
 
@@ -74,6 +76,30 @@ LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
   return p;
 }
 
+/// The reference column at a snapshot's time, integrated once per time: `compare` and
+/// `extra_results` both need it at every output and at the end.
+class ReferenceAt {
+ public:
+  explicit ReferenceAt(const analytic::SettlingDisc& disc) { setup_.disc = disc; }
+  /// The column advanced to t (s).
+  std::shared_ptr<const analytic::SettlingColumn> at(double t) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!column_ || t_ != t) {
+      auto column = std::make_shared<analytic::SettlingColumn>(setup_);
+      column->advance(t);
+      column_ = std::move(column);
+      t_ = t;
+    }
+    return column_;
+  }
+
+ private:
+  analytic::SettlingColumnSetup setup_;
+  std::mutex mutex_;
+  std::shared_ptr<const analytic::SettlingColumn> column_;
+  double t_ = 0.0;
+};
+
 }  // namespace
 
 /// Dust settling (Price & Laibe 2015, MNRAS 451, 813, §4.5; Hutchison, Price & Laibe 2018,
@@ -128,11 +154,10 @@ SceneSetup settling(const ParamValues& v) {
   const std::size_t species = disc.species();
   // The reference column, integrated once per snapshot time it is asked for (15 orbits of the
   // default disc: ~0.5 s on 400 cells).
-  s.set_compare([disc, H, omega, zaxis, species](const Snapshot& snap) {
-    analytic::SettlingColumnSetup column_setup;
-    column_setup.disc = disc;
-    analytic::SettlingColumn column(column_setup);
-    column.advance(snap.t / omega);
+  const auto reference_at = std::make_shared<ReferenceAt>(disc);
+  s.set_compare([disc, H, omega, zaxis, species, reference_at](const Snapshot& snap) {
+    const auto reference = reference_at->at(snap.t / omega);
+    const analytic::SettlingColumn& column = *reference;
     Comparisons c;
     for (std::size_t j = 0; j < species; ++j) {
       FieldComparison& f = c["eps" + std::to_string(j + 1)];
@@ -160,19 +185,17 @@ SceneSetup settling(const ParamValues& v) {
   // the laterally averaged profile (lateral_dust_profile), and dust_above_front gives the
   // share of each species' dust above the exact front (zero in the exact solution; in SPH the
   // front's width and any stranded dust).
-  s.extra_results = [disc, H, omega, zaxis, species, dtg_total](const Snapshot& snap) {
+  s.extra_results = [disc, H, omega, zaxis, species, dtg_total,
+                     reference_at](const Snapshot& snap) {
     const analytic::SettlingFront front(disc);
     std::vector<double> relative(species), height(species), exact(species), resolved(species),
         above(species);
     const LateralProfile profile =
         snap.dim == 3 ? lateral_dust_profile(snap, zaxis) : LateralProfile{};
-    analytic::SettlingColumnSetup column_setup;
-    column_setup.disc = disc;
-    analytic::SettlingColumn reference(column_setup);
-    reference.advance(snap.t / omega);
+    const auto reference = reference_at->at(snap.t / omega);
     for (std::size_t j = 0; j < species; ++j) {
       const double z_exact = front.front_height(j, snap.t / omega) / H;
-      const double half = 0.5 * reference.eps(j, std::max(z_exact - 0.05, 0.0) * H);
+      const double half = 0.5 * reference->eps(j, std::max(z_exact - 0.05, 0.0) * H);
       // The share of species j's dust above the exact front (none in the exact solution).
       double dust_above = 0.0, dust_all = 0.0;
       for (std::size_t i = 0; i < snap.size(); ++i) {

@@ -272,9 +272,8 @@ class OneFluidDustPass {
   GasLaw gas_;
   double dust_factor_, span_;
   bool energy_accumulates_, enthalpy_flux_, normalise_moment_;
-  std::vector<double> gas_energy_;
-  std::vector<double>
-      moment_;  // M_a (normalise_moment)  // u = u~/(1 - eps) per particle (adiabatic)
+  std::vector<double> gas_energy_;  // u = u~/(1 - eps) per particle (adiabatic)
+  std::vector<double> moment_;      // M_a (normalise_moment)
 };
 
 }  // namespace multigrain::solver

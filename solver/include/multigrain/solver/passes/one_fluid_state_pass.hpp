@@ -46,9 +46,10 @@ class OneFluidStatePass {
     const Field& theta_field = p.field(kDustTheta);
     stride = species_stride(ns);
     eps.resize(n);
-    // Padding lanes stay zero: they add nothing to the dust pass's species sums.
-    sin_theta.assign(n * stride, 0.0);
-    tts.assign(n * stride, 0.0);
+    // Padding lanes are zero from the first sizing on and never written: they add nothing to
+    // the dust pass's species sums.
+    sin_theta.resize(n * stride, 0.0);
+    tts.resize(n * stride, 0.0);
     long bad = -1, wandering = -1;
     const double theta_lo = -theta_margin_, theta_hi = 0.5 * std::numbers::pi + theta_margin_;
 #pragma omp parallel for schedule(static) reduction(max : bad, wandering) if (n > kSerialBelow)
