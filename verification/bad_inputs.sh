@@ -82,6 +82,9 @@ done <<EOF_TABLE
 2|--visc-eps-factor|run dustyshock --visc-eps-factor on
 2|--dust-flux-limit|run settling --dust-flux-limit maybe
 2|--dust-moment|run diffusion --dust-moment exact
+2|--variable|run settling --variable eps
+2|--variable|run dustywave --variable sqrt-dtg
+2|--variable|run dustyshock --method twofluid --variable sqrt-eps-rho
 2|--reconstruct|run dustywave --method onefluid --reconstruct off
 2|--ny|run soundwave --dim 3 --lattice close --ny 7
 2|--n|run sod --n 100

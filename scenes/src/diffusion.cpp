@@ -39,6 +39,7 @@ SceneSetup diffusion(const ParamValues& v) {
   OneFluid dust{ConstTs{std::vector<double>(species, exact_setup.ts)},
                 v.choice("dust-flux-limit") == "on"};
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
+  dust.variable = dust_variable_of(v);
   phys.dust = dust;
   const double L = v.number("L");
   s.tmax = v.number("tmax");
@@ -114,6 +115,7 @@ std::vector<ParamSpec> diffusion_params() {
       positive("tmax", "10", "time", "end time"),
       dust_flux_limit_param("off"),
       dust_moment_param(),
+      dust_variable_param(),
   };
   append(p, numerics_params("0", "0"));
   return p;

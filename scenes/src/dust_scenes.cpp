@@ -203,14 +203,17 @@ SceneSetup dustywave(const ParamValues& v) {
         "twofluid", "mixture particles have no drag pairs");
     // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
     // are compared with one exact solution.
-    phys.dust =
-        OneFluid{given_drag_law(v, K), v.choice("dust-flux-limit") == "on",
-                 v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+    OneFluid dust{given_drag_law(v, K), v.choice("dust-flux-limit") == "on",
+                  v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+    dust.variable = dust_variable_of(v);
+    phys.dust = dust;
   } else {
-    refuse_other_method_params(
-        v,
-        {{"dust-flux-limit", "off"}, {"visc-eps-factor", "off"}, {"dust-energy-flux", "enthalpy"}},
-        "onefluid", "mixture particles");
+    refuse_other_method_params(v,
+                               {{"dust-flux-limit", "off"},
+                                {"visc-eps-factor", "off"},
+                                {"dust-energy-flux", "enthalpy"},
+                                {"variable", "theta"}},
+                               "onefluid", "mixture particles");
     phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
   int n = int(v.integer("n"));
@@ -398,6 +401,7 @@ std::vector<ParamSpec> dustywave_params() {
       dust_flux_limit_param("off"),
       visc_eps_factor_param(),
       dust_energy_flux_param(),
+      dust_variable_param(),
   };
   append(p, coupled_drag_specs("1000"));
   append(p, numerics_params("0", "0"));

@@ -45,9 +45,10 @@ SceneSetup dustyshock(const ParamValues& v) {
     // two-fluid tube, as the constant-K law (t~_s = eps (1 - eps) rho/K, eq. 33); with --species
     // N, N equal sub-species of the same grains (eps_j = eps/N, K_j = K/N: the same tau).
     const auto species = std::size_t(v.integer("species"));
-    phys.dust =
-        OneFluid{ConstK{std::vector<double>(species, K / double(species))}, false,
-                 v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+    OneFluid dust{ConstK{std::vector<double>(species, K / double(species))}, false,
+                  v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+    dust.variable = dust_variable_of(v);
+    phys.dust = dust;
     shock_tube_gas(v, phys, st);
     const double eps = dtg / (1 + dtg);
     for (auto& m : st.m) m *= 1 + dtg;
@@ -76,9 +77,12 @@ SceneSetup dustyshock(const ParamValues& v) {
     });
     return s;
   }
-  refuse_other_method_params(
-      v, {{"visc-eps-factor", "off"}, {"species", "1"}, {"dust-energy-flux", "enthalpy"}},
-      "onefluid", "mixture particles");
+  refuse_other_method_params(v,
+                             {{"visc-eps-factor", "off"},
+                              {"species", "1"},
+                              {"dust-energy-flux", "enthalpy"},
+                              {"variable", "theta"}},
+                             "onefluid", "mixture particles");
   phys.dust = two_fluid_model(v, {K});
   shock_tube_gas(v, phys, st);
   // The dust at the dust-to-gas ratio of each state, half a spacing from the gas.
@@ -146,6 +150,7 @@ std::vector<ParamSpec> dustyshock_params() {
       positive("tmax", "0.2", "time", "end time (<= 0.28)"),
       visc_eps_factor_param(),
       dust_energy_flux_param(),
+      dust_variable_param(),
   };
   append(p, numerics_params("1", "2"));
   return p;

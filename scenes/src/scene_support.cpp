@@ -1,6 +1,8 @@
 // The numerics parameters every scene shares, and the error norms.
 #include "scene_support.hpp"
 
+#include "multigrain/solver/dust_variables.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -88,6 +90,22 @@ ParamSpec dust_moment_param() {
                 "one-fluid dust: the SPH dust operator as is, or divided pair by pair by the "
                 "particles' second moment of the kernel gradient (removes its lattice bias, 2 % "
                 "in 1D)");
+}
+
+ParamSpec dust_variable_param() {
+  return choice("variable", "theta", {"theta", "sqrt-eps-rho", "sqrt-dtg"},
+                "one-fluid dust: the evolved variable per species, theta = asin sqrt(eps_j) (the "
+                "paper), S = sqrt(eps_j rho) (Price & Laibe 2015) or s = sqrt(eps_j/(1 - eps)) "
+                "(Ballabio et al. 2018; keeps the total eps below 1)");
+}
+
+DustVariable dust_variable_of(const ParamValues& v) {
+  const std::string name = v.choice("variable");
+  for (DustVariable d :
+       {DustVariable::kTheta, DustVariable::kSqrtEpsRho, DustVariable::kSqrtDustToGas})
+    if (name == dust_variable::option_name(d)) return d;
+  throw ParameterError("parameter --variable: '" + name +
+                       "' is not one of {theta, sqrt-eps-rho, sqrt-dtg}");
 }
 
 void refuse_other_method_params(const ParamValues& v,

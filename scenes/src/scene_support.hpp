@@ -27,6 +27,10 @@ ParamSpec visc_eps_factor_param();
 ParamSpec dust_energy_flux_param();
 /// --dust-moment plain|normalised of the one-fluid scenes (solver::OneFluid::normalise_moment).
 ParamSpec dust_moment_param();
+/// --variable theta|sqrt-eps-rho|sqrt-dtg of the one-fluid scenes (solver::OneFluid::variable),
+/// and the variable it names.
+ParamSpec dust_variable_param();
+solver::DustVariable dust_variable_of(const ParamValues& v);
 /// Throws ParameterError for the first of `names` (name, default text) that was given a value
 /// other than its default, saying it applies to `method` only. A snapshot's or checkpoint's
 /// parameters carry every value, defaults included, as given: those must pass.

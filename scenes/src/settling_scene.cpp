@@ -128,6 +128,7 @@ SceneSetup settling(const ParamValues& v) {
   OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false},
                 v.choice("dust-flux-limit") == "on"};
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
+  dust.variable = dust_variable_of(v);
   phys.dust = dust;
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
@@ -270,6 +271,7 @@ std::vector<ParamSpec> settling_params() {
                         0, 1000),
                 dust_flux_limit_param("on"),
                 dust_moment_param(),
+                dust_variable_param(),
             });
   append(p, numerics_params("1", "2"));
   return p;

@@ -29,8 +29,9 @@ Snapshot snapshot_of(const ParticleSet<Dim>& p, const Box<Dim>& box, double t, l
   s.h.resize(n);
   s.rho.resize(n);
   const Field* u = p.find(kThermalEnergy);
-  const Field* theta = p.find(kDustTheta);
-  const std::size_t species = theta ? theta->components : 0;
+  const auto dust = dust_variable::find(p);
+  const std::size_t species = dust ? dust->first->components : 0;
+  std::vector<double> root(species);
   s.u.resize(u ? n : 0);
   s.eps.assign(species, std::vector<double>(n));
   for (std::size_t a = 0; a < n; ++a) {
@@ -43,10 +44,9 @@ Snapshot snapshot_of(const ParticleSet<Dim>& p, const Box<Dim>& box, double t, l
     s.h[i] = p.h[a];
     s.rho[i] = p.rho[a];
     if (u) s.u[i] = u->value[a];
-    for (std::size_t j = 0; j < species; ++j) {
-      const double sn = std::sin(theta->of(a)[j]);
-      s.eps[j][i] = sn * sn;  // eps_j = sin^2 theta_j (the paper's eq. 36)
-    }
+    if (species == 0) continue;
+    dust_variable::fractions(dust->second, dust->first->of(a), species, p.rho[a], root.data());
+    for (std::size_t j = 0; j < species; ++j) s.eps[j][i] = root[j] * root[j];
   }
   return s;
 }
@@ -157,12 +157,15 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   for (std::size_t j = 0; j < species; ++j) {
     if (init.eps[j].size() != n)
       throw std::invalid_argument("initial state: dust fractions must be given per particle");
-    for (std::size_t a = 0; a < n; ++a) {
-      const double e = init.eps[j][a];
-      if (!(e >= 0.0 && e < 1.0))
+    for (std::size_t a = 0; a < n; ++a)
+      if (const double e = init.eps[j][a]; !(e >= 0.0 && e < 1.0))
         throw std::invalid_argument("initial state: dust fractions must be in [0, 1)");
-      p.field(kDustTheta).of(a)[j] = std::asin(std::sqrt(e));  // theta_j (the paper's eq. 36)
-    }
+  }
+  for (std::size_t a = 0; a < n && species > 0; ++a) {
+    double total = 0.0;
+    for (std::size_t j = 0; j < species; ++j) total += init.eps[j][a];
+    if (!(total < 1.0))
+      throw std::invalid_argument("initial state: the total dust fraction must be below 1");
   }
   for (int d = 0; d < Dim; ++d) {
     box.lo[d] = init.lo[d];
@@ -231,6 +234,7 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
     result.dt_min = restart_number(*resume, "run.dt_min");
     result.dt_max = restart_number(*resume, "run.dt_max");
   } else {
+    sph.set_dust_fractions(init.eps);  // the dust variables (for S after a density pass)
     sph.initialise();
     result.initial = snapshot_of<Dim>(sph);
     result.totals_initial = totals(result.initial, physics);

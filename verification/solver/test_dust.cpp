@@ -361,8 +361,12 @@ TEST(OneFluidDust, ParticlesTheDustLeavesStayEmptyAndThetaNeverNegative) {
 TEST(OneFluidDust, StressRunsNeverGiveANaNANegativeFractionOrATotalAboveOne) {
   // The stress range: eps_j down to 1e-12, the total up to 0.99, stopping times from
   // 1e-8 up to where the terminal-velocity approximation fails (the code warns there), 1 to 20
-  // species, isothermal and adiabatic. Every run ends with finite errors, every eps_j in [0, 1),
-  // their sum below 1, and each species' dust mass kept.
+  // species, isothermal and adiabatic; each with the three dust variables. Every run ends with
+  // finite errors, every eps_j in [0, 1), their sum below 1, and each species' dust mass kept,
+  // to the time integration's error of each variable (the largest measured): theta 3.5e-7 and
+  // s 7.6e-6 (both at eps = 0.99 in diffusion, where s = sqrt(eps/(1 - eps)) is steep), S 4.7e-5
+  // (S = sqrt(eps rho) follows the density through its compression term, whose integration
+  // error is largest across the shock).
   const std::vector<std::pair<std::string, std::map<std::string, std::string>>> cases{
       {"diffusion", {{"dim", "1"}, {"n", "100"}, {"eps", "1e-12"}, {"tmax", "1"}}},
       {"diffusion", {{"dim", "1"}, {"n", "100"}, {"eps", "0.99"}, {"tmax", "0.1"}}},
@@ -376,38 +380,126 @@ TEST(OneFluidDust, StressRunsNeverGiveANaNANegativeFractionOrATotalAboveOne) {
       {"dustyshock", {{"method", "onefluid"}, {"dtg", "99"}, {"tmax", "0.1"}}},
       {"dustyshock", {{"method", "onefluid"}, {"dtg", "1e-10"}, {"tmax", "0.1"}}},
   };
-  for (const auto& [scene, params] : cases) {
-    std::string label = scene;
-    for (const auto& [k, v] : params) label += " --" + k + " " + v;
-    const auto setup = build_scene(scene, params);
-    const auto o = run_scene(scene, params);
-    double lowest = 1.0, highest_total = 0.0, worst_drift = 0.0;
-    for (std::size_t i = 0; i < o.run.final.size(); ++i) {
-      double total = 0.0;
-      for (const auto& e : o.run.final.eps) {
-        ASSERT_TRUE(std::isfinite(e[i])) << label;
-        lowest = std::min(lowest, e[i]);
-        total += e[i];
+  for (const auto& [scene, given] : cases)
+    for (const char* variable : {"theta", "sqrt-eps-rho", "sqrt-dtg"}) {
+      auto params = given;
+      params["variable"] = variable;
+      std::string label = scene;
+      for (const auto& [k, v] : params) label += " --" + k + " " + v;
+      const auto setup = build_scene(scene, params);
+      const auto o = run_scene(scene, params);
+      double lowest = 1.0, highest_total = 0.0, worst_drift = 0.0;
+      for (std::size_t i = 0; i < o.run.final.size(); ++i) {
+        double total = 0.0;
+        for (const auto& e : o.run.final.eps) {
+          ASSERT_TRUE(std::isfinite(e[i])) << label;
+          lowest = std::min(lowest, e[i]);
+          total += e[i];
+        }
+        highest_total = std::max(highest_total, total);
       }
-      highest_total = std::max(highest_total, total);
+      const auto& m0 = o.run.totals_initial.dust_mass;
+      const auto& m1 = o.run.totals_final.dust_mass;
+      for (std::size_t j = 0; j < m0.size(); ++j)
+        worst_drift = std::max(worst_drift, std::abs(m1[j] - m0[j]) / m0[j]);
+      std::printf(
+          "%s: %ld steps; eps_j >= %.3g, total <= %.6f, dust mass drift %.1e; %zu "
+          "warnings\n",
+          label.c_str(), o.run.steps, lowest, highest_total, worst_drift, setup.warnings.size());
+      for (const auto& [field, norms] : o.errors) EXPECT_TRUE(std::isfinite(norms.L1)) << label;
+      EXPECT_GE(lowest, 0.0) << label;
+      EXPECT_LT(highest_total, 1.0) << label;
+      const std::map<std::string, double> drift_bound{
+          {"theta", 1e-6}, {"sqrt-eps-rho", 1e-4}, {"sqrt-dtg", 2e-5}};
+      EXPECT_LT(worst_drift, drift_bound.at(variable)) << label;
+      // The approximation's limit (k c_s tau > 0.2, tau > 0.032 here) is announced where it is
+      // passed, and only there: tau = 0.3, and the 20 species up to tau = 0.1.
+      const bool beyond =
+          params.count("tau") && (params.at("tau") == "0.3" || params.at("tau") == "1e-3:1e-1:20");
+      EXPECT_EQ(!setup.warnings.empty(), beyond) << label;
     }
+}
+
+TEST(DustVariables, EveryVariableGivesTheBarenblattProfileOfTheta) {
+  // --variable (dust_variables.hpp): one SPH flux, three variables; on fixed particles they
+  // differ only by the time integration's error, far below the spatial error against the exact
+  // Barenblatt profile (measured at n = 200: L1 1.1352e-4 for all three, differences 2e-10).
+  std::map<std::string, double> l1;
+  for (const char* variable : {"theta", "sqrt-eps-rho", "sqrt-dtg"}) {
+    const auto o =
+        run_scene("diffusion", {{"dim", "1"}, {"n", "200"}, {"tmax", "1"}, {"variable", variable}});
+    l1[variable] = o.errors.at("eps").L1;
     const auto& m0 = o.run.totals_initial.dust_mass;
     const auto& m1 = o.run.totals_final.dust_mass;
-    for (std::size_t j = 0; j < m0.size(); ++j)
-      worst_drift = std::max(worst_drift, std::abs(m1[j] - m0[j]) / m0[j]);
-    std::printf(
-        "%s: %ld steps; eps_j >= %.3g, total <= %.6f, dust mass drift %.1e; %zu "
-        "warnings\n",
-        label.c_str(), o.run.steps, lowest, highest_total, worst_drift, setup.warnings.size());
-    for (const auto& [field, norms] : o.errors) EXPECT_TRUE(std::isfinite(norms.L1)) << label;
-    EXPECT_GE(lowest, 0.0) << label;
-    EXPECT_LT(highest_total, 1.0) << label;
-    EXPECT_LT(worst_drift, 1e-6) << label;
-    // The approximation's limit (k c_s tau > 0.2, tau > 0.032 here) is announced where it is
-    // passed, and only there: tau = 0.3, and the 20 species up to tau = 0.1.
-    const bool beyond =
-        params.count("tau") && (params.at("tau") == "0.3" || params.at("tau") == "1e-3:1e-1:20");
-    EXPECT_EQ(!setup.warnings.empty(), beyond) << label;
+    const double drift = std::abs(m1[0] - m0[0]) / m0[0];
+    std::printf("%s: L1 %.6e, dust mass drift %.2e, %ld steps\n", variable, l1[variable], drift,
+                o.run.steps);
+    EXPECT_LT(l1[variable], 1.5e-4) << variable;
+    EXPECT_LT(drift, 1e-7) << variable;
+  }
+  for (const char* variable : {"sqrt-eps-rho", "sqrt-dtg"})
+    EXPECT_NEAR(l1[variable], l1["theta"], 1e-4 * l1["theta"]) << variable;
+}
+
+TEST(DustVariables, SqrtEpsRhoFollowsTheDensityThroughTheShockAtSecondOrder) {
+  // S = sqrt(eps rho) changes with the density (its compression term): across the one-fluid
+  // dusty shock, where rho jumps, eps stays right (the perfect-coupling shock within 2 %, as
+  // theta) and the dust mass drifts only by the term's integration error, second order in dt
+  // (measured 5.0e-5 and 1.4e-5). Without the term eps_j would jump with rho.
+  std::vector<double> drift;
+  for (const auto& [ccour, cforce] : {std::pair{"0.3", "0.25"}, std::pair{"0.15", "0.125"}}) {
+    const auto o = run_scene("dustyshock", {{"method", "onefluid"},
+                                            {"variable", "sqrt-eps-rho"},
+                                            {"ccour", ccour},
+                                            {"cforce", cforce}});
+    const auto& m0 = o.run.totals_initial.dust_mass;
+    const auto& m1 = o.run.totals_final.dust_mass;
+    drift.push_back(std::abs(m1[0] - m0[0]) / m0[0]);
+    std::printf("ccour %s: L1 rho_g %.4f rho_d %.4f v %.4f, dust mass drift %.2e\n", ccour,
+                o.errors.at("rho_g").L1, o.errors.at("rho_d").L1, o.errors.at("v").L1,
+                drift.back());
+    for (const char* f : {"rho_g", "rho_d", "v"}) EXPECT_LT(o.errors.at(f).L1, 0.02) << f;
+  }
+  EXPECT_LT(drift[0], 1e-4);
+  EXPECT_GT(drift[0] / drift[1], 3.0);  // 4 for second order
+}
+
+TEST(DustVariables, ATotalFractionAtOrAboveOneIsReportedWithTheParticleAndTime) {
+  // theta and S bound each eps_j, not their sum: the state pass stops the run when the total
+  // leaves [0, 1), naming the particle, and a step adds its time span.
+  for (DustVariable variable : {DustVariable::kTheta, DustVariable::kSqrtEpsRho}) {
+    OneFluid dust{ConstTs{{0.1, 0.1}}};
+    dust.variable = variable;
+    const Physics phys = fixed_line(dust);
+    ParticleSet<1> p;
+    register_fields(phys, p);
+    p.resize(32);
+    for (std::size_t i = 0; i < 32; ++i) {
+      p.x[0][i] = (double(i) + 0.5) / 32;
+      p.m[i] = 1.0 / 32;
+      p.h[i] = 1.2 / 32;
+    }
+    Solver<1, CubicSpline> sph(phys, unit_ring(), std::move(p));
+    std::vector<std::vector<double>> eps(2, std::vector<double>(32, 0.2));
+    sph.set_dust_fractions(eps);
+    sph.initialise();
+    sph.step(1e-4);
+    // Particle 7's two species at 0.51 each: a total of 1.02.
+    Field& field = sph.particles().field(dust_variable::field_name(variable));
+    std::size_t a = 0;
+    while (sph.particles().id[a] != 7) ++a;
+    const double e[2] = {0.51, 0.51};
+    dust_variable::from_fractions(variable, e, 2, sph.particles().rho[a], field.of(a));
+    // (from_fractions takes a total below 1 for s only; theta and S are per species.)
+    try {
+      sph.step(1e-4);
+      ADD_FAILURE() << "no error for a total of 1.02";
+    } catch (const std::runtime_error& error) {
+      const std::string what = error.what();
+      std::printf("%s\n", what.c_str());
+      EXPECT_NE(what.find("particle 7 left [0, 1)"), std::string::npos) << what;
+      EXPECT_NE(what.find("in the step from t = "), std::string::npos) << what;
+    }
   }
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "multigrain/solver/dust_variables.hpp"
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/pairs/hydro.hpp"
 #include "multigrain/solver/pairs/one_fluid.hpp"
@@ -114,5 +115,62 @@ TEST_F(PairCases, OneFluidDustExchangesEachSpeciesDustMass) {
     if (a.P > b.P && ts_a + ts_b > 0 && sin_a > 0 && sin_b > 0) {
       EXPECT_GT(rate_a, 0.0);
     }
+  }
+}
+
+// The dust variables (dust_variables.hpp) against the dust fractions they stand for: the map
+// and its inverse agree, and each variable's rate, pushed through the map by a central finite
+// difference in time, gives back deps_j/dt = -sqrt(eps_j) R_j (the flux they all share) while
+// the density changes at drho/dt: the density change alone moves no eps_j.
+TEST_F(PairCases, EachDustVariableCarriesTheDustFractionsAndTheirRates) {
+  namespace dv = multigrain::solver::dust_variable;
+  constexpr std::size_t ns = 4;
+  for (DustVariable var :
+       {DustVariable::kTheta, DustVariable::kSqrtEpsRho, DustVariable::kSqrtDustToGas}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      double eps[ns] = {}, R[ns] = {}, value[ns] = {}, root[ns] = {}, rate[ns] = {};
+      const double total_target = uniform(0.0, 0.99);
+      double parts = 0.0;
+      for (double& e : eps) parts += (e = std::exp(uniform(-12, 0)));
+      for (double& e : eps) e *= total_target / parts;
+      for (double& r : R) r = uniform(-1, 1);
+      const double rho = std::exp(uniform(-5, 5)), rho_rate = rho * uniform(-1, 1);
+      dv::from_fractions(var, eps, ns, rho, value);
+      const double total = dv::fractions(var, value, ns, rho, root);
+      EXPECT_NEAR(total, total_target, 1e-14);
+      for (std::size_t j = 0; j < ns; ++j)
+        EXPECT_NEAR(root[j] * root[j], eps[j], 1e-14 * (1 + eps[j]));
+      dv::rates(var, value, root, total, R, ns, rho, rho_rate, rate);
+      // eps_j(t +- dt) from the variables and density advanced by their rates.
+      const double dt = 1e-6 * std::min(1.0, 1.0 - total);
+      double plus[ns] = {}, minus[ns] = {}, root_plus[ns] = {}, root_minus[ns] = {};
+      for (std::size_t j = 0; j < ns; ++j) {
+        plus[j] = value[j] + dt * rate[j];
+        minus[j] = value[j] - dt * rate[j];
+      }
+      dv::fractions(var, plus, ns, rho + dt * rho_rate, root_plus);
+      dv::fractions(var, minus, ns, rho - dt * rho_rate, root_minus);
+      for (std::size_t j = 0; j < ns; ++j) {
+        const double eps_rate =
+            (root_plus[j] * root_plus[j] - root_minus[j] * root_minus[j]) / (2 * dt);
+        const double expected = -std::sqrt(eps[j]) * R[j];
+        EXPECT_NEAR(eps_rate, expected, 1e-6 * (std::abs(expected) + std::sqrt(eps[j])))
+            << dv::option_name(var) << " species " << j << " eps " << eps[j] << " total " << total;
+      }
+    }
+  }
+}
+
+TEST_F(PairCases, TheDustToGasVariableKeepsTheTotalFractionBelowOne) {
+  // s_j = sqrt(rho_d,j/rho_g) maps every s >= 0 into eps_j in [0, 1) with a total below 1 (the
+  // other two variables bound each eps_j only: their total is checked by the state pass).
+  namespace dv = multigrain::solver::dust_variable;
+  for (double big : {1.0, 1e3, 1e6}) {
+    const double value[3] = {big, 2 * big, 0.0};
+    double root[3];
+    const double total = dv::fractions(DustVariable::kSqrtDustToGas, value, 3, 1.0, root);
+    EXPECT_LT(total, 1.0) << big;
+    EXPECT_NEAR(total, 5 * big * big / (1 + 5 * big * big), 1e-15) << big;
+    EXPECT_EQ(root[2], 0.0);
   }
 }

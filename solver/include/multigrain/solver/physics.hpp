@@ -77,11 +77,19 @@ struct NoDust {
   void validate() const {}
 };
 
+/// The evolved one-fluid dust variable (physics.md §4, "positivity"), one per species j:
+/// theta_j = asin sqrt(eps_j) (the paper's eq. 36), S_j = sqrt(eps_j rho) (Price & Laibe 2015,
+/// MNRAS 451, 813), or s_j = sqrt(rho_d,j/rho_g) = sqrt(eps_j/(1 - eps)) (Ballabio et al.
+/// 2018, MNRAS 477, 2766, eq. 8 for one species; per species with the total eps as Phantom's
+/// multigrain). Each is >= 0, so each eps_j >= 0; only s bounds the total eps below 1. See
+/// dust_variables.hpp for the updates.
+enum class DustVariable { kTheta, kSqrtEpsRho, kSqrtDustToGas };
+
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
 /// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as
-/// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36). With an adiabatic gas the thermal-energy
-/// field holds u~ = (1 - eps) u_g (eq. 24: P = (gamma - 1) rho u~), evolved by eq. 39 plus the
-/// dust-diffusion term of Price & Laibe 2015 (see OneFluidDustPass).
+/// theta_j = asin(sqrt(eps_j)) (the paper's eq. 36) or another DustVariable. With an adiabatic gas
+/// the thermal-energy field holds u~ = (1 - eps) u_g (eq. 24: P = (gamma - 1) rho u~), evolved by
+/// eq. 39 plus the dust-diffusion term of Price & Laibe 2015 (see OneFluidDustPass).
 struct OneFluid {
   StoppingLaw law = ConstTs{};
   /// The dust-flux limiter of Ballabio et al. 2018 (MNRAS 477, 2766, §2.3; Phantom's
@@ -104,6 +112,7 @@ struct OneFluid {
   /// of the two particles (OneFluidDustPass): removes the lattice bias of the plain operator
   /// (2 % in 1D at hfact 1.2).
   bool normalise_moment = false;
+  DustVariable variable = DustVariable::kTheta;
   [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
   /// Throws ParameterError naming the offending setting.
   void validate() const;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "multigrain/solver/box.hpp"
+#include "multigrain/solver/dust_variables.hpp"
 #include "multigrain/solver/integrate/heun.hpp"
 #include "multigrain/solver/integrate/leapfrog.hpp"
 #include "multigrain/solver/kernels.hpp"
@@ -45,15 +46,17 @@ void check_pass_order(const std::vector<PassInfo>& order);
 template <int Dim>
 void register_fields(const Physics& physics, ParticleSet<Dim>& set) {
   if (physics.adiabatic() && !set.find(kThermalEnergy)) set.add_field(kThermalEnergy, 1);
-  if (const std::size_t ns = physics.dust_species(); ns > 0 && !set.find(kDustTheta))
-    set.add_field(kDustTheta, ns);
+  const std::string_view dust_field =
+      physics.one_fluid() ? dust_variable::field_name(physics.one_fluid()->variable) : kDustTheta;
+  if (const std::size_t ns = physics.dust_species(); ns > 0 && !set.find(dust_field))
+    set.add_field(dust_field, ns);
   // theta_j = asin sqrt(eps_j) >= 0. The rate of eq. 41 does not vanish at theta = 0 (a particle
   // the dust leaves is emptied in finite time), so a step may carry theta below zero; there the
   // signed sin theta of eq. 41 reverses every pair flux of the particle: it draws dust from its
   // neighbours against the pressure gradient, its eps grows and its pressure falls, a runaway
   // (seen in 3D settling: eps = 0.16 at one particle among neighbours at 0.01, then theta at
-  // -0.5). Held at zero, the emptied particle stays empty.
-  if (Field* theta = set.find(kDustTheta)) theta->lower_bound = 0.0;
+  // -0.5). Held at zero, the emptied particle stays empty. S and s alike (dust_variables.hpp).
+  if (Field* theta = set.find(dust_field)) theta->lower_bound = 0.0;
 }
 
 template <int Dim, class Shape>
@@ -84,8 +87,13 @@ class Solver {
     }
     if (phys_.threads > 0) omp_set_num_threads(phys_.threads);
     const std::size_t species = phys_.dust_species();
-    const Field* theta = p_.find(kDustTheta);
-    const std::size_t carried = theta ? theta->components : 0;
+    const auto dust_field = dust_variable::find(p_);
+    const std::size_t carried = dust_field ? dust_field->first->components : 0;
+    if (dust_field && phys_.one_fluid() && dust_field->second != phys_.one_fluid()->variable)
+      throw std::invalid_argument(
+          "particles carry the dust variable '" +
+          std::string(dust_variable::field_name(dust_field->second)) + "', the physics asks for '" +
+          std::string(dust_variable::field_name(phys_.one_fluid()->variable)) + "'");
     if (carried != species)
       throw std::invalid_argument("particles carry " + std::to_string(carried) +
                                   " dust species, the physics asks for " + std::to_string(species));
@@ -100,7 +108,7 @@ class Solver {
       const double span =
           phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
       dust_.emplace(phys_.gas, phys_.dust_factor, span, !phys_.fixed_particles,
-                    one->energy_flux_enthalpy, one->normalise_moment);
+                    one->energy_flux_enthalpy, one->normalise_moment, one->variable);
     }
     if (!phys_.fixed_particles) force_.emplace(phys_);
     if (phys_.gravity && !phys_.fixed_particles) gravity_.emplace(*phys_.gravity);
@@ -178,6 +186,25 @@ class Solver {
     if (two_fluid_) consider(two_fluid_->bound(), "dust phases");
     for (const auto& [name, bound] : bounds_) consider(bound, name);
     return limit;
+  }
+
+  /// Sets the one-fluid dust variables of every particle from its dust fractions, eps[j][i] of
+  /// species j for the particle of original index i (total below 1). S_j = sqrt(eps_j rho) needs
+  /// the summation density, so for it the list is built and the density pass run first.
+  void set_dust_fractions(const std::vector<std::vector<double>>& eps) {
+    const OneFluid* one = phys_.one_fluid();
+    if (!one) return;
+    if (one->variable == DustVariable::kSqrtEpsRho) {
+      build_neighbours_pass();
+      density_pass();
+    }
+    Field& field = p_.field(dust_variable::field_name(one->variable));
+    const std::size_t ns = field.components;
+    std::vector<double> e(ns);
+    for (std::size_t a = 0; a < p_.size(); ++a) {
+      for (std::size_t j = 0; j < ns; ++j) e[j] = eps[j][p_.id[a]];
+      dust_variable::from_fractions(one->variable, e.data(), ns, p_.rho[a], field.of(a));
+    }
   }
 
   /// Builds the list and evaluates every derivative at the initial state.

@@ -1,5 +1,6 @@
 // One-fluid (MULTIGRAIN) dust: dtheta_j/dt for every species by the paper's eq. 41 in its
-// regular form (pairs/one_fluid.hpp), and the time-step bound of its explicit integration.
+// regular form (pairs/one_fluid.hpp), or the rate of another dust variable from the same flux
+// (dust_variables.hpp), and the time-step bound of its explicit integration.
 //
 // The bound. deps/dt is linear in the pressure differences, and P depends on eps (eq. 24), so
 // the rate of the total eps has a Jacobian whose eigenvalues lie in [-Lambda, 0], Lambda =
@@ -37,6 +38,7 @@
 #include <variant>
 #include <vector>
 
+#include "multigrain/solver/dust_variables.hpp"
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/pairs/geometry.hpp"
 #include "multigrain/solver/pairs/one_fluid.hpp"
@@ -52,7 +54,7 @@ class OneFluidDustPass {
   using K = Kernel<Shape, Dim>;
   static PassInfo info() {
     return {"dust",
-            {"x", "m", "rho", "theta", "u", "eos.P", "eos.inv_h", "eos.gnorm",
+            {"x", "v", "m", "rho", "omega", "theta", "u", "eos.P", "eos.inv_h", "eos.gnorm",
              "one_fluid.sin_theta", "one_fluid.tts", "neighbours.list"},
             {"theta.rate", "u.rate"}};
   }
@@ -61,21 +63,24 @@ class OneFluidDustPass {
   /// gas's du~/dt was set by an earlier pass (the force pass), so the dust term adds to it;
   /// else the dust term is all of it (fixed particles).
   /// enthalpy_flux: OneFluid::energy_flux_enthalpy; normalise_moment: OneFluid::
-  /// normalise_moment.
+  /// normalise_moment; variable: OneFluid::variable (moving particles are those whose energy
+  /// accumulates: S then needs drho/dt).
   OneFluidDustPass(GasLaw gas, double dust_factor, double span, bool energy_accumulates,
-                   bool enthalpy_flux, bool normalise_moment = false)
+                   bool enthalpy_flux, bool normalise_moment = false,
+                   DustVariable variable = DustVariable::kTheta)
       : gas_(gas),
         dust_factor_(dust_factor),
         span_(span),
         energy_accumulates_(energy_accumulates),
         enthalpy_flux_(enthalpy_flux),
-        normalise_moment_(normalise_moment) {}
+        normalise_moment_(normalise_moment),
+        variable_(variable) {}
 
   double run(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
              const EosPass<Dim, Shape>& eos, const OneFluidStatePass<Dim>& state,
              PassTimer& timer) {
     PassTimer::Scope s(timer, "dust");
-    Field& theta_field = p.field(kDustTheta);
+    Field& theta_field = p.field(dust_variable::field_name(variable_));
     const std::size_t n = p.size(), ns = theta_field.components;
     const double knorm = K::norm();
     const auto period = image_periods(box);
@@ -137,6 +142,40 @@ class OneFluidDustPass {
         moment_[a] = -sum / Dim;
       }
       moment = moment_.data();
+    }
+    // S = sqrt(eps rho) moves with the density (dust_variables.hpp): drho_a/dt = (1/Omega_a)
+    // sum_b m_b v_ab . grad_a W_ab(h_a) (the SPH continuity equation with the grad-h term, the
+    // exact time derivative of the summation density; Price 2012, JCP 231, 759, eq. 32).
+    const double* rho_rate = nullptr;
+    if (variable_ == DustVariable::kSqrtEpsRho && energy_accumulates_) {
+      rho_rate_.resize(n);
+      std::array<const double*, Dim> vel;
+      for (int d = 0; d < Dim; ++d) vel[d] = p.v[d].data();
+      const double* omega = p.omega.data();
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        const double inv_ha = inv_h[a], gna = gnorm[a];
+        std::array<double, Dim> xa, va;
+        for (int d = 0; d < Dim; ++d) {
+          xa[d] = pos[d][a];
+          va[d] = vel[d][a];
+        }
+        double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
+          const std::uint32_t b = idx[j];
+          double dx[Dim];
+          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+          const bool inside = (r2 * inv_ha * inv_ha < K::radius * K::radius) & (r2 > 0.0);
+          const double r = std::sqrt(r2);
+          double vdotr = 0.0;
+          for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+          const double F = gna * Shape::df(r * inv_ha);
+          sum += inside ? mass[b] * vdotr * F / r : 0.0;
+        }
+        rho_rate_[a] = sum / omega[a];
+      }
+      rho_rate = rho_rate_.data();
     }
     double lambda = 0.0;  // largest Gershgorin bound over particles (a max: thread-independent)
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda)
@@ -214,10 +253,8 @@ class OneFluidDustPass {
           else
             energy_rate[a] = energy_sum;
         }
-        const double* theta = theta_field.of(a);
-        double* dtheta = theta_field.rate.data() + a * ns;
-        for (std::size_t k = 0; k < ns; ++k)
-          dtheta[k] = pairs::dust_theta_rate(rate[k], std::cos(theta[k]));
+        dust_variable::rates(variable_, theta_field.of(a), sin_a, state.eps[a], rate.data(), ns,
+                             rho_a, rho_rate ? rho_rate[a] : 0.0, theta_field.rate.data() + a * ns);
         lambda = std::max(lambda, cs2 * stiffness);
       }
     }
@@ -272,6 +309,8 @@ class OneFluidDustPass {
   GasLaw gas_;
   double dust_factor_, span_;
   bool energy_accumulates_, enthalpy_flux_, normalise_moment_;
+  DustVariable variable_;
+  std::vector<double> rho_rate_;    // drho/dt per particle (S with moving particles)
   std::vector<double> gas_energy_;  // u = u~/(1 - eps) per particle (adiabatic)
   std::vector<double> moment_;      // M_a (normalise_moment)
 };

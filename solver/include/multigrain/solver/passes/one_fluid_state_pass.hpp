@@ -1,8 +1,9 @@
-// One-fluid dust state per particle, before the pair loops: eps = sum_j sin^2 theta_j, sin
-// theta_j, and the diffusion coefficients t~_s,j of the stopping-time law (eq. 33), evaluated
-// once per particle so the pair loop never sees the law. Also the run's guard on the dust
-// variables: stops with a message naming the particle when the dust fractions leave [0, 1),
-// theta wanders far outside [0, pi/2], or a species' dust mass drifts beyond its tolerance.
+// One-fluid dust state per particle, before the pair loops: eps = sum_j eps_j, sqrt(eps_j) (= sin
+// theta_j, whichever variable is evolved: dust_variables.hpp), and the diffusion coefficients
+// t~_s,j of the stopping-time law (eq. 33), evaluated once per particle so the pair loop never sees
+// the law. Also the run's guard on the dust variables: stops with a message naming the particle
+// when the dust fractions leave [0, 1), theta wanders far outside [0, pi/2], or a species' dust
+// mass drifts beyond its tolerance.
 #pragma once
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "multigrain/solver/dust_variables.hpp"
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
@@ -43,7 +45,8 @@ class OneFluidStatePass {
   double run(const ParticleSet<Dim>& p, bool accepted, PassTimer& timer) {
     PassTimer::Scope s(timer, "dust_state");
     const std::size_t n = p.size(), ns = model_.species();
-    const Field& theta_field = p.field(kDustTheta);
+    const DustVariable variable = model_.variable;
+    const Field& field = p.field(dust_variable::field_name(variable));
     stride = species_stride(ns);
     eps.resize(n);
     // Padding lanes are zero from the first sizing on and never written: they add nothing to
@@ -51,35 +54,36 @@ class OneFluidStatePass {
     sin_theta.resize(n * stride, 0.0);
     tts.resize(n * stride, 0.0);
     long bad = -1, wandering = -1;
+    // theta may overshoot [0, pi/2] a little near eps = 0 or 1, not by theta_margin; S and s are
+    // held >= 0 by the integrators and have no upper end.
+    const bool angle = variable == DustVariable::kTheta;
     const double theta_lo = -theta_margin_, theta_hi = 0.5 * std::numbers::pi + theta_margin_;
 #pragma omp parallel for schedule(static) reduction(max : bad, wandering) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
-      const double* theta = theta_field.of(a);
-      double* sn = sin_theta.data() + a * stride;
-      double e = 0.0;
-      for (std::size_t j = 0; j < ns; ++j) {
-        sn[j] = std::sin(theta[j]);
-        e += sn[j] * sn[j];
-        if (!(theta[j] >= theta_lo && theta[j] <= theta_hi))
-          wandering = std::max(wandering, long(a));
-      }
+      const double* value = field.of(a);
+      const double e =
+          dust_variable::fractions(variable, value, ns, p.rho[a], sin_theta.data() + a * stride);
+      if (angle)
+        for (std::size_t j = 0; j < ns; ++j)
+          if (!(value[j] >= theta_lo && value[j] <= theta_hi))
+            wandering = std::max(wandering, long(a));
       if (!(e < 1.0)) bad = std::max(bad, long(a));
       eps[a] = e;
     }
     if (bad >= 0)
       throw std::runtime_error(fmt::format(
-          "dust: the dust fraction of particle {} left [0, 1) (sum of sin^2 theta_j = {:.6g})",
-          p.id[std::size_t(bad)], eps[std::size_t(bad)]));
+          "dust: the total dust fraction of particle {} left [0, 1) (eps = {:.6g}, evolved as "
+          "{})",
+          p.id[std::size_t(bad)], eps[std::size_t(bad)], dust_variable::option_name(variable)));
     if (wandering >= 0) {
       const auto a = std::size_t(wandering);
       std::size_t j = 0;
-      while (j + 1 < ns && theta_field.of(a)[j] >= theta_lo && theta_field.of(a)[j] <= theta_hi)
-        ++j;
+      while (j + 1 < ns && field.of(a)[j] >= theta_lo && field.of(a)[j] <= theta_hi) ++j;
       throw std::runtime_error(fmt::format(
           "dust: theta of species {} at particle {} is {:.6g}, outside [{:.3g}, {:.3g}] (theta = "
           "asin sqrt(eps) lies in [0, pi/2]): the dust update is unstable (time step above its "
           "bound?)",
-          j + 1, p.id[a], theta_field.of(a)[j], theta_lo, theta_hi));
+          j + 1, p.id[a], field.of(a)[j], theta_lo, theta_hi));
     }
     const auto* adiabatic = std::get_if<Adiabatic>(&gas_);
     u_tilde_ = adiabatic ? p.field(kThermalEnergy).value.data() : nullptr;
@@ -100,7 +104,8 @@ class OneFluidStatePass {
 
   // Outputs, read by the EOS and dust passes.
   std::vector<double> eps;        // total dust fraction per particle
-  std::vector<double> sin_theta;  // sin theta_j, particle-major, `stride` per particle
+  std::vector<double>
+      sin_theta;  // sqrt(eps_j) = sin theta_j, particle-major, `stride` per particle
   std::vector<double> tts;        // t~_s,j, particle-major, `stride` per particle
   std::size_t stride = 1;
 
