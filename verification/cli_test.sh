@@ -48,6 +48,8 @@ has() { grep -q -- "$1" <<<"$json" || { echo "FAIL: diffusion JSON lacks $1"; fa
 has '"dust":'
 has '"eps3"'
 has '"neighbour_builds": 1'
+has '"max_total"'
+has '"min_eps"'
 grep -q '"force":' <<<"$json" && { echo "FAIL: fixed particles ran the force pass"; fail=1; }
 drifts=$(tr -d ' \n' <<<"$json" | sed -n 's/.*"dust_mass":\[\([^]]*\)\].*/\1/p')
 [ "$(tr ',' '\n' <<<"$drifts" | grep -c .)" = 3 ] || { echo "FAIL: dust_mass entries: $drifts"; fail=1; }

@@ -75,6 +75,19 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
                                     ? std::abs(b.dust_mass[s] - a.dust_mass[s]) / a.dust_mass[s]
                                     : std::abs(b.dust_mass[s] - a.dust_mass[s]));
   j["conservation"] = cons;
+  if (!r.final.eps.empty()) {
+    // One-fluid dust at the end: the smallest eps_j (positivity) and the largest total eps.
+    double lowest = 1.0, highest_total = 0.0;
+    for (std::size_t i = 0; i < r.final.size(); ++i) {
+      double total = 0.0;
+      for (const auto& eps_j : r.final.eps) {
+        lowest = std::min(lowest, eps_j[i]);
+        total += eps_j[i];
+      }
+      highest_total = std::max(highest_total, total);
+    }
+    j["dust_fractions"] = {{"min_eps", lowest}, {"max_total", highest_total}};
+  }
   return j;
 }
 
