@@ -33,4 +33,18 @@ TEST(Restart, OneFluidDustOnFixedParticlesContinuesBitForBit) {
   expect_restart_reproduces("diffusion", {{"dim", "1"}, {"n", "100"}, {"tmax", "1"}}, 100);
 }
 
+TEST(Restart, TheOtherDustVariablesContinueBitForBit) {
+  // The checkpoint holds the evolved variable itself (S_j or s_j, under its own field name), so
+  // S, which moves with the density, resumes exactly too.
+  for (const char* variable : {"sqrt-eps-rho", "sqrt-dtg"})
+    expect_restart_reproduces("dustywave",
+                              {{"dim", "1"},
+                               {"n", "100"},
+                               {"method", "onefluid"},
+                               {"K", "100"},
+                               {"tmax", "1"},
+                               {"variable", variable}},
+                              100);
+}
+
 }  // namespace

@@ -3,7 +3,8 @@
 // 41. That flux is written here as deps_j,a/dt = -sqrt(eps_j,a) R_j,a, R_j,a = sum_b sqrt(eps_j,b)
 // (t~_j,a + t~_j,b) m_b (P_a - P_b) Fbar_ab/(|r_ab| rho_a rho_b) (OneFluidDustPass's species
 // sums), so that m_a deps_j,a/dt is antisymmetric in the pair and each species' dust mass is
-// conserved by the rates to round-off whatever the variable. With eps_j = f(y) per variable y:
+// conserved by the rates to round-off whatever the variable (the SPH forms below are derived
+// from that one flux, not taken from the cited papers' own discretisations). Per variable y:
 //   theta_j = asin sqrt(eps_j) (the paper's eq. 36; eq. 41):  dtheta_j/dt = -R_j/(2 cos theta_j)
 //   S_j = sqrt(eps_j rho) (Price & Laibe 2015, MNRAS 451, 813, their S variable):
 //       dS_j/dt = -(sqrt(rho)/2) R_j + (S_j/(2 rho)) drho/dt,
@@ -11,7 +12,8 @@
 //     with rho (drho/dt the SPH continuity equation, which with the grad-h term is the exact
 //     time derivative of the summation density; zero for fixed particles);
 //   s_j = sqrt(eps_j/(1 - eps)) = sqrt(rho_d,j/rho_g) (Ballabio et al. 2018, MNRAS 477, 2766,
-//     eq. 8, per species with the total eps as in Phantom's multigrain):
+//     their s for one species; with the total eps for several, unlike Phantom's per-species
+//     sqrt(eps_j/(1 - eps_j)), so that the total and not only each eps_j stays below 1):
 //       ds_j/dt = -R_j/(2 sqrt(1 - eps)) + s_j (deps/dt)/(2 (1 - eps)),  deps/dt = -sum_k
 //       sqrt(eps_k) R_k,
 //     and eps_j = s_j^2/(1 + sum_k s_k^2), so the total stays below 1 by construction.

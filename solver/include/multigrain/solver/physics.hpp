@@ -79,10 +79,11 @@ struct NoDust {
 
 /// The evolved one-fluid dust variable (physics.md §4, "positivity"), one per species j:
 /// theta_j = asin sqrt(eps_j) (the paper's eq. 36), S_j = sqrt(eps_j rho) (Price & Laibe 2015,
-/// MNRAS 451, 813), or s_j = sqrt(rho_d,j/rho_g) = sqrt(eps_j/(1 - eps)) (Ballabio et al.
-/// 2018, MNRAS 477, 2766, eq. 8 for one species; per species with the total eps as Phantom's
-/// multigrain). Each is >= 0, so each eps_j >= 0; only s bounds the total eps below 1. See
-/// dust_variables.hpp for the updates.
+/// MNRAS 451, 813), or s_j = sqrt(rho_d,j/rho_g) = sqrt(eps_j/(1 - eps)) (Ballabio et al. 2018,
+/// MNRAS 477, 2766, whose one-species s = sqrt(eps/(1 - eps)) this is; for several species we
+/// take the total eps in 1 - eps, which bounds the total below 1, where Phantom's multigrain
+/// takes sqrt(eps_j/(1 - eps_j)), which bounds each eps_j only). Each is >= 0, so each eps_j >=
+/// 0. See dust_variables.hpp for the updates.
 enum class DustVariable { kTheta, kSqrtEpsRho, kSqrtDustToGas };
 
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
