@@ -258,6 +258,12 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     params["tmax"] = fmt::format("{}", file.snapshot.t);
     sources["tmax"] = "file (time)";
   }
+  // The settling column's relaxation only prepares a run's initial state, which check does not
+  // run (a 3D column at the default resolution would be relaxed for nothing).
+  if (has_param("relax")) {
+    params["relax"] = "0";
+    sources["relax"] = "check (no run)";
+  }
   for (const auto& [k, v] : given) {
     params[k] = v;
     sources[k] = "given";

@@ -83,6 +83,8 @@ done <<EOF_TABLE
 2|--dust-flux-limit|run settling --dust-flux-limit maybe
 2|--dust-moment|run diffusion --dust-moment exact
 2|--variable|run settling --variable eps
+2|--relax|run settling --relax -0.5
+2|--relax|run settling --relax 101
 2|--variable|run dustywave --variable sqrt-dtg
 2|--variable|run dustyshock --method twofluid --variable sqrt-eps-rho
 2|--reconstruct|run dustywave --method onefluid --reconstruct off

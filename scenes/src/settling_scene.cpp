@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "multigrain/analytic/settling.hpp"
+#include "multigrain/solver/run.hpp"
 #include "scene_support.hpp"
 
 namespace multigrain::scenes::detail {
@@ -100,6 +101,24 @@ class ReferenceAt {
   double t_ = 0.0;
 };
 
+/// Quenched relaxation of the column before the dust is added: the gas alone (the scene's
+/// physics without dust) run for `duration` in segments of a twentieth of an orbit, every
+/// velocity set to zero after each, so that the particles come to rest in the SPH column's own
+/// hydrostatic balance instead of jostling out of the lattice they were placed on.
+void relax_column(const Physics& phys, double duration, InitialState& st) {
+  Physics gas = phys;
+  gas.dust = NoDust{};
+  const double segment = 2 * kPi / 20;
+  for (double t = 0.0; t < duration * (1 - 1e-12); t += segment) {
+    RunOptions opt;
+    opt.tmax = std::min(segment, duration - t);
+    const RunResult r = run(gas, st, opt);
+    st.x = r.final.x;
+    st.h = r.final.h;
+    for (auto& v : st.v) std::fill(v.begin(), v.end(), 0.0);
+  }
+}
+
 }  // namespace
 
 /// Dust settling (Price & Laibe 2015, MNRAS 451, 813, §4.5; Hutchison, Price & Laibe 2018,
@@ -137,6 +156,16 @@ SceneSetup settling(const ParamValues& v) {
   InitialState& st = s.state;
   const int zaxis =
       gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zmax, v.number("Lxy"), st);
+  // -1: the dimension's default. The 3D column's layers are not in the SPH column's own balance
+  // and jostle (rms 0.03-0.07 H over 15 orbits at 1.6-2.7 H, 8 across), which carries the fronts
+  // up: 5 orbits of relaxation took the 46 um front from +3.5 % to +2.9 % and the 1 mm one from
+  // +1.6 % to +0.8 %. The 1D column is placed exactly (relaxing it moved its fronts by +0.2-0.5 %).
+  double relax = v.number("relax");
+  if (relax < 0 && relax != -1.0)
+    throw ParameterError(
+        fmt::format("parameter --relax: {} is neither -1 (the default) nor in [0, 100]", relax));
+  if (relax < 0) relax = phys.dim == 3 ? 5.0 : 0.0;
+  if (relax > 0) relax_column(phys, relax * 2 * kPi, st);
   const std::size_t np = st.size();
   for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
   s.tmax = v.number("orbits") * 2 * kPi;
@@ -269,6 +298,10 @@ std::vector<ParamSpec> settling_params() {
                         "equally spaced times up to --orbits at which the JSON's \"outputs\" give "
                         "the errors and fronts (0: the end only)",
                         0, 1000),
+                number("relax", "-1", "2 pi/Omega",
+                       "quenched relaxation of the gas column before the dust is added (velocities "
+                       "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 5 in 3D and none in 1D",
+                       -1.0, 100.0),
                 dust_flux_limit_param("on"),
                 dust_moment_param(),
                 dust_variable_param(),

@@ -4,7 +4,9 @@
 // across thread counts, and clear errors for bad scene parameters.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include "multigrain/common/params.hpp"
@@ -141,6 +143,38 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
   EXPECT_LT(v.L1, 1e-3);    // measured 2.4e-4 (release), 3.6e-4 (debug)
   EXPECT_LT(v.L2, 2e-3);    // measured 3.9e-4 (release), 6.2e-4 (debug)
   EXPECT_LT(v.Linf, 3e-2);  // below the 2-orbit transient
+}
+
+TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedOn) {
+  // The settling scene's 3D column relaxed (quenched) for 5 orbits before the dust is added
+  // (--relax, its 3D default) against the same column unrelaxed: after one orbit of settling,
+  // the speeds below 2.5 H, which are zero in hydrostatic equilibrium, are far smaller (measured
+  // rms 4.9e-3 against 1.0e-2, max 1.8e-2 against 5.3e-2, in units of c_s).
+  std::map<std::string, std::pair<double, double>> speed;  // rms, max
+  for (const char* relax : {"0", "-1"}) {
+    const auto o = run_scene("settling", {{"dim", "3"},
+                                          {"n", "8"},
+                                          {"species", "2"},
+                                          {"orbits", "1"},
+                                          {"outputs", "0"},
+                                          {"relax", relax},
+                                          {"threads", "2"}});
+    const auto& f = o.run.final;
+    double sum = 0.0, top = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (std::abs(f.x[2][i]) > 2.5) continue;
+      const double v2 = f.v[0][i] * f.v[0][i] + f.v[1][i] * f.v[1][i] + f.v[2][i] * f.v[2][i];
+      sum += v2;
+      top = std::max(top, std::sqrt(v2));
+      ++count;
+    }
+    speed[relax] = {std::sqrt(sum / double(count)), top};
+    std::printf("--relax %s: rms |v| %.3e, max %.3e (|z| < 2.5 H)\n", relax, speed[relax].first,
+                speed[relax].second);
+  }
+  EXPECT_LT(speed["-1"].first, 0.6 * speed["0"].first);
+  EXPECT_LT(speed["-1"].second, 0.5 * speed["0"].second);
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
