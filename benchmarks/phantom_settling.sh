@@ -58,9 +58,16 @@ for ((i = 1; i <= rounds; ++i)); do
   sizes=$(python3 -c "import json; print(json.load(open('check.json'))['snapshots'][0]['params']['sizes'])")
   dtg=$(python3 -c "import json; print(json.load(open('check.json'))['snapshots'][0]['params']['dtg'])")
   rhog0=$(python3 -c "import json; print(json.load(open('check.json'))['snapshots'][0]['params']['rhog0'])")
+  # Without the limiter the 5.6 mm grains (Stokes number above 1 from 2.47 H) run only in the
+  # unrelaxed column: in the relaxed one the open top has expanded to lower densities, and the
+  # first step's dust flux overshoots (the dust-mass guard stops it). So: limiter off on the
+  # column as placed, limiter on (the scene's default) on the relaxed one (its default).
   for limit in off on; do
+    relax=-1
+    [ "$limit" = off ] && relax=0
     "$mg" run settling --dim 3 --n 16 --sizes "$sizes" --dtg "$dtg" --rhog0 "$rhog0" \
-      --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --json ours.json 2> /dev/null
-    report "ours, limiter $limit" ours.json
+      --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --relax "$relax" --json ours.json \
+      2> /dev/null
+    report "ours, limiter $limit, relax $relax" ours.json
   done
 done

@@ -158,13 +158,17 @@ SceneSetup settling(const ParamValues& v) {
       gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zmax, v.number("Lxy"), st);
   // -1: the dimension's default. The 3D column's layers are not in the SPH column's own balance
   // and jostle (rms 0.03-0.07 H over 15 orbits at 1.6-2.7 H, 8 across), which carries the fronts
-  // up: 5 orbits of relaxation took the 46 um front from +3.5 % to +2.9 % and the 1 mm one from
-  // +1.6 % to +0.8 %. The 1D column is placed exactly (relaxing it moved its fronts by +0.2-0.5 %).
+  // up and rebuilds the neighbour list twice as often. One orbit of relaxation (8 across, 15
+  // orbits): 46 um front +3.5 -> +2.8 %, 1 mm +1.6 -> +1.1 %, 546 -> 281 list builds; Phantom's
+  // case (16 across, half an orbit) eps L1 of the 562 um grains 7.6e-5 -> 5.9e-5, the two larger
+  // equal, 2.4x fewer seconds per step. Longer relaxation lets the open top expand further
+  // (5 orbits: 3 -> 3.5 H), and the largest grains' L1 at half an orbit doubles. The 1D column is
+  // placed exactly (relaxing it moved its fronts by +0.2-0.5 %).
   double relax = v.number("relax");
   if (relax < 0 && relax != -1.0)
     throw ParameterError(
         fmt::format("parameter --relax: {} is neither -1 (the default) nor in [0, 100]", relax));
-  if (relax < 0) relax = phys.dim == 3 ? 5.0 : 0.0;
+  if (relax < 0) relax = phys.dim == 3 ? 1.0 : 0.0;
   if (relax > 0) relax_column(phys, relax * 2 * kPi, st);
   const std::size_t np = st.size();
   for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
@@ -300,7 +304,7 @@ std::vector<ParamSpec> settling_params() {
                         0, 1000),
                 number("relax", "-1", "2 pi/Omega",
                        "quenched relaxation of the gas column before the dust is added (velocities "
-                       "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 5 in 3D and none in 1D",
+                       "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
                        -1.0, 100.0),
                 dust_flux_limit_param("on"),
                 dust_moment_param(),

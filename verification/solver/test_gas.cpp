@@ -146,10 +146,10 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
 }
 
 TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedOn) {
-  // The settling scene's 3D column relaxed (quenched) for 5 orbits before the dust is added
+  // The settling scene's 3D column relaxed (quenched) for an orbit before the dust is added
   // (--relax, its 3D default) against the same column unrelaxed: after one orbit of settling,
   // the speeds below 2.5 H, which are zero in hydrostatic equilibrium, are far smaller (measured
-  // rms 4.9e-3 against 1.0e-2, max 1.8e-2 against 5.3e-2, in units of c_s).
+  // rms 3.0e-3 against 1.0e-2, max 3.0e-2 against 5.3e-2, in units of c_s).
   std::map<std::string, std::pair<double, double>> speed;  // rms, max
   for (const char* relax : {"0", "-1"}) {
     const auto o = run_scene("settling", {{"dim", "3"},
@@ -173,8 +173,8 @@ TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedO
     std::printf("--relax %s: rms |v| %.3e, max %.3e (|z| < 2.5 H)\n", relax, speed[relax].first,
                 speed[relax].second);
   }
-  EXPECT_LT(speed["-1"].first, 0.6 * speed["0"].first);
-  EXPECT_LT(speed["-1"].second, 0.5 * speed["0"].second);
+  EXPECT_LT(speed["-1"].first, 0.5 * speed["0"].first);
+  EXPECT_LT(speed["-1"].second, 0.75 * speed["0"].second);
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
