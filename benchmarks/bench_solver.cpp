@@ -71,6 +71,7 @@ void BM_Density(benchmark::State& state) {
   const double pairs = support_pairs(sph);
   for (auto _ : state) sph.density_pass();  // converged h: one sum per particle per call
   report(state, sph, pairs);
+  state.counters["sums_per_particle"] = double(sph.density_sums()) / double(sph.particles().size());
 }
 
 template <int Dim>

@@ -135,7 +135,40 @@ TEST_P(DensityStress, RandomParticlesConvergeFromAPoorGuess) {
           }
     worst = std::max(worst, std::abs(rho / (m * std::pow(1.2 / h, 3)) - 1.0));
   }
+  // Converged, another pass takes one sum per particle.
+  sph.density_pass();
+  EXPECT_EQ(sph.density_sums(), long(n));
   std::printf("initial h x %.2f: worst |rho_sum/rho(h) - 1| = %.2e\n", GetParam(), worst);
   EXPECT_LT(worst, 1e-6);
 }
 INSTANTIATE_TEST_SUITE_P(InitialGuessOffByThree, DensityStress, ::testing::Values(1.0 / 3.0, 3.0));
+
+// A density pass at converged h costs one kernel sum per particle: the Newton step from the
+// root is below the tolerance and is taken. (It once jumped to h/1.3 when the step rounded to
+// h, an edge of its bracket: 1.47 sums per particle on this lattice at the default tolerance.)
+TEST(DensityIteration, APassAtConvergedHTakesOneSumPerParticle) {
+  for (const double tolerance : {1e-4, 1e-10}) {
+    const int n = 20;
+    const double dx = 1.0 / n;
+    const auto lat = make_lattice(3, LatticeKind::kCubic, {n, n, n}, dx, {0, 0, 0});
+    Box<3> box;
+    box.lo = lat.lo;
+    box.hi = lat.hi;
+    box.periodic = {true, true, true};
+    ParticleSet<3> p;
+    p.resize(lat.x[0].size());
+    for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
+    std::fill(p.m.begin(), p.m.end(), dx * dx * dx);
+    std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
+    Physics phys;
+    phys.dim = 3;
+    phys.h_tolerance = tolerance;
+    Solver<3, CubicSpline> sph(phys, box, std::move(p));
+    sph.initialise();
+    for (int pass = 0; pass < 3; ++pass) {
+      sph.density_pass();
+      EXPECT_EQ(sph.density_sums(), long(n) * n * n)
+          << "tolerance " << tolerance << ", pass " << pass;
+    }
+  }
+}

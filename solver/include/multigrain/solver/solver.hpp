@@ -122,6 +122,8 @@ class Solver {
   const Physics& physics() const { return phys_; }
   PassTimer& timer() { return timer_; }
   double hfact() const { return density_.hfact(); }
+  /// Kernel sums of the last density pass (see DensityPass::sums).
+  long density_sums() const { return density_.sums(); }
   double time() const { return t_; }
   long steps() const { return steps_; }
   [[nodiscard]] long neighbour_builds() const { return neighbours_.builds(); }

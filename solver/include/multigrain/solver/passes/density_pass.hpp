@@ -36,16 +36,18 @@ class DensityPass {
     const std::size_t n = p.size();
     outgrown_.assign(n, 0);
     todo_.resize(n);
+    sums_ = 0;
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) todo_[a] = a;
     for (int rebuild = 0; rebuild < 20; ++rebuild) {
       bool any_outgrown = false;
-      long failed = -1;
+      long failed = -1, sums = 0;
       const NeighbourList& list = nb.list();
-#pragma omp parallel for schedule(guided) reduction(|| : any_outgrown) if (n > kSerialBelow)
+#pragma omp parallel for schedule(guided) reduction(|| : any_outgrown) reduction(+ : sums) \
+    if (n > kSerialBelow)
       for (std::size_t k = 0; k < todo_.size(); ++k) {
         const std::size_t a = todo_[k];
-        const int status = iterate_h(p, box, list, a);
+        const int status = iterate_h(p, box, list, a, sums);
         if (status == 1) {
           outgrown_[a] = 1;
           any_outgrown = true;
@@ -54,6 +56,7 @@ class DensityPass {
           failed = std::max(failed, long(a));
         }
       }
+      sums_ += sums;
       if (failed >= 0) {
         const auto a = std::size_t(failed);
         std::string where;
@@ -64,7 +67,7 @@ class DensityPass {
       }
       if constexpr (fault::kDensityRepeatEvery > 0)
         for (std::size_t a = 0; a < n; a += fault::kDensityRepeatEvery)
-          (void)iterate_h(p, box, list, a);
+          (void)iterate_h(p, box, list, a, sums_);
       if (!any_outgrown) {
         nb.decide_core(p);
         return kNoBound;
@@ -85,11 +88,16 @@ class DensityPass {
   [[nodiscard]] double hfact() const {
     return hfact_;
   }
+  /// Kernel sums the last run took, over every particle and list rebuild: the particle count
+  /// when every h was already converged (a deterministic cost, for tests and benchmarks).
+  [[nodiscard]] long sums() const {
+    return sums_;
+  }
 
  private:
   /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
-  int iterate_h(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourList& list,
-                std::size_t a) const {
+  int iterate_h(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourList& list, std::size_t a,
+                long& sums) const {
     const double ma = p.m[a];
     double h = p.h[a];
     double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // bracket of the root
@@ -104,6 +112,7 @@ class DensityPass {
       }
       // The core alone while it covers h (see NeighbourList).
       const std::uint64_t end = list.core_covers(a, h) ? list.core_end[a] : list.offsets[a + 1];
+      ++sums;
       const double inv_h = 1.0 / h;
       const double r2max = (K::radius * h) * (K::radius * h);
       double w_sum = Shape::f(0.0) * ma;  // self contribution
@@ -140,8 +149,13 @@ class DensityPass {
       else
         hi = std::min(hi, h);
       double h_new = h - fun / dfun;
-      if (!(std::isfinite(h_new) && h_new > lo && h_new < hi && h_new > 0.5 * h &&
-            h_new < 2.0 * h)) {
+      // A step within the tolerance is taken as it is. h itself is an edge of the bracket, so
+      // a step that rounds to h (or fun == 0, the root) failed the strict test below and the
+      // safeguard jumped to h/1.3, six sums from the root: in a pass at converged h on a
+      // lattice that cost 1.47 sums per particle instead of 1.
+      const bool within_tolerance = std::abs(h_new - h) < tolerance_ * h;
+      if (!within_tolerance && !(std::isfinite(h_new) && h_new > lo && h_new < hi &&
+                                 h_new > 0.5 * h && h_new < 2.0 * h)) {
         if (lo > 0.0 && std::isfinite(hi))
           h_new = 0.5 * (lo + hi);
         else
@@ -168,6 +182,7 @@ class DensityPass {
 
   double hfact_, tolerance_;
   int max_iterations_;
+  long sums_ = 0;
   // Scratch kept between passes: fresh allocations here page-faulted on every pass.
   std::vector<char> outgrown_;
   std::vector<std::size_t> todo_;
