@@ -26,7 +26,7 @@ double exact_gradient(int i, int j, double x, double y, double z) {
   return 0.0;
 }
 
-Solver<3, CubicSpline> lattice_solver(int n, bool gradients) {
+Solver<3, CubicSpline> lattice_solver(int n, bool gradients, double h_tolerance = 1e-10) {
   const double dx = 1.0 / n;
   const auto lat = make_lattice(3, LatticeKind::kCubic, {n, n, n}, dx, {0, 0, 0});
   Box<3> box;
@@ -48,7 +48,7 @@ Solver<3, CubicSpline> lattice_solver(int n, bool gradients) {
   Physics phys;
   phys.dim = 3;
   phys.velocity_gradients = gradients;
-  phys.h_tolerance = 1e-10;
+  phys.h_tolerance = h_tolerance;
   Solver<3, CubicSpline> sph(phys, box, std::move(p));
   sph.initialise();
   return sph;
@@ -149,22 +149,7 @@ INSTANTIATE_TEST_SUITE_P(InitialGuessOffByThree, DensityStress, ::testing::Value
 TEST(DensityIteration, APassAtConvergedHTakesOneSumPerParticle) {
   for (const double tolerance : {1e-4, 1e-10}) {
     const int n = 20;
-    const double dx = 1.0 / n;
-    const auto lat = make_lattice(3, LatticeKind::kCubic, {n, n, n}, dx, {0, 0, 0});
-    Box<3> box;
-    box.lo = lat.lo;
-    box.hi = lat.hi;
-    box.periodic = {true, true, true};
-    ParticleSet<3> p;
-    p.resize(lat.x[0].size());
-    for (int d = 0; d < 3; ++d) p.x[d] = lat.x[d];
-    std::fill(p.m.begin(), p.m.end(), dx * dx * dx);
-    std::fill(p.h.begin(), p.h.end(), 1.2 * dx);
-    Physics phys;
-    phys.dim = 3;
-    phys.h_tolerance = tolerance;
-    Solver<3, CubicSpline> sph(phys, box, std::move(p));
-    sph.initialise();
+    auto sph = lattice_solver(n, false, tolerance);
     for (int pass = 0; pass < 3; ++pass) {
       sph.density_pass();
       EXPECT_EQ(sph.density_sums(), long(n) * n * n)
