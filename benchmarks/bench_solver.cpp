@@ -89,6 +89,8 @@ void time_steps(benchmark::State& state, Solver<Dim, CubicSpline>& sph) {
   const double dt = 0.5 * sph.timestep();
   for (auto _ : state) sph.step(dt);
   report(state, sph, pairs);
+  // Kernel sums per particle in the last step's density pass (1 at best).
+  state.counters["sums_per_particle"] = double(sph.density_sums()) / double(sph.particles().size());
   state.counters["us_per_particle_step"] = benchmark::Counter(
       double(sph.particles().size()) * 1e-6,
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
