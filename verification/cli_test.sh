@@ -51,6 +51,11 @@ has '"neighbour_builds": 1'
 has '"max_total"'
 has '"min_eps"'
 grep -q '"force":' <<<"$json" && { echo "FAIL: fixed particles ran the force pass"; fail=1; }
+# Moving particles: every step's density pass sums each particle at least once, and a converged
+# h once only (Sod: about 1.3 sums per particle and step).
+sums=$("$mg" run sod --tmax 0.05 | python3 -c 'import json,sys; print(json.load(sys.stdin)["density_sums_per_particle_step"])')
+python3 -c "import sys; sys.exit(0 if 1.0 <= $sums < 2.0 else 1)" ||
+  { echo "FAIL: sod density_sums_per_particle_step = $sums, not in [1, 2)"; fail=1; }
 drifts=$(tr -d ' \n' <<<"$json" | sed -n 's/.*"dust_mass":\[\([^]]*\)\].*/\1/p')
 [ "$(tr ',' '\n' <<<"$drifts" | grep -c .)" = 3 ] || { echo "FAIL: dust_mass entries: $drifts"; fail=1; }
 expect_error "--species" run diffusion --species 0

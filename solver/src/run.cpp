@@ -345,6 +345,9 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   result.pass_seconds = sph.timer().seconds;
   result.neighbour_pairs = sph.neighbours().pairs();
   result.neighbour_builds = sph.neighbour_builds();
+  if (result.steps > 0 && sph.particles().size() > 0)
+    result.density_sums_per_particle_step =
+        double(sph.density_sums_total()) / (double(result.steps) * double(sph.particles().size()));
   return result;
 }
 

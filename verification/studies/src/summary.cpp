@@ -48,6 +48,7 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
   j["pass_seconds"] = r.pass_seconds;
   j["neighbour_pairs"] = r.neighbour_pairs;
   j["neighbour_builds"] = r.neighbour_builds;
+  j["density_sums_per_particle_step"] = r.density_sums_per_particle_step;
   j["seconds_per_particle_step"] =
       r.steps > 0 ? r.wall_seconds / (double(r.steps) * double(r.final.size())) : 0.0;
   j["dt_min"] = r.dt_min;

@@ -84,6 +84,9 @@ struct RunResult {
   double wall_seconds = 0.0;
   std::map<std::string, double> pass_seconds;
   std::size_t neighbour_pairs = 0;  // listed pairs at the end
+  // h-rho kernel sums of the gas (or mixture) set per particle of it and step, every pass of
+  // the run (the initial state's included): 1 when every h is already converged.
+  double density_sums_per_particle_step = 0.0;
   long neighbour_builds = 0;        // list builds (the list is reused while its skin lasts)
   Totals totals_initial, totals_final;
   double dt_min = 0.0, dt_max = 0.0;

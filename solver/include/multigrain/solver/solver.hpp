@@ -124,6 +124,8 @@ class Solver {
   double hfact() const { return density_.hfact(); }
   /// Kernel sums of the last density pass (see DensityPass::sums).
   long density_sums() const { return density_.sums(); }
+  /// Kernel sums of every density pass of this solver (the gas or mixture set).
+  long density_sums_total() const { return density_.total_sums(); }
   double time() const { return t_; }
   long steps() const { return steps_; }
   [[nodiscard]] long neighbour_builds() const { return neighbours_.builds(); }

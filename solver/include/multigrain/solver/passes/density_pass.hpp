@@ -57,6 +57,7 @@ class DensityPass {
         }
       }
       sums_ += sums;
+      total_sums_ += sums;
       if (failed >= 0) {
         const auto a = std::size_t(failed);
         std::string where;
@@ -92,6 +93,10 @@ class DensityPass {
   /// when every h was already converged (a deterministic cost, for tests and benchmarks).
   [[nodiscard]] long sums() const {
     return sums_;
+  }
+  /// Kernel sums over every run of this pass.
+  [[nodiscard]] long total_sums() const {
+    return total_sums_;
   }
 
  private:
@@ -182,7 +187,7 @@ class DensityPass {
 
   double hfact_, tolerance_;
   int max_iterations_;
-  long sums_ = 0;
+  long sums_ = 0, total_sums_ = 0;
   // Scratch kept between passes: fresh allocations here page-faulted on every pass.
   std::vector<char> outgrown_;
   std::vector<std::size_t> todo_;
