@@ -57,7 +57,6 @@ class DensityPass {
         }
       }
       sums_ += sums;
-      total_sums_ += sums;
       if (failed >= 0) {
         const auto a = std::size_t(failed);
         std::string where;
@@ -70,6 +69,7 @@ class DensityPass {
         for (std::size_t a = 0; a < n; a += fault::kDensityRepeatEvery)
           (void)iterate_h(p, box, list, a, sums_);
       if (!any_outgrown) {
+        total_sums_ += sums_;
         nb.decide_core(p);
         return kNoBound;
       }
