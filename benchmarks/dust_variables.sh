@@ -1,14 +1,14 @@
 #!/bin/bash
-# The three one-fluid dust variables (--variable theta|sqrt-eps-rho|sqrt-dtg) side by side on
+# The four one-fluid dust variables (--variable theta|sqrt-eps-rho|sqrt-dtg|eps) side by side on
 # dust diffusion (3D, Phantom's test at its resolution, to t = 10), dust settling (1D, 400
 # particles, and 3D, N_ACROSS across, to 15 orbits) and two stress cases (diffusion at eps =
 # 0.99, the one-fluid dusty shock at dust-to-gas ratio 99): error, positivity, the largest total
 # eps, dust-mass drift and cost. Prints a Markdown table; the runs alternate the variables so
-# that a change of machine load spreads over all three.
+# that a change of machine load spreads over all four.
 #
 #   bash benchmarks/dust_variables.sh [N_ACROSS] [THREADS] [JSON_DIR]
 #
-# (defaults 8 and 2; ~6 min on 2 cores). JSON_DIR, if given, keeps every run's JSON summary.
+# (defaults 8 and 2; ~8 min on 2 cores). JSON_DIR, if given, keeps every run's JSON summary.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 mg="$here/build/bin/multigrain"
@@ -22,7 +22,7 @@ else
   work=$(mktemp -d)
   trap 'rm -rf "$work"' EXIT
 fi
-variables="theta sqrt-eps-rho sqrt-dtg"
+variables="theta sqrt-eps-rho sqrt-dtg eps"
 run() {  # case name, variable, scene and arguments...
   local name=$1 variable=$2
   shift 2

@@ -82,7 +82,7 @@ done <<EOF_TABLE
 2|--visc-eps-factor|run dustyshock --visc-eps-factor on
 2|--dust-flux-limit|run settling --dust-flux-limit maybe
 2|--dust-moment|run diffusion --dust-moment exact
-2|--variable|run settling --variable eps
+2|--variable|run settling --variable dust-fraction
 2|--relax|run settling --relax -0.5
 2|--relax|run settling --relax 101
 2|--variable|run dustywave --variable sqrt-dtg

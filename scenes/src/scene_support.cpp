@@ -93,19 +93,22 @@ ParamSpec dust_moment_param() {
 }
 
 ParamSpec dust_variable_param() {
-  return choice("variable", "theta", {"theta", "sqrt-eps-rho", "sqrt-dtg"},
+  return choice("variable", "theta", {"theta", "sqrt-eps-rho", "sqrt-dtg", "eps"},
                 "one-fluid dust: the evolved variable per species, theta = asin sqrt(eps_j) (the "
                 "paper), S = sqrt(eps_j rho) (Price & Laibe 2015) or s = sqrt(eps_j/(1 - eps)) "
-                "(Ballabio et al. 2018; keeps the total eps below 1)");
+                "(Ballabio et al. 2018; keeps the total eps below 1), all three with the flux of "
+                "eq. 41; or eps_j itself with its own flux, the arithmetic mean of eps t_s in the "
+                "pair in place of eq. 41's geometric one, capped by the donor's share, and a "
+                "positivity time-step bound (fronts advance without lag: dust diffusion 4x more "
+                "accurate; drift-limited steps where the pressure gradient is steep)");
 }
 
 DustVariable dust_variable_of(const ParamValues& v) {
   const std::string name = v.choice("variable");
-  for (DustVariable d :
-       {DustVariable::kTheta, DustVariable::kSqrtEpsRho, DustVariable::kSqrtDustToGas})
+  for (DustVariable d : dust_variable::kAll)
     if (name == dust_variable::option_name(d)) return d;
   throw ParameterError("parameter --variable: '" + name +
-                       "' is not one of {theta, sqrt-eps-rho, sqrt-dtg}");
+                       "' is not one of {theta, sqrt-eps-rho, sqrt-dtg, eps}");
 }
 
 void refuse_other_method_params(const ParamValues& v,

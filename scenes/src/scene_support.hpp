@@ -27,7 +27,7 @@ ParamSpec visc_eps_factor_param();
 ParamSpec dust_energy_flux_param();
 /// --dust-moment plain|normalised of the one-fluid scenes (solver::OneFluid::normalise_moment).
 ParamSpec dust_moment_param();
-/// --variable theta|sqrt-eps-rho|sqrt-dtg of the one-fluid scenes (solver::OneFluid::variable),
+/// --variable theta|sqrt-eps-rho|sqrt-dtg|eps of the one-fluid scenes (solver::OneFluid::variable),
 /// and the variable it names.
 ParamSpec dust_variable_param();
 solver::DustVariable dust_variable_of(const ParamValues& v);

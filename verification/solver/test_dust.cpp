@@ -77,6 +77,29 @@ Solver<1, CubicSpline> lattice_with_dust(int n, const std::function<double(doubl
   return Solver<1, CubicSpline>(phys, box, std::move(p));
 }
 
+/// Fixed particles at random in the periodic unit cube, masses 0.5-1.5 of the mean, h at 1.2
+/// spacings, with the one-fluid dust field `field` of every particle and species from fill(u).
+Solver<3, CubicSpline> random_cube(const Physics& phys, std::size_t n, std::string_view field,
+                                   std::mt19937_64& rng,
+                                   const std::function<double(std::mt19937_64&)>& fill) {
+  Box<3> box;
+  box.lo = {0, 0, 0};
+  box.hi = {1, 1, 1};
+  box.periodic = {true, true, true};
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ParticleSet<3> p;
+  register_fields(phys, p);
+  p.resize(n);
+  const std::size_t ns = phys.one_fluid()->species();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) p.x[d][i] = u(rng);
+    p.m[i] = (0.5 + u(rng)) / double(n);
+    p.h[i] = 1.2 * std::cbrt(1.0 / double(n));
+    for (std::size_t j = 0; j < ns; ++j) p.field(field).of(i)[j] = fill(rng);
+  }
+  return Solver<3, CubicSpline>(phys, box, std::move(p));
+}
+
 }  // namespace
 
 TEST(OneFluidDust, RateEqualsExactDivergenceAtSecondOrderOnALattice) {
@@ -117,10 +140,6 @@ TEST(OneFluidDust, RatesConserveEachSpeciesDustMassToRoundOff) {
   // and random fractions: sum_a m_a deps_j,a/dt = 0 per species, to round-off of the sum of
   // |m_a deps_j,a/dt| (the pair terms are antisymmetric).
   const std::size_t n = 2000, ns = 3;
-  Box<3> box;
-  box.lo = {0, 0, 0};
-  box.hi = {1, 1, 1};
-  box.periodic = {true, true, true};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const StoppingLaw& law :
@@ -129,17 +148,8 @@ TEST(OneFluidDust, RatesConserveEachSpeciesDustMassToRoundOff) {
     phys.dim = 3;
     phys.fixed_particles = true;
     phys.dust = OneFluid{law};
-    ParticleSet<3> p;
-    register_fields(phys, p);
-    p.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int d = 0; d < 3; ++d) p.x[d][i] = u(rng);
-      p.m[i] = (0.5 + u(rng)) / double(n);
-      p.h[i] = 1.2 * std::cbrt(1.0 / double(n));
-      for (std::size_t j = 0; j < ns; ++j)
-        p.field(kDustTheta).of(i)[j] = std::asin(std::sqrt(0.1 * u(rng)));
-    }
-    Solver<3, CubicSpline> sph(phys, box, p);
+    auto sph = random_cube(phys, n, kDustTheta, rng,
+                           [&](std::mt19937_64& g) { return std::asin(std::sqrt(0.1 * u(g))); });
     sph.initialise();
     const auto& q = sph.particles();
     const Field& theta = q.field(kDustTheta);
@@ -381,7 +391,7 @@ TEST(OneFluidDust, StressRunsNeverGiveANaNANegativeFractionOrATotalAboveOne) {
       {"dustyshock", {{"method", "onefluid"}, {"dtg", "1e-10"}, {"tmax", "0.1"}}},
   };
   for (const auto& [scene, given] : cases)
-    for (const char* variable : {"theta", "sqrt-eps-rho", "sqrt-dtg"}) {
+    for (const char* variable : {"theta", "sqrt-eps-rho", "sqrt-dtg", "eps"}) {
       auto params = given;
       params["variable"] = variable;
       std::string label = scene;
@@ -410,7 +420,7 @@ TEST(OneFluidDust, StressRunsNeverGiveANaNANegativeFractionOrATotalAboveOne) {
       EXPECT_GE(lowest, 0.0) << label;
       EXPECT_LT(highest_total, 1.0) << label;
       const std::map<std::string, double> drift_bound{
-          {"theta", 1e-6}, {"sqrt-eps-rho", 1e-4}, {"sqrt-dtg", 2e-5}};
+          {"theta", 1e-6}, {"sqrt-eps-rho", 1e-4}, {"sqrt-dtg", 2e-5}, {"eps", 1e-12}};
       EXPECT_LT(worst_drift, drift_bound.at(variable)) << label;
       // The approximation's limit (k c_s tau > 0.2, tau > 0.032 here) is announced where it is
       // passed, and only there: tau = 0.3, and the 20 species up to tau = 0.1.
@@ -439,6 +449,85 @@ TEST(DustVariables, EveryVariableGivesTheBarenblattProfileOfTheta) {
   }
   for (const char* variable : {"sqrt-eps-rho", "sqrt-dtg"})
     EXPECT_NEAR(l1[variable], l1["theta"], 1e-4 * l1["theta"]) << variable;
+}
+
+TEST(DustVariables, TheEpsVariableConservesEachSpeciesAndItsBoundKeepsEveryFractionNonNegative) {
+  // eps_j itself with the capped arithmetic-mean flux (dust_variables.hpp): on random particles
+  // with varied h and a rough field (half the particles nearly empty, the rest random, three
+  // species under eq. 33's coupling) each species' dust mass is conserved by the rates to
+  // round-off, and a forward-Euler step at the pass's bound with --cdust at its limit of 1 leaves
+  // every eps_j >= 0. The bound is not idle: some particle gives more than 3 % of its dust in
+  // the step (7 % measured; without the bound the step is 50x longer and eps_j goes negative).
+  const std::size_t n = 2000, ns = 3;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const StoppingLaw& law :
+       {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}}, StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
+    Physics phys;
+    phys.dim = 3;
+    phys.fixed_particles = true;
+    phys.dust_factor = 1.0;
+    OneFluid dust{law};
+    dust.variable = DustVariable::kEps;
+    phys.dust = dust;
+    auto sph = random_cube(phys, n, "epsilon", rng, [&](std::mt19937_64& g) {
+      return u(g) < 0.5 ? 1e-4 * u(g) : 0.1 * u(g);
+    });
+    sph.initialise();
+    const auto& q = sph.particles();
+    const Field& eps = q.field("epsilon");
+    const double dt = sph.timestep();
+    double worst_share = 0.0;  // the largest fraction of its dust a particle gives in dt
+    for (std::size_t j = 0; j < ns; ++j) {
+      double total = 0.0, scale = 0.0, lowest = 1.0;
+      for (std::size_t a = 0; a < n; ++a) {
+        const double e = eps.of(a)[j], rate = eps.rate[a * ns + j];
+        total += q.m[a] * rate;
+        scale += std::abs(q.m[a] * rate);
+        lowest = std::min(lowest, e + dt * rate);
+        if (rate < 0) worst_share = std::max(worst_share, -dt * rate / e);
+      }
+      std::printf(
+          "law %s species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e; min eps after dt "
+          "= %.3g: %.3g\n",
+          law_parameter(law), j, std::abs(total) / scale, dt, lowest);
+      EXPECT_GT(scale, 0.0);
+      EXPECT_LT(std::abs(total), 1e-13 * scale);
+      EXPECT_GE(lowest, 0.0) << law_parameter(law) << " species " << j;
+    }
+    std::printf("law %s: the largest share of a particle's dust given in dt: %.3f\n",
+                law_parameter(law), worst_share);
+    EXPECT_LE(worst_share, 1.0);
+    EXPECT_GT(worst_share, 0.03) << law_parameter(law);  // the bound is not idle (0.07)
+  }
+}
+
+TEST(DustVariables, WithTheEpsVariableTenEqualSubSpeciesEvolveAsOneToRoundOff) {
+  // The paper's Fig. 1 for eps_j: its flux is linear in eps_j per species (the cap too: equal
+  // sub-species scale alike), and eps_j is evolved as it is, so ten equal sub-species and their
+  // sum take the same steps and stay equal to round-off, not only to the time integration's
+  // error as for theta (TenEqualSubSpeciesEvolveAsOneUpToTheTimeIntegrationError).
+  std::vector<std::vector<double>> totals;
+  std::vector<long> steps;
+  for (const char* species : {"1", "10"}) {
+    const auto o = run_scene(
+        "diffusion",
+        {{"dim", "1"}, {"n", "200"}, {"tmax", "1"}, {"species", species}, {"variable", "eps"}});
+    std::vector<double> total(o.run.final.size(), 0.0);
+    for (const auto& e : o.run.final.eps)
+      for (std::size_t i = 0; i < total.size(); ++i) total[i] += e[i];
+    totals.push_back(total);
+    steps.push_back(o.run.steps);
+  }
+  EXPECT_EQ(steps[0], steps[1]);
+  double worst = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < totals[0].size(); ++i) {
+    worst = std::max(worst, std::abs(totals[1][i] - totals[0][i]));
+    top = std::max(top, totals[0][i]);
+  }
+  std::printf("%ld steps; max |sum of 10 sub-species - one species| = %.2e of %.3g\n", steps[0],
+              worst, top);
+  EXPECT_LT(worst, 1e-12 * top);
 }
 
 TEST(DustVariables, SqrtEpsRhoFollowsTheDensityThroughTheShockAtSecondOrder) {

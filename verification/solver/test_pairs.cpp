@@ -121,12 +121,12 @@ TEST_F(PairCases, OneFluidDustExchangesEachSpeciesDustMass) {
 // The dust variables (dust_variables.hpp) against the dust fractions they stand for: the map
 // and its inverse agree, and each variable's rate, pushed through the map by a central finite
 // difference in time, gives back deps_j/dt = -sqrt(eps_j) R_j (the flux they all share) while
-// the density changes at drho/dt: the density change alone moves no eps_j.
+// the density changes at drho/dt: the density change alone moves no eps_j. (eps itself, with a
+// flux of its own: deps_j/dt = -R_j.)
 TEST_F(PairCases, EachDustVariableCarriesTheDustFractionsAndTheirRates) {
   namespace dv = multigrain::solver::dust_variable;
   constexpr std::size_t ns = 4;
-  for (DustVariable var :
-       {DustVariable::kTheta, DustVariable::kSqrtEpsRho, DustVariable::kSqrtDustToGas}) {
+  for (DustVariable var : dv::kAll) {
     for (int trial = 0; trial < 200; ++trial) {
       double eps[ns] = {}, R[ns] = {}, value[ns] = {}, root[ns] = {}, rate[ns] = {};
       const double total_target = uniform(0.0, 0.99);
@@ -142,7 +142,9 @@ TEST_F(PairCases, EachDustVariableCarriesTheDustFractionsAndTheirRates) {
         EXPECT_NEAR(root[j] * root[j], eps[j], 1e-14 * (1 + eps[j]));
       dv::rates(var, value, root, total, R, ns, rho, rho_rate, rate);
       // eps_j(t +- dt) from the variables and density advanced by their rates.
-      const double dt = 1e-6 * std::min(1.0, 1.0 - total);
+      double dt = 1e-6 * std::min(1.0, 1.0 - total);
+      // eps itself moves linearly: a step within the smallest eps_j keeps every value >= 0.
+      if (var == DustVariable::kEps) dt = 1e-3 * *std::min_element(eps, eps + ns);
       double plus[ns] = {}, minus[ns] = {}, root_plus[ns] = {}, root_minus[ns] = {};
       for (std::size_t j = 0; j < ns; ++j) {
         plus[j] = value[j] + dt * rate[j];
@@ -153,12 +155,44 @@ TEST_F(PairCases, EachDustVariableCarriesTheDustFractionsAndTheirRates) {
       for (std::size_t j = 0; j < ns; ++j) {
         const double eps_rate =
             (root_plus[j] * root_plus[j] - root_minus[j] * root_minus[j]) / (2 * dt);
-        const double expected = -std::sqrt(eps[j]) * R[j];
+        const double expected = var == DustVariable::kEps ? -R[j] : -std::sqrt(eps[j]) * R[j];
         EXPECT_NEAR(eps_rate, expected, 1e-6 * (std::abs(expected) + std::sqrt(eps[j])))
             << dv::option_name(var) << " species " << j << " eps " << eps[j] << " total " << total;
       }
     }
   }
+}
+
+TEST_F(PairCases, TheMeanDustDiffusivityIsSymmetricAndGivesInProportionToTheDonorsShare) {
+  // pairs::dust_mean_diffusivity: the same value seen from either particle (c -> -c, the pair
+  // factor P_a - P_b changes sign), so m_a times the pair flux stays antisymmetric; kappa_a +
+  // kappa_b itself unless the receiver holds more than 3x the donor; and |flux| <= 4 |kappa| of
+  // the particle that gives (what keeps eps >= 0 under the positivity bound).
+  namespace pr = multigrain::solver::pairs;
+  int capped = 0, plain = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double ka = std::exp(uniform(-30, 0)) * (uniform(0, 1) < 0.1 ? -1 : 1) *
+                      (uniform(0, 1) < 0.05 ? 0.0 : 1.0);
+    const double kb = std::exp(uniform(-30, 0)) * (uniform(0, 1) < 0.1 ? -1 : 1);
+    const double c = uniform(-1, 1);
+    const double ab = pr::dust_mean_diffusivity(ka, kb, c),
+                 ba = pr::dust_mean_diffusivity(kb, ka, -c);
+    ASSERT_EQ(ab, ba) << ka << " " << kb << " " << c;
+    const double donor = c * (ka + kb) > 0 ? ka : kb;  // a gives when c kbar > 0
+    EXPECT_LE(std::abs(ab), pr::kDustDonorCap * std::abs(donor) * (1 + 1e-15));
+    EXPECT_GE(ab * (ka + kb), 0.0);  // never reverses the flux
+    if (std::abs(ka + kb) <= pr::kDustDonorCap * std::abs(donor)) {
+      EXPECT_EQ(ab, ka + kb);
+      ++plain;
+    } else {
+      ++capped;
+    }
+  }
+  EXPECT_GT(capped, 1000);
+  EXPECT_GT(plain, 1000);
+  // An empty donor gives nothing; an empty receiver gets the donor's kappa (no lag).
+  EXPECT_EQ(pr::dust_mean_diffusivity(0.0, 0.3, 1.0), 0.0);
+  EXPECT_EQ(pr::dust_mean_diffusivity(0.3, 0.0, 1.0), 0.3);
 }
 
 TEST_F(PairCases, TheDustToGasVariableKeepsTheTotalFractionBelowOne) {

@@ -34,9 +34,9 @@ TEST(Restart, OneFluidDustOnFixedParticlesContinuesBitForBit) {
 }
 
 TEST(Restart, TheOtherDustVariablesContinueBitForBit) {
-  // The checkpoint holds the evolved variable itself (S_j or s_j, under its own field name), so
-  // S, which moves with the density, resumes exactly too.
-  for (const char* variable : {"sqrt-eps-rho", "sqrt-dtg"})
+  // The checkpoint holds the evolved variable itself (S_j, s_j or eps_j, under its own field name),
+  // so S, which moves with the density, resumes exactly too.
+  for (const char* variable : {"sqrt-eps-rho", "sqrt-dtg", "eps"})
     expect_restart_reproduces("dustywave",
                               {{"dim", "1"},
                                {"n", "100"},

@@ -157,6 +157,28 @@ std::vector<Study> all_studies() {
                {{"Phantom", "eps_support", "L2", 6.39e-4,
                  "Phantom's dustydiffuse test at t = 10 in its norm (rms where the exact eps > 0); "
                  "../shared/peers/phantom.md"}}});
+  s.push_back({"diffusion-3d-phantom-eps",
+               "diffusion",
+               "one-fluid dust diffusion, 3D, Phantom's test (32^3, unit box, t = 10), evolving "
+               "eps itself with the arithmetic-mean pair flux (--variable eps)",
+               "quick",
+               {{"dim", "3"}, {"n", "32"}, {"L", "1"}, {"tmax", "10"}, {"variable", "eps"}},
+               {},
+               "",
+               0,
+               {bound("eps_support", "L2", 3.2e-4,
+                      "half Phantom's 6.39e-4 in its norm (the MULTIGRAIN issue's target; "
+                      "1.57e-4 measured, theta's geometric-mean flux 6.76e-4): the front no "
+                      "longer lags, since an empty particle gains eps at once"),
+                conserved("dust_mass", 1e-12,
+                          "eps is evolved itself and its positivity bound keeps it >= 0 with no "
+                          "floor: the dust mass is kept to round-off (1.5e-14 measured)")},
+               {"eps"},
+               false,
+               {},
+               {{"Phantom", "eps_support", "L2", 6.39e-4,
+                 "Phantom's dustydiffuse test at t = 10 in its norm (rms where the exact eps > 0); "
+                 "../shared/peers/phantom.md"}}});
   s.push_back({"diffusion-3d-order",
                "diffusion",
                "one-fluid dust diffusion, 3D, t = 1, n = 16 to 32",

@@ -22,8 +22,24 @@
 // in y is the one in eps under a diagonal change of variable (a similarity transform), so the
 // Gershgorin bound of OneFluidDustPass is each variable's time-step bound; what differs is the
 // nonlinear error of a finite step, which sets positivity, accuracy and mass drift.
+//
+// eps_j itself (kEps) takes another flux. The geometric mean sqrt(eps_a eps_b) of eq. 41 vanishes
+// where one side is empty, so an empty particle beside a dusty one gains eps only as t^2 and a
+// diffusion front advances late, a particle at a time (3D dust diffusion: the front lags and
+// holds 68 % of the squared error). kEps uses the pair diffusivity of the usual SPH second
+// derivative (Brookshaw 1985, Proc. ASA 6, 207; Cleary & Monaghan 1999, JCP 148, 227), the sum
+// of the two particles' kappa_j = eps_j t~_s,j, so that deps_j,a/dt = -R_j,a with R_j,a = sum_b
+// kbar_j,ab m_b (P_a - P_b) Fbar_ab/(|r_ab| rho_a rho_b): for fixed particles of uniform density
+// (dust diffusion, d eps/dt = eta div(eps grad eps)) it is the SPH Laplacian of eps^2/2. Where the
+// receiving particle holds more than 3x the donor's kappa, kbar is capped at 4 kappa_donor
+// (pairs::dust_mean_diffusivity), so a particle gives at most in proportion to what it holds,
+// and a forward-Euler step below 1/(4 max_j |t~_s,j,a| sum_b |w_ab (P_a - P_b)|) keeps every
+// eps_j,a >= 0 (OneFluidDustPass returns that bound too); smooth fields never reach the cap. It
+// is not a change of variable of eq. 41, so its results differ from the other three's beyond
+// the nonlinear error.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -44,6 +60,8 @@ inline constexpr std::string_view field_name(DustVariable v) {
       return "S";
     case DustVariable::kSqrtDustToGas:
       return "s";
+    case DustVariable::kEps:
+      return "epsilon";
   }
   return kDustTheta;
 }
@@ -57,15 +75,20 @@ inline constexpr std::string_view option_name(DustVariable v) {
       return "sqrt-eps-rho";
     case DustVariable::kSqrtDustToGas:
       return "sqrt-dtg";
+    case DustVariable::kEps:
+      return "eps";
   }
   return "theta";
 }
 
+/// Every variable, in the order of the command line's choices.
+inline constexpr DustVariable kAll[] = {DustVariable::kTheta, DustVariable::kSqrtEpsRho,
+                                        DustVariable::kSqrtDustToGas, DustVariable::kEps};
+
 /// The set's one-fluid dust field and its variable, if it has one.
 template <class Set>
 std::optional<std::pair<const Field*, DustVariable>> find(const Set& p) {
-  for (DustVariable v :
-       {DustVariable::kTheta, DustVariable::kSqrtEpsRho, DustVariable::kSqrtDustToGas})
+  for (DustVariable v : kAll)
     if (const Field* f = p.find(field_name(v))) return std::pair{f, v};
   return std::nullopt;
 }
@@ -85,6 +108,9 @@ inline void from_fractions(DustVariable v, const double* eps, std::size_t ns, do
       case DustVariable::kSqrtDustToGas:
         value[j] = std::sqrt(eps[j] / (1.0 - total));
         break;
+      case DustVariable::kEps:
+        value[j] = eps[j];
+        break;
     }
 }
 
@@ -101,14 +127,19 @@ inline double fractions(DustVariable v, const double* value, std::size_t ns, dou
   }
   double total = 0.0;
   for (std::size_t j = 0; j < ns; ++j) {
-    root[j] = v == DustVariable::kTheta ? std::sin(value[j]) : value[j] * scale;
+    if (v == DustVariable::kTheta)
+      root[j] = std::sin(value[j]);
+    else if (v == DustVariable::kEps)
+      root[j] = std::sqrt(std::max(value[j], 0.0));  // held >= 0 by the integrators
+    else
+      root[j] = value[j] * scale;
     total += root[j] * root[j];
   }
   return total;
 }
 
-/// One particle's d value_j/dt from the species sums R[0..ns) (above), its variables, sqrt(eps_j),
-/// total eps, density and drho/dt (read by S only).
+/// One particle's d value_j/dt from the species sums R[0..ns) (above; kEps: its own flux's),
+/// its variables, sqrt(eps_j), total eps, density and drho/dt (read by S only).
 inline void rates(DustVariable v, const double* value, const double* root, double eps,
                   const double* R, std::size_t ns, double rho, double rho_rate, double* out) {
   switch (v) {
@@ -131,6 +162,9 @@ inline void rates(DustVariable v, const double* value, const double* root, doubl
         out[j] = -fault::kDustRate * inv_2_root_gas * R[j] + drift * value[j];
       return;
     }
+    case DustVariable::kEps:
+      for (std::size_t j = 0; j < ns; ++j) out[j] = -fault::kDustRate * R[j];
+      return;
   }
 }
 

@@ -83,8 +83,10 @@ struct NoDust {
 /// MNRAS 477, 2766, whose one-species s = sqrt(eps/(1 - eps)) this is; for several species we
 /// take the total eps in 1 - eps, which bounds the total below 1, where Phantom's multigrain
 /// takes sqrt(eps_j/(1 - eps_j)), which bounds each eps_j only). Each is >= 0, so each eps_j >=
-/// 0. See dust_variables.hpp for the updates.
-enum class DustVariable { kTheta, kSqrtEpsRho, kSqrtDustToGas };
+/// 0. Or eps_j itself (kEps), with its own pair flux: the arithmetic mean of eps t~_s in place
+/// of eq. 41's geometric one, capped by the donor's share so that eps_j stays >= 0 under a
+/// time-step bound of its own. See dust_variables.hpp for the updates.
+enum class DustVariable { kTheta, kSqrtEpsRho, kSqrtDustToGas, kEps };
 
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
 /// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as

@@ -55,7 +55,9 @@ void register_fields(const Physics& physics, ParticleSet<Dim>& set) {
   // signed sin theta of eq. 41 reverses every pair flux of the particle: it draws dust from its
   // neighbours against the pressure gradient, its eps grows and its pressure falls, a runaway
   // (seen in 3D settling: eps = 0.16 at one particle among neighbours at 0.01, then theta at
-  // -0.5). Held at zero, the emptied particle stays empty. S and s alike (dust_variables.hpp).
+  // -0.5). Held at zero, the emptied particle stays empty. S and s alike (dust_variables.hpp);
+  // eps itself is kept >= 0 by its positivity bound with fixed particles (Heun); the floor
+  // catches what the leapfrog, whose first half-kick reuses a lagged rate, may overshoot.
   if (Field* theta = set.find(dust_field)) theta->lower_bound = 0.0;
 }
 

@@ -5,6 +5,8 @@
 
 #include "multigrain/solver/fault_injection.hpp"
 
+#include <cmath>
+
 namespace multigrain::solver::pairs {
 
 /// The geometric weight of a pair in eq. 41: m_b Fbar_ab/(|r_ab| rho_a rho_b), from mF = m_b
@@ -43,6 +45,22 @@ inline double dust_coupling_term(double sin_a, double species_factor) {
   return sin_a * species_factor;
 }
 
+/// The cap of dust_mean_diffusivity, in units of the donor's kappa.
+inline constexpr double kDustDonorCap = 4.0;
+/// The pair diffusivity of species j for the eps variable (dust_variables.hpp): kappa_a + kappa_b
+/// with kappa = eps_j t~_s,j (Brookshaw 1985; Cleary & Monaghan 1999: the SPH second derivative's
+/// sum of the two coefficients), where the pair flux c kbar (c = weight (P_a - P_b)) takes dust
+/// from a when positive, from b when negative. Its magnitude is capped at 4 |kappa| of that
+/// donor: a particle then gives in proportion to what it holds, and a forward-Euler step below
+/// 1/(4 |t~_s,j| sum_b |c_ab|) keeps its eps_j >= 0. The cap acts only where the receiver holds
+/// more than 3x the donor (a front, never a resolved gradient); the sign is kept, so m_a times
+/// the flux stays antisymmetric in the pair (the donor is the same seen from either side).
+inline double dust_mean_diffusivity(double kappa_a, double kappa_b, double pair_factor) {
+  const double sum = kappa_a + kappa_b;
+  const double donor = pair_factor * sum > 0.0 ? kappa_a : kappa_b;
+  const double cap = kDustDonorCap * std::abs(donor);
+  return std::abs(sum) > cap ? std::copysign(cap, sum) : sum;
+}
 /// The pair's share of the Gershgorin bound of the rate matrix of the total eps. From eq. 41,
 /// deps_a/dt = sum_b |w_ab| g_ab (P_a - P_b) with w the pair weight; with P = c_s^2 (1 - eps)
 /// rho (eq. 24, isothermal) the Jacobian d(deps_a/dt)/d(eps) has the diagonal -c_s^2 rho_a

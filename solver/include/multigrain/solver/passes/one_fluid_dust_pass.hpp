@@ -1,6 +1,7 @@
 // One-fluid (MULTIGRAIN) dust: dtheta_j/dt for every species by the paper's eq. 41 in its
-// regular form (pairs/one_fluid.hpp), or the rate of another dust variable from the same flux
-// (dust_variables.hpp), and the time-step bound of its explicit integration.
+// regular form (pairs/one_fluid.hpp), or the rate of another dust variable from the same flux, or
+// deps_j/dt by the eps variable's own flux (dust_variables.hpp), and the time-step bound of its
+// explicit integration (for eps also a positivity bound).
 //
 // The bound. deps/dt is linear in the pressure differences, and P depends on eps (eq. 24), so
 // the rate of the total eps has a Jacobian whose eigenvalues lie in [-Lambda, 0], Lambda =
@@ -178,7 +179,10 @@ class OneFluidDustPass {
       rho_rate = rho_rate_.data();
     }
     double lambda = 0.0;  // largest Gershgorin bound over particles (a max: thread-independent)
-#pragma omp parallel if (n > kSerialBelow) reduction(max : lambda)
+    // The eps variable: its own pair flux, and the largest rate of its positivity bound.
+    const bool mean_flux = variable_ == DustVariable::kEps;
+    double positivity = 0.0;
+#pragma omp parallel if (n > kSerialBelow) reduction(max : lambda, positivity)
     {
       std::vector<double> rate(stride), weight, pair_c, pair_d, pair_cu;
       std::vector<std::uint32_t> pair_b;
@@ -240,12 +244,16 @@ class OneFluidDustPass {
         // Jacobian, pairs::dust_coupling_term, summed in the other order).
         const PairFactors f{live, pair_b.data(), pair_c.data(), pair_d.data(), pair_cu.data()};
         const Species sp{sin_theta, tts, stride, tts_a, sin_a};
-        constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
         const auto [stiffness, energy_sum] =
-            adiabatic ? (stride == 1 ? species_sums<1, true>(f, sp, rate.data())
-                                     : species_sums<kLanes, true>(f, sp, rate.data()))
-                      : (stride == 1 ? species_sums<1, false>(f, sp, rate.data())
-                                     : species_sums<kLanes, false>(f, sp, rate.data()));
+            mean_flux ? species_sums_of<true>(f, sp, adiabatic != nullptr, rate.data())
+                      : species_sums_of<false>(f, sp, adiabatic != nullptr, rate.data());
+        if (mean_flux) {
+          // The eps variable's positivity bound (pairs::dust_mean_diffusivity).
+          double c_sum = 0.0, tts_max = 0.0;
+          for (std::size_t q = 0; q < live; ++q) c_sum += std::abs(pair_c[q]);
+          for (std::size_t k = 0; k < ns; ++k) tts_max = std::max(tts_max, std::abs(tts_a[k]));
+          positivity = std::max(positivity, pairs::kDustDonorCap * tts_max * c_sum);
+        }
         if (adiabatic) {
           // du~_a/dt += sum_j sum_b D_ab,j u_ab with D_ab,j = sin theta_j,a c_b g_bj (above).
           if (energy_accumulates_)
@@ -258,7 +266,10 @@ class OneFluidDustPass {
         lambda = std::max(lambda, cs2 * stiffness);
       }
     }
-    return lambda > 0 ? dust_factor_ * span_ / lambda : kNoBound;
+    const double stable = lambda > 0 ? dust_factor_ * span_ / lambda : kNoBound;
+    // A forward-Euler stage below 1/positivity keeps every eps_j >= 0; dust_factor (<= 1) leaves
+    // the margin for the later stages' states.
+    return positivity > 0 ? std::min(stable, dust_factor_ / positivity) : stable;
   }
 
  private:
@@ -275,32 +286,55 @@ class OneFluidDustPass {
     std::size_t stride;
     const double *tts_a, *sin_a;
   };
+  /// species_sums with its lane count and energy term fixed at compile time.
+  template <bool kMean>
+  static std::pair<double, double> species_sums_of(const PairFactors& f, const Species& sp,
+                                                   bool energy, double* rate) {
+    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
+    if (energy)
+      return sp.stride == 1 ? species_sums<1, true, kMean>(f, sp, rate)
+                            : species_sums<kLanes, true, kMean>(f, sp, rate);
+    return sp.stride == 1 ? species_sums<1, false, kMean>(f, sp, rate)
+                          : species_sums<kLanes, false, kMean>(f, sp, rate);
+  }
+
   /// Stage 3 of run() for one particle, Lanes species at a time (the stride is a multiple of
   /// Lanes): fills rate[k]; returns the stiffness and (kEnergy) sum_j sin theta_j,a sum_b cu_b
-  /// g_bj, the dust term of du~_a/dt.
-  template <std::size_t Lanes, bool kEnergy>
+  /// g_bj, the dust term of du~_a/dt. kMean: the eps variable's flux, whose species factor is
+  /// the capped pair diffusivity kbar_j,ab (pairs::dust_mean_diffusivity) in place of sin theta_j,a
+  /// sin theta_j,b (t~_j,a + t~_j,b) (so the stiffness and energy sums carry no sin theta_j,a).
+  template <std::size_t Lanes, bool kEnergy, bool kMean>
   static std::pair<double, double> species_sums(const PairFactors& f, const Species& sp,
                                                 double* rate) {
     double stiffness = 0.0, energy = 0.0;
     for (std::size_t k0 = 0; k0 < sp.stride; k0 += Lanes) {
-      double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes];
-      for (std::size_t l = 0; l < Lanes; ++l) tts_ak[l] = sp.tts_a[k0 + l];
+      double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
+             kappa_ak[Lanes];
+      for (std::size_t l = 0; l < Lanes; ++l) {
+        tts_ak[l] = sp.tts_a[k0 + l];
+        kappa_ak[l] = sp.sin_a[k0 + l] * sp.sin_a[k0 + l] * tts_ak[l];
+      }
       for (std::size_t q = 0; q < f.live; ++q) {
         const double* sin_b = sp.sin_theta + std::size_t(f.b[q]) * sp.stride + k0;
         const double* tts_b = sp.tts + std::size_t(f.b[q]) * sp.stride + k0;
         const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
 #pragma omp simd
         for (std::size_t l = 0; l < Lanes; ++l) {
-          const double g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
+          double g;
+          if constexpr (kMean)
+            g = pairs::dust_mean_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], c);
+          else
+            g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
           sum_rate[l] += pairs::dust_species_term(g, c);
-          sum_coupling[l] += d * g;
+          sum_coupling[l] += d * (kMean ? std::abs(g) : g);
           if constexpr (kEnergy) sum_energy[l] += pairs::dust_species_term(g, cu);
         }
       }
       for (std::size_t l = 0; l < Lanes; ++l) {
         rate[k0 + l] = sum_rate[l];
-        stiffness += pairs::dust_coupling_term(sp.sin_a[k0 + l], sum_coupling[l]);
-        if constexpr (kEnergy) energy += sp.sin_a[k0 + l] * sum_energy[l];
+        const double sin_a = kMean ? 1.0 : sp.sin_a[k0 + l];
+        stiffness += pairs::dust_coupling_term(sin_a, sum_coupling[l]);
+        if constexpr (kEnergy) energy += sin_a * sum_energy[l];
       }
     }
     return {stiffness, energy};
