@@ -85,6 +85,8 @@ done <<EOF_TABLE
 2|--variable|run settling --variable dust-fraction
 2|--relax|run settling --relax -0.5
 2|--relax|run settling --relax 101
+2|--zgas|run settling --zgas 2.5
+2|--zgas|run settling --zgas -0.5
 2|--variable|run dustywave --variable sqrt-dtg
 2|--variable|run dustyshock --method twofluid --variable sqrt-eps-rho
 2|--reconstruct|run dustywave --method onefluid --reconstruct off

@@ -153,9 +153,29 @@ SceneSetup settling(const ParamValues& v) {
   for (double d : disc.dtg) dtg_total += d;
   const double rho0 = 1.0 + dtg_total;  // midplane mixture density, code units
   const double zmax = disc.zmax;
+  // The gas column reaches above the dust (--zgas): with vacuum right above the dust top it
+  // would not be the reference's hydrostatic Gaussian, which extends to infinity. Truncated at
+  // zmax = 3 H it lacks 0.27 % of the column's mass and expands until it is a lighter Gaussian
+  // again, every layer rising (+0.027 H at 2 H, +0.015 H at 1.7 H by mass conservation; 3D, 8
+  // across, measured +0.016 H at 1.6-1.8 H and +0.042 H at 2.0-2.2 H over 15 orbits), and the
+  // dust rises with it: the 3D fronts sat +3 % (46 um) to +1.4 % (1 mm) above the reference.
+  // One scale height more of gas (6e-5 of the mass missing) leaves a rise of ~5e-4 H: 3D, 8
+  // across, fronts of 46 um / 130 um / 360 um / 1 mm +2.94 / 1.64 / 0.90 / 1.43 % -> +1.09 / 1.18
+  // / 0.78 / 1.27 %. The 1D default stays at the dust top, as --relax stays off there: its
+  // column rises alike, but that rise offsets the reference's drift, which is 1 % slower than
+  // the SPH mixture's (the reference's gas bears only its own weight, dP/dz = -rho_g Omega^2 z,
+  // where the mixture's equilibrium has -rho Omega^2 z, rho/rho_g = 1 + dtg). With gas above,
+  // 1D (400): +0.35 / 0.09 / 0.07 / 2.08 % -> -1.08 / -0.27 / +0.04 / 2.06 %.
+  double zgas = v.number("zgas");
+  if (zgas == -1.0) zgas = phys.dim == 3 ? zmax + 1.0 : zmax;
+  if (!(zgas >= zmax && zgas <= 10.0))
+    throw ParameterError(fmt::format(
+        "parameter --zgas: {} is neither -1 (the default: --zmax + 1 in 3D, --zmax in 1D) nor in "
+        "[--zmax, 10] = [{}, 10] (the gas column cannot end below the dust)",
+        zgas, zmax));
   InitialState& st = s.state;
   const int zaxis =
-      gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zmax, v.number("Lxy"), st);
+      gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zgas, v.number("Lxy"), st);
   // -1: the dimension's default. The 3D column's layers are not in the SPH column's own balance
   // and jostle (rms 0.03-0.07 H over 15 orbits at 1.6-2.7 H, 8 across), which carries the fronts
   // up and rebuilds the neighbour list twice as often. One orbit of relaxation (8 across, 15
@@ -171,7 +191,12 @@ SceneSetup settling(const ParamValues& v) {
   if (relax < 0) relax = phys.dim == 3 ? 1.0 : 0.0;
   if (relax > 0) relax_column(phys, relax * 2 * kPi, st);
   const std::size_t np = st.size();
-  for (double d : disc.dtg) st.eps.emplace_back(np, d / (1.0 + dtg_total));
+  // Dust in |z| <= zmax only (the reference's column); the gas above carries none.
+  for (double d : disc.dtg) {
+    auto& eps = st.eps.emplace_back(np, d / (1.0 + dtg_total));
+    for (std::size_t i = 0; i < np; ++i)
+      if (std::abs(st.x[std::size_t(zaxis)][i]) > zmax) eps[i] = 0.0;
+  }
   s.tmax = v.number("orbits") * 2 * kPi;
   if (const auto outputs = v.integer("outputs"); outputs > 0)
     s.output_every = s.tmax / double(outputs);
@@ -242,7 +267,12 @@ SceneSetup settling(const ParamValues& v) {
       if (snap.dim == 3) {
         const auto [z_front, found] = profile.front(j, half);
         height[j] = z_front;
-        resolved[j] = found ? 1.0 : 0.0;
+        // Resolved once a particle of the dust's column has lost half its dust (the empty gas
+        // above it puts the profile's crossing near zmax from the start).
+        bool emptied = false;
+        for (std::size_t i = 0; i < snap.size() && !emptied; ++i)
+          emptied = std::abs(snap.x[zaxis][i]) <= disc.zmax && snap.eps[j][i] < half;
+        resolved[j] = found && emptied ? 1.0 : 0.0;
         relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
         continue;
       }
@@ -254,10 +284,13 @@ SceneSetup settling(const ParamValues& v) {
           if (side * snap.x[zaxis][i] >= 0)
             column.push_back({side * snap.x[zaxis][i], snap.eps[j][i]});
         std::sort(column.begin(), column.end(), std::greater<>());
-        std::size_t k = 0;
+        // Particles above the dust's column (--zgas) are empty from the start.
+        std::size_t top = 0;
+        while (top < column.size() && column[top].first > disc.zmax) ++top;
+        std::size_t k = top;
         while (k < column.size() && column[k].second < half) ++k;
-        if (k == 0 || k == column.size()) {
-          all_resolved = all_resolved && k != 0;
+        if (k == top || k == column.size()) {
+          all_resolved = all_resolved && k != top;
           sum += column.empty() ? 0.0 : column[std::min(k, column.size() - 1)].first;
           continue;
         }
@@ -297,6 +330,12 @@ std::vector<ParamSpec> settling_params() {
                 choice("method", "onefluid", {"onefluid"},
                        "dust method (MULTIGRAIN mixture particles)"),
                 positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
+                number("zgas", "-1", "H",
+                       "top of the gas column, in scale heights: the dust fills |z| <= --zmax, the "
+                       "gas above it holds the column in the hydrostatic balance of the reference "
+                       "(with none, the column expands and lifts the dust fronts by ~0.03 H); -1 "
+                       "= --zmax + 1 in 3D, --zmax in 1D",
+                       -1.0, 10.0),
                 positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
                 integer("outputs", "5",
                         "equally spaced times up to --orbits at which the JSON's \"outputs\" give "

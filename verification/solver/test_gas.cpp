@@ -146,10 +146,10 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
 }
 
 TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedOn) {
-  // The settling scene's 3D column relaxed (quenched) for an orbit before the dust is added
-  // (--relax, its 3D default) against the same column unrelaxed: after one orbit of settling,
-  // the speeds below 2.5 H, which are zero in hydrostatic equilibrium, are far smaller (measured
-  // rms 3.0e-3 against 1.0e-2, max 3.0e-2 against 5.3e-2, in units of c_s).
+  // The settling scene's 3D column cut at the dust top (--zgas 3) and relaxed (quenched) for an
+  // orbit before the dust is added (--relax) against the same column unrelaxed: after one orbit
+  // of settling, the speeds below 2.5 H, which are zero in hydrostatic equilibrium, are far
+  // smaller (measured rms 3.0e-3 against 1.0e-2, max 3.0e-2 against 5.3e-2, in units of c_s).
   std::map<std::string, std::pair<double, double>> speed;  // rms, max
   for (const char* relax : {"0", "-1"}) {
     const auto o = run_scene("settling", {{"dim", "3"},
@@ -158,6 +158,7 @@ TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedO
                                           {"orbits", "1"},
                                           {"outputs", "0"},
                                           {"relax", relax},
+                                          {"zgas", "3"},
                                           {"threads", "2"}});
     const auto& f = o.run.final;
     double sum = 0.0, top = 0.0;
@@ -175,6 +176,41 @@ TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedO
   }
   EXPECT_LT(speed["-1"].first, 0.5 * speed["0"].first);
   EXPECT_LT(speed["-1"].second, 0.75 * speed["0"].second);
+}
+
+TEST(HydrostaticColumn, GasAboveTheDustKeepsTheSettlingColumnFromRising) {
+  // A column cut at the dust top (--zgas 3) lacks the 0.27 % of the Gaussian's mass above 3 H
+  // and expands towards the lighter Gaussian that holds the rest: by mass conservation every
+  // layer rises, +0.015 H at 1.7 H and +0.027 H at 2 H, so the gas at 1.5-2.5 H moves up. With
+  // a scale height of gas above the dust (the 3D default) 6e-5 of the mass is missing and the
+  // rise is 400x smaller: what remains is a slight fall (the mixture is placed 1 % heavier than
+  // the gas Gaussian it is drawn from, and settles by that much). Measured: the mean outward
+  // velocity at 1.5-2.5 H after an orbit, unrelaxed, 3D, 8 across: +2.1e-2 cut, -5.9e-3 not.
+  std::map<std::string, double> rise;
+  for (const char* zgas : {"3", "-1"}) {
+    const auto o = run_scene("settling", {{"dim", "3"},
+                                          {"n", "8"},
+                                          {"species", "2"},
+                                          {"orbits", "1"},
+                                          {"outputs", "0"},
+                                          {"relax", "0"},
+                                          {"zgas", zgas},
+                                          {"threads", "2"}});
+    const auto& f = o.run.final;
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const double z = f.x[2][i];
+      if (std::abs(z) < 1.5 || std::abs(z) > 2.5) continue;
+      sum += z > 0 ? f.v[2][i] : -f.v[2][i];
+      ++count;
+    }
+    rise[zgas] = sum / double(count);
+    std::printf("--zgas %s: mean outward v_z at 1.5-2.5 H %.3e (%zu particles)\n", zgas, rise[zgas],
+                count);
+  }
+  EXPECT_GT(rise["3"], 1e-2);
+  EXPECT_LT(rise["-1"], 0.2 * rise["3"]);
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {

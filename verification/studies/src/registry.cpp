@@ -423,8 +423,8 @@ std::vector<Study> all_studies() {
       {"settling-3d",
        "settling",
        "the paper's Figs. 2-3 in 3D: ten grain sizes settling in a periodic 0.5 H x 0.5 H "
-       "column (2562 particles, 8 across at the midplane, the gas relaxed for an orbit first), "
-       "15 orbits, dust-flux limiter on",
+       "column (2570 particles, 8 across at the midplane, dust to 3 H and gas to 4 H, the gas "
+       "relaxed for an orbit first), 15 orbits, dust-flux limiter on",
        "quick",
        {{"dim", "3"}, {"n", "8"}},
        {},
@@ -432,9 +432,9 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9, 10}, 0.05,
                    "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of "
-                   "the distance fallen at this coarse resolution (2.8, 1.6, 0.9 and 1.1 % "
-                   "measured; 2.1, 1.9, 1.9 and 1.3 % with 16 across; 3.5, 1.8, 1.2 and 1.6 % "
-                   "with the column unrelaxed)"),
+                   "the distance fallen at this coarse resolution (1.09, 1.18, 0.78 and 1.27 % "
+                   "measured; 2.94, 1.64, 0.90 and 1.43 % with the gas cut at the dust top, "
+                   "--zgas 3, whose column expands and lifts the dust)"),
         conserved("dust_mass", 1e-5,
                   "each species' dust mass kept to the time integration error (7e-7 measured "
                   "for the largest grains)")},
