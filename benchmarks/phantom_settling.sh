@@ -5,16 +5,18 @@
 # errors against our references at that time (Phantom's dump read by `multigrain check
 # settling`).
 #
-#   bash benchmarks/phantom_settling.sh PHANTOM_BIN_DIR [ROUNDS]
+#   bash benchmarks/phantom_settling.sh PHANTOM_BIN_DIR [ROUNDS] [VARIABLE]
 #
+# VARIABLE: our --variable (default theta).
 # PHANTOM_BIN_DIR holds `phantom` and `phantomsetup` built with SETUP=dustsettle from a source
 # tree patched with ../shared/peers/dustsettle_patch.diff (without it ten sizes run as one).
 # Ours runs Phantom's grain sizes (the centres of its ten log bins) and dust-to-gas ratios, as
 # `check` reads them from Phantom's dump, without the dust-flux limiter (Phantom's default
 # ilimitdustflux = F) and with it (our default for the scene).
 set -euo pipefail
-bin=$(cd "${1:?usage: $0 PHANTOM_BIN_DIR [ROUNDS]}" && pwd)
+bin=$(cd "${1:?usage: $0 PHANTOM_BIN_DIR [ROUNDS] [VARIABLE]}" && pwd)
 rounds=${2:-2}
+variable=${3:-theta}
 here=$(cd "$(dirname "$0")/.." && pwd)
 mg="$here/build/bin/multigrain"
 setup="$here/../shared/peers/dustsettle-10grains.setup"
@@ -66,8 +68,9 @@ for ((i = 1; i <= rounds; ++i)); do
     relax=-1
     [ "$limit" = off ] && relax=0
     "$mg" run settling --dim 3 --n 16 --sizes "$sizes" --dtg "$dtg" --rhog0 "$rhog0" \
-      --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --relax "$relax" --json ours.json \
+      --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --relax "$relax" \
+      --variable "$variable" --json ours.json \
       2> /dev/null
-    report "ours, limiter $limit, relax $relax" ours.json
+    report "ours ($variable), limiter $limit, relax $relax" ours.json
   done
 done
