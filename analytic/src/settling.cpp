@@ -16,47 +16,22 @@
 #include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 #include "problems.hpp"
+#include "settling_numerics.hpp"
 #include "settling_params.hpp"
 
 namespace multigrain::analytic {
 namespace {
 
-// Outflow of species j from a cell is switched off below this fraction of its initial
-// midplane density (see the class comment).
-constexpr double kDryFraction = 1e-13;
-
-// Limited slope (as a difference across one cell) from the backward and forward differences.
-double limited_slope(SlopeLimiter limiter, double a, double b) {
-  if (limiter == SlopeLimiter::kNone || a * b <= 0) return 0.0;
-  switch (limiter) {
-    case SlopeLimiter::kMinmod:
-      return std::abs(a) < std::abs(b) ? a : b;
-    case SlopeLimiter::kVanLeer:
-      return 2 * a * b / (a + b);
-    case SlopeLimiter::kMC: {
-      const double m = std::min({2 * std::abs(a), 2 * std::abs(b), 0.5 * std::abs(a + b)});
-      return std::copysign(m, a);
-    }
-    case SlopeLimiter::kNone:
-      break;
-  }
-  return 0.0;
-}
+using detail::ControlDeleter;
+using detail::EvolveDeleter;
+using detail::kDryFraction;
+using detail::limited_slope;
+using detail::StepDeleter;
 
 int column_rhs(double /*t*/, const double y[], double dydt[], void* params) {
   static_cast<SettlingColumn*>(params)->rhs(y, dydt);
   return GSL_SUCCESS;
 }
-
-struct StepDeleter {
-  void operator()(gsl_odeiv2_step* p) const { gsl_odeiv2_step_free(p); }
-};
-struct ControlDeleter {
-  void operator()(gsl_odeiv2_control* p) const { gsl_odeiv2_control_free(p); }
-};
-struct EvolveDeleter {
-  void operator()(gsl_odeiv2_evolve* p) const { gsl_odeiv2_evolve_free(p); }
-};
 
 }  // namespace
 
@@ -271,13 +246,17 @@ ProblemInfo settling_problem() {
   ProblemInfo p;
   p.name = "settling";
   p.summary =
-      "dust settling, 1D multi-species TVA PDE with backreaction, gas hydrostatic (x = height z "
-      "in au, t in orbits at R; columns eps_j)";
+      "dust settling, 1D multi-species TVA PDE with backreaction, the column hydrostatic (x = "
+      "height z in au, t in orbits at R; columns eps_j)";
   p.params = settling_disc_param_specs();
   p.params.push_back(integer("nz", "400", "finite-volume cells on [0, zmax H]", 4, 1000000));
   p.params.push_back(number("cfl", "0.5", "", "time step cap C dz / max|w|", 0, 1, true, false));
   p.params.push_back(choice("limiter", "vanleer", {"vanleer", "mc", "minmod", "none"},
                             "slope limiter of the upwind reconstruction (none: first order)"));
+  p.params.push_back(choice("hydrostatic", "mixture", {"mixture", "gas"},
+                            "the column's balance: mixture (the gas bears the dust's weight too, "
+                            "dP/dz = -rho Omega^2 z, in gas-mass coordinates; the SPH scene's "
+                            "reference) or gas (rho_g(z) fixed, dP/dz = -rho_g Omega^2 z)"));
   p.default_t = "15";
   p.default_x = "0:7.5:16";
   p.evaluate = [](const ParamValues& v, double t, const std::vector<double>& x) {
@@ -290,6 +269,10 @@ ProblemInfo settling_problem() {
                 : lim == "minmod" ? SlopeLimiter::kMinmod
                 : lim == "none"   ? SlopeLimiter::kNone
                                   : SlopeLimiter::kVanLeer;
+    if (v.choice("hydrostatic") == "mixture") {
+      SettlingMixtureColumn column(s);
+      return column.evaluate(t, x);
+    }
     SettlingColumn column(s);
     return column.evaluate(t, x);
   };

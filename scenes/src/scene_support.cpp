@@ -85,8 +85,8 @@ ParamSpec dust_energy_flux_param() {
                 "t_s)");
 }
 
-ParamSpec dust_moment_param() {
-  return choice("dust-moment", "plain", {"plain", "normalised"},
+ParamSpec dust_moment_param(const char* fallback) {
+  return choice("dust-moment", fallback, {"plain", "normalised"},
                 "one-fluid dust: the SPH dust operator as is, or divided pair by pair by the "
                 "particles' second moment of the kernel gradient (removes its lattice bias, 2 % "
                 "in 1D)");
@@ -167,12 +167,20 @@ std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double
 
 int gaussian_column(const Physics& phys, int n, double rho0, double H, double zmax, double Lxy,
                     InitialState& st) {
+  return stratified_column(
+      phys, n,
+      [rho0, H](double z) {
+        return rho0 * H * std::sqrt(kPi / 2) * std::erf(std::abs(z) / (std::sqrt(2.0) * H));
+      },
+      [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); }, zmax, Lxy, st);
+}
+
+int stratified_column(const Physics& phys, int n, const std::function<double(double)>& mass_below,
+                      const std::function<double(double)>& density, double zmax, double Lxy,
+                      InitialState& st) {
   st.dim = phys.dim;
-  auto cumulative = [&](double z) {
-    return rho0 * H * std::sqrt(kPi / 2) *
-           (std::erf(z / (std::sqrt(2.0) * H)) + std::erf(zmax / (std::sqrt(2.0) * H)));
-  };
-  auto density = [rho0, H](double z) { return rho0 * std::exp(-z * z / (2 * H * H)); };
+  // Mass from the bottom, -zmax, to z.
+  auto cumulative = [&](double z) { return std::copysign(mass_below(z), z) + mass_below(zmax); };
   const double column_mass = cumulative(zmax);  // per unit area
   const int zaxis = phys.dim - 1;
   double m;

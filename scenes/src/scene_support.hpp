@@ -2,6 +2,7 @@
 // builders the registry lists (one file per family of scenes).
 #pragma once
 
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -25,8 +26,9 @@ ParamSpec visc_eps_factor_param();
 /// --dust-energy-flux enthalpy|energy of the adiabatic one-fluid scenes
 /// (solver::OneFluid::energy_flux_enthalpy).
 ParamSpec dust_energy_flux_param();
-/// --dust-moment plain|normalised of the one-fluid scenes (solver::OneFluid::normalise_moment).
-ParamSpec dust_moment_param();
+/// --dust-moment plain|normalised of the one-fluid scenes (solver::OneFluid::normalise_moment),
+/// with the scene's default.
+ParamSpec dust_moment_param(const char* fallback = "plain");
 /// --variable theta|sqrt-eps-rho|sqrt-dtg|eps of the one-fluid scenes (solver::OneFluid::variable),
 /// and the variable it names.
 ParamSpec dust_variable_param();
@@ -53,6 +55,12 @@ double initial_h(const solver::Physics& phys, double m, double rho);
 /// Returns the vertical axis.
 int gaussian_column(const solver::Physics& phys, int n, double rho0, double H, double zmax,
                     double Lxy, InitialState& st);
+/// The same for any column even in z on [-zmax, zmax]: `mass_below(z)`, the column mass from
+/// the midplane to |z| (per unit area), and `density(z)`.
+int stratified_column(const solver::Physics& phys, int n,
+                      const std::function<double(double)>& mass_below,
+                      const std::function<double(double)>& density, double zmax, double Lxy,
+                      InitialState& st);
 /// The periodic pair of shock tubes of the sod and dustyshock scenes on [-1, 1): equal-mass
 /// particles (mass rhoL/n) on [-1, 0) at the left density and on [0, 1) at the right, at (i +
 /// 1/2 + shift) spacings, the last of each state at i + 1/2 so that none crosses an interface.

@@ -77,37 +77,49 @@ LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
   return p;
 }
 
-/// The reference column at a snapshot's time, integrated once per time: `compare` and
-/// `extra_results` both need it at every output and at the end.
+/// The reference column at a snapshot's time: `compare` and `extra_results` both need it at
+/// every output and at the end. Outputs come in time order, so each is the previous one
+/// advanced (on a copy: a caller may still hold the previous time's column).
 class ReferenceAt {
  public:
-  explicit ReferenceAt(const analytic::SettlingDisc& disc) { setup_.disc = disc; }
+  explicit ReferenceAt(const analytic::SettlingDisc& disc) {
+    analytic::SettlingColumnSetup setup;
+    setup.disc = disc;
+    initial_ = std::make_shared<const analytic::SettlingMixtureColumn>(setup);
+    column_ = initial_;
+  }
   /// The column advanced to t (s).
-  std::shared_ptr<const analytic::SettlingColumn> at(double t) {
+  std::shared_ptr<const analytic::SettlingMixtureColumn> at(double t) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (!column_ || t_ != t) {
-      auto column = std::make_shared<analytic::SettlingColumn>(setup_);
+    if (column_->time() != t) {
+      auto column = column_->time() < t
+                        ? std::make_shared<analytic::SettlingMixtureColumn>(*column_)
+                        : std::make_shared<analytic::SettlingMixtureColumn>(initial_->setup());
       column->advance(t);
       column_ = std::move(column);
-      t_ = t;
     }
     return column_;
   }
+  /// The column at t = 0 (the mixture's equilibrium).
+  [[nodiscard]] const analytic::SettlingMixtureColumn& initial() const { return *initial_; }
 
  private:
-  analytic::SettlingColumnSetup setup_;
   std::mutex mutex_;
-  std::shared_ptr<const analytic::SettlingColumn> column_;
-  double t_ = 0.0;
+  std::shared_ptr<const analytic::SettlingMixtureColumn> initial_, column_;
 };
 
-/// Quenched relaxation of the column before the dust is added: the gas alone (the scene's
-/// physics without dust) run for `duration` in segments of a twentieth of an orbit, every
-/// velocity set to zero after each, so that the particles come to rest in the SPH column's own
-/// hydrostatic balance instead of jostling out of the lattice they were placed on.
+/// Quenched relaxation of the column with its dust frozen in place: the scene's physics run for
+/// `duration` in segments of a twentieth of an orbit, every velocity set to zero after each, so
+/// that the particles come to rest in the SPH column's own hydrostatic balance instead of
+/// jostling out of the lattice they were placed on.
 void relax_column(const Physics& phys, double duration, InitialState& st) {
+  // The dust stays where it is (stopping times of 1e-30 / Omega: no drift) but weighs on the
+  // gas: the column relaxes into the mixture's balance, P = cs^2 (1 - eps) rho.
   Physics gas = phys;
-  gas.dust = NoDust{};
+  auto frozen = std::get<OneFluid>(phys.dust);
+  frozen.law = ConstTau{std::vector<double>(frozen.species(), 1e-30)};
+  frozen.limit_flux = false;
+  gas.dust = frozen;
   const double segment = 2 * kPi / 20;
   for (double t = 0.0; t < duration * (1 - 1e-12); t += segment) {
     RunOptions opt;
@@ -128,10 +140,10 @@ void relax_column(const Physics& phys, double duration, InitialState& st) {
 /// sum dtg), Epstein drag tau_j = rho_grain s_j/(rho v_th) with the TOTAL density rho (as the
 /// analytic reference and Phantom). Code units: length H, time 1/Omega, density rho_g0 (so c_s
 /// = 1); grain radii s_j/H and grain density rho_grain/rho_g0 carry the physical scales of the
-/// disc (--R, --HR, --mstar, --rhog0). The mixture is placed as the gas column times (1 + sum
-/// dtg) (the reference keeps the gas at scale height H; the mixture is 1 % heavier and settles
-/// by that much, damped by viscosity). Errors: eps_j against the PDE reference at every particle
-/// (|z| <= zmax H), and per species the settling front against the single-grain ODE.
+/// disc (--R, --HR, --mstar, --rhog0). The mixture starts in its own hydrostatic balance, as
+/// the reference (analytic::SettlingMixtureColumn, the TVA PDE with the column's balance kept
+/// as the dust moves). Errors: eps_j against that reference at every particle (|z| <= zmax H),
+/// and per species the settling front against the reference's front.
 SceneSetup settling(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
@@ -151,31 +163,46 @@ SceneSetup settling(const ParamValues& v) {
   phys.dust = dust;
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
-  const double rho0 = 1.0 + dtg_total;  // midplane mixture density, code units
   const double zmax = disc.zmax;
+  // The column starts in the mixture's hydrostatic balance, the reference's initial state
+  // (analytic::SettlingMixtureColumn): the gas of the Gaussian rho_g0 exp(-z^2/2H^2) with the
+  // dust-to-gas ratios dtg_j in the gas that lies below zmax H, the dust's weight borne by the
+  // gas. Below the dust top this is a Gaussian of scale height H/sqrt(1 + dtg) (the top sits at
+  // 2.988 H for the default 0.01), above it the gas tail. Placed as the gas Gaussian times (1 +
+  // dtg), the column was out of balance by the dust's weight and contracted by that much
+  // (-0.01 H at 2 H), settling the dust with it.
+  const auto reference_at = std::make_shared<ReferenceAt>(disc);
+  const analytic::SettlingMixtureColumn& initial = reference_at->initial();
+  const double dust_top = initial.faces().back() / H;  // code units
   // The gas column reaches above the dust (--zgas): with vacuum right above the dust top it
-  // would not be the reference's hydrostatic Gaussian, which extends to infinity. Truncated at
-  // zmax = 3 H it lacks 0.27 % of the column's mass and expands until it is a lighter Gaussian
-  // again, every layer rising (+0.027 H at 2 H, +0.015 H at 1.7 H by mass conservation; 3D, 8
-  // across, measured +0.016 H at 1.6-1.8 H and +0.042 H at 2.0-2.2 H over 15 orbits), and the
-  // dust rises with it: the 3D fronts sat +3 % (46 um) to +1.4 % (1 mm) above the reference.
-  // One scale height more of gas (6e-5 of the mass missing) leaves a rise of ~5e-4 H: 3D, 8
-  // across, fronts of 46 um / 130 um / 360 um / 1 mm +2.94 / 1.64 / 0.90 / 1.43 % -> +1.09 / 1.18
-  // / 0.78 / 1.27 %. The 1D default stays at the dust top, as --relax stays off there: its
-  // column rises alike, but that rise offsets the reference's drift, which is 1 % slower than
-  // the SPH mixture's (the reference's gas bears only its own weight, dP/dz = -rho_g Omega^2 z,
-  // where the mixture's equilibrium has -rho Omega^2 z, rho/rho_g = 1 + dtg). With gas above,
-  // 1D (400): +0.35 / 0.09 / 0.07 / 2.08 % -> -1.08 / -0.27 / +0.04 / 2.06 %.
+  // would not be the reference's hydrostatic column, whose isothermal tail extends to infinity.
+  // Truncated at the dust top it lacks 0.27 % of the column's mass and expands until it is a
+  // lighter Gaussian again, every layer rising (+0.027 H at 2 H, +0.015 H at 1.7 H by mass
+  // conservation; 3D, 8 across, measured +0.016 H at 1.6-1.8 H and +0.042 H at 2.0-2.2 H over
+  // 15 orbits), and the dust rises with it: the 3D fronts sat +3 % (46 um) to +1.4 % (1 mm)
+  // above the reference. One scale height more of gas (6e-5 of the mass missing) leaves a rise
+  // of ~5e-4 H.
   double zgas = v.number("zgas");
-  if (zgas == -1.0) zgas = phys.dim == 3 ? zmax + 1.0 : zmax;
+  if (zgas == -1.0) zgas = zmax + 1.0;
   if (!(zgas >= zmax && zgas <= 10.0))
     throw ParameterError(fmt::format(
-        "parameter --zgas: {} is neither -1 (the default: --zmax + 1 in 3D, --zmax in 1D) nor in "
-        "[--zmax, 10] = [{}, 10] (the gas column cannot end below the dust)",
+        "parameter --zgas: {} is neither -1 (the default: --zmax + 1) nor in [--zmax, 10] = [{}, "
+        "10] (the gas column cannot end below the dust)",
         zgas, zmax));
   InitialState& st = s.state;
-  const int zaxis =
-      gaussian_column(phys, int(v.integer("n")), rho0, 1.0, zgas, v.number("Lxy"), st);
+  const double mass_unit = disc.rho_g0 * H;  // column mass in code units
+  const int zaxis = stratified_column(
+      phys, int(v.integer("n")),
+      [&initial, H, mass_unit](double z) { return initial.mixture_mass_below(z * H) / mass_unit; },
+      [&initial, H, &disc](double z) { return initial.mixture_density(z * H) / disc.rho_g0; }, zgas,
+      v.number("Lxy"), st);
+  // Dust in |z| <= the dust top only; the gas above carries none.
+  const std::size_t np = st.size();
+  for (double d : disc.dtg) {
+    auto& eps = st.eps.emplace_back(np, d / (1.0 + dtg_total));
+    for (std::size_t i = 0; i < np; ++i)
+      if (std::abs(st.x[std::size_t(zaxis)][i]) > dust_top) eps[i] = 0.0;
+  }
   // -1: the dimension's default. The 3D column's layers are not in the SPH column's own balance
   // and jostle (rms 0.03-0.07 H over 15 orbits at 1.6-2.7 H, 8 across), which carries the fronts
   // up and rebuilds the neighbour list twice as often. One orbit of relaxation (8 across, 15
@@ -190,13 +217,7 @@ SceneSetup settling(const ParamValues& v) {
         fmt::format("parameter --relax: {} is neither -1 (the default) nor in [0, 100]", relax));
   if (relax < 0) relax = phys.dim == 3 ? 1.0 : 0.0;
   if (relax > 0) relax_column(phys, relax * 2 * kPi, st);
-  const std::size_t np = st.size();
-  // Dust in |z| <= zmax only (the reference's column); the gas above carries none.
-  for (double d : disc.dtg) {
-    auto& eps = st.eps.emplace_back(np, d / (1.0 + dtg_total));
-    for (std::size_t i = 0; i < np; ++i)
-      if (std::abs(st.x[std::size_t(zaxis)][i]) > zmax) eps[i] = 0.0;
-  }
+  const double rho0 = initial.mixture_density(0.0) / disc.rho_g0;  // midplane, code units
   s.tmax = v.number("orbits") * 2 * kPi;
   if (const auto outputs = v.integer("outputs"); outputs > 0)
     s.output_every = s.tmax / double(outputs);
@@ -211,12 +232,9 @@ SceneSetup settling(const ParamValues& v) {
           j + 1, disc.sizes_cm[j] / 1e-4, valid, stokes_mid));
   }
   const std::size_t species = disc.species();
-  // The reference column, integrated once per snapshot time it is asked for (15 orbits of the
-  // default disc: ~0.5 s on 400 cells).
-  const auto reference_at = std::make_shared<ReferenceAt>(disc);
   s.set_compare([disc, H, omega, zaxis, species, reference_at](const Snapshot& snap) {
     const auto reference = reference_at->at(snap.t / omega);
-    const analytic::SettlingColumn& column = *reference;
+    const analytic::SettlingMixtureColumn& column = *reference;
     Comparisons c;
     for (std::size_t j = 0; j < species; ++j) {
       FieldComparison& f = c["eps" + std::to_string(j + 1)];
@@ -234,28 +252,31 @@ SceneSetup settling(const ParamValues& v) {
   // reaches half the height of the reference's jump there (its eps_j 0.05 H below its front: the
   // dust behind an Epstein front is concentrated above its initial value, up to twice, and a
   // threshold of half the initial value would sit low on a smoothed step, biasing the front
-  // upwards by a fraction of the smoothing width), against the grain that started at the top
-  // (the single-grain ODE), relative to the distance that grain has fallen. In 1D, linear between
-  // the two particles that bracket it, on each side of the midplane, averaged; a species whose
-  // topmost particle is still dusty has not yet left a particle spacing: its front is unresolved (0
-  // in front_resolved, the height that of the top particle). In 3D the particles of one height
-  // scatter in eps_j (a dusty particle whose neighbours have lost their dust keeps it: the
-  // pair flux of eq. 41 is proportional to sin theta_a sin theta_b), so the front is taken on
-  // the laterally averaged profile (lateral_dust_profile), and dust_above_front gives the
-  // share of each species' dust above the exact front (zero in the exact solution; in SPH the
-  // front's width and any stranded dust).
-  s.extra_results = [disc, H, omega, zaxis, species, dtg_total,
+  // upwards by a fraction of the smoothing width), against the reference's own front (the same
+  // crossing on the mixture column), relative to the distance that front has fallen from the
+  // dust top. front_height_ode and front_rel_error_ode give the single-grain ODE's front (test
+  // particles from zmax H in the gas Gaussian, no backreaction) and the error against it. In 1D,
+  // linear between the two particles that bracket it, on each side of the midplane, averaged; a
+  // species whose topmost particle is still dusty has not yet left a particle spacing: its front
+  // is unresolved (0 in front_resolved, the height that of the top particle). In 3D the particles
+  // of one height scatter in eps_j (a dusty particle whose neighbours have lost their dust keeps
+  // it: the pair flux of eq. 41 is proportional to sin theta_a sin theta_b), so the front is
+  // taken on the laterally averaged profile (lateral_dust_profile), and dust_above_front gives
+  // the share of each species' dust above the reference front (zero in the exact solution; in
+  // SPH the front's width and any stranded dust).
+  s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top,
                      reference_at](const Snapshot& snap) {
-    const analytic::SettlingFront front(disc);
+    const analytic::SettlingFront ode(disc);
     std::vector<double> relative(species), height(species), exact(species), resolved(species),
-        above(species);
+        above(species), ode_height(species), ode_relative(species);
     const LateralProfile profile =
         snap.dim == 3 ? lateral_dust_profile(snap, zaxis) : LateralProfile{};
     const auto reference = reference_at->at(snap.t / omega);
     for (std::size_t j = 0; j < species; ++j) {
-      const double z_exact = front.front_height(j, snap.t / omega) / H;
+      const double z_ode = ode.front_height(j, snap.t / omega) / H;
+      const double z_exact = reference->front(j, z_ode * H, 0.05 * H) / H;
       const double half = 0.5 * reference->eps(j, std::max(z_exact - 0.05, 0.0) * H);
-      // The share of species j's dust above the exact front (none in the exact solution).
+      // The share of species j's dust above the reference front (none in the exact solution).
       double dust_above = 0.0, dust_all = 0.0;
       for (std::size_t i = 0; i < snap.size(); ++i) {
         const double md = snap.m[i] * snap.eps[j][i];
@@ -264,43 +285,44 @@ SceneSetup settling(const ParamValues& v) {
       }
       above[j] = dust_all > 0 ? dust_above / dust_all : 0.0;
       exact[j] = z_exact;
+      ode_height[j] = z_ode;
       if (snap.dim == 3) {
         const auto [z_front, found] = profile.front(j, half);
         height[j] = z_front;
         // Resolved once a particle of the dust's column has lost half its dust (the empty gas
-        // above it puts the profile's crossing near zmax from the start).
+        // above it puts the profile's crossing near the dust top from the start).
         bool emptied = false;
         for (std::size_t i = 0; i < snap.size() && !emptied; ++i)
-          emptied = std::abs(snap.x[zaxis][i]) <= disc.zmax && snap.eps[j][i] < half;
+          emptied = std::abs(snap.x[zaxis][i]) <= dust_top && snap.eps[j][i] < half;
         resolved[j] = found && emptied ? 1.0 : 0.0;
-        relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
-        continue;
-      }
-      double sum = 0.0;
-      bool all_resolved = true;
-      for (const double side : {1.0, -1.0}) {
-        std::vector<std::pair<double, double>> column;  // (height on this side, eps_j), top first
-        for (std::size_t i = 0; i < snap.size(); ++i)
-          if (side * snap.x[zaxis][i] >= 0)
-            column.push_back({side * snap.x[zaxis][i], snap.eps[j][i]});
-        std::sort(column.begin(), column.end(), std::greater<>());
-        // Particles above the dust's column (--zgas) are empty from the start.
-        std::size_t top = 0;
-        while (top < column.size() && column[top].first > disc.zmax) ++top;
-        std::size_t k = top;
-        while (k < column.size() && column[k].second < half) ++k;
-        if (k == top || k == column.size()) {
-          all_resolved = all_resolved && k != top;
-          sum += column.empty() ? 0.0 : column[std::min(k, column.size() - 1)].first;
-          continue;
+      } else {
+        double sum = 0.0;
+        bool all_resolved = true;
+        for (const double side : {1.0, -1.0}) {
+          std::vector<std::pair<double, double>> column;  // (height on this side, eps_j), top first
+          for (std::size_t i = 0; i < snap.size(); ++i)
+            if (side * snap.x[zaxis][i] >= 0)
+              column.push_back({side * snap.x[zaxis][i], snap.eps[j][i]});
+          std::sort(column.begin(), column.end(), std::greater<>());
+          // Particles above the dust's column (--zgas) are empty from the start.
+          std::size_t top = 0;
+          while (top < column.size() && column[top].first > dust_top) ++top;
+          std::size_t k = top;
+          while (k < column.size() && column[k].second < half) ++k;
+          if (k == top || k == column.size()) {
+            all_resolved = all_resolved && k != top;
+            sum += column.empty() ? 0.0 : column[std::min(k, column.size() - 1)].first;
+            continue;
+          }
+          const auto [z_in, eps_in] = column[k];        // still dusty
+          const auto [z_out, eps_out] = column[k - 1];  // depleted, above it
+          sum += z_in + (half - eps_in) * (z_out - z_in) / (eps_out - eps_in);
         }
-        const auto [z_in, eps_in] = column[k];        // still dusty
-        const auto [z_out, eps_out] = column[k - 1];  // depleted, above it
-        sum += z_in + (half - eps_in) * (z_out - z_in) / (eps_out - eps_in);
+        height[j] = 0.5 * sum;
+        resolved[j] = all_resolved ? 1.0 : 0.0;
       }
-      height[j] = 0.5 * sum;
-      resolved[j] = all_resolved ? 1.0 : 0.0;
-      relative[j] = (height[j] - z_exact) / std::max(disc.zmax - z_exact, 1e-300);
+      relative[j] = (height[j] - z_exact) / std::max(dust_top - z_exact, 1e-300);
+      ode_relative[j] = (height[j] - z_ode) / std::max(disc.zmax - z_ode, 1e-300);
     }
     // Where the terminal-velocity approximation holds: the Stokes number tau_j Omega of the
     // initial column below 1 (tau_j grows as 1/rho towards the top). Above that height the
@@ -313,42 +335,48 @@ SceneSetup settling(const ParamValues& v) {
                            : std::min(disc.zmax, std::sqrt(2.0 * std::log(1.0 / stokes_mid)));
     }
     return std::map<std::string, std::vector<double>>{
-        {"front_rel_error", relative}, {"front_height", height},
-        {"front_height_exact", exact}, {"front_resolved", resolved},
-        {"dust_above_front", above},   {"tva_valid_below", valid_below}};
+        {"front_rel_error", relative},    {"front_height", height},
+        {"front_height_exact", exact},    {"front_resolved", resolved},
+        {"dust_above_front", above},      {"tva_valid_below", valid_below},
+        {"front_height_ode", ode_height}, {"front_rel_error_ode", ode_relative}};
   };
   return s;
 }
 
 std::vector<ParamSpec> settling_params() {
   std::vector<ParamSpec> p = analytic::settling_disc_param_specs();
-  append(p, {
-                integer("n", "200",
-                        "1D: particles in the column; 3D: particles across x and y at the midplane",
-                        8, 10000000),
-                integer("dim", "1", "dimensions (1 or 3)", 1, 3),
-                choice("method", "onefluid", {"onefluid"},
-                       "dust method (MULTIGRAIN mixture particles)"),
-                positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
-                number("zgas", "-1", "H",
-                       "top of the gas column, in scale heights: the dust fills |z| <= --zmax, the "
-                       "gas above it holds the column in the hydrostatic balance of the reference "
-                       "(with none, the column expands and lifts the dust fronts by ~0.03 H); -1 "
-                       "= --zmax + 1 in 3D, --zmax in 1D",
-                       -1.0, 10.0),
-                positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
-                integer("outputs", "5",
-                        "equally spaced times up to --orbits at which the JSON's \"outputs\" give "
-                        "the errors and fronts (0: the end only)",
-                        0, 1000),
-                number("relax", "-1", "2 pi/Omega",
-                       "quenched relaxation of the gas column before the dust is added (velocities "
-                       "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
-                       -1.0, 100.0),
-                dust_flux_limit_param("on"),
-                dust_moment_param(),
-                dust_variable_param(),
-            });
+  append(
+      p,
+      {
+          integer("n", "200",
+                  "1D: particles in the column; 3D: particles across x and y at the midplane", 8,
+                  10000000),
+          integer("dim", "1", "dimensions (1 or 3)", 1, 3),
+          choice("method", "onefluid", {"onefluid"}, "dust method (MULTIGRAIN mixture particles)"),
+          positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
+          number("zgas", "-1", "H",
+                 "top of the gas column, in scale heights: the dust fills the gas that the "
+                 "gas Gaussian holds below --zmax, the gas above it holds the column in the "
+                 "hydrostatic balance of the reference (with none, the column expands and "
+                 "lifts the dust fronts by ~0.03 H); -1 = --zmax + 1",
+                 -1.0, 10.0),
+          positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
+          integer("outputs", "5",
+                  "equally spaced times up to --orbits at which the JSON's \"outputs\" give "
+                  "the errors and fronts (0: the end only)",
+                  0, 1000),
+          number("relax", "-1", "2 pi/Omega",
+                 "quenched relaxation of the column with its dust frozen in place (velocities "
+                 "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
+                 -1.0, 100.0),
+          dust_flux_limit_param("on"),
+          // Normalised by default here: the plain operator's 2 % faster 1D drift put the
+          // fronts of 46 um / 130 um / 360 um at -1.23 / -0.52 / -0.34 % (1D, 400, 15
+          // orbits), normalised -0.16 / +0.13 / +0.14 %; 3D, 8 across, +1.24 / +0.61 /
+          // -0.09 % against +1.15 / +0.62 / +0.04 %.
+          dust_moment_param("normalised"),
+          dust_variable_param(),
+      });
   append(p, numerics_params("1", "2"));
   return p;
 }

@@ -146,10 +146,10 @@ TEST(HydrostaticColumn, ThreeDimensionalColumnStaysInEquilibriumFor10Orbits) {
 }
 
 TEST(HydrostaticColumn, RelaxedSettlingColumnMovesLessThanTheLatticeItWasPlacedOn) {
-  // The settling scene's 3D column cut at the dust top (--zgas 3) and relaxed (quenched) for an
-  // orbit before the dust is added (--relax) against the same column unrelaxed: after one orbit
+  // The settling scene's 3D column cut at the dust top (--zgas 3) and relaxed (quenched, the dust
+  // frozen in place) for an orbit (--relax) against the same column unrelaxed: after one orbit
   // of settling, the speeds below 2.5 H, which are zero in hydrostatic equilibrium, are far
-  // smaller (measured rms 3.0e-3 against 1.0e-2, max 3.0e-2 against 5.3e-2, in units of c_s).
+  // smaller (measured rms 2.5e-3 against 1.8e-2, max 2.3e-2 against 7.8e-2, in units of c_s).
   std::map<std::string, std::pair<double, double>> speed;  // rms, max
   for (const char* relax : {"0", "-1"}) {
     const auto o = run_scene("settling", {{"dim", "3"},
@@ -182,10 +182,9 @@ TEST(HydrostaticColumn, GasAboveTheDustKeepsTheSettlingColumnFromRising) {
   // A column cut at the dust top (--zgas 3) lacks the 0.27 % of the Gaussian's mass above 3 H
   // and expands towards the lighter Gaussian that holds the rest: by mass conservation every
   // layer rises, +0.015 H at 1.7 H and +0.027 H at 2 H, so the gas at 1.5-2.5 H moves up. With
-  // a scale height of gas above the dust (the 3D default) 6e-5 of the mass is missing and the
-  // rise is 400x smaller: what remains is a slight fall (the mixture is placed 1 % heavier than
-  // the gas Gaussian it is drawn from, and settles by that much). Measured: the mean outward
-  // velocity at 1.5-2.5 H after an orbit, unrelaxed, 3D, 8 across: +2.1e-2 cut, -5.9e-3 not.
+  // a scale height of gas above the dust (the default) 6e-5 of the mass is missing and the
+  // rise is 400x smaller. Measured: the mean outward velocity at 1.5-2.5 H after an orbit,
+  // unrelaxed, 3D, 8 across: +4.0e-2 cut, +9.2e-4 not.
   std::map<std::string, double> rise;
   for (const char* zgas : {"3", "-1"}) {
     const auto o = run_scene("settling", {{"dim", "3"},
@@ -211,6 +210,39 @@ TEST(HydrostaticColumn, GasAboveTheDustKeepsTheSettlingColumnFromRising) {
   }
   EXPECT_GT(rise["3"], 1e-2);
   EXPECT_LT(rise["-1"], 0.2 * rise["3"]);
+}
+
+TEST(HydrostaticColumn, TheSettlingMixtureStartsInItsOwnBalance) {
+  // The settling scene places the mixture in its hydrostatic balance with the dust's weight
+  // borne by the gas (analytic::SettlingMixtureColumn's initial state: below the dust top a
+  // Gaussian of scale height H/sqrt(1 + dtg)). With dtg = 0.1 and grains too small to drift
+  // (0.1 nm: tau Omega ~ 4e-7), a column placed as the gas Gaussian times (1 + dtg) would
+  // contract by 5 % in height (0.05 H at 1 H); in balance it moves no more than a column of gas
+  // alone (dtg 1e-6), whose open top and SPH discretisation set the floor. 1D, 400 particles,
+  // one orbit, unrelaxed, below 1.5 H.
+  std::map<std::string, std::pair<double, double>> drift;  // dtg -> rms v, largest displacement
+  for (const char* dtg : {"1e-6", "0.1"}) {
+    const auto setup = multigrain::scenes::build_scene(
+        "settling", {{"n", "400"}, {"sizes", "1e-4"}, {"dtg", dtg}, {"orbits", "1"}});
+    multigrain::solver::RunOptions opt;
+    opt.tmax = setup.tmax;
+    const auto f = multigrain::solver::run(setup.physics, setup.state, opt).final;
+    const auto& s = setup.state;
+    double v2 = 0.0, moved = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (std::abs(s.x[0][i]) > 1.5) continue;
+      v2 += f.v[0][i] * f.v[0][i];
+      moved = std::max(moved, std::abs(f.x[0][i] - s.x[0][i]));
+      ++count;
+    }
+    drift[dtg] = {std::sqrt(v2 / double(count)), moved};
+    std::printf("dtg %s: below 1.5 H rms v_z %.2e cs, largest displacement %.2e H\n", dtg,
+                drift[dtg].first, moved);
+  }
+  EXPECT_LT(drift["0.1"].second, 1e-2);
+  EXPECT_LT(drift["0.1"].second, 2 * drift["1e-6"].second + 1e-3);
+  EXPECT_LT(drift["0.1"].first, 2 * drift["1e-6"].first + 1e-3);
 }
 
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {

@@ -405,19 +405,20 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9}, 0.01,
                    "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                   "(0.35, 0.09 and 0.07 % measured; the front where eps_j falls to half the "
-                   "reference's value behind it)"),
+                   "(-0.16, +0.13 and +0.14 % measured, the mixture column starting in its own "
+                   "balance and the dust operator moment-normalised; the front where eps_j falls "
+                   "to half the reference's value behind it, against the reference's front)"),
         list_bound("front_rel_error", {6}, 0.03,
-                   "17 µm: within 3 % (1.2 % measured); it has fallen only 0.8 H, a few "
+                   "17 µm: within 3 % (-1.9 % measured); it has fallen only 0.8 H, a few "
                    "particle spacings of the thin top (the fronts of the grains below 10 µm "
                    "have not yet left the top particle)"),
         list_bound("front_rel_error", {10}, 0.05,
                    "the largest grains: St > 1 above ~2 H, where the terminal-velocity "
                    "approximation no longer holds (the paper: better than a few per cent "
-                   "except the largest; 2.1 % measured with the dust-flux limiter)"),
+                   "except the largest; 1.8 % measured with the dust-flux limiter)"),
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
-                  "integration error (1.4e-9 measured for the largest)")},
+                  "integration error")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
       {"settling-3d",

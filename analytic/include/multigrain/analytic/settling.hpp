@@ -171,6 +171,97 @@ class SettlingColumn {
   std::vector<double> rho_, w_, rec_;  // scratch
 };
 
+/// (3) The same TVA PDE with the column kept in the MIXTURE's hydrostatic equilibrium: the gas
+/// bears the dust's weight as well as its own (dP/dz = -rho Omega^2 z, rho = rho_g + sum_k
+/// rho_dk), which is the balance an SPH one-fluid mixture settles into and the one the drag
+/// transmits: in the TVA the dust moves relative to the GAS at v_dj - v_g = tau_j dP/dz / rho
+/// (Hutchison et al. 2018, eqs. 28 and 33: with t~_s,j = tau_j - sum_k eps_k tau_k the barycentric
+/// drift and the gas's counter-drift add up to tau_j; in hydrostatic balance that is the test
+/// grain's -tau_j Omega^2 z), while the column readjusts as the dust's weight moves down (the gas
+/// is pushed up; the quasi-static limit: the settling time, > 10^3 / Omega here, is long against
+/// the sound-crossing time H / cs = 1 / Omega). (2) keeps dP/dz = -rho_g Omega^2 z, an
+/// equilibrium of the gas alone, which makes the dust drift slower by the factor rho_g / rho
+/// (1 % at the default dust-to-gas ratio) and differs from a mixture column by as much.
+///
+/// Gas-mass (Lagrangian) coordinate mu = integral of rho_g dz from the midplane: nz cells whose
+/// gas masses are those of the gas Gaussian rho_g0 exp(-z^2/2H^2) between equal heights on
+/// [0, zmax H] at t = 0, with the Gaussian's mass above zmax H as a dust-free isothermal tail
+/// to infinity. The state is each cell's dust-to-gas ratio sigma_j (initially dtg_j, uniform):
+///   d sigma_j/dt = -dG_j/dmu,  G_j = sigma_j rho_g (v_dj - v_g) = -sigma_j rho_g tau_j(rho)
+///   Omega^2 z,
+/// upwinded from the cell above (the dust always moves down) with the slope-limited
+/// reconstruction of (2), tau_j with the TOTAL density as in (2). The heights follow from the
+/// state at every evaluation: with sigma = sum_k sigma_k uniform in a cell, dP/dz = -(1 + sigma)
+/// P Omega^2 z / cs^2 there, so P is an exact Gaussian piece in each cell; the cells are stacked
+/// down from the top (whose pressure is set by the tail's weight), each cell's bottom solved so
+/// that it holds its gas mass (Newton), and the top's height found by Newton so that the bottom
+/// cell ends at z = 0 (the derivative carried along the sweep). At t = 0 this is the mixture's
+/// equilibrium with uniform dust below the dust top, a Gaussian of scale height H / sqrt(1 +
+/// dtg) there: the initial state of the SPH settling scene.
+class SettlingMixtureColumn {
+ public:
+  explicit SettlingMixtureColumn(SettlingColumnSetup setup);
+  /// Integrates from the current time to t (s, t >= time()).
+  void advance(double t);
+  [[nodiscard]] double time() const { return t_; }
+  [[nodiscard]] std::size_t steps() const { return steps_; }
+  [[nodiscard]] std::size_t cells() const { return setup_.nz; }
+  [[nodiscard]] std::size_t species() const { return n_; }
+  /// Face heights z_0 = 0 < z_1 < ... < z_nz (cm) at the current time; z_nz is the dust top.
+  [[nodiscard]] const std::vector<double>& faces() const { return zf_; }
+  /// Gas pressure over cs^2 (the gas density, g cm^-3) at the faces.
+  [[nodiscard]] const std::vector<double>& gas_density_faces() const { return pf_; }
+  /// Gas column mass of each cell (g cm^-2) and of the dust-free tail above the top face.
+  [[nodiscard]] const std::vector<double>& gas_mass() const { return dmu_; }
+  [[nodiscard]] double tail_gas_mass() const { return mtail_; }
+  /// eps_j = sigma_j / (1 + sigma) in cell i.
+  [[nodiscard]] double eps_cell(std::size_t j, std::size_t i) const;
+  /// eps_j at height z (cm, even in z): linear between cell centres, constant in the half cells
+  /// next to the midplane and the dust top, zero above the dust top.
+  [[nodiscard]] double eps(std::size_t j, double z) const;
+  /// Gas and mixture densities (g cm^-3) at height z (cm, even in z), exact within each cell;
+  /// above the dust top the isothermal gas tail.
+  [[nodiscard]] double gas_density(double z) const;
+  [[nodiscard]] double mixture_density(double z) const;
+  /// Mixture column mass (g cm^-2) between the midplane and |z|.
+  [[nodiscard]] double mixture_mass_below(double z) const;
+  /// Initial (uniform) eps_j = dtg_j / (1 + sum_k dtg_k).
+  [[nodiscard]] double eps_initial(std::size_t j) const;
+  /// Dust column mass of species j (g cm^-2): sum_i sigma_j,i dmu_i.
+  [[nodiscard]] double dust_mass(std::size_t j) const;
+  /// Settling front of species j at the current time: scanning down from the dust top, the
+  /// highest height where eps_j reaches half the value it has `behind` (cm) below that height
+  /// (found by fixed-point iteration from `guess`, cm), linear between cell centres. The
+  /// dust behind an Epstein front is concentrated, so half its own height marks the jump's middle
+  /// whatever the concentration.
+  [[nodiscard]] double front(std::size_t j, double guess, double behind) const;
+  /// eps_j, going down from the dust top, first reaching `level`: the height (cm), linear
+  /// between cell centres; the dust top if the top cell holds that much, 0 if no cell does.
+  [[nodiscard]] double crossing(std::size_t j, double level) const;
+  /// Columns x (height, au), eps (one species) or eps1..epsN; t in orbits at R. Advances to t.
+  [[nodiscard]] Table evaluate(double t_orbits, const std::vector<double>& x_au);
+  [[nodiscard]] const SettlingColumnSetup& setup() const { return setup_; }
+
+  /// dy/dt of the method of lines (y[j*nz + i] = sigma_j,i); public for the GSL callback.
+  void rhs(const double* y, double* dydt);
+
+ private:
+  /// Heights and pressures of the faces for the state y (code units, into zf_c_, pf_c_).
+  void hydrostatic(const double* y);
+  [[nodiscard]] double step_cap(const double* y);
+  [[nodiscard]] std::size_t cell_of(double z_code) const;
+
+  SettlingColumnSetup setup_;
+  std::size_t n_ = 0;
+  double t_ = 0, H_ = 0, omega_ = 0, mtail_ = 0, mtail_c_ = 0;
+  std::size_t steps_ = 0;
+  // Code units inside: length H, time 1/Omega, density rho_g0 (so cs = 1 and P = rho_g).
+  std::vector<double> dmu_c_, y_, threshold_, zf_c_, pf_c_, k_c_;
+  std::vector<double> zf_, pf_, dmu_;  // cgs copies for the accessors
+  std::vector<double> rec_, g_;        // scratch
+  double ztop_guess_ = 0;
+};
+
 /// The disc column's command-line parameters (--mstar, --R, --HR, --rhog0, --rhograin, --zmax,
 /// --smin, --smax, --species, --sizes, --dtg), shared with the SPH settling scene.
 std::vector<ParamSpec> settling_disc_param_specs();
