@@ -424,8 +424,8 @@ std::vector<Study> all_studies() {
       {"settling-3d",
        "settling",
        "the paper's Figs. 2-3 in 3D: ten grain sizes settling in a periodic 0.5 H x 0.5 H "
-       "column (2570 particles, 8 across at the midplane, dust to 3 H and gas to 4 H, the gas "
-       "relaxed for an orbit first), 15 orbits, dust-flux limiter on",
+       "column (2554 particles, 8 across at the midplane, dust to 2.99 H and gas to 4 H, the "
+       "column relaxed for an orbit with its dust frozen), 15 orbits, dust-flux limiter on",
        "quick",
        {{"dim", "3"}, {"n", "8"}},
        {},
@@ -433,11 +433,11 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9, 10}, 0.05,
                    "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of "
-                   "the distance fallen at this coarse resolution (1.09, 1.18, 0.78 and 1.27 % "
-                   "measured; 2.94, 1.64, 0.90 and 1.43 % with the gas cut at the dust top, "
-                   "--zgas 3, whose column expands and lifts the dust)"),
+                   "the distance fallen at this coarse resolution (1.15, 0.62, 0.04 and 1.41 % "
+                   "measured against the mixture-balanced reference; 1.09, 1.18, 0.78 and 1.27 % "
+                   "before, against the single-grain ODE, the column placed 1 % out of balance)"),
         conserved("dust_mass", 1e-5,
-                  "each species' dust mass kept to the time integration error (7e-7 measured "
+                  "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
        {"eps6", "eps8", "eps10"}});
   s.push_back({"dustyshock-twofluid",
