@@ -160,6 +160,10 @@ SceneSetup settling(const ParamValues& v) {
                 v.choice("dust-flux-limit") == "on"};
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
   dust.variable = dust_variable_of(v);
+  const std::string& flux = v.choice("dust-flux");
+  dust.dust_flux = flux == "donor"     ? DustFlux::kDonor
+                   : flux == "limited" ? DustFlux::kLimited
+                                       : DustFlux::kMean;
   phys.dust = dust;
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
@@ -376,6 +380,11 @@ std::vector<ParamSpec> settling_params() {
           // -0.09 % against +1.15 / +0.62 / +0.04 %.
           dust_moment_param("normalised"),
           dust_variable_param(),
+          choice("dust-flux", "mean", {"mean", "donor", "limited"},
+                 "--variable eps: the pair flux, the capped arithmetic mean of eps t~_s (second "
+                 "order), the donor cell's 2 eps t~_s of the particle the dust leaves (upwind, "
+                 "first order: particle noise in eps decays) or the donor cell reconstructed to "
+                 "the pair's midpoint with the donor's gradient, minmod-limited"),
       });
   append(p, numerics_params("1", "2"));
   return p;

@@ -79,6 +79,11 @@ void OneFluid::validate() const {
     throw ParameterError(
         fmt::format("parameter --species: {} is outside the allowed range [1, 100]", species()));
   require_positive_values(law, "stopping time / drag coefficient");
+  if (dust_flux != DustFlux::kMean && variable != DustVariable::kEps)
+    throw ParameterError(
+        "parameter --dust-flux: donor and limited need --variable eps (the other variables' "
+        "updates divide by their own dust, which an upwind inflow into an empty particle would "
+        "not)");
 }
 
 void TwoFluid::validate() const {

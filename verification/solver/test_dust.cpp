@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <random>
 
@@ -461,45 +462,91 @@ TEST(DustVariables, TheEpsVariableConservesEachSpeciesAndItsBoundKeepsEveryFract
   const std::size_t n = 2000, ns = 3;
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (const StoppingLaw& law :
-       {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}}, StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
-    Physics phys;
-    phys.dim = 3;
-    phys.fixed_particles = true;
-    phys.dust_factor = 1.0;
-    OneFluid dust{law};
-    dust.variable = DustVariable::kEps;
-    phys.dust = dust;
-    auto sph = random_cube(phys, n, "epsilon", rng, [&](std::mt19937_64& g) {
-      return u(g) < 0.5 ? 1e-4 * u(g) : 0.1 * u(g);
-    });
-    sph.initialise();
-    const auto& q = sph.particles();
-    const Field& eps = q.field("epsilon");
-    const double dt = sph.timestep();
-    double worst_share = 0.0;  // the largest fraction of its dust a particle gives in dt
-    for (std::size_t j = 0; j < ns; ++j) {
-      double total = 0.0, scale = 0.0, lowest = 1.0;
-      for (std::size_t a = 0; a < n; ++a) {
-        const double e = eps.of(a)[j], rate = eps.rate[a * ns + j];
-        total += q.m[a] * rate;
-        scale += std::abs(q.m[a] * rate);
-        lowest = std::min(lowest, e + dt * rate);
-        if (rate < 0) worst_share = std::max(worst_share, -dt * rate / e);
+  // The same for the donor cell and the limited donor cell (OneFluid::dust_flux).
+  for (const DustFlux flux : {DustFlux::kMean, DustFlux::kDonor, DustFlux::kLimited})
+    for (const StoppingLaw& law :
+         {StoppingLaw{ConstTau{{0.01, 0.1, 1.0}}}, StoppingLaw{ConstK{{0.01, 0.1, 1.0}}}}) {
+      Physics phys;
+      phys.dim = 3;
+      phys.fixed_particles = true;
+      phys.dust_factor = 1.0;
+      OneFluid dust{law};
+      dust.variable = DustVariable::kEps;
+      dust.dust_flux = flux;
+      phys.dust = dust;
+      auto sph = random_cube(phys, n, "epsilon", rng, [&](std::mt19937_64& g) {
+        return u(g) < 0.5 ? 1e-4 * u(g) : 0.1 * u(g);
+      });
+      sph.initialise();
+      const auto& q = sph.particles();
+      const Field& eps = q.field("epsilon");
+      const double dt = sph.timestep();
+      double worst_share = 0.0;  // the largest fraction of its dust a particle gives in dt
+      for (std::size_t j = 0; j < ns; ++j) {
+        double total = 0.0, scale = 0.0, lowest = 1.0;
+        for (std::size_t a = 0; a < n; ++a) {
+          const double e = eps.of(a)[j], rate = eps.rate[a * ns + j];
+          total += q.m[a] * rate;
+          scale += std::abs(q.m[a] * rate);
+          lowest = std::min(lowest, e + dt * rate);
+          if (rate < 0) worst_share = std::max(worst_share, -dt * rate / e);
+        }
+        std::printf(
+            "law %s species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e; min eps after dt "
+            "= %.3g: %.3g\n",
+            law_parameter(law), j, std::abs(total) / scale, dt, lowest);
+        EXPECT_GT(scale, 0.0);
+        EXPECT_LT(std::abs(total), 1e-13 * scale);
+        EXPECT_GE(lowest, 0.0) << law_parameter(law) << " species " << j;
       }
-      std::printf(
-          "law %s species %zu: |sum m deps/dt| / sum |m deps/dt| = %.2e; min eps after dt "
-          "= %.3g: %.3g\n",
-          law_parameter(law), j, std::abs(total) / scale, dt, lowest);
-      EXPECT_GT(scale, 0.0);
-      EXPECT_LT(std::abs(total), 1e-13 * scale);
-      EXPECT_GE(lowest, 0.0) << law_parameter(law) << " species " << j;
+      std::printf("law %s, flux %d: the largest share of a particle's dust given in dt: %.3f\n",
+                  law_parameter(law), int(flux), worst_share);
+      EXPECT_LE(worst_share, 1.0);
+      EXPECT_GT(worst_share, 0.03) << law_parameter(law);  // the bound is not idle (0.07)
     }
-    std::printf("law %s: the largest share of a particle's dust given in dt: %.3f\n",
-                law_parameter(law), worst_share);
-    EXPECT_LE(worst_share, 1.0);
-    EXPECT_GT(worst_share, 0.03) << law_parameter(law);  // the bound is not idle (0.07)
+}
+
+TEST(DustVariables, TheDonorCellFluxKeepsTheDustOfOneHeightEven) {
+  // The settling column is one-dimensional: the exact eps_j is the same at every particle of one
+  // height, so the scatter between them is error. eq. 41's sin theta_a sin theta_b feeds a
+  // particle from its upwind neighbours in proportion to its own dust, and nothing evens out
+  // what particles of one height hold (their pressures are equal): the scatter grows. The donor
+  // cell takes the inflow from the donors alone. 3D, 8 across, 15 orbits: the rms deviation of
+  // the 360 um grains' eps from the mean of its 0.05 H slice, relative to that mean, at 0.5-0.9
+  // H (below their front at 1 H). Measured: theta 0.34, donor 0.23 (at 0.5-1.2 H, the front
+  // included: 0.66 and 0.22; theta at 16 across 0.95, growing with resolution).
+  std::map<std::string, double> spread;
+  for (const bool donor : {false, true}) {
+    std::map<std::string, std::string> p = {
+        {"dim", "3"}, {"n", "8"}, {"outputs", "0"}, {"threads", "2"}};
+    if (donor) {
+      p["variable"] = "eps";
+      p["dust-flux"] = "donor";
+    }
+    const auto o = run_scene("settling", p);
+    const auto& f = o.run.final;
+    std::map<int, std::vector<double>> slices;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const double z = std::abs(f.x[2][i]);
+      if (z >= 0.5 && z < 0.9) slices[int((z - 0.5) / 0.05)].push_back(f.eps[8][i]);
+    }
+    double sum2 = 0.0;
+    std::size_t count = 0;
+    for (const auto& [k, e] : slices) {
+      double mean = 0.0;
+      for (double x : e) mean += x;
+      mean /= double(e.size());
+      for (double x : e) sum2 += (x - mean) * (x - mean) / (mean * mean);
+      count += e.size();
+    }
+    const char* name = donor ? "eps, donor cell" : "theta";
+    spread[name] = std::sqrt(sum2 / double(count));
+    std::printf(
+        "%s: 360 um eps at 0.5-0.9 H, rms deviation from its slice's mean %.3f (%zu "
+        "particles)\n",
+        name, spread[name], count);
   }
+  EXPECT_LT(spread["eps, donor cell"], 0.8 * spread["theta"]);
 }
 
 TEST(DustVariables, WithTheEpsVariableTenEqualSubSpeciesEvolveAsOneToRoundOff) {
@@ -528,6 +575,34 @@ TEST(DustVariables, WithTheEpsVariableTenEqualSubSpeciesEvolveAsOneToRoundOff) {
   std::printf("%ld steps; max |sum of 10 sub-species - one species| = %.2e of %.3g\n", steps[0],
               worst, top);
   EXPECT_LT(worst, 1e-12 * top);
+}
+
+TEST(DustVariables, WithTheLimitedDonorCellTenEqualSubSpeciesSettleAsOne) {
+  // The paper's Fig. 1 for the limited donor cell (pairs::dust_limited_diffusivity): the
+  // minmod limiter and the cap scale with kappa, so ten equal sub-species of 360 um grains
+  // (a tenth of the dust each) settle as the one species, to round-off. 1D, 200, 3 orbits.
+  std::vector<std::vector<double>> totals;
+  for (const char* sizes : {"360", "360,360,360,360,360,360,360,360,360,360"}) {
+    const auto o = run_scene("settling", {{"n", "200"},
+                                          {"sizes", sizes},
+                                          {"dtg", "0.01"},
+                                          {"orbits", "3"},
+                                          {"outputs", "0"},
+                                          {"variable", "eps"},
+                                          {"dust-flux", "limited"}});
+    std::vector<double> total(o.run.final.size(), 0.0);
+    for (const auto& e : o.run.final.eps)
+      for (std::size_t i = 0; i < total.size(); ++i) total[i] += e[i];
+    totals.push_back(total);
+  }
+  double worst = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < totals[0].size(); ++i) {
+    worst = std::max(worst, std::abs(totals[1][i] - totals[0][i]));
+    top = std::max(top, totals[0][i]);
+  }
+  std::printf("max |sum of 10 sub-species - one species| = %.2e of %.3g\n", worst, top);
+  EXPECT_GT(top, 0.01);  // the dust has gathered (eps0 = 0.0099)
+  EXPECT_LT(worst, 1e-10 * top);
 }
 
 TEST(DustVariables, SqrtEpsRhoFollowsTheDensityThroughTheShockAtSecondOrder) {

@@ -195,6 +195,75 @@ TEST_F(PairCases, TheMeanDustDiffusivityIsSymmetricAndGivesInProportionToTheDono
   EXPECT_EQ(pr::dust_mean_diffusivity(0.3, 0.0, 1.0), 0.3);
 }
 
+TEST_F(PairCases, TheDonorCellDiffusivityIsSymmetricUpwindAndExactForEqualDust) {
+  // pairs::dust_donor_diffusivity: the same value seen from either particle (c -> -c), so m_a
+  // times the pair flux stays antisymmetric; twice the kappa of the particle upwind of the
+  // drift c (t~_a + t~_b) (so kappa_a + kappa_b where both hold the same eps, t~); |value| <=
+  // 2 eps_donor |t~_donor| (the positivity bound's factor); never against the drift.
+  namespace pr = multigrain::solver::pairs;
+  int from_a = 0, from_b = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double ea = uniform(0, 1) < 0.05 ? 0.0 : std::exp(uniform(-30, 0));
+    const double eb = std::exp(uniform(-30, 0));
+    const double ta = uniform(-0.2, 1), tb = uniform(-0.2, 1), c = uniform(-1, 1);
+    const double ab = pr::dust_donor_diffusivity(ea * ta, eb * tb, ta, tb, c),
+                 ba = pr::dust_donor_diffusivity(eb * tb, ea * ta, tb, ta, -c);
+    ASSERT_EQ(ab, ba) << ea << " " << eb << " " << ta << " " << tb << " " << c;
+    const bool a_gives = c * (ta + tb) > 0;
+    const double e_donor = a_gives ? ea : eb, t_donor = a_gives ? ta : tb;
+    (a_gives ? from_a : from_b) += 1;
+    EXPECT_LE(std::abs(ab), pr::kDustDonorCellFactor * e_donor * std::abs(t_donor) * (1 + 1e-15));
+    EXPECT_GE(ab * (ta + tb), 0.0);
+    if (t_donor * (ta + tb) > 0) {
+      EXPECT_EQ(ab, 2 * e_donor * t_donor);
+    } else {
+      EXPECT_EQ(ab, 0.0);
+    }
+  }
+  EXPECT_GT(from_a, 5000);
+  EXPECT_GT(from_b, 5000);
+  // Equal dust: the pair sum kappa_a + kappa_b of the second derivative.
+  EXPECT_DOUBLE_EQ(pr::dust_donor_diffusivity(0.01 * 0.3, 0.01 * 0.3, 0.3, 0.3, -0.7), 0.006);
+  // An empty donor gives nothing, however dusty the receiver.
+  EXPECT_EQ(pr::dust_donor_diffusivity(0.0, 0.5, 0.3, 0.3, 1.0), 0.0);
+}
+
+TEST_F(PairCases, TheLimitedDonorCellIsSymmetricBoundedAndSecondOrderWhereSmooth) {
+  // pairs::dust_limited_diffusivity: the same value seen from either particle (c -> -c, the two
+  // slopes swapped), so m_a times the pair flux stays antisymmetric; |value| <= 4 kappa_donor
+  // (the positivity bound's factor); never against the drift; the pair sum kappa_a + kappa_b
+  // (the second-order mean) where the donor's slope along the pair equals the pair difference
+  // (a linear kappa), the donor cell 2 kappa_donor where the slope disagrees in sign (a front
+  // or an extremum), and nothing from an empty donor.
+  namespace pr = multigrain::solver::pairs;
+  int smooth = 0, upwind = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double ea = uniform(0, 1) < 0.05 ? 0.0 : std::exp(uniform(-30, 0));
+    const double eb = std::exp(uniform(-30, 0));
+    const double ta = uniform(-0.2, 1), tb = uniform(-0.2, 1), c = uniform(-1, 1);
+    const double ka = ea * ta, kb = eb * tb;
+    const double sa = (kb - ka) * uniform(-1, 3), sb = (ka - kb) * uniform(-1, 3);
+    const double ab = pr::dust_limited_diffusivity(ka, kb, ta, tb, c, sa, sb),
+                 ba = pr::dust_limited_diffusivity(kb, ka, tb, ta, -c, sb, sa);
+    ASSERT_EQ(ab, ba);
+    const bool a_gives = c * (ta + tb) > 0;
+    const double kd = a_gives ? ka : kb, slope = a_gives ? sa : sb,
+                 jump = a_gives ? kb - ka : ka - kb;
+    EXPECT_LE(std::abs(ab), pr::kDustDonorCap * std::abs(kd) * (1 + 1e-15));
+    EXPECT_GE(ab * (ta + tb), 0.0);
+    if (slope * jump <= 0 && ab != 0.0) {
+      EXPECT_DOUBLE_EQ(ab, 2 * kd);
+      ++upwind;
+    }
+    if (slope * jump > 0) ++smooth;
+  }
+  EXPECT_GT(smooth, 5000);
+  EXPECT_GT(upwind, 2000);
+  // A linear kappa: the slope is the pair difference, the flux the mean.
+  EXPECT_DOUBLE_EQ(pr::dust_limited_diffusivity(0.003, 0.004, 0.3, 0.3, 1.0, 0.001, -0.001), 0.007);
+  EXPECT_EQ(pr::dust_limited_diffusivity(0.0, 0.5, 0.3, 0.3, 1.0, 0.5, -0.5), 0.0);
+}
+
 TEST_F(PairCases, TheDustToGasVariableKeepsTheTotalFractionBelowOne) {
   // s_j = sqrt(rho_d,j/rho_g) maps every s >= 0 into eps_j in [0, 1) with a total below 1 (the
   // other two variables bound each eps_j only: their total is checked by the state pass).

@@ -440,6 +440,28 @@ std::vector<Study> all_studies() {
                   "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
        {"eps6", "eps8", "eps10"}});
+  s.push_back(
+      {"settling-3d-limited",
+       "settling",
+       "the paper's Figs. 2-3 in 3D as settling-3d, eps_j evolved with the limited donor-cell "
+       "flux (--variable eps --dust-flux limited): the dust of one height stays even, the "
+       "fronts sharp",
+       "quick",
+       {{"dim", "3"}, {"n", "8"}, {"variable", "eps"}, {"dust-flux", "limited"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen, "
+                   "already at 8 across (+0.07, -0.11 and -0.49 % measured; theta +1.15, +0.62, "
+                   "+0.04 %, and at 16 across +1.33, +1.61, +1.64 %: its scatter between the "
+                   "particles of one height grows with resolution)"),
+        list_bound("front_rel_error", {10}, 0.05,
+                   "the largest grains, TVA invalid above ~2 H (+0.25 % measured)"),
+        conserved("dust_mass", 1e-12,
+                  "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
+                  "dust mass kept to round-off (6e-14 measured)")},
+       {"eps6", "eps8", "eps10"}});
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "
@@ -469,6 +491,22 @@ std::vector<Study> all_studies() {
 
   // ---- full set (label long)
   // ---------------------------------------------------------------------
+  s.push_back({"settling-3d-limited-16",
+               "settling",
+               "settling-3d-limited at twice the resolution: 16 across at the midplane (20 436 "
+               "particles), 15 orbits",
+               "full",
+               {{"dim", "3"}, {"n", "16"}, {"variable", "eps"}, {"dust-flux", "limited"}},
+               {},
+               "",
+               0,
+               {list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                           "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
+                           "(+0.17, +0.05 and +0.18 % measured; theta +1.33, +1.61, +1.64 %)"),
+                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.33 % measured)"),
+                conserved("dust_mass", 1e-12,
+                          "each species' dust mass kept to round-off (5e-13 measured)")},
+               {"eps6", "eps8", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",
                "soundwave",
                "linear sound wave in 1D, n = 64 to 512",

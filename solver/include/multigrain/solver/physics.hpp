@@ -87,6 +87,8 @@ struct NoDust {
 /// of eq. 41's geometric one, capped by the donor's share so that eps_j stays >= 0 under a
 /// time-step bound of its own. See dust_variables.hpp for the updates.
 enum class DustVariable { kTheta, kSqrtEpsRho, kSqrtDustToGas, kEps };
+/// The eps variable's pair flux (OneFluid::dust_flux).
+enum class DustFlux { kMean, kDonor, kLimited };
 
 /// One-fluid dust in the terminal-velocity approximation, any number of species (MULTIGRAIN;
 /// Hutchison, Price & Laibe 2018, MNRAS 476, 2186; the paper's eqs. 25-36), evolved as
@@ -116,6 +118,10 @@ struct OneFluid {
   /// (2 % in 1D at hfact 1.2).
   bool normalise_moment = false;
   DustVariable variable = DustVariable::kTheta;
+  /// The eps variable only: its pair flux, the capped arithmetic mean (pairs::
+  /// dust_mean_diffusivity), the donor cell (pairs::dust_donor_diffusivity: upwind, first order)
+  /// or the donor cell with a limited reconstruction (pairs::dust_limited_diffusivity).
+  DustFlux dust_flux = DustFlux::kMean;
   [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
   /// Throws ParameterError naming the offending setting.
   void validate() const;

@@ -110,7 +110,8 @@ class Solver {
       const double span =
           phys_.fixed_particles ? Heun<Dim>::kFirstOrderSpan : Leapfrog<Dim>::kFirstOrderSpan;
       dust_.emplace(phys_.gas, phys_.dust_factor, span, !phys_.fixed_particles,
-                    one->energy_flux_enthalpy, one->normalise_moment, one->variable);
+                    one->energy_flux_enthalpy, one->normalise_moment, one->variable,
+                    one->dust_flux);
     }
     if (!phys_.fixed_particles) force_.emplace(phys_);
     if (phys_.gravity && !phys_.fixed_particles) gravity_.emplace(*phys_.gravity);

@@ -68,13 +68,18 @@ class OneFluidDustPass {
   /// accumulates: S then needs drho/dt).
   OneFluidDustPass(GasLaw gas, double dust_factor, double span, bool energy_accumulates,
                    bool enthalpy_flux, bool normalise_moment = false,
-                   DustVariable variable = DustVariable::kTheta)
+                   DustVariable variable = DustVariable::kTheta,
+                   DustFlux dust_flux = DustFlux::kMean)
       : gas_(gas),
         dust_factor_(dust_factor),
         span_(span),
         energy_accumulates_(energy_accumulates),
         enthalpy_flux_(enthalpy_flux),
         normalise_moment_(normalise_moment),
+        flux_(variable != DustVariable::kEps    ? Flux::kGeometric
+              : dust_flux == DustFlux::kDonor   ? Flux::kDonor
+              : dust_flux == DustFlux::kLimited ? Flux::kLimited
+                                                : Flux::kMean),
         variable_(variable) {}
 
   double run(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourPass<Dim>& nb,
@@ -144,6 +149,46 @@ class OneFluidDustPass {
       }
       moment = moment_.data();
     }
+    // The limited donor cell (pairs::dust_limited_diffusivity): every particle's gradient of
+    // kappa_j = eps_j t~_s,j, sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its
+    // own second moment (exact for a linear kappa on a lattice), laid out [a][dim][species] so
+    // that the species sums read a vector of species at a time.
+    const double* grad_kappa = nullptr;
+    if (flux_ == Flux::kLimited) {
+      grad_kappa_.assign(n * Dim * stride, 0.0);
+      kappa_.resize(n * stride);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+      for (std::size_t q = 0; q < n * stride; ++q) kappa_[q] = sin_theta[q] * sin_theta[q] * tts[q];
+      const double* kappa = kappa_.data();
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+      for (std::size_t a = 0; a < n; ++a) {
+        const double inv_ha = inv_h[a], gna = gnorm[a];
+        std::array<double, Dim> xa;
+        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+        const double* ka = kappa + a * stride;
+        double* const g = grad_kappa_.data() + a * Dim * stride;
+        double second = 0.0;
+        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
+          const std::uint32_t b = idx[j];
+          double dx[Dim];
+          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+          if (!(r2 * inv_ha * inv_ha < K::radius * K::radius) || r2 == 0.0) continue;
+          const double r = std::sqrt(r2);
+          const double w = mass[b] / rho[b] * gna * Shape::df(r * inv_ha) / r;
+          second -= w * r2;
+          const double* kb = kappa + std::size_t(b) * stride;
+          for (int d = 0; d < Dim; ++d) {
+            const double wd = w * dx[d];
+            double* gd = g + std::size_t(d) * stride;
+#pragma omp simd
+            for (std::size_t k = 0; k < stride; ++k) gd[k] += wd * (kb[k] - ka[k]);
+          }
+        }
+        const double scale = second > 0.0 ? Dim / second : 0.0;
+        for (std::size_t q = 0; q < Dim * stride; ++q) g[q] *= scale;
+      }
+      grad_kappa = grad_kappa_.data();
+    }
     // S = sqrt(eps rho) moves with the density (dust_variables.hpp): drho_a/dt = (1/Omega_a)
     // sum_b m_b v_ab . grad_a W_ab(h_a) (the SPH continuity equation with the grad-h term, the
     // exact time derivative of the summation density; Price 2012, JCP 231, 759, eq. 32).
@@ -184,7 +229,7 @@ class OneFluidDustPass {
     double positivity = 0.0;
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda, positivity)
     {
-      std::vector<double> rate(stride), weight, pair_c, pair_d, pair_cu;
+      std::vector<double> rate(stride), weight, pair_c, pair_d, pair_cu, pair_dx;
       std::vector<std::uint32_t> pair_b;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
@@ -201,6 +246,7 @@ class OneFluidDustPass {
           pair_d.resize(count);
           pair_cu.resize(count);
           pair_b.resize(count);
+          if (grad_kappa) pair_dx.resize(count * Dim);
         }
         double* const w = weight.data();
         // Stage 1, vectorised over the neighbours (as in the force loop): m_b Fbar_ab / |r_ab|,
@@ -236,23 +282,52 @@ class OneFluidDustPass {
             pair_d[live] *= gamma_minus_1 * u_mean;
           }
           pair_b[live] = b;
+          if (grad_kappa) {
+            double dx[Dim];
+            pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
+            for (int d = 0; d < Dim; ++d) pair_dx[live * Dim + std::size_t(d)] = dx[d];
+          }
           ++live;
         }
         // Stage 3: the species sums, a vector of species at a time over the pairs, so the
         // sums stay in registers: rate_k = sum_b c_b g_bk and the stiffness sum_k sin theta_k,a
         // sum_b d_b g_bk (= sum_b d_b sum_k sin theta_k,a g_bk: the coupling of eq. 41's
         // Jacobian, pairs::dust_coupling_term, summed in the other order).
-        const PairFactors f{live, pair_b.data(), pair_c.data(), pair_d.data(), pair_cu.data()};
-        const Species sp{sin_theta, tts, stride, tts_a, sin_a};
-        const auto [stiffness, energy_sum] =
-            mean_flux ? species_sums_of<true>(f, sp, adiabatic != nullptr, rate.data())
-                      : species_sums_of<false>(f, sp, adiabatic != nullptr, rate.data());
+        const PairFactors f{live,          pair_b.data(),  pair_c.data(),
+                            pair_d.data(), pair_cu.data(), grad_kappa ? pair_dx.data() : nullptr};
+        const Species sp{sin_theta,
+                         tts,
+                         stride,
+                         tts_a,
+                         sin_a,
+                         grad_kappa,
+                         grad_kappa ? grad_kappa + a * Dim * stride : nullptr};
+        const bool energy = adiabatic != nullptr;
+        std::pair<double, double> sums;
+        switch (flux_) {
+          case Flux::kLimited:
+            sums = species_sums_of<Flux::kLimited>(f, sp, energy, rate.data());
+            break;
+          case Flux::kDonor:
+            sums = species_sums_of<Flux::kDonor>(f, sp, energy, rate.data());
+            break;
+          case Flux::kMean:
+            sums = species_sums_of<Flux::kMean>(f, sp, energy, rate.data());
+            break;
+          case Flux::kGeometric:
+            sums = species_sums_of<Flux::kGeometric>(f, sp, energy, rate.data());
+            break;
+        }
+        const auto [stiffness, energy_sum] = sums;
         if (mean_flux) {
-          // The eps variable's positivity bound (pairs::dust_mean_diffusivity).
+          // The eps variable's positivity bound (pairs::dust_mean_diffusivity or
+          // pairs::dust_donor_diffusivity).
           double c_sum = 0.0, tts_max = 0.0;
           for (std::size_t q = 0; q < live; ++q) c_sum += std::abs(pair_c[q]);
           for (std::size_t k = 0; k < ns; ++k) tts_max = std::max(tts_max, std::abs(tts_a[k]));
-          positivity = std::max(positivity, pairs::kDustDonorCap * tts_max * c_sum);
+          const double factor =
+              flux_ == Flux::kDonor ? pairs::kDustDonorCellFactor : pairs::kDustDonorCap;
+          positivity = std::max(positivity, factor * tts_max * c_sum);
         }
         if (adiabatic) {
           // du~_a/dt += sum_j sum_b D_ab,j u_ab with D_ab,j = sin theta_j,a c_b g_bj (above).
@@ -279,23 +354,28 @@ class OneFluidDustPass {
     std::size_t live;
     const std::uint32_t* b;
     const double *c, *d, *cu;
+    const double* dx;  // r_a - r_b per pair, Dim each (kLimited)
   };
   /// Every particle's species arrays (dust_state's layout) and particle a's own rows.
   struct Species {
     const double *sin_theta, *tts;
     std::size_t stride;
     const double *tts_a, *sin_a;
+    const double *grad_kappa, *grad_a;  // [particle][dim][species], a's row (kLimited)
   };
+  /// The pair flux of the species sums: eq. 41's sin theta_a sin theta_b, or the eps
+  /// variable's mean or donor-cell pair diffusivity.
+  enum class Flux { kGeometric, kMean, kDonor, kLimited };
   /// species_sums with its lane count and energy term fixed at compile time.
-  template <bool kMean>
+  template <Flux kFlux>
   static std::pair<double, double> species_sums_of(const PairFactors& f, const Species& sp,
                                                    bool energy, double* rate) {
     constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
     if (energy)
-      return sp.stride == 1 ? species_sums<1, true, kMean>(f, sp, rate)
-                            : species_sums<kLanes, true, kMean>(f, sp, rate);
-    return sp.stride == 1 ? species_sums<1, false, kMean>(f, sp, rate)
-                          : species_sums<kLanes, false, kMean>(f, sp, rate);
+      return sp.stride == 1 ? species_sums<1, true, kFlux>(f, sp, rate)
+                            : species_sums<kLanes, true, kFlux>(f, sp, rate);
+    return sp.stride == 1 ? species_sums<1, false, kFlux>(f, sp, rate)
+                          : species_sums<kLanes, false, kFlux>(f, sp, rate);
   }
 
   /// Stage 3 of run() for one particle, Lanes species at a time (the stride is a multiple of
@@ -303,9 +383,10 @@ class OneFluidDustPass {
   /// g_bj, the dust term of du~_a/dt. kMean: the eps variable's flux, whose species factor is
   /// the capped pair diffusivity kbar_j,ab (pairs::dust_mean_diffusivity) in place of sin theta_j,a
   /// sin theta_j,b (t~_j,a + t~_j,b) (so the stiffness and energy sums carry no sin theta_j,a).
-  template <std::size_t Lanes, bool kEnergy, bool kMean>
+  template <std::size_t Lanes, bool kEnergy, Flux kFlux>
   static std::pair<double, double> species_sums(const PairFactors& f, const Species& sp,
                                                 double* rate) {
+    constexpr bool kMean = kFlux != Flux::kGeometric;
     double stiffness = 0.0, energy = 0.0;
     for (std::size_t k0 = 0; k0 < sp.stride; k0 += Lanes) {
       double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
@@ -318,10 +399,26 @@ class OneFluidDustPass {
         const double* sin_b = sp.sin_theta + std::size_t(f.b[q]) * sp.stride + k0;
         const double* tts_b = sp.tts + std::size_t(f.b[q]) * sp.stride + k0;
         const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
+        const double* grad_b = kFlux == Flux::kLimited
+                                   ? sp.grad_kappa + std::size_t(f.b[q]) * Dim * sp.stride + k0
+                                   : nullptr;
+        const double* dxq = kFlux == Flux::kLimited ? f.dx + q * Dim : nullptr;
 #pragma omp simd
         for (std::size_t l = 0; l < Lanes; ++l) {
           double g;
-          if constexpr (kMean)
+          if constexpr (kFlux == Flux::kLimited) {
+            // The donors' slopes along the pair: a's towards b, b's towards a (dx = r_a - r_b).
+            double slope_a = 0.0, slope_b = 0.0;
+            for (int dd = 0; dd < Dim; ++dd) {
+              slope_a -= dxq[dd] * sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
+              slope_b += dxq[dd] * grad_b[std::size_t(dd) * sp.stride + l];
+            }
+            g = pairs::dust_limited_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
+                                                tts_ak[l], tts_b[l], c, slope_a, slope_b);
+          } else if constexpr (kFlux == Flux::kDonor)
+            g = pairs::dust_donor_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
+                                              tts_ak[l], tts_b[l], c);
+          else if constexpr (kMean)
             g = pairs::dust_mean_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], c);
           else
             g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
@@ -343,10 +440,13 @@ class OneFluidDustPass {
   GasLaw gas_;
   double dust_factor_, span_;
   bool energy_accumulates_, enthalpy_flux_, normalise_moment_;
+  Flux flux_;
   DustVariable variable_;
   std::vector<double> rho_rate_;    // drho/dt per particle (S with moving particles)
   std::vector<double> gas_energy_;  // u = u~/(1 - eps) per particle (adiabatic)
   std::vector<double> moment_;      // M_a (normalise_moment)
+  std::vector<double> grad_kappa_;  // grad kappa_j per particle, [a][dim][species] (kLimited)
+  std::vector<double> kappa_;       // kappa_j = eps_j t~_s,j per particle (kLimited)
 };
 
 }  // namespace multigrain::solver
