@@ -325,8 +325,14 @@ SceneSetup settling(const ParamValues& v) {
         height[j] = 0.5 * sum;
         resolved[j] = all_resolved ? 1.0 : 0.0;
       }
-      relative[j] = (height[j] - z_exact) / std::max(dust_top - z_exact, 1e-300);
-      ode_relative[j] = (height[j] - z_ode) / std::max(disc.zmax - z_ode, 1e-300);
+      // Relative to the fall; a front that has fallen less than 1e-6 H (the reference's, or the
+      // test grain's, still at its top: a dust-laden column, whose t~_s -> 0, or a very early
+      // output) has no measurable relative error: 0, and unresolved.
+      constexpr double kNoFall = 1e-6;
+      const double fall = dust_top - z_exact, ode_fall = disc.zmax - z_ode;
+      if (fall < kNoFall) resolved[j] = 0.0;
+      relative[j] = fall < kNoFall ? 0.0 : (height[j] - z_exact) / fall;
+      ode_relative[j] = ode_fall < kNoFall ? 0.0 : (height[j] - z_ode) / ode_fall;
     }
     // Where the terminal-velocity approximation holds: the Stokes number tau_j Omega of the
     // initial column below 1 (tau_j grows as 1/rho towards the top). Above that height the

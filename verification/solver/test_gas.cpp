@@ -245,6 +245,29 @@ TEST(HydrostaticColumn, TheSettlingMixtureStartsInItsOwnBalance) {
   EXPECT_LT(drift["0.1"].first, 2 * drift["1e-6"].first + 1e-3);
 }
 
+TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
+  // At dtg 100 the mixture is 99 % dust, t~_s = tau_j - sum_k eps_k tau_k is nearly zero and
+  // the reference's fronts barely leave the dust top: a front that has fallen less than 1e-6 H
+  // reports 0 and unresolved, never the 1e299 of a division by the vanishing fall.
+  const auto setup = multigrain::scenes::build_scene(
+      "settling", {{"n", "100"}, {"dtg", "100"}, {"orbits", "0.5"}});
+  multigrain::solver::RunOptions opt;
+  opt.tmax = setup.tmax;
+  const auto r = multigrain::solver::run(setup.physics, setup.state, opt);
+  const auto extra = setup.extra_results(r.final);
+  // (The single-grain ODE starts at zmax = 3 H, far above this column's dust top at ~0.3 H:
+  // its errors are large, and must still be finite.)
+  for (const char* key : {"front_rel_error", "front_rel_error_ode", "front_height"})
+    for (const double v : extra.at(key)) EXPECT_TRUE(std::isfinite(v)) << key;
+  for (const double v : extra.at("front_rel_error")) EXPECT_LT(std::abs(v), 1e3);
+  const auto& rel = extra.at("front_rel_error");
+  const auto& resolved = extra.at("front_resolved");
+  for (std::size_t j = 0; j < rel.size(); ++j)
+    if (rel[j] == 0.0) {
+      EXPECT_EQ(resolved[j], 0.0) << "species " << j;
+    }
+}
+
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
   // 3D wave with 32 x 12 x 12 > 4096 particles, so the threaded code paths are used.
   std::map<std::string, std::string> p = {{"n", "32"},     {"dim", "3"},   {"ny", "12"},
