@@ -22,11 +22,9 @@
 namespace multigrain::analytic {
 namespace {
 
-using detail::ControlDeleter;
-using detail::EvolveDeleter;
+using detail::integrate_capped;
 using detail::kDryFraction;
-using detail::limited_slope;
-using detail::StepDeleter;
+using detail::limited_slopes;
 
 int column_rhs(double /*t*/, const double y[], double dydt[], void* params) {
   static_cast<SettlingColumn*>(params)->rhs(y, dydt);
@@ -124,12 +122,7 @@ void SettlingColumn::rhs(const double* y, double* dydt) {
     const double* yj = y + j * nz;
     const double* wj = w_.data() + j * (nz + 1);
     double* dj = dydt + j * nz;
-    // Limited slopes; ghost cells: mirror at the midplane, zero gradient at the top.
-    for (std::size_t i = 0; i < nz; ++i) {
-      const double below = i == 0 ? yj[0] : yj[i - 1];
-      const double above = i + 1 == nz ? yj[nz - 1] : yj[i + 1];
-      rec_[i] = limited_slope(lim, yj[i] - below, above - yj[i]);
-    }
+    limited_slopes(lim, yj, nz, rec_.data());
     double flux_below = 0;  // F at face 0 (midplane wall)
     for (std::size_t i = 0; i < nz; ++i) {
       double flux_above = 0;  // F at face i+1; zero at the top wall
@@ -158,22 +151,9 @@ void SettlingColumn::advance(double t) {
     std::fill_n(scale.begin() + static_cast<std::ptrdiff_t>(j * setup_.nz), setup_.nz,
                 threshold_[j] / kDryFraction);
   gsl_odeiv2_system sys{column_rhs, nullptr, dim, this};
-  std::unique_ptr<gsl_odeiv2_step, StepDeleter> step(
-      gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkf45, dim));
-  std::unique_ptr<gsl_odeiv2_control, ControlDeleter> control(
-      gsl_odeiv2_control_scaled_new(setup_.atol, setup_.rtol, 1.0, 0.0, scale.data(), dim));
-  std::unique_ptr<gsl_odeiv2_evolve, EvolveDeleter> evolve(gsl_odeiv2_evolve_alloc(dim));
-  double h = std::numeric_limits<double>::infinity();
-  while (t_ < t) {
-    const double cap = step_cap(y_.data());
-    h = std::min({h, cap, t - t_});
-    const int status = gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &t_,
-                                               t, &h, y_.data());
-    if (status != GSL_SUCCESS)
-      throw std::runtime_error(
-          fmt::format("settling PDE integration failed at t = {} s: {}", t_, gsl_strerror(status)));
-    ++steps_;
-  }
+  steps_ += integrate_capped(
+      sys, y_, scale, setup_.atol, setup_.rtol, t_, t,
+      [this](const double* y) { return step_cap(y); }, "settling PDE");
 }
 
 std::vector<double> SettlingColumn::rho_dust(std::size_t j) const {

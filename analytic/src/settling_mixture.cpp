@@ -24,11 +24,9 @@
 namespace multigrain::analytic {
 namespace {
 
-using detail::ControlDeleter;
-using detail::EvolveDeleter;
+using detail::integrate_capped;
 using detail::kDryFraction;
-using detail::limited_slope;
-using detail::StepDeleter;
+using detail::limited_slopes;
 
 // 8-point Gauss-Legendre rule on [0, 1] (nodes and weights from the Legendre polynomial P_8).
 constexpr std::array<double, 8> kNodes = {
@@ -113,6 +111,8 @@ SettlingMixtureColumn::SettlingMixtureColumn(SettlingColumnSetup setup) : setup_
   k_c_.assign(nz, 1.0);
   rec_.resize(nz);
   g_.resize(nz + 1);
+  face_.resize(n_ * (nz + 1));
+  sigma_face_.resize(nz + 1);
   // A uniform mixture is a Gaussian of scale height H/sqrt(1 + dtg) below its top.
   double dtg_total = 0;
   for (double v : d.dtg) dtg_total += v;
@@ -121,12 +121,7 @@ SettlingMixtureColumn::SettlingMixtureColumn(SettlingColumnSetup setup) : setup_
   mtail_ = mtail_c_ * d.rho_g0 * H_;
   dmu_.resize(nz);
   for (std::size_t i = 0; i < nz; ++i) dmu_[i] = dmu_c_[i] * d.rho_g0 * H_;
-  zf_.resize(nz + 1);
-  pf_.resize(nz + 1);
-  for (std::size_t f = 0; f <= nz; ++f) {
-    zf_[f] = zf_c_[f] * H_;
-    pf_[f] = pf_c_[f] * d.rho_g0;
-  }
+  publish_faces();
 }
 
 void SettlingMixtureColumn::hydrostatic(const double* y) {
@@ -219,14 +214,13 @@ void SettlingMixtureColumn::rhs(const double* y, double* dydt) {
   const SlopeLimiter lim = setup_.limiter;
   // Face values from the upwind cell above (its lower edge), every species reconstructed with
   // its own limited slope; the face's total density uses the same reconstructed values.
-  std::vector<double> face(n_ * (nz + 1), 0.0), sigma_face(nz + 1, 0.0);
+  std::vector<double>& face = face_;
+  std::vector<double>& sigma_face = sigma_face_;
+  std::fill(face.begin(), face.end(), 0.0);
+  std::fill(sigma_face.begin(), sigma_face.end(), 0.0);
   for (std::size_t j = 0; j < n_; ++j) {
     const double* yj = y + j * nz;
-    for (std::size_t i = 0; i < nz; ++i) {
-      const double below = i == 0 ? yj[0] : yj[i - 1];
-      const double above = i + 1 == nz ? yj[nz - 1] : yj[i + 1];
-      rec_[i] = limited_slope(lim, yj[i] - below, above - yj[i]);
-    }
+    limited_slopes(lim, yj, nz, rec_.data());
     for (std::size_t f = 1; f < nz; ++f) {
       const double v = yj[f] > threshold_[j] ? yj[f] - 0.5 * rec_[f] : 0.0;
       face[j * (nz + 1) + f] = v;
@@ -255,27 +249,19 @@ void SettlingMixtureColumn::advance(double t) {
   for (std::size_t j = 0; j < n_; ++j)
     std::fill_n(scale.begin() + std::ptrdiff_t(j * nz), nz, setup_.disc.dtg[j]);
   gsl_odeiv2_system sys{mixture_rhs, nullptr, dim, this};
-  std::unique_ptr<gsl_odeiv2_step, StepDeleter> step(
-      gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkf45, dim));
-  std::unique_ptr<gsl_odeiv2_control, ControlDeleter> control(
-      gsl_odeiv2_control_scaled_new(setup_.atol, setup_.rtol, 1.0, 0.0, scale.data(), dim));
-  std::unique_ptr<gsl_odeiv2_evolve, EvolveDeleter> evolve(gsl_odeiv2_evolve_alloc(dim));
-  double h = std::numeric_limits<double>::infinity();
-  while (t_ < t) {
-    const double cap = step_cap(y_.data());
-    h = std::min({h, cap, t - t_});
-    const int status = gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &t_,
-                                               t, &h, y_.data());
-    if (status != GSL_SUCCESS)
-      throw std::runtime_error(fmt::format(
-          "settling mixture PDE integration failed at t = {} s: {}", t_, gsl_strerror(status)));
-    ++steps_;
-  }
-  hydrostatic(y_.data());
-  const SettlingDisc& d = setup_.disc;
-  for (std::size_t f = 0; f <= nz; ++f) {
+  steps_ += integrate_capped(
+      sys, y_, scale, setup_.atol, setup_.rtol, t_, t,
+      [this](const double* y) { return step_cap(y); }, "settling mixture PDE");
+  hydrostatic(y_.data());  // the last evaluation was at a trial stage's state
+  publish_faces();
+}
+
+void SettlingMixtureColumn::publish_faces() {
+  zf_.resize(zf_c_.size());
+  pf_.resize(pf_c_.size());
+  for (std::size_t f = 0; f < zf_c_.size(); ++f) {
     zf_[f] = zf_c_[f] * H_;
-    pf_[f] = pf_c_[f] * d.rho_g0;
+    pf_[f] = pf_c_[f] * setup_.disc.rho_g0;
   }
 }
 

@@ -3,10 +3,16 @@
 // GSL's odeiv2 objects.
 #pragma once
 
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <vector>
 
 #include "multigrain/analytic/settling.hpp"
 
@@ -33,6 +39,16 @@ inline double limited_slope(SlopeLimiter limiter, double a, double b) {
   return 0.0;
 }
 
+// The limited slopes of one species' nz cell values y into slopes, with the columns' ghost
+// cells: mirrored at the midplane, zero gradient at the top.
+inline void limited_slopes(SlopeLimiter limiter, const double* y, std::size_t nz, double* slopes) {
+  for (std::size_t i = 0; i < nz; ++i) {
+    const double below = i == 0 ? y[0] : y[i - 1];
+    const double above = i + 1 == nz ? y[nz - 1] : y[i + 1];
+    slopes[i] = limited_slope(limiter, y[i] - below, above - y[i]);
+  }
+}
+
 struct StepDeleter {
   void operator()(gsl_odeiv2_step* p) const { gsl_odeiv2_step_free(p); }
 };
@@ -42,5 +58,32 @@ struct ControlDeleter {
 struct EvolveDeleter {
   void operator()(gsl_odeiv2_evolve* p) const { gsl_odeiv2_evolve_free(p); }
 };
+
+/// Advances y from time to t with GSL odeiv2 rkf45 under the scaled error control (atol and
+/// rtol relative to `scale` per component), every step also capped at cap(y) (the columns'
+/// CFL bound); returns the steps taken. Throws std::runtime_error naming `what` on failure.
+template <class Cap>
+std::size_t integrate_capped(gsl_odeiv2_system& sys, std::vector<double>& y,
+                             const std::vector<double>& scale, double atol, double rtol,
+                             double& time, double t, Cap cap, const char* what) {
+  const std::size_t dim = y.size();
+  std::unique_ptr<gsl_odeiv2_step, StepDeleter> step(
+      gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkf45, dim));
+  std::unique_ptr<gsl_odeiv2_control, ControlDeleter> control(
+      gsl_odeiv2_control_scaled_new(atol, rtol, 1.0, 0.0, scale.data(), dim));
+  std::unique_ptr<gsl_odeiv2_evolve, EvolveDeleter> evolve(gsl_odeiv2_evolve_alloc(dim));
+  double h = std::numeric_limits<double>::infinity();
+  std::size_t steps = 0;
+  while (time < t) {
+    h = std::min({h, cap(y.data()), t - time});
+    const int status = gsl_odeiv2_evolve_apply(evolve.get(), control.get(), step.get(), &sys, &time,
+                                               t, &h, y.data());
+    if (status != GSL_SUCCESS)
+      throw std::runtime_error(
+          fmt::format("{} integration failed at t = {} s: {}", what, time, gsl_strerror(status)));
+    ++steps;
+  }
+  return steps;
+}
 
 }  // namespace multigrain::analytic::detail

@@ -250,6 +250,8 @@ class SettlingMixtureColumn {
   void hydrostatic(const double* y);
   [[nodiscard]] double step_cap(const double* y);
   [[nodiscard]] std::size_t cell_of(double z_code) const;
+  /// The cgs copies of the faces' heights and gas densities, for the accessors.
+  void publish_faces();
 
   SettlingColumnSetup setup_;
   std::size_t n_ = 0;
@@ -258,7 +260,7 @@ class SettlingMixtureColumn {
   // Code units inside: length H, time 1/Omega, density rho_g0 (so cs = 1 and P = rho_g).
   std::vector<double> dmu_c_, y_, threshold_, zf_c_, pf_c_, k_c_;
   std::vector<double> zf_, pf_, dmu_;  // cgs copies for the accessors
-  std::vector<double> rec_, g_;        // scratch
+  std::vector<double> rec_, g_, face_, sigma_face_;  // scratch of rhs
   double ztop_guess_ = 0;
 };
 

@@ -62,35 +62,16 @@ inline double dust_mean_diffusivity(double kappa_a, double kappa_b, double pair_
   const double cap = kDustDonorCap * std::abs(donor);
   return std::abs(sum) > cap ? std::copysign(cap, sum) : sum;
 }
-/// The donor-cell pair diffusivity of species j for the eps variable (OneFluid::donor_cell):
-/// 2 kappa of the particle the dust leaves, the one upwind of the pair's drift (c (t~_a + t~_b)
-/// > 0: a, else b), so that it equals kappa_a + kappa_b where the two hold the same dust. The
-/// first-order upwind flux of finite volumes (Godunov 1959; donor cell): a particle's outflow is
-/// in proportion to what it holds and its inflow to what its upwind neighbours hold, so noise
-/// in eps_j between particles decays instead of growing (the central means feed a dusty particle
-/// from its neighbours in proportion to its own dust), and a forward-Euler step below
-/// 1/(2 |t~_s,j| sum_b |c_ab|) keeps eps_j >= 0. Zero where the donor's t~ has the other sign
-/// than the pair's (where t~ changes sign across the pair: no drift to carry). Antisymmetric as
-/// dust_mean_diffusivity (the donor is the same seen from either side).
-inline double dust_donor_diffusivity(double kappa_a, double kappa_b, double tts_a, double tts_b,
-                                     double pair_factor) {
-  const double mean = tts_a + tts_b;
-  const bool from_a = pair_factor * mean > 0.0;
-  const double kappa = from_a ? kappa_a : kappa_b, tts = from_a ? tts_a : tts_b;
-  return tts * mean > 0.0 ? 2.0 * kappa : 0.0;
-}
-/// The positivity-bound factor of the donor-cell flux (dust_donor_diffusivity), in units of
-/// |t~_s,j| sum_b |c_ab|.
-inline constexpr double kDustDonorCellFactor = 2.0;
 /// The limited donor-cell pair diffusivity (OneFluid::dust_flux kLimited): 2 kappa at the pair's
-/// midpoint, reconstructed from the donor (as dust_donor_diffusivity) along the pair with the
-/// donor's gradient, kappa_d + s/2, s = minmod(slope, 2 (kappa_r - kappa_d)) (van Leer 1979's
-/// MUSCL with the minmod limiter; slope = (x_r - x_d) . grad kappa_d, which the caller passes for
-/// either donor). Where kappa is smooth s is the pair difference and the flux the second-order
-/// kappa_a + kappa_b; at an extremum or a front it falls back to the donor cell. Capped at
-/// 4 |kappa_d| (kDustDonorCap), which keeps the eps variable's positivity bound, and zero where
-/// the donor's t~ has the other sign than the pair's. Antisymmetric as dust_donor_diffusivity
-/// when slope_a and slope_b are the same seen from either side.
+/// midpoint, reconstructed from the donor (the particle upwind of the drift, as in
+/// dust_donor_diffusivity below) along the pair with the donor's gradient, kappa_d + s/2, s =
+/// minmod(slope, 2 (kappa_r - kappa_d)) (van Leer 1979's MUSCL with the minmod limiter; slope =
+/// (x_r - x_d) . grad kappa_d, which the caller passes for either donor). Where kappa is smooth s
+/// is the pair difference and the flux the second-order kappa_a + kappa_b; at an extremum or a
+/// front it falls back to the donor cell. Capped at 4 |kappa_d| (kDustDonorCap), which keeps the
+/// eps variable's positivity bound, and zero where the donor's t~ has the other sign than the
+/// pair's. m_a times the pair flux is antisymmetric when slope_a and slope_b are the same seen from
+/// either side.
 inline double dust_limited_diffusivity(double kappa_a, double kappa_b, double tts_a, double tts_b,
                                        double pair_factor, double slope_a, double slope_b) {
   const double mean = tts_a + tts_b;
@@ -103,6 +84,24 @@ inline double dust_limited_diffusivity(double kappa_a, double kappa_b, double tt
   const double value = face * kd > 0.0 ? std::copysign(std::min(std::abs(face), cap), kd) : 0.0;
   return tts * mean > 0.0 ? value : 0.0;
 }
+/// The donor-cell pair diffusivity of species j for the eps variable (OneFluid::dust_flux kDonor):
+/// 2 kappa of the particle the dust leaves, the one upwind of the pair's drift (c (t~_a + t~_b)
+/// > 0: a, else b), so that it equals kappa_a + kappa_b where the two hold the same dust. The
+/// first-order upwind flux of finite volumes (Godunov 1959; donor cell): a particle's outflow is
+/// in proportion to what it holds and its inflow to what its upwind neighbours hold, so noise
+/// in eps_j between particles decays instead of growing (the central means feed a dusty particle
+/// from its neighbours in proportion to its own dust), and a forward-Euler step below
+/// 1/(2 |t~_s,j| sum_b |c_ab|) keeps eps_j >= 0. Zero where the donor's t~ has the other sign
+/// than the pair's (where t~ changes sign across the pair: no drift to carry). Antisymmetric as
+/// dust_mean_diffusivity (the donor is the same seen from either side).
+inline double dust_donor_diffusivity(double kappa_a, double kappa_b, double tts_a, double tts_b,
+                                     double pair_factor) {
+  // The limited donor cell without its slopes: 2 kappa_donor exactly (below the cap of 4).
+  return dust_limited_diffusivity(kappa_a, kappa_b, tts_a, tts_b, pair_factor, 0.0, 0.0);
+}
+/// The positivity-bound factor of the donor-cell flux (dust_donor_diffusivity), in units of
+/// |t~_s,j| sum_b |c_ab|.
+inline constexpr double kDustDonorCellFactor = 2.0;
 /// The pair's share of the Gershgorin bound of the rate matrix of the total eps. From eq. 41,
 /// deps_a/dt = sum_b |w_ab| g_ab (P_a - P_b) with w the pair weight; with P = c_s^2 (1 - eps)
 /// rho (eq. 24, isothermal) the Jacobian d(deps_a/dt)/d(eps) has the diagonal -c_s^2 rho_a
