@@ -5,9 +5,10 @@
 # errors against our references at that time (Phantom's dump read by `multigrain check
 # settling`).
 #
-#   bash benchmarks/phantom_settling.sh PHANTOM_BIN_DIR [ROUNDS] [VARIABLE]
+#   bash benchmarks/phantom_settling.sh PHANTOM_BIN_DIR [ROUNDS] [VARIABLE] [DUST_FLUX]
 #
-# VARIABLE: our --variable (default theta).
+# VARIABLE: our --variable (default theta); DUST_FLUX: our --dust-flux for VARIABLE eps (mean,
+# donor or limited; default: the scene's).
 # PHANTOM_BIN_DIR holds `phantom` and `phantomsetup` built with SETUP=dustsettle from a source
 # tree patched with ../shared/peers/dustsettle_patch.diff (without it ten sizes run as one).
 # Ours runs Phantom's grain sizes (the centres of its ten log bins) and dust-to-gas ratios, as
@@ -17,6 +18,8 @@ set -euo pipefail
 bin=$(cd "${1:?usage: $0 PHANTOM_BIN_DIR [ROUNDS] [VARIABLE]}" && pwd)
 rounds=${2:-2}
 variable=${3:-theta}
+flux_args=()
+[ -n "${4:-}" ] && flux_args=(--dust-flux "$4")
 here=$(cd "$(dirname "$0")/.." && pwd)
 mg="$here/build/bin/multigrain"
 setup="$here/../shared/peers/dustsettle-10grains.setup"
@@ -69,8 +72,8 @@ for ((i = 1; i <= rounds; ++i)); do
     [ "$limit" = off ] && relax=0
     "$mg" run settling --dim 3 --n 16 --sizes "$sizes" --dtg "$dtg" --rhog0 "$rhog0" \
       --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --relax "$relax" \
-      --variable "$variable" --json ours.json \
+      --variable "$variable" "${flux_args[@]}" --json ours.json \
       2> /dev/null
-    report "ours ($variable), limiter $limit, relax $relax" ours.json
+    report "ours ($variable${4:+ $4}), limiter $limit, relax $relax" ours.json
   done
 done

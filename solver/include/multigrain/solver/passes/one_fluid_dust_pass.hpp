@@ -155,38 +155,11 @@ class OneFluidDustPass {
     // that the species sums read a vector of species at a time.
     const double* grad_kappa = nullptr;
     if (flux_ == Flux::kLimited) {
-      grad_kappa_.assign(n * Dim * stride, 0.0);
       kappa_.resize(n * stride);
+      grad_kappa_.resize(n * Dim * stride);
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
       for (std::size_t q = 0; q < n * stride; ++q) kappa_[q] = sin_theta[q] * sin_theta[q] * tts[q];
-      const double* kappa = kappa_.data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        const double inv_ha = inv_h[a], gna = gnorm[a];
-        std::array<double, Dim> xa;
-        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
-        const double* ka = kappa + a * stride;
-        double* const g = grad_kappa_.data() + a * Dim * stride;
-        double second = 0.0;
-        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
-          const std::uint32_t b = idx[j];
-          double dx[Dim];
-          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
-          if (!(r2 * inv_ha * inv_ha < K::radius * K::radius) || r2 == 0.0) continue;
-          const double r = std::sqrt(r2);
-          const double w = mass[b] / rho[b] * gna * Shape::df(r * inv_ha) / r;
-          second -= w * r2;
-          const double* kb = kappa + std::size_t(b) * stride;
-          for (int d = 0; d < Dim; ++d) {
-            const double wd = w * dx[d];
-            double* gd = g + std::size_t(d) * stride;
-#pragma omp simd
-            for (std::size_t k = 0; k < stride; ++k) gd[k] += wd * (kb[k] - ka[k]);
-          }
-        }
-        const double scale = second > 0.0 ? Dim / second : 0.0;
-        for (std::size_t q = 0; q < Dim * stride; ++q) g[q] *= scale;
-      }
+      gradients(n, stride, pos, period, offsets, ends, idx, img, inv_h, gnorm, mass, rho);
       grad_kappa = grad_kappa_.data();
     }
     // S = sqrt(eps rho) moves with the density (dust_variables.hpp): drho_a/dt = (1/Omega_a)
@@ -229,7 +202,7 @@ class OneFluidDustPass {
     double positivity = 0.0;
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda, positivity)
     {
-      std::vector<double> rate(stride), weight, pair_c, pair_d, pair_cu, pair_dx;
+      std::vector<double> rate(stride), weight, separations, pair_c, pair_d, pair_cu, pair_dx;
       std::vector<std::uint32_t> pair_b;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
@@ -246,9 +219,13 @@ class OneFluidDustPass {
           pair_d.resize(count);
           pair_cu.resize(count);
           pair_b.resize(count);
-          if (grad_kappa) pair_dx.resize(count * Dim);
+          if (grad_kappa) {
+            separations.resize(count * Dim);
+            pair_dx.resize(count * Dim);
+          }
         }
         double* const w = weight.data();
+        double* const dxs = separations.data();  // [Dim][count] (kLimited)
         // Stage 1, vectorised over the neighbours (as in the force loop): m_b Fbar_ab / |r_ab|,
         // zero outside both supports.
 #pragma omp simd
@@ -264,12 +241,13 @@ class OneFluidDustPass {
                      pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
           const double mb = mass[b];  // loaded unconditionally: a masked load stops vectorising
           w[j] = inside ? mb * Fbar / r : 0.0;
+          if (grad_kappa)
+            for (int d = 0; d < Dim; ++d) dxs[std::size_t(d) * count + j] = dx[d];
         }
         // Stage 2: the pairs inside a support, with their two pair factors: c for the rates
         // and d (the weight's share of the Gershgorin bound) for the stiffness.
-        std::size_t live = 0;
+        std::size_t live = 0;  // compacted without a branch, as in gradients()
         for (std::size_t j = 0; j < count; ++j) {
-          if (w[j] == 0.0) continue;
           const std::uint32_t b = idx[begin + j];
           const double rho_b = rho[b];
           double pair_weight = pairs::dust_pair_weight(w[j], rho_a, rho_b);
@@ -282,12 +260,10 @@ class OneFluidDustPass {
             pair_d[live] *= gamma_minus_1 * u_mean;
           }
           pair_b[live] = b;
-          if (grad_kappa) {
-            double dx[Dim];
-            pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
-            for (int d = 0; d < Dim; ++d) pair_dx[live * Dim + std::size_t(d)] = dx[d];
-          }
-          ++live;
+          if (grad_kappa)
+            for (int d = 0; d < Dim; ++d)
+              pair_dx[live * Dim + std::size_t(d)] = dxs[std::size_t(d) * count + j];
+          live += w[j] != 0.0;
         }
         // Stage 3: the species sums, a vector of species at a time over the pairs, so the
         // sums stay in registers: rate_k = sum_b c_b g_bk and the stiffness sum_k sin theta_k,a
@@ -366,6 +342,89 @@ class OneFluidDustPass {
   /// The pair flux of the species sums: eq. 41's sin theta_a sin theta_b, or the eps
   /// variable's mean or donor-cell pair diffusivity.
   enum class Flux { kGeometric, kMean, kDonor, kLimited };
+
+  /// Every particle's gradient of kappa_j = eps_j t~_s,j (kappa_ filled) for the limited donor
+  /// cell, into grad_kappa_: sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its own
+  /// second moment, -(1/nu) sum_b (m_b/rho_b) F_ab(h_a) |r_ab| (exact for a linear kappa on a
+  /// lattice). Two stages as the rates' loop: the pair weights (m_b/rho_b) F_ab r_ab/|r_ab|
+  /// vectorised over the neighbours, then the species sums Lanes species at a time over the
+  /// pairs inside h_a, Dim x Lanes accumulators in registers (the species-inner form, re-reading
+  /// and re-writing Dim rows of the gradient per pair, took about as long as all of the mean
+  /// flux's pass).
+  void gradients(std::size_t n, std::size_t stride, const std::array<const double*, Dim>& pos,
+                 const std::array<double, Dim>& period, const std::uint64_t* offsets,
+                 const std::uint64_t* ends, const std::uint32_t* idx, const std::uint32_t* img,
+                 const double* inv_h, const double* gnorm, const double* mass, const double* rho) {
+    const double* kappa = kappa_.data();
+#pragma omp parallel if (n > kSerialBelow)
+    {
+      std::vector<double> weight, pair_w;
+      std::vector<std::uint32_t> pair_b;
+#pragma omp for schedule(guided)
+      for (std::size_t a = 0; a < n; ++a) {
+        const double inv_ha = inv_h[a], gna = gnorm[a];
+        std::array<double, Dim> xa;
+        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+        const std::uint64_t begin = offsets[a];
+        const std::size_t count = ends[a] - begin;
+        if (weight.size() < count * (Dim + 1)) {
+          weight.resize(count * (Dim + 1));
+          pair_w.resize(count * Dim);
+          pair_b.resize(count);
+        }
+        double* const w = weight.data();  // [Dim + 1][count]: w dx_d, then w
+        double second = 0.0;
+#pragma omp simd reduction(+ : second)
+        for (std::size_t j = 0; j < count; ++j) {
+          const std::uint32_t b = idx[begin + j];
+          double dx[Dim];
+          const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
+          const bool inside = (r2 * inv_ha * inv_ha < K::radius * K::radius) & (r2 > 0.0);
+          const double r = std::sqrt(r2);
+          const double wj = inside ? mass[b] / rho[b] * gna * Shape::df(r * inv_ha) / r : 0.0;
+          second -= wj * r2;
+          for (int d = 0; d < Dim; ++d) w[std::size_t(d) * count + j] = wj * dx[d];
+          w[Dim * count + j] = wj;
+        }
+        std::size_t live = 0;  // compacted without a branch: which pairs are inside is random
+        for (std::size_t j = 0; j < count; ++j) {
+          for (int d = 0; d < Dim; ++d)
+            pair_w[live * Dim + std::size_t(d)] = w[std::size_t(d) * count + j];
+          pair_b[live] = idx[begin + j];
+          live += w[Dim * count + j] != 0.0;
+        }
+        const double scale = second > 0.0 ? Dim / second : 0.0;
+        double* const g = grad_kappa_.data() + a * Dim * stride;
+        if (stride == 1)
+          gradient_sums<1>(live, pair_b.data(), pair_w.data(), kappa, stride, a, scale, g);
+        else
+          gradient_sums<OneFluidStatePass<Dim>::kSpeciesLanes>(live, pair_b.data(), pair_w.data(),
+                                                               kappa, stride, a, scale, g);
+      }
+    }
+  }
+  /// gradients()' species sums for one particle, Lanes species at a time.
+  template <std::size_t Lanes>
+  static void gradient_sums(std::size_t live, const std::uint32_t* pair_b, const double* pair_w,
+                            const double* kappa, std::size_t stride, std::size_t a, double scale,
+                            double* g) {
+    for (std::size_t k0 = 0; k0 < stride; k0 += Lanes) {
+      double sum[Dim][Lanes] = {}, ka[Lanes];
+      for (std::size_t l = 0; l < Lanes; ++l) ka[l] = kappa[a * stride + k0 + l];
+      for (std::size_t q = 0; q < live; ++q) {
+        const double* kb = kappa + std::size_t(pair_b[q]) * stride + k0;
+        const double* wq = pair_w + q * Dim;
+#pragma omp simd
+        for (std::size_t l = 0; l < Lanes; ++l) {
+          const double jump = kb[l] - ka[l];
+          for (int d = 0; d < Dim; ++d) sum[d][l] += wq[d] * jump;
+        }
+      }
+      for (int d = 0; d < Dim; ++d)
+        for (std::size_t l = 0; l < Lanes; ++l)
+          g[std::size_t(d) * stride + k0 + l] = sum[d][l] * scale;
+    }
+  }
   /// species_sums with its lane count and energy term fixed at compile time.
   template <Flux kFlux>
   static std::pair<double, double> species_sums_of(const PairFactors& f, const Species& sp,
@@ -390,10 +449,13 @@ class OneFluidDustPass {
     double stiffness = 0.0, energy = 0.0;
     for (std::size_t k0 = 0; k0 < sp.stride; k0 += Lanes) {
       double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
-             kappa_ak[Lanes];
+             kappa_ak[Lanes], grad_ak[Dim][Lanes] = {};
       for (std::size_t l = 0; l < Lanes; ++l) {
         tts_ak[l] = sp.tts_a[k0 + l];
         kappa_ak[l] = sp.sin_a[k0 + l] * sp.sin_a[k0 + l] * tts_ak[l];
+        if constexpr (kFlux == Flux::kLimited)
+          for (int dd = 0; dd < Dim; ++dd)
+            grad_ak[dd][l] = sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
       }
       for (std::size_t q = 0; q < f.live; ++q) {
         const double* sin_b = sp.sin_theta + std::size_t(f.b[q]) * sp.stride + k0;
@@ -410,7 +472,7 @@ class OneFluidDustPass {
             // The donors' slopes along the pair: a's towards b, b's towards a (dx = r_a - r_b).
             double slope_a = 0.0, slope_b = 0.0;
             for (int dd = 0; dd < Dim; ++dd) {
-              slope_a -= dxq[dd] * sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
+              slope_a -= dxq[dd] * grad_ak[dd][l];
               slope_b += dxq[dd] * grad_b[std::size_t(dd) * sp.stride + l];
             }
             g = pairs::dust_limited_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
