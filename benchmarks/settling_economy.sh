@@ -5,19 +5,24 @@
 # particle-step, the economy (ten runs over one) and the marginal cost per species as a fraction
 # of the scene's gas step (the step without the dust passes).
 #
-#   bash benchmarks/settling_economy.sh [N_ACROSS]      (default 8: 2562 particles, ~3.5 min)
+#   bash benchmarks/settling_economy.sh [N_ACROSS [ARGS...]]  (default 8: 2562 particles, ~3.5 min)
+#
+# ARGS: more options for every run, e.g. --variable eps --dust-flux limited.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 mg="$here/build/bin/multigrain"
 [ -x "$mg" ] || { echo "build multigrain first (bash scripts/build.sh)" >&2; exit 1; }
 n=${1:-8}
+shift || true
+extra=("$@")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export OMP_NUM_THREADS=1
 run() {  # json, extra arguments...
   local json=$1
   shift
-  "$mg" run settling --dim 3 --n "$n" --threads 1 --outputs 0 --json "$json" "$@" 2> /dev/null
+  "$mg" run settling --dim 3 --n "$n" --threads 1 --outputs 0 --json "$json" "${extra[@]}" "$@" \
+    2> /dev/null
 }
 run "$work/ten.json"
 # The 10-species run's own sizes (µm) and dust-to-gas ratios, one species at a time.

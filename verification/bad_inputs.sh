@@ -83,7 +83,7 @@ done <<EOF_TABLE
 2|--dust-flux-limit|run settling --dust-flux-limit maybe
 2|--dust-moment|run diffusion --dust-moment exact
 2|--variable|run settling --variable dust-fraction
-2|--dust-flux|run settling --dust-flux donor
+2|--dust-flux|run settling --variable theta --dust-flux donor
 2|--dust-flux|run settling --variable eps --dust-flux upwind
 2|--relax|run settling --relax -0.5
 2|--relax|run settling --relax 101

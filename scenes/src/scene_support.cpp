@@ -92,8 +92,8 @@ ParamSpec dust_moment_param(const char* fallback) {
                 "in 1D)");
 }
 
-ParamSpec dust_variable_param() {
-  return choice("variable", "theta", {"theta", "sqrt-eps-rho", "sqrt-dtg", "eps"},
+ParamSpec dust_variable_param(const char* fallback) {
+  return choice("variable", fallback, {"theta", "sqrt-eps-rho", "sqrt-dtg", "eps"},
                 "one-fluid dust: the evolved variable per species, theta = asin sqrt(eps_j) (the "
                 "paper), S = sqrt(eps_j rho) (Price & Laibe 2015) or s = sqrt(eps_j/(1 - eps)) "
                 "(Ballabio et al. 2018; keeps the total eps below 1), all three with the flux of "

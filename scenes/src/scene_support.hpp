@@ -31,7 +31,7 @@ ParamSpec dust_energy_flux_param();
 ParamSpec dust_moment_param(const char* fallback = "plain");
 /// --variable theta|sqrt-eps-rho|sqrt-dtg|eps of the one-fluid scenes (solver::OneFluid::variable),
 /// and the variable it names.
-ParamSpec dust_variable_param();
+ParamSpec dust_variable_param(const char* fallback = "theta");
 solver::DustVariable dust_variable_of(const ParamValues& v);
 /// Throws ParameterError for the first of `names` (name, default text) that was given a value
 /// other than its default, saying it applies to `method` only. A snapshot's or checkpoint's

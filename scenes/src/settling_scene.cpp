@@ -160,7 +160,11 @@ SceneSetup settling(const ParamValues& v) {
                 v.choice("dust-flux-limit") == "on"};
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
   dust.variable = dust_variable_of(v);
-  const std::string& flux = v.choice("dust-flux");
+  // The scene's default flux is the eps variable's; the other variables have eq. 41's own,
+  // unless --dust-flux is given with them (then the solver refuses it, naming the parameter).
+  const std::string& flux = dust.variable == DustVariable::kEps || v.was_given("dust-flux")
+                                ? v.choice("dust-flux")
+                                : "mean";
   dust.dust_flux = flux == "donor"     ? DustFlux::kDonor
                    : flux == "limited" ? DustFlux::kLimited
                                        : DustFlux::kMean;
@@ -385,12 +389,17 @@ std::vector<ParamSpec> settling_params() {
           // orbits), normalised -0.16 / +0.13 / +0.14 %; 3D, 8 across, +1.24 / +0.61 /
           // -0.09 % against +1.15 / +0.62 / +0.04 %.
           dust_moment_param("normalised"),
-          dust_variable_param(),
-          choice("dust-flux", "mean", {"mean", "donor", "limited"},
+          // eps with the limited donor cell by default here: the only flux whose 3D fronts
+          // converge (46 / 130 / 360 um at 16 across +0.17 / +0.05 / +0.18 %; theta +1.33 /
+          // +1.61 / +1.64 %, its particles of one height scattering in eps), at 10x Phantom's
+          // speed per particle-step (benchmarks/README.md).
+          dust_variable_param("eps"),
+          choice("dust-flux", "limited", {"mean", "donor", "limited"},
                  "--variable eps: the pair flux, the capped arithmetic mean of eps t~_s (second "
                  "order), the donor cell's 2 eps t~_s of the particle the dust leaves (upwind, "
                  "first order: particle noise in eps decays) or the donor cell reconstructed to "
-                 "the pair's midpoint with the donor's gradient, minmod-limited"),
+                 "the pair's midpoint with the donor's gradient, minmod-limited (second order "
+                 "where smooth; the other variables take eq. 41's flux)"),
       });
   append(p, numerics_params("1", "2"));
   return p;

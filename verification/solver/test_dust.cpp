@@ -518,7 +518,7 @@ TEST(DustVariables, TheDonorCellFluxKeepsTheDustOfOneHeightEven) {
   std::map<std::string, double> spread;
   for (const bool donor : {false, true}) {
     std::map<std::string, std::string> p = {
-        {"dim", "3"}, {"n", "8"}, {"outputs", "0"}, {"threads", "2"}};
+        {"dim", "3"}, {"n", "8"}, {"outputs", "0"}, {"threads", "2"}, {"variable", "theta"}};
     if (donor) {
       p["variable"] = "eps";
       p["dust-flux"] = "donor";

@@ -397,9 +397,10 @@ std::vector<Study> all_studies() {
       {"settling-1d",
        "settling",
        "the paper's Figs. 2-3: ten grain sizes (0.1 µm to 1 mm) settling in a disc column "
-       "at 50 au, 1D, 400 particles, 15 orbits, one-fluid, Epstein drag",
+       "at 50 au, 1D, 400 particles, 15 orbits, one-fluid, Epstein drag, the paper's theta and "
+       "flux (41)",
        "quick",
-       {{"n", "400"}},
+       {{"n", "400"}, {"variable", "theta"}},
        {},
        "",
        0,
@@ -421,13 +422,36 @@ std::vector<Study> all_studies() {
                   "integration error")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
+      {"settling-1d-limited",
+       "settling",
+       "settling-1d with the scene's default dust variable and flux, eps_j with the limited "
+       "donor cell (--variable eps --dust-flux limited)",
+       "quick",
+       {{"n", "400"}, {"variable", "eps"}, {"dust-flux", "limited"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
+                   "(-0.80, -0.29 and -0.10 % measured; at 800 particles +0.16, +0.02, -0.00 %)"),
+        list_bound("front_rel_error", {6}, 0.03,
+                   "17 µm: within 3 % (-2.52 % measured at 400, +0.78 % at 800: a front a few "
+                   "particle spacings below the thin top)"),
+        list_bound("front_rel_error", {10}, 0.05,
+                   "the largest grains, TVA invalid above ~2 H (+1.75 % measured)"),
+        conserved("dust_mass", 1e-12,
+                  "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
+                  "dust mass kept to round-off")},
+       {"eps4", "eps6", "eps8", "eps10"}});
+  s.push_back(
       {"settling-3d",
        "settling",
        "the paper's Figs. 2-3 in 3D: ten grain sizes settling in a periodic 0.5 H x 0.5 H "
        "column (2554 particles, 8 across at the midplane, dust to 2.99 H and gas to 4 H, the "
-       "column relaxed for an orbit with its dust frozen), 15 orbits, dust-flux limiter on",
+       "column relaxed for an orbit with its dust frozen), 15 orbits, dust-flux limiter on, the "
+       "paper's theta and flux (41)",
        "quick",
-       {{"dim", "3"}, {"n", "8"}},
+       {{"dim", "3"}, {"n", "8"}, {"variable", "theta"}},
        {},
        "",
        0,
