@@ -81,6 +81,7 @@ done <<EOF_TABLE
 2|--dust-energy-flux|run dustywave --method onefluid --eos adiabatic --dust-energy-flux heat
 2|--visc-eps-factor|run dustyshock --visc-eps-factor on
 2|--dust-flux-limit|run settling --dust-flux-limit maybe
+2|--dust-flux-limit|run diffusion --dust-flux-limit tva
 2|--dust-moment|run diffusion --dust-moment exact
 2|--variable|run settling --variable dust-fraction
 2|--dust-flux|run settling --variable theta --dust-flux donor

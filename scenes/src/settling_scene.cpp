@@ -119,6 +119,7 @@ void relax_column(const Physics& phys, double duration, InitialState& st) {
   auto frozen = std::get<OneFluid>(phys.dust);
   frozen.law = ConstTau{std::vector<double>(frozen.species(), 1e-30)};
   frozen.limit_flux = false;
+  frozen.stopping_time_cap = std::numeric_limits<double>::infinity();
   gas.dust = frozen;
   const double segment = 2 * kPi / 20;
   for (double t = 0.0; t < duration * (1 - 1e-12); t += segment) {
@@ -156,8 +157,10 @@ SceneSetup settling(const ParamValues& v) {
   phys.gravity = VerticalGravity{1.0};
   std::vector<double> sizes;
   for (double s_cm : disc.sizes_cm) sizes.push_back(s_cm / H);
-  OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false},
-                v.choice("dust-flux-limit") == "on"};
+  const std::string& limit = v.choice("dust-flux-limit");
+  OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false}, limit == "on"};
+  // tva: tau_j capped at 1/Omega (1 in code units), where the TVA stops holding.
+  if (limit == "tva") dust.stopping_time_cap = 1.0;
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
   dust.variable = dust_variable_of(v);
   // The scene's default flux is the eps variable's; the other variables have eq. 41's own,
@@ -383,7 +386,13 @@ std::vector<ParamSpec> settling_params() {
                  "quenched relaxation of the column with its dust frozen in place (velocities "
                  "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
                  -1.0, 100.0),
-          dust_flux_limit_param("on"),
+          choice("dust-flux-limit", "on", {"on", "off", "tva"},
+                 "one-fluid dust: cap every stopping time at h/c_s (on: the flux limiter of "
+                 "Ballabio et al. 2018, which keeps the dust step from collapsing where tau "
+                 "grows and changes the result where tau > h/c_s, more of the column as h "
+                 "shrinks: 1D, 800 particles, the 1 mm front +14.6 %), or at 1/Omega (tva: "
+                 "where the terminal-velocity approximation stops holding, St = 1, whatever "
+                 "the resolution), or not at all"),
           // Normalised by default here: the plain operator's 2 % faster 1D drift put the
           // fronts of 46 um / 130 um / 360 um at -1.23 / -0.52 / -0.34 % (1D, 400, 15
           // orbits), normalised -0.16 / +0.13 / +0.14 %; 3D, 8 across, +1.24 / +0.61 /

@@ -84,6 +84,11 @@ void OneFluid::validate() const {
         "parameter --dust-flux: donor and limited need --variable eps (the other variables' "
         "updates divide by their own dust, which an upwind inflow into an empty particle would "
         "not)");
+  if (!(stopping_time_cap > 0.0))
+    throw ParameterError(fmt::format(
+        "parameter --dust-flux-limit: the stopping-time cap {} is outside the allowed range "
+        "(0, inf]",
+        stopping_time_cap));
 }
 
 void TwoFluid::validate() const {

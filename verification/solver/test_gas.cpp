@@ -268,6 +268,47 @@ TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
     }
 }
 
+TEST(HydrostaticColumn, TheTvaCapLeavesAResolvedLargeGrainFrontWhereTheFluxLimiterHoldsItBack) {
+  // The dust-flux limiter caps tau at h/c_s, which tightens as h shrinks: in 1D at 800
+  // particles it holds the 1 mm grains (St 0.06 at 2 H, above h/H there) back, where the TVA
+  // cap (--dust-flux-limit tva: tau capped at 1/Omega, St = 1) leaves them to the reference.
+  // Measured at 3 orbits: on +18.7 %, tva +0.08 % of the distance fallen (off: the same bits
+  // as tva, St < 1 in the whole column).
+  std::map<std::string, double> front;
+  for (const char* limit : {"on", "tva"}) {
+    const auto setup = multigrain::scenes::build_scene("settling", {{"n", "800"},
+                                                                    {"sizes", "1000"},
+                                                                    {"orbits", "3"},
+                                                                    {"outputs", "0"},
+                                                                    {"threads", "1"},
+                                                                    {"dust-flux-limit", limit}});
+    multigrain::solver::RunOptions opt;
+    opt.tmax = setup.tmax;
+    const auto r = multigrain::solver::run(setup.physics, setup.state, opt);
+    front[limit] = setup.extra_results(r.final).at("front_rel_error").at(0);
+  }
+  EXPECT_LT(std::abs(front["tva"]), 0.01);
+  EXPECT_GT(front["on"], 0.05);
+  // Where St > 1 the cap acts: 1 cm grains (St = 1 at 2.2 H, ~3 at 2.6 H) leave the top more
+  // slowly under it. Measured after 0.02 orbits, the dust above 2.5 H: 1.10e-4 with the cap,
+  // 2.43e-5 without.
+  std::map<std::string, double> above;
+  for (const char* limit : {"off", "tva"}) {
+    const auto o = run_scene("settling", {{"n", "200"},
+                                          {"sizes", "10000"},
+                                          {"orbits", "0.02"},
+                                          {"outputs", "0"},
+                                          {"dust-flux-limit", limit}});
+    double high = 0.0;
+    for (std::size_t i = 0; i < o.run.final.size(); ++i) {
+      ASSERT_TRUE(std::isfinite(o.run.final.eps[0][i]));
+      if (std::abs(o.run.final.x[0][i]) > 2.5) high += o.run.final.m[i] * o.run.final.eps[0][i];
+    }
+    above[limit] = high;
+  }
+  EXPECT_GT(above["tva"], 2.0 * above["off"]) << "the cap did not act where St > 1";
+}
+
 TEST(Determinism, SameBitsWithOneAndTwoThreads) {
   // 3D wave with 32 x 12 x 12 > 4096 particles, so the threaded code paths are used.
   std::map<std::string, std::string> p = {{"n", "32"},     {"dim", "3"},   {"ny", "12"},

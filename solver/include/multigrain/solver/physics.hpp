@@ -3,6 +3,7 @@
 // not asked for is never entered.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -125,6 +126,13 @@ struct OneFluid {
   [[nodiscard]] std::size_t species() const { return law_values(law).size(); }
   /// Throws ParameterError naming the offending setting.
   void validate() const;
+  /// A fixed cap on every stopping time tau_j, in code units, applied as limit_flux's (the
+  /// smaller of the two acts). The settling scene's --dust-flux-limit tva sets it to 1/Omega:
+  /// where tau_j Omega > 1 the terminal-velocity approximation, which needs the stopping time
+  /// short against the dynamical time (Price & Laibe 2015, MNRAS 451, 813), no longer holds, so
+  /// the cap changes only what the method cannot represent, and unlike h/c_s it does not
+  /// tighten as the resolution grows.
+  double stopping_time_cap = std::numeric_limits<double>::infinity();
 };
 
 enum class Reconstruction { kOff, kLinear, kMc };

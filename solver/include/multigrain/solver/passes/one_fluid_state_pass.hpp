@@ -125,10 +125,11 @@ class OneFluidStatePass {
     return u_tilde_ ? std::sqrt(gamma_ * (gamma_ - 1.0) * u_tilde_[a] / (1.0 - eps[a])) : cs_;
   }
   /// The largest stopping time the dust-flux limiter allows at particle a (OneFluid::
-  /// limit_flux; Ballabio et al. 2018): h_a/c_s, or no cap.
+  /// limit_flux; Ballabio et al. 2018): h_a/c_s, or no cap; and OneFluid::stopping_time_cap.
   [[nodiscard]] double flux_cap(const ParticleSet<Dim>& p, std::size_t a) const {
-    return model_.limit_flux ? p.h[a] / gas_sound_speed(a)
-                             : std::numeric_limits<double>::infinity();
+    return std::min(
+        model_.limit_flux ? p.h[a] / gas_sound_speed(a) : std::numeric_limits<double>::infinity(),
+        model_.stopping_time_cap);
   }
   void stopping_times(const ParticleSet<Dim>& p, const ConstTau& law) {
     tau_law(p, law.value, [&](std::size_t, std::size_t j, double) { return law.value[j]; });
