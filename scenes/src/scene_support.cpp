@@ -64,11 +64,17 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   phys.threads = int(v.integer("threads"));
 }
 
-ParamSpec dust_flux_limit_param(const std::string& default_value) {
-  return choice("dust-flux-limit", default_value, {"on", "off"},
-                "one-fluid dust: cap every stopping time at h/c_s (the flux limiter of Ballabio "
-                "et al. 2018): keeps the dust step from collapsing where tau grows (low density), "
-                "and changes the result only where tau > h/c_s");
+ParamSpec dust_flux_limit_param(const std::string& default_value, bool with_tva) {
+  std::string help =
+      "one-fluid dust: cap every stopping time at h/c_s (the flux limiter of Ballabio et al. "
+      "2018): keeps the dust step from collapsing where tau grows (low density), and changes the "
+      "result only where tau > h/c_s";
+  if (!with_tva) return choice("dust-flux-limit", default_value, {"on", "off"}, help);
+  help +=
+      ", more of the column as h shrinks (1D, 800 particles: the 1 mm front +14.6 %); tva: cap "
+      "it at 1/Omega instead, where the terminal-velocity approximation stops holding (St = 1), "
+      "whatever the resolution";
+  return choice("dust-flux-limit", default_value, {"on", "off", "tva"}, help);
 }
 
 ParamSpec visc_eps_factor_param() {

@@ -386,13 +386,7 @@ std::vector<ParamSpec> settling_params() {
                  "quenched relaxation of the column with its dust frozen in place (velocities "
                  "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
                  -1.0, 100.0),
-          choice("dust-flux-limit", "on", {"on", "off", "tva"},
-                 "one-fluid dust: cap every stopping time at h/c_s (on: the flux limiter of "
-                 "Ballabio et al. 2018, which keeps the dust step from collapsing where tau "
-                 "grows and changes the result where tau > h/c_s, more of the column as h "
-                 "shrinks: 1D, 800 particles, the 1 mm front +14.6 %), or at 1/Omega (tva: "
-                 "where the terminal-velocity approximation stops holding, St = 1, whatever "
-                 "the resolution), or not at all"),
+          dust_flux_limit_param("on", true),
           // Normalised by default here: the plain operator's 2 % faster 1D drift put the
           // fronts of 46 um / 130 um / 360 um at -1.23 / -0.52 / -0.34 % (1D, 400, 15
           // orbits), normalised -0.16 / +0.13 / +0.14 %; 3D, 8 across, +1.24 / +0.61 /
@@ -400,7 +394,7 @@ std::vector<ParamSpec> settling_params() {
           dust_moment_param("normalised"),
           // eps with the limited donor cell by default here: the only flux whose 3D fronts
           // converge (46 / 130 / 360 um at 16 across +0.17 / +0.05 / +0.18 %; theta +1.33 /
-          // +1.61 / +1.64 %, its particles of one height scattering in eps), at 10x Phantom's
+          // +1.61 / +1.64 %, its particles of one height scattering in eps), at 8.7-10.5x Phantom's
           // speed per particle-step (benchmarks/README.md).
           dust_variable_param("eps"),
           choice("dust-flux", "limited", {"mean", "donor", "limited"},
