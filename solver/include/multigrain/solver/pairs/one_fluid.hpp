@@ -74,17 +74,20 @@ inline double dust_mean_diffusivity(double kappa_a, double kappa_b, double pair_
 /// either side.
 inline double dust_limited_diffusivity(double kappa_a, double kappa_b, double tts_a, double tts_b,
                                        double pair_factor, double slope_a, double slope_b) {
-  // In units of the drift's sign sigma (that of t~_a + t~_b), where a donor's kappa is >= 0
-  // unless its own t~ has the other sign: then the clamp below gives 0. The minmod is the median
-  // of 0, slope and jump2, and the cap a clamp to [0, 4 kappa_d]: min and max only, no branches
-  // (this runs per species and pair, vectorised over the species).
+  // Without the drift's sign: the minmod (the median of 0, slope and jump2) is odd, so it needs
+  // no scaling by sign(t~_a + t~_b); the cap is the median of 0, the reconstruction and 4
+  // kappa_d, which brackets [0, 4 kappa_d] for either sign; and a donor whose kappa (the sign of
+  // its t~) is not that of the drift gives nothing. Min, max and one select only (this runs per
+  // species and pair, vectorised over the species: a third fewer instructions than scaling every
+  // operand by the sign, the same values).
   const double mean = tts_a + tts_b;
-  const double sigma = mean > 0.0 ? 1.0 : (mean < 0.0 ? -1.0 : 0.0);
   const bool from_a = pair_factor * mean > 0.0;
-  const double kd = sigma * (from_a ? kappa_a : kappa_b), kr = sigma * (from_a ? kappa_b : kappa_a);
-  const double slope = sigma * (from_a ? slope_a : slope_b), jump2 = 2.0 * (kr - kd);
+  const double kd = from_a ? kappa_a : kappa_b, kr = from_a ? kappa_b : kappa_a;
+  const double slope = from_a ? slope_a : slope_b, jump2 = 2.0 * (kr - kd);
   const double s = std::max(std::min(slope, jump2), std::min(std::max(slope, jump2), 0.0));
-  return sigma * std::max(0.0, std::min(2.0 * kd + s, kDustDonorCap * kd));
+  const double x = 2.0 * kd + s, cap = kDustDonorCap * kd;
+  const double g = std::max(std::min(x, cap), std::min(std::max(x, cap), 0.0));
+  return kd * mean > 0.0 ? g : 0.0;
 }
 /// The donor-cell pair diffusivity of species j for the eps variable (OneFluid::dust_flux kDonor):
 /// 2 kappa of the particle the dust leaves, the one upwind of the pair's drift (c (t~_a + t~_b)

@@ -202,8 +202,8 @@ class OneFluidDustPass {
     double positivity = 0.0;
 #pragma omp parallel if (n > kSerialBelow) reduction(max : lambda, positivity)
     {
-      std::vector<double> rate(stride), weight, separations, pair_c, pair_d, pair_cu, pair_dx;
-      std::vector<std::uint32_t> pair_b;
+      std::vector<double> rate(2 * stride), weight, separations, pair_c, pair_d, pair_cu, pair_dx;
+      std::vector<std::size_t> pair_row;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
         const double* sin_a = sin_theta + a * stride;
@@ -218,7 +218,7 @@ class OneFluidDustPass {
           pair_c.resize(count);
           pair_d.resize(count);
           pair_cu.resize(count);
-          pair_b.resize(count);
+          pair_row.resize(count);
           if (grad_kappa) {
             separations.resize(count * Dim);
             pair_dx.resize(count * Dim);
@@ -259,7 +259,7 @@ class OneFluidDustPass {
             pair_cu[live] = pair_c[live] * u_mean;
             pair_d[live] *= gamma_minus_1 * u_mean;
           }
-          pair_b[live] = b;
+          pair_row[live] = std::size_t(b) * stride;
           if (grad_kappa)
             for (int d = 0; d < Dim; ++d)
               pair_dx[live * Dim + std::size_t(d)] = dxs[std::size_t(d) * count + j];
@@ -269,8 +269,8 @@ class OneFluidDustPass {
         // sums stay in registers: rate_k = sum_b c_b g_bk and the stiffness sum_k sin theta_k,a
         // sum_b d_b g_bk (= sum_b d_b sum_k sin theta_k,a g_bk: the coupling of eq. 41's
         // Jacobian, pairs::dust_coupling_term, summed in the other order).
-        const PairFactors f{live,          pair_b.data(),  pair_c.data(),
-                            pair_d.data(), pair_cu.data(), grad_kappa ? pair_dx.data() : nullptr};
+        const PairFactors f{live,          pair_row.data(), pair_c.data(),
+                            pair_d.data(), pair_cu.data(),  grad_kappa ? pair_dx.data() : nullptr};
         const Species sp{sin_theta,
                          tts,
                          stride,
@@ -324,11 +324,12 @@ class OneFluidDustPass {
   }
 
  private:
-  /// One particle's pairs inside a support (stage 2 of run()): neighbour, the rate factor c,
+  /// One particle's pairs inside a support (stage 2 of run()): the neighbour's row in the species
+  /// arrays (b stride: the species sums then need no multiply per pair), the rate factor c,
   /// the stiffness factor d and, adiabatic, c times the pair's mean gas enthalpy (or energy).
   struct PairFactors {
     std::size_t live;
-    const std::uint32_t* b;
+    const std::size_t* row;
     const double *c, *d, *cu;
     const double* dx;  // r_a - r_b per pair, Dim each (kLimited)
   };
@@ -359,7 +360,7 @@ class OneFluidDustPass {
 #pragma omp parallel if (n > kSerialBelow)
     {
       std::vector<double> weight, pair_w;
-      std::vector<std::uint32_t> pair_b;
+      std::vector<std::size_t> pair_row;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
         const double inv_ha = inv_h[a], gna = gnorm[a];
@@ -370,7 +371,7 @@ class OneFluidDustPass {
         if (weight.size() < count * (Dim + 1)) {
           weight.resize(count * (Dim + 1));
           pair_w.resize(count * Dim);
-          pair_b.resize(count);
+          pair_row.resize(count);
         }
         double* const w = weight.data();  // [Dim + 1][count]: w dx_d, then w
         double second = 0.0;
@@ -390,113 +391,189 @@ class OneFluidDustPass {
         for (std::size_t j = 0; j < count; ++j) {
           for (int d = 0; d < Dim; ++d)
             pair_w[live * Dim + std::size_t(d)] = w[std::size_t(d) * count + j];
-          pair_b[live] = idx[begin + j];
+          pair_row[live] = std::size_t(idx[begin + j]) * stride;
           live += w[Dim * count + j] != 0.0;
         }
         const double scale = second > 0.0 ? Dim / second : 0.0;
         double* const g = grad_kappa_.data() + a * Dim * stride;
-        if (stride == 1)
-          gradient_sums<1>(live, pair_b.data(), pair_w.data(), kappa, stride, a, scale, g);
-        else
-          gradient_sums<OneFluidStatePass<Dim>::kSpeciesLanes>(live, pair_b.data(), pair_w.data(),
-                                                               kappa, stride, a, scale, g);
-      }
-    }
-  }
-  /// gradients()' species sums for one particle, Lanes species at a time.
-  template <std::size_t Lanes>
-  static void gradient_sums(std::size_t live, const std::uint32_t* pair_b, const double* pair_w,
-                            const double* kappa, std::size_t stride, std::size_t a, double scale,
-                            double* g) {
-    for (std::size_t k0 = 0; k0 < stride; k0 += Lanes) {
-      double sum[Dim][Lanes] = {}, ka[Lanes];
-      for (std::size_t l = 0; l < Lanes; ++l) ka[l] = kappa[a * stride + k0 + l];
-      for (std::size_t q = 0; q < live; ++q) {
-        const double* kb = kappa + std::size_t(pair_b[q]) * stride + k0;
-        const double* wq = pair_w + q * Dim;
-#pragma omp simd
-        for (std::size_t l = 0; l < Lanes; ++l) {
-          const double jump = kb[l] - ka[l];
-          for (int d = 0; d < Dim; ++d) sum[d][l] += wq[d] * jump;
+        if (stride == 1) {
+          gradient_sums<1>(live, pair_row.data(), pair_w.data(), kappa, stride, a, 0, scale, g);
+          continue;
+        }
+        constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
+        for (std::size_t k0 = 0; k0 < stride; k0 += kWidestBlock) {
+          const std::size_t* rows = pair_row.data();
+          switch (std::min(stride - k0, kWidestBlock) / kLanes) {
+            case 1:
+              gradient_sums<kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
+              break;
+            case 2:
+              gradient_sums<2 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
+              break;
+            case 3:
+              gradient_sums<3 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
+              break;
+            default:
+              gradient_sums<4 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
+              break;
+          }
         }
       }
-      for (int d = 0; d < Dim; ++d)
-        for (std::size_t l = 0; l < Lanes; ++l)
-          g[std::size_t(d) * stride + k0 + l] = sum[d][l] * scale;
     }
   }
-  /// species_sums with its lane count and energy term fixed at compile time.
+  /// gradients()' species sums for one particle, species k0 to k0 + Lanes, over the pairs in
+  /// two interleaved halves with their own accumulators (one chain of dependent adds per
+  /// accumulator bounds the loop at a single species: an FMA's latency per pair), summed in a
+  /// fixed order.
+  template <std::size_t Lanes>
+  static void gradient_sums(std::size_t live, const std::size_t* pair_row, const double* pair_w,
+                            const double* kappa, std::size_t stride, std::size_t a, std::size_t k0,
+                            double scale, double* g) {
+    double even[Dim][Lanes] = {}, odd[Dim][Lanes] = {}, ka[Lanes];
+    for (std::size_t l = 0; l < Lanes; ++l) ka[l] = kappa[a * stride + k0 + l];
+    std::size_t q = 0;
+    for (; q + 1 < live; q += 2) {
+      const double *k_even = kappa + pair_row[q] + k0, *k_odd = kappa + pair_row[q + 1] + k0;
+      const double *w_even = pair_w + q * Dim, *w_odd = w_even + Dim;
+#pragma omp simd
+      for (std::size_t l = 0; l < Lanes; ++l) {
+        const double jump_even = k_even[l] - ka[l], jump_odd = k_odd[l] - ka[l];
+        for (int d = 0; d < Dim; ++d) {
+          even[d][l] += w_even[d] * jump_even;
+          odd[d][l] += w_odd[d] * jump_odd;
+        }
+      }
+    }
+    if (q < live) {
+      const double* kb = kappa + pair_row[q] + k0;
+      const double* wq = pair_w + q * Dim;
+#pragma omp simd
+      for (std::size_t l = 0; l < Lanes; ++l) {
+        const double jump = kb[l] - ka[l];
+        for (int d = 0; d < Dim; ++d) even[d][l] += wq[d] * jump;
+      }
+    }
+    for (int d = 0; d < Dim; ++d)
+      for (std::size_t l = 0; l < Lanes; ++l)
+        g[std::size_t(d) * stride + k0 + l] = (even[d][l] + odd[d][l]) * scale;
+  }
+  /// The widest block of species the sums take at once: up to this many species per pair are
+  /// independent chains of arithmetic in one pass over the pairs. The limited flux's chain per
+  /// species is about fifteen dependent operations; four species at a time over the pairs left
+  /// the core waiting on them (measured: 8 lanes at 12 species' padding to 16 ran faster than 4
+  /// lanes at 12), all the particle's species at once keep its units busy and read each
+  /// neighbour's species rows once.
+  static constexpr std::size_t kWidestBlock = 16;
+
+  /// species_sums with its energy term fixed at compile time and the species in blocks of the
+  /// lane count (the stride is 1 or a multiple of it), kWidestBlock at most at a time.
   template <Flux kFlux>
   static std::pair<double, double> species_sums_of(const PairFactors& f, const Species& sp,
                                                    bool energy, double* rate) {
-    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
-    if (energy)
-      return sp.stride == 1 ? species_sums<1, true, kFlux>(f, sp, rate)
-                            : species_sums<kLanes, true, kFlux>(f, sp, rate);
-    return sp.stride == 1 ? species_sums<1, false, kFlux>(f, sp, rate)
-                          : species_sums<kLanes, false, kFlux>(f, sp, rate);
+    return energy ? species_sums<true, kFlux>(f, sp, rate)
+                  : species_sums<false, kFlux>(f, sp, rate);
   }
 
-  /// Stage 3 of run() for one particle, Lanes species at a time (the stride is a multiple of
-  /// Lanes): fills rate[k]; returns the stiffness and (kEnergy) sum_j sin theta_j,a sum_b cu_b
-  /// g_bj, the dust term of du~_a/dt. kMean: the eps variable's flux, whose species factor is
-  /// the capped pair diffusivity kbar_j,ab (pairs::dust_mean_diffusivity) in place of sin theta_j,a
-  /// sin theta_j,b (t~_j,a + t~_j,b) (so the stiffness and energy sums carry no sin theta_j,a).
-  template <std::size_t Lanes, bool kEnergy, Flux kFlux>
-  static std::pair<double, double> species_sums(const PairFactors& f, const Species& sp,
-                                                double* rate) {
-    constexpr bool kMean = kFlux != Flux::kGeometric;
-    double stiffness = 0.0, energy = 0.0;
-    for (std::size_t k0 = 0; k0 < sp.stride; k0 += Lanes) {
-      double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
-             kappa_ak[Lanes], grad_ak[Dim][Lanes] = {};
-      for (std::size_t l = 0; l < Lanes; ++l) {
-        tts_ak[l] = sp.tts_a[k0 + l];
-        kappa_ak[l] = sp.sin_a[k0 + l] * sp.sin_a[k0 + l] * tts_ak[l];
-        if constexpr (kFlux == Flux::kLimited)
-          for (int dd = 0; dd < Dim; ++dd)
-            grad_ak[dd][l] = sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
-      }
-      for (std::size_t q = 0; q < f.live; ++q) {
-        const double* sin_b = sp.sin_theta + std::size_t(f.b[q]) * sp.stride + k0;
-        const double* tts_b = sp.tts + std::size_t(f.b[q]) * sp.stride + k0;
-        const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
-        const double* grad_b = kFlux == Flux::kLimited
-                                   ? sp.grad_kappa + std::size_t(f.b[q]) * Dim * sp.stride + k0
-                                   : nullptr;
-        const double* dxq = kFlux == Flux::kLimited ? f.dx + q * Dim : nullptr;
-#pragma omp simd
-        for (std::size_t l = 0; l < Lanes; ++l) {
-          double g;
-          if constexpr (kFlux == Flux::kLimited) {
-            // The donors' slopes along the pair: a's towards b, b's towards a (dx = r_a - r_b).
-            double slope_a = 0.0, slope_b = 0.0;
-            for (int dd = 0; dd < Dim; ++dd) {
-              slope_a -= dxq[dd] * grad_ak[dd][l];
-              slope_b += dxq[dd] * grad_b[std::size_t(dd) * sp.stride + l];
-            }
-            g = pairs::dust_limited_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
-                                                tts_ak[l], tts_b[l], c, slope_a, slope_b);
-          } else if constexpr (kFlux == Flux::kDonor)
-            g = pairs::dust_donor_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
-                                              tts_ak[l], tts_b[l], c);
-          else if constexpr (kMean)
-            g = pairs::dust_mean_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], c);
-          else
-            g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
-          sum_rate[l] += pairs::dust_species_term(g, c);
-          sum_coupling[l] += d * (kMean ? std::abs(g) : g);
-          if constexpr (kEnergy) sum_energy[l] += pairs::dust_species_term(g, cu);
+  /// Stage 3 of run() for one particle: fills rate[k] (rate holds 2 stride: the rates, then
+  /// scratch for the couplings); returns the stiffness and (kEnergy) sum_j sin theta_j,a sum_b
+  /// cu_b g_bj, the dust term of du~_a/dt.
+  /// Not inlined: inlined with its four block widths into run(), it left GCC 12 not
+  /// vectorising stage 1's loop (the pass 25 % slower, measured).
+  template <bool kEnergy, Flux kFlux>
+  [[gnu::noinline]] static std::pair<double, double> species_sums(const PairFactors& f,
+                                                                  const Species& sp, double* rate) {
+    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
+    static_assert(kWidestBlock % kLanes == 0 && kWidestBlock / kLanes == 4);
+    // Wide blocks for the donor-cell fluxes only: the mean fluxes' few operations per species
+    // ran 10 % slower in them (3D, 10 species; measured).
+    constexpr std::size_t kWidest =
+        kFlux == Flux::kLimited || kFlux == Flux::kDonor ? kWidestBlock : kLanes;
+    double energy = 0.0;
+    double* const coupling = rate + sp.stride;
+    if (sp.stride == 1) {
+      energy = species_block<1, kEnergy, kFlux>(f, sp, 0, rate, coupling);
+    } else {
+      for (std::size_t k0 = 0; k0 < sp.stride; k0 += kWidest) {
+        switch (std::min(sp.stride - k0, kWidest) / kLanes) {
+          case 1:
+            energy += species_block<kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
+            break;
+          case 2:
+            energy += species_block<2 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
+            break;
+          case 3:
+            energy += species_block<3 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
+            break;
+          default:
+            energy += species_block<4 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
+            break;
         }
       }
+    }
+    double stiffness = 0.0;
+    constexpr bool kMean = kFlux != Flux::kGeometric;
+    for (std::size_t k = 0; k < sp.stride; ++k)
+      stiffness += pairs::dust_coupling_term(kMean ? 1.0 : sp.sin_a[k], coupling[k]);
+    return {stiffness, energy};
+  }
+
+  /// The species sums of species k0 to k0 + Lanes over all of one particle's pairs: rate[k] and
+  /// coupling[k] (the stiffness sum before its factor sin theta_k,a) for those species; returns
+  /// (kEnergy) their share of sum_j sin theta_j,a sum_b cu_b g_bj. kMean: the eps variable's
+  /// flux, whose species factor is the capped pair diffusivity kbar_j,ab
+  /// (pairs::dust_mean_diffusivity) in place of sin theta_j,a sin theta_j,b (t~_j,a + t~_j,b)
+  /// (so the stiffness and energy sums carry no sin theta_j,a).
+  template <std::size_t Lanes, bool kEnergy, Flux kFlux>
+  static double species_block(const PairFactors& f, const Species& sp, std::size_t k0, double* rate,
+                              double* coupling) {
+    constexpr bool kMean = kFlux != Flux::kGeometric;
+    double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
+           kappa_ak[Lanes], grad_ak[Dim][Lanes] = {};
+    for (std::size_t l = 0; l < Lanes; ++l) {
+      tts_ak[l] = sp.tts_a[k0 + l];
+      kappa_ak[l] = sp.sin_a[k0 + l] * sp.sin_a[k0 + l] * tts_ak[l];
+      if constexpr (kFlux == Flux::kLimited)
+        for (int dd = 0; dd < Dim; ++dd)
+          grad_ak[dd][l] = sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
+    }
+    for (std::size_t q = 0; q < f.live; ++q) {
+      const double* sin_b = sp.sin_theta + f.row[q] + k0;
+      const double* tts_b = sp.tts + f.row[q] + k0;
+      const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
+      const double* grad_b =
+          kFlux == Flux::kLimited ? sp.grad_kappa + f.row[q] * Dim + k0 : nullptr;
+      const double* dxq = kFlux == Flux::kLimited ? f.dx + q * Dim : nullptr;
+#pragma omp simd
       for (std::size_t l = 0; l < Lanes; ++l) {
-        rate[k0 + l] = sum_rate[l];
-        const double sin_a = kMean ? 1.0 : sp.sin_a[k0 + l];
-        stiffness += pairs::dust_coupling_term(sin_a, sum_coupling[l]);
-        if constexpr (kEnergy) energy += sin_a * sum_energy[l];
+        double g;
+        if constexpr (kFlux == Flux::kLimited) {
+          // The donors' slopes along the pair: a's towards b, b's towards a (dx = r_a - r_b).
+          double slope_a = 0.0, slope_b = 0.0;
+          for (int dd = 0; dd < Dim; ++dd) {
+            slope_a -= dxq[dd] * grad_ak[dd][l];
+            slope_b += dxq[dd] * grad_b[std::size_t(dd) * sp.stride + l];
+          }
+          g = pairs::dust_limited_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
+                                              tts_ak[l], tts_b[l], c, slope_a, slope_b);
+        } else if constexpr (kFlux == Flux::kDonor)
+          g = pairs::dust_donor_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], tts_ak[l],
+                                            tts_b[l], c);
+        else if constexpr (kMean)
+          g = pairs::dust_mean_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], c);
+        else
+          g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
+        sum_rate[l] += pairs::dust_species_term(g, c);
+        sum_coupling[l] += d * (kMean ? std::abs(g) : g);
+        if constexpr (kEnergy) sum_energy[l] += pairs::dust_species_term(g, cu);
       }
     }
-    return {stiffness, energy};
+    double energy = 0.0;
+    for (std::size_t l = 0; l < Lanes; ++l) {
+      rate[k0 + l] = sum_rate[l];
+      coupling[k0 + l] = sum_coupling[l];
+      if constexpr (kEnergy) energy += (kMean ? 1.0 : sp.sin_a[k0 + l]) * sum_energy[l];
+    }
+    return energy;
   }
 
   GasLaw gas_;
