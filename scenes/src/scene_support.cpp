@@ -73,8 +73,9 @@ ParamSpec dust_flux_limit_param(const std::string& default_value, bool with_tva)
   help +=
       ", more of the column as h shrinks (1D, 800 particles: the 1 mm front +14.6 %); tva: cap "
       "it at 1/Omega instead, where the terminal-velocity approximation stops holding (St = 1), "
-      "whatever the resolution";
-  return choice("dust-flux-limit", default_value, {"on", "off", "tva"}, help);
+      "whatever the resolution; auto: tva in 1D (as many steps as on there, 1 mm front +0.01 % "
+      "at 800 particles), on in 3D (tva takes 1.6x the steps of on in the relaxed column)";
+  return choice("dust-flux-limit", default_value, {"auto", "on", "off", "tva"}, help);
 }
 
 ParamSpec visc_eps_factor_param() {

@@ -20,7 +20,7 @@ std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
 void apply_numerics(const ParamValues& v, solver::Physics& phys);
 /// --dust-flux-limit on|off of the one-fluid scenes (solver::OneFluid::limit_flux), with the
 /// scene's default; with_tva adds tva (solver::OneFluid::stopping_time_cap at 1/Omega) for a
-/// scene that has an Omega.
+/// scene that has an Omega, and auto (the scene picks by dimension).
 ParamSpec dust_flux_limit_param(const std::string& default_value, bool with_tva = false);
 /// --visc-eps-factor on|off of the one-fluid scenes (solver::OneFluid::viscosity_gas_fraction).
 ParamSpec visc_eps_factor_param();

@@ -157,7 +157,12 @@ SceneSetup settling(const ParamValues& v) {
   phys.gravity = VerticalGravity{1.0};
   std::vector<double> sizes;
   for (double s_cm : disc.sizes_cm) sizes.push_back(s_cm / H);
-  const std::string& limit = v.choice("dust-flux-limit");
+  // auto: the TVA cap in 1D, where it costs no steps over the flux limiter and leaves the
+  // largest grains' front to the reference at any resolution; the flux limiter in 3D, where the
+  // TVA cap lets the dust step fall at the thin top (1.6x the steps).
+  const std::string limit = v.choice("dust-flux-limit") != "auto" ? v.choice("dust-flux-limit")
+                            : phys.dim == 1                       ? "tva"
+                                                                  : "on";
   OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false}, limit == "on"};
   // tva: tau_j capped at 1/Omega (1 in code units), where the TVA stops holding.
   if (limit == "tva") dust.stopping_time_cap = 1.0;
@@ -386,7 +391,7 @@ std::vector<ParamSpec> settling_params() {
                  "quenched relaxation of the column with its dust frozen in place (velocities "
                  "zeroed every 1/20 orbit), in orbits; 0 = none, -1 = 1 in 3D and none in 1D",
                  -1.0, 100.0),
-          dust_flux_limit_param("on", true),
+          dust_flux_limit_param("auto", true),
           // Normalised by default here: the plain operator's 2 % faster 1D drift put the
           // fronts of 46 um / 130 um / 360 um at -1.23 / -0.52 / -0.34 % (1D, 400, 15
           // orbits), normalised -0.16 / +0.13 / +0.14 %; 3D, 8 across, +1.24 / +0.61 /

@@ -413,10 +413,11 @@ std::vector<Study> all_studies() {
                    "17 µm: within 3 % (-1.9 % measured); it has fallen only 0.8 H, a few "
                    "particle spacings of the thin top (the fronts of the grains below 10 µm "
                    "have not yet left the top particle)"),
-        list_bound("front_rel_error", {10}, 0.05,
-                   "the largest grains: St > 1 above ~2 H, where the terminal-velocity "
-                   "approximation no longer holds (the paper: better than a few per cent "
-                   "except the largest; 1.8 % measured with the dust-flux limiter)"),
+        list_bound("front_rel_error", {10}, 0.01,
+                   "the largest grains (the paper: better than a few per cent except the "
+                   "largest): +0.08 % measured with the TVA cap, the 1D default (--dust-flux-limit "
+                   "auto); +1.8 % with the dust-flux limiter, which holds them back where tau > "
+                   "h/c_s"),
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
                   "integration error")},
@@ -437,11 +438,31 @@ std::vector<Study> all_studies() {
         list_bound("front_rel_error", {6}, 0.03,
                    "17 µm: within 3 % (-2.52 % measured at 400, +0.78 % at 800: a front a few "
                    "particle spacings below the thin top)"),
-        list_bound("front_rel_error", {10}, 0.05,
-                   "the largest grains, TVA invalid above ~2 H (+1.75 % measured)"),
+        list_bound("front_rel_error", {10}, 0.01,
+                   "the largest grains: -0.01 % measured with the TVA cap (the 1D default; "
+                   "+1.75 % with the dust-flux limiter)"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off")},
+       {"eps4", "eps6", "eps8", "eps10"}});
+  s.push_back(
+      {"settling-1d-800",
+       "settling",
+       "settling-1d-limited at twice the resolution, 800 particles: every front from 17 µm to 1 "
+       "mm within 1 % of the distance fallen",
+       "quick",
+       {{"n", "800"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {6, 7, 8, 9, 10}, 0.01,
+                   "17 µm to 1 mm within 1 % (+0.82, +0.19, +0.04, +0.01 and +0.01 % measured; "
+                   "the front is read to about a fifth of the local particle spacing, so a "
+                   "front within 1 % must have fallen some 25 spacings: 17 µm has fallen 24)"),
+        list_bound("front_rel_error", {5}, 0.05,
+                   "6 µm, fallen 0.5 H, 7 spacings of the thin column there: within 5 % (+3.39 % "
+                   "measured; +1.59 % at 1600 particles, +0.69 % at 3200: first order)"),
+        conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
       {"settling-3d",
@@ -475,11 +496,12 @@ std::vector<Study> all_studies() {
        {},
        "",
        0,
-       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
-                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen, "
-                   "already at 8 across (+0.07, -0.11 and -0.49 % measured; theta +1.15, +0.62, "
-                   "+0.04 %, and at 16 across +1.33, +1.61, +1.64 %: its scatter between the "
-                   "particles of one height grows with resolution)"),
+       {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
+                   "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
+                   "fallen, already at 8 across (+0.68, +0.07, -0.11 and -0.49 % measured; theta "
+                   "+2.32, +1.15, +0.62, +0.04 %, and at 16 across 46 to 360 µm +1.33, +1.61, "
+                   "+1.64 %: its scatter between the particles of one height grows with "
+                   "resolution)"),
         list_bound("front_rel_error", {10}, 0.05,
                    "the largest grains, TVA invalid above ~2 H (+0.25 % measured)"),
         conserved("dust_mass", 1e-12,
@@ -531,6 +553,23 @@ std::vector<Study> all_studies() {
                 conserved("dust_mass", 1e-12,
                           "each species' dust mass kept to round-off (5e-13 measured)")},
                {"eps6", "eps8", "eps10"}});
+  s.push_back({"settling-1d-3200",
+               "settling",
+               "settling-1d-800 at four times its resolution, 3200 particles: the fronts from 6 µm "
+               "to 1 mm within 1 %",
+               "full",
+               {{"n", "3200"}},
+               {},
+               "",
+               0,
+               {list_bound("front_rel_error", {5, 6, 7, 8, 9, 10}, 0.01,
+                           "6 µm to 1 mm within 1 % of the distance fallen (+0.69, +0.15, +0.03, "
+                           "+0.01, +0.00 and -0.01 % measured)"),
+                list_bound("front_rel_error", {4}, 0.05,
+                           "2 µm, fallen 0.27 H: within 5 % (+3.55 % measured; +27 % at 800 "
+                           "particles, +7.1 % at 1600)"),
+                conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
+               {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",
                "soundwave",
                "linear sound wave in 1D, n = 64 to 512",
