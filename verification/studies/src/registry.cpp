@@ -546,10 +546,11 @@ std::vector<Study> all_studies() {
                {},
                "",
                0,
-               {list_bound("front_rel_error", {7, 8, 9}, 0.01,
-                           "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                           "(+0.17, +0.05 and +0.18 % measured; theta +1.33, +1.61, +1.64 %)"),
-                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.33 % measured)"),
+               {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
+                           "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
+                           "fallen (+0.81, +0.18, +0.04 and +0.17 % measured; theta 46 to 360 µm "
+                           "+1.33, +1.61, +1.64 %)"),
+                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.32 % measured)"),
                 conserved("dust_mass", 1e-12,
                           "each species' dust mass kept to round-off (5e-13 measured)")},
                {"eps6", "eps8", "eps10"}});

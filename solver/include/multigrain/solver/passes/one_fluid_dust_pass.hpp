@@ -460,9 +460,9 @@ class OneFluidDustPass {
   /// The widest block of species the sums take at once: up to this many species per pair are
   /// independent chains of arithmetic in one pass over the pairs. The limited flux's chain per
   /// species is about fifteen dependent operations; four species at a time over the pairs left
-  /// the core waiting on them (measured: 8 lanes at 12 species' padding to 16 ran faster than 4
-  /// lanes at 12), all the particle's species at once keep its units busy and read each
-  /// neighbour's species rows once.
+  /// the core waiting on them (measured: blocks of 8, 10 species padded to 16, ran faster than
+  /// blocks of 4 padded to 12); all of a particle's species at once keep its units busy and read
+  /// each neighbour's species rows once (benchmarks/README.md).
   static constexpr std::size_t kWidestBlock = 16;
 
   /// species_sums with its energy term fixed at compile time and the species in blocks of the
