@@ -4,6 +4,7 @@
 // Random inputs over wide ranges; tolerances are round-off of the terms involved.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -262,6 +263,46 @@ TEST_F(PairCases, TheLimitedDonorCellIsSymmetricBoundedAndSecondOrderWhereSmooth
   // A linear kappa: the slope is the pair difference, the flux the mean.
   EXPECT_DOUBLE_EQ(pr::dust_limited_diffusivity(0.003, 0.004, 0.3, 0.3, 1.0, 0.001, -0.001), 0.007);
   EXPECT_EQ(pr::dust_limited_diffusivity(0.0, 0.5, 0.3, 0.3, 1.0, 0.5, -0.5), 0.0);
+}
+
+TEST_F(PairCases, TheLimitedDonorCellIsTheMusclReconstructionOfTheDonorWrittenOut) {
+  // pairs::dust_limited_diffusivity, branch-free and without the drift's sign, against the
+  // reconstruction written out with branches in the drift's frame (sigma = sign(t~_a + t~_b)):
+  // the donor d upwind of the drift, its slope s limited by minmod against twice the jump to the
+  // receiver r, 2 kappa_d + s clamped to [0, 4 kappa_d], zero where the donor's kappa is not of
+  // the drift's sign. Equal values, for either sign of t~, empty and equal particles included.
+  namespace pr = multigrain::solver::pairs;
+  const auto written_out = [](double ka, double kb, double ta, double tb, double c, double sa,
+                              double sb) {
+    const double mean = ta + tb;
+    if (mean == 0.0) return 0.0;
+    const double sigma = mean > 0.0 ? 1.0 : -1.0;
+    const bool a_gives = c * mean > 0.0;
+    const double kd = sigma * (a_gives ? ka : kb), kr = sigma * (a_gives ? kb : ka);
+    const double slope = sigma * (a_gives ? sa : sb), jump2 = 2.0 * (kr - kd);
+    double limited = 0.0;
+    if (slope > 0.0 && jump2 > 0.0) limited = std::min(slope, jump2);
+    if (slope < 0.0 && jump2 < 0.0) limited = std::max(slope, jump2);
+    if (kd <= 0.0) return 0.0;
+    return sigma * std::clamp(2.0 * kd + limited, 0.0, pr::kDustDonorCap * kd);
+  };
+  int negative_drift = 0, clamped = 0;
+  for (int trial = 0; trial < 50000; ++trial) {
+    const double ea = uniform(0, 1) < 0.05 ? 0.0 : std::exp(uniform(-30, 0));
+    const double eb = uniform(0, 1) < 0.05 ? ea : std::exp(uniform(-30, 0));
+    const double ta = uniform(0, 1) < 0.02 ? 0.0 : uniform(-1, 1), tb = uniform(-1, 1);
+    const double c = uniform(-1, 1), ka = ea * ta, kb = eb * tb;
+    const double sa = (kb - ka) * uniform(-2, 4), sb = (ka - kb) * uniform(-2, 4);
+    const double got = pr::dust_limited_diffusivity(ka, kb, ta, tb, c, sa, sb);
+    const double want = written_out(ka, kb, ta, tb, c, sa, sb);
+    ASSERT_EQ(got, want) << ka << " " << kb << " " << ta << " " << tb << " " << c << " " << sa
+                         << " " << sb;
+    negative_drift += ta + tb < 0.0;
+    const double kd = c * (ta + tb) > 0.0 ? ka : kb;
+    clamped += want != 0.0 && std::abs(want) == pr::kDustDonorCap * std::abs(kd);
+  }
+  EXPECT_GT(negative_drift, 10000);
+  EXPECT_GT(clamped, 1000);
 }
 
 TEST_F(PairCases, TheDustToGasVariableKeepsTheTotalFractionBelowOne) {

@@ -78,8 +78,8 @@ inline double dust_limited_diffusivity(double kappa_a, double kappa_b, double tt
   // no scaling by sign(t~_a + t~_b); the cap is the median of 0, the reconstruction and 4
   // kappa_d, which brackets [0, 4 kappa_d] for either sign; and a donor whose kappa (the sign of
   // its t~) is not that of the drift gives nothing. Min, max and one select only (this runs per
-  // species and pair, vectorised over the species: a third fewer instructions than scaling every
-  // operand by the sign, the same values).
+  // species and pair, vectorised over the species: a fifth fewer instructions than scaling every
+  // operand by the sign, the same values; test_pairs.cpp compares the two).
   const double mean = tts_a + tts_b;
   const bool from_a = pair_factor * mean > 0.0;
   const double kd = from_a ? kappa_a : kappa_b, kr = from_a ? kappa_b : kappa_a;
