@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "multigrain/scenes/scenes.hpp"
 
@@ -12,16 +13,21 @@ namespace multigrain::test_support {
 struct Outcome {
   solver::RunResult run;
   std::map<std::string, scenes::Norms> errors;
+  /// The scene's extra results of the final state (e.g. settling's fronts), when asked for.
+  std::map<std::string, std::vector<double>> extra;
 };
 
-inline Outcome run_scene(const std::string& scene,
-                         const std::map<std::string, std::string>& params) {
+/// extra_results: also evaluate the scene's extra results (settling's reference and fronts cost
+/// a PDE solve, so only the tests that read them ask).
+inline Outcome run_scene(const std::string& scene, const std::map<std::string, std::string>& params,
+                         bool extra_results = false) {
   const scenes::SceneSetup setup = scenes::build_scene(scene, params);
   solver::RunOptions opt;
   opt.tmax = setup.tmax;
   Outcome o;
   o.run = solver::run(setup.physics, setup.state, opt);
   o.errors = setup.errors(o.run.final);
+  if (extra_results && setup.extra_results) o.extra = setup.extra_results(o.run.final);
   return o;
 }
 

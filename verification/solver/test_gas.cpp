@@ -249,12 +249,8 @@ TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
   // At dtg 100 the mixture is 99 % dust, t~_s = tau_j - sum_k eps_k tau_k is nearly zero and
   // the reference's fronts barely leave the dust top: a front that has fallen less than 1e-6 H
   // reports 0 and unresolved, never the 1e299 of a division by the vanishing fall.
-  const auto setup = multigrain::scenes::build_scene(
-      "settling", {{"n", "100"}, {"dtg", "100"}, {"orbits", "0.5"}});
-  multigrain::solver::RunOptions opt;
-  opt.tmax = setup.tmax;
-  const auto r = multigrain::solver::run(setup.physics, setup.state, opt);
-  const auto extra = setup.extra_results(r.final);
+  const auto extra =
+      run_scene("settling", {{"n", "100"}, {"dtg", "100"}, {"orbits", "0.5"}}, true).extra;
   // (The single-grain ODE starts at zmax = 3 H, far above this column's dust top at ~0.3 H:
   // its errors are large, and must still be finite.)
   for (const char* key : {"front_rel_error", "front_rel_error_ode", "front_height"})
@@ -276,16 +272,15 @@ TEST(HydrostaticColumn, TheTvaCapLeavesAResolvedLargeGrainFrontWhereTheFluxLimit
   // as tva, St < 1 in the whole column).
   std::map<std::string, double> front;
   for (const char* limit : {"on", "tva"}) {
-    const auto setup = multigrain::scenes::build_scene("settling", {{"n", "800"},
-                                                                    {"sizes", "1000"},
-                                                                    {"orbits", "3"},
-                                                                    {"outputs", "0"},
-                                                                    {"threads", "1"},
-                                                                    {"dust-flux-limit", limit}});
-    multigrain::solver::RunOptions opt;
-    opt.tmax = setup.tmax;
-    const auto r = multigrain::solver::run(setup.physics, setup.state, opt);
-    front[limit] = setup.extra_results(r.final).at("front_rel_error").at(0);
+    const auto o = run_scene("settling",
+                             {{"n", "800"},
+                              {"sizes", "1000"},
+                              {"orbits", "3"},
+                              {"outputs", "0"},
+                              {"threads", "1"},
+                              {"dust-flux-limit", limit}},
+                             true);
+    front[limit] = o.extra.at("front_rel_error").at(0);
   }
   EXPECT_LT(std::abs(front["tva"]), 0.01);
   EXPECT_GT(front["on"], 0.05);
