@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -400,24 +401,10 @@ class OneFluidDustPass {
           gradient_sums<1>(live, pair_row.data(), pair_w.data(), kappa, stride, a, 0, scale, g);
           continue;
         }
-        constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
-        for (std::size_t k0 = 0; k0 < stride; k0 += kWidestBlock) {
-          const std::size_t* rows = pair_row.data();
-          switch (std::min(stride - k0, kWidestBlock) / kLanes) {
-            case 1:
-              gradient_sums<kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
-              break;
-            case 2:
-              gradient_sums<2 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
-              break;
-            case 3:
-              gradient_sums<3 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
-              break;
-            default:
-              gradient_sums<4 * kLanes>(live, rows, pair_w.data(), kappa, stride, a, k0, scale, g);
-              break;
-          }
-        }
+        species_blocks<kWidestBlock>(stride, [&](auto lanes, std::size_t k0) {
+          gradient_sums<decltype(lanes)::value>(live, pair_row.data(), pair_w.data(), kappa, stride,
+                                                a, k0, scale, g);
+        });
       }
     }
   }
@@ -465,6 +452,34 @@ class OneFluidDustPass {
   /// each neighbour's species rows once (benchmarks/README.md).
   static constexpr std::size_t kWidestBlock = 16;
 
+  /// Calls block(lanes, k0) over a particle's species (the stride a multiple of the lane count)
+  /// in blocks of kWidest species at most, lanes a std::integral_constant: kSpeciesLanes times
+  /// 1 to kWidest / kSpeciesLanes.
+  template <std::size_t kWidest, class Block>
+  static void species_blocks(std::size_t stride, Block&& block) {
+    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
+    static_assert(kWidest % kLanes == 0 && kWidest / kLanes <= 4);
+    for (std::size_t k0 = 0; k0 < stride; k0 += kWidest) {
+      const std::size_t blocks = std::min(stride - k0, kWidest) / kLanes;
+      if constexpr (kWidest >= 4 * kLanes)
+        if (blocks == 4) {
+          block(std::integral_constant<std::size_t, 4 * kLanes>{}, k0);
+          continue;
+        }
+      if constexpr (kWidest >= 3 * kLanes)
+        if (blocks == 3) {
+          block(std::integral_constant<std::size_t, 3 * kLanes>{}, k0);
+          continue;
+        }
+      if constexpr (kWidest >= 2 * kLanes)
+        if (blocks == 2) {
+          block(std::integral_constant<std::size_t, 2 * kLanes>{}, k0);
+          continue;
+        }
+      block(std::integral_constant<std::size_t, kLanes>{}, k0);
+    }
+  }
+
   /// species_sums with its energy term fixed at compile time and the species in blocks of the
   /// lane count (the stride is 1 or a multiple of it), kWidestBlock at most at a time.
   template <Flux kFlux>
@@ -482,34 +497,19 @@ class OneFluidDustPass {
   template <bool kEnergy, Flux kFlux>
   [[gnu::noinline]] static std::pair<double, double> species_sums(const PairFactors& f,
                                                                   const Species& sp, double* rate) {
-    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
-    static_assert(kWidestBlock % kLanes == 0 && kWidestBlock / kLanes == 4);
     // Wide blocks for the donor-cell fluxes only: the mean fluxes' few operations per species
     // ran 10 % slower in them (3D, 10 species; measured).
-    constexpr std::size_t kWidest =
-        kFlux == Flux::kLimited || kFlux == Flux::kDonor ? kWidestBlock : kLanes;
+    constexpr std::size_t kWidest = kFlux == Flux::kLimited || kFlux == Flux::kDonor
+                                        ? kWidestBlock
+                                        : OneFluidStatePass<Dim>::kSpeciesLanes;
     double energy = 0.0;
     double* const coupling = rate + sp.stride;
-    if (sp.stride == 1) {
+    if (sp.stride == 1)
       energy = species_block<1, kEnergy, kFlux>(f, sp, 0, rate, coupling);
-    } else {
-      for (std::size_t k0 = 0; k0 < sp.stride; k0 += kWidest) {
-        switch (std::min(sp.stride - k0, kWidest) / kLanes) {
-          case 1:
-            energy += species_block<kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
-            break;
-          case 2:
-            energy += species_block<2 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
-            break;
-          case 3:
-            energy += species_block<3 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
-            break;
-          default:
-            energy += species_block<4 * kLanes, kEnergy, kFlux>(f, sp, k0, rate, coupling);
-            break;
-        }
-      }
-    }
+    else
+      species_blocks<kWidest>(sp.stride, [&](auto lanes, std::size_t k0) {
+        energy += species_block<decltype(lanes)::value, kEnergy, kFlux>(f, sp, k0, rate, coupling);
+      });
     double stiffness = 0.0;
     constexpr bool kMean = kFlux != Flux::kGeometric;
     for (std::size_t k = 0; k < sp.stride; ++k)
