@@ -160,9 +160,8 @@ SceneSetup settling(const ParamValues& v) {
   // auto: the TVA cap in 1D, where it costs no steps over the flux limiter and leaves the
   // largest grains' front to the reference at any resolution; the flux limiter in 3D, where the
   // TVA cap lets the dust step fall at the thin top (1.6x the steps).
-  const std::string limit = v.choice("dust-flux-limit") != "auto" ? v.choice("dust-flux-limit")
-                            : phys.dim == 1                       ? "tva"
-                                                                  : "on";
+  const std::string& given_limit = v.choice("dust-flux-limit");
+  const std::string limit = given_limit != "auto" ? given_limit : phys.dim == 1 ? "tva" : "on";
   OneFluid dust{Epstein{sizes, disc.rho_grain / disc.rho_g0, false}, limit == "on"};
   // tva: tau_j capped at 1/Omega (1 in code units), where the TVA stops holding.
   if (limit == "tva") dust.stopping_time_cap = 1.0;
