@@ -45,12 +45,43 @@ void expect_same_lists(const ParticleSet<Dim>& p, const Box<Dim>& box, bool skin
     std::sort(e.begin(), e.end());
     return e;
   };
-  std::size_t core_entries = 0;
+  // The imaged flag (the pair loops skip the image arithmetic without it): set exactly where
+  // an entry refers to a periodic image, each image index decoded on its own.
+  auto any_image = [](const NeighbourList& l, std::size_t a) {
+    for (auto k = l.offsets[a]; k < l.offsets[a + 1]; ++k)
+      for (int d = 0; d < 3; ++d)
+        if (NeighbourList::image(l.images[k], d) != 0) return true;
+    return false;
+  };
+  ASSERT_EQ(fast.imaged.size(), p.size());
+  ASSERT_EQ(slow.imaged.size(), p.size());
+  std::size_t core_entries = 0, imaged = 0;
   for (std::size_t a = 0; a < p.size(); ++a) {
     ASSERT_EQ(entries(fast, a, false), entries(slow, a, false)) << "particle " << a;
     ASSERT_EQ(entries(fast, a, true), entries(slow, a, true)) << "core of particle " << a;
+    ASSERT_EQ(bool(fast.imaged[a]), any_image(fast, a)) << "imaged flag of particle " << a;
+    ASSERT_EQ(bool(slow.imaged[a]), any_image(slow, a)) << "imaged flag of particle " << a;
     core_entries += fast.core_end[a] - fast.offsets[a];
+    imaged += fast.imaged[a];
   }
+  // A particle farther than the list's reach from every periodic face has no image entries;
+  // open boxes have none at all, periodic ones some.
+  const double reach = 2.0 * 1.1 * *std::max_element(p.h.begin(), p.h.end());
+  bool periodic = false;
+  for (std::size_t a = 0; a < p.size(); ++a) {
+    bool inside = true;
+    for (int d = 0; d < Dim; ++d)
+      if (box.periodic[d])
+        inside = inside && p.x[d][a] - box.lo[d] > reach && box.hi[d] - p.x[d][a] > reach;
+    if (inside) {
+      EXPECT_EQ(fast.imaged[a], 0) << "particle " << a << " is far from every face";
+    }
+  }
+  for (int d = 0; d < Dim; ++d) periodic = periodic || box.periodic[d];
+  if (periodic)
+    EXPECT_GT(imaged, 0u);
+  else
+    EXPECT_EQ(imaged, 0u);
   // Both levels are populated (the core test would pass vacuously otherwise); on a lattice
   // no shell may fall between the two reaches.
   EXPECT_GT(core_entries, 0u);

@@ -273,6 +273,7 @@ void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double ker
       list.indices[at] = e.from;
       list.images[at++] = e.image;
     }
+  list.mark_images();
 }
 
 template <int Dim>
@@ -321,6 +322,7 @@ void brute_force_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, doub
     skin_entries.clear();
     list.offsets[a + 1] = list.indices.size();
   }
+  list.mark_images();
 }
 
 #define MULTIGRAIN_INSTANTIATE(D)                                                               \

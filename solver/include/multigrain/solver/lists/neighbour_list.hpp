@@ -26,6 +26,10 @@ struct NeighbourList {
   std::vector<std::uint32_t> indices;   // the neighbour b
   std::vector<std::uint32_t> images;    // its periodic image, packed (see image())
   std::vector<std::uint64_t> core_end;  // core entries of a: [offsets[a], core_end[a])
+  // 1 if an entry of a refers to a periodic image other than b itself: the pair loops skip the
+  // image arithmetic (a third of the density sum's operations) for the others, most particles
+  // of a large box.
+  std::vector<std::uint8_t> imaged;
   double kernel_radius = 2.0;
   double skin = 0.0;
   double core_skin = 0.0;
@@ -60,6 +64,17 @@ struct NeighbourList {
     drift = 0.0;
     h_built = h;
     offsets.assign(h.size() + 1, 0);
+  }
+  static constexpr std::uint32_t kNoImage = 8u | (8u << 4) | (8u << 8);  // pack({0, 0, 0})
+  /// Sets `imaged` from the entries (both builders end with it).
+  void mark_images() {
+    const std::size_t n = offsets.size() - 1;
+    imaged.assign(n, 0);
+    for (std::size_t a = 0; a < n; ++a) {
+      std::uint32_t any = 0;
+      for (std::uint64_t k = offsets[a]; k < offsets[a + 1]; ++k) any |= images[k] ^ kNoImage;
+      imaged[a] = any != 0;
+    }
   }
   /// True when the list holds every b with |r_ab| < R h for particle a at smoothing length h
   /// (and, if it holds for every particle, every pair within R max(h_a, h_b)): a pair missing

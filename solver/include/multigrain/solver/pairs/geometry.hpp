@@ -24,6 +24,32 @@ inline double separation(const std::array<double, Dim>& xa,
   return r2;
 }
 
+/// The same for an entry known to refer to b itself (no periodic image): the list's `imaged`
+/// flag is 0 for the particle.
+template <int Dim>
+inline double separation(const std::array<double, Dim>& xa,
+                         const std::array<const double*, Dim>& pos, std::uint32_t b,
+                         double (&dx)[Dim]) {
+  double r2 = 0.0;
+  for (int d = 0; d < Dim; ++d) {
+    dx[d] = xa[d] - pos[d][b];
+    r2 += dx[d] * dx[d];
+  }
+  return r2;
+}
+
+/// One of the two, chosen at compile time by whether the particle has image entries.
+template <bool kImages, int Dim>
+inline double separation(const std::array<double, Dim>& xa,
+                         const std::array<const double*, Dim>& pos, std::uint32_t b,
+                         std::uint32_t image, const std::array<double, Dim>& period,
+                         double (&dx)[Dim]) {
+  if constexpr (kImages)
+    return separation<Dim>(xa, pos, b, image, period, dx);
+  else
+    return separation<Dim>(xa, pos, b, dx);
+}
+
 /// Within the support (radius R) of h_a or of h_b, and not a particle's own entry. Bitwise, not
 /// short-circuit, logic: branch-free, so the loops using it vectorise.
 inline bool in_either_support(double r2, double inv_ha, double inv_hb, double radius) {

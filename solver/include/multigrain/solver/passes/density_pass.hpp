@@ -117,6 +117,12 @@ class DensityPass {
       }
       // The core alone while it covers h (see NeighbourList).
       const std::uint64_t end = list.core_covers(a, h) ? list.core_end[a] : list.offsets[a + 1];
+      // In 2D and 3D the loop runs to a whole number of vectors (GCC 12 takes 16 lanes here),
+      // the lanes past `end` (the next particle's entries, valid indices) masked to 0: the
+      // scalar remainder of up to 15 of about 60 entries took a third of the pass. 1D's five
+      // or so entries stay scalar. The list's last entries keep the exact end.
+      const std::uint64_t stop = std::min(begin + ((end - begin + kLanes - 1) / kLanes) * kLanes,
+                                          std::uint64_t(list.indices.size()));
       ++sums;
       const double inv_h = 1.0 / h;
       const double r2max = (K::radius * h) * (K::radius * h);
@@ -129,17 +135,25 @@ class DensityPass {
       const double* mass = p.m.data();
       std::array<const double*, Dim> pos;
       for (int d = 0; d < Dim; ++d) pos[d] = p.x[d].data();
+      // Without periodic images among a's entries (most particles of a large box), the
+      // separations skip the image arithmetic.
+      auto sum = [&]<bool kImages>() {
 #pragma omp simd reduction(+ : w_sum, dwdh_sum)
-      for (std::uint64_t k = begin; k < end; ++k) {
-        const std::uint32_t b = idx[k];
-        double dx[Dim];
-        const double r2 = pairs::separation<Dim>(xa, pos, b, img[k], period, dx);
-        const double q = std::sqrt(r2) * inv_h;
-        const double inside = r2 < r2max ? mass[b] : 0.0;
-        const double f = Shape::f(q), df = Shape::df(q);
-        w_sum += inside * f;
-        dwdh_sum += -inside * (Dim * f + q * df);
-      }
+        for (std::uint64_t k = begin; k < stop; ++k) {
+          const std::uint32_t b = idx[k];
+          double dx[Dim];
+          const double r2 = pairs::separation<kImages, Dim>(xa, pos, b, img[k], period, dx);
+          const double q = std::sqrt(r2) * inv_h;
+          const double inside = (r2 < r2max) & (k < end) ? mass[b] : 0.0;
+          const double f = Shape::f(q), df = Shape::df(q);
+          w_sum += inside * f;
+          dwdh_sum += -inside * (Dim * f + q * df);
+        }
+      };
+      if (list.imaged[a])
+        sum.template operator()<true>();
+      else
+        sum.template operator()<false>();
       const double norm = K::norm() / K::h_power(h);
       const double rho_sum = norm * w_sum;
       const double drho_dh = norm * inv_h * dwdh_sum;
@@ -185,6 +199,7 @@ class DensityPass {
     return 2;
   }
 
+  static constexpr std::uint64_t kLanes = Dim > 1 ? 16 : 1;
   double hfact_, tolerance_;
   int max_iterations_;
   long sums_ = 0, total_sums_ = 0;

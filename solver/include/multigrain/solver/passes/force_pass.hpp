@@ -128,36 +128,20 @@ class ForcePass {
         const std::uint64_t begin = offsets[a];
         const std::size_t count = ends[a] - begin;
         if constexpr (Dim > 1) {
-          // One vectorised loop over the neighbours (about 60 in 3D): separations, 1/r (0
-          // outside both supports), the kernel gradients F_ab(h_a), F_ab(h_b), velocities,
-          // pressures, viscosity and the sums. An entry outside both supports has 1/r = 0 and
-          // F_a = F_b = 0, so every term of it is 0 without a branch. Two stages through a
-          // scratch, the second scalar, cost 7.6 against 5.4 ns per pair here.
-#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
-          for (std::size_t j = 0; j < count; ++j) {
-            const std::uint32_t b = idx[begin + j];
-            double dx[Dim];
-            const double r2 = pairs::separation<Dim>(xa, pos, b, img[begin + j], period, dx);
-            const double inv_hb = inv_h[b];
-            const double r = std::sqrt(r2);
-            const double inv_r =
-                pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
-            const double Fa = gna * Shape::df(r * inv_ha);
-            const double Fb = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
-            double vdotr = 0.0;
-            for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-            const PairTerms t = pair_terms<kAdiabatic, kViscosity, kConductivity>(
-                pa,
-                {pfac[b], qfac[b], cs[b], kConductivity ? press[b] : 0.0,
-                 kConductivity ? rho[b] : 0.0, kConductivity ? u[b] : 0.0,
-                 kConductivity ? omega[b] : 0.0},
-                mass[b], vdotr * inv_r, inv_r, Fa, Fb, hydro);
-            min_approach = std::min(min_approach, t.approach);
-            acc0 -= t.f * dx[0];
-            acc1 -= t.f * dx[1];
-            if constexpr (Dim > 2) acc2 -= t.f * dx[2];
-            du += t.du;
-          }
+          // One vectorised loop over the neighbours (neighbour_sums). Without periodic images among
+          // a's entries (most particles of a large box), the separations skip the image arithmetic.
+          const Arrays in{pos, vel,   idx + begin, img + begin, mass,  inv_h,  pfac, qfac,
+                          cs,  press, rho,         u,           omega, period, knorm};
+          const Sums sums = list.imaged[a]
+                                ? neighbour_sums<true, kAdiabatic, kViscosity, kConductivity>(
+                                      in, count, xa, va, pa, inv_ha, gna, hydro)
+                                : neighbour_sums<false, kAdiabatic, kViscosity, kConductivity>(
+                                      in, count, xa, va, pa, inv_ha, gna, hydro);
+          acc0 = sums.acc[0];
+          acc1 = sums.acc[1];
+          acc2 = sums.acc[2];
+          du = sums.du;
+          min_approach = sums.min_approach;
         } else {
           // About 5 neighbours in 1D: here a single vector loop cost 25 % more than these two
           // stages (10.5 against 8.4 ns per pair).
@@ -252,6 +236,66 @@ class ForcePass {
                                        Fa / pa.omega, Fb / pb.omega);
     }
     return {pairs::force_scalar(mb, ta, Fa, tb, Fb, inv_r), du, approach};
+  }
+
+  /// The particle's pointers, gathered so that neighbour_sums can copy them to locals (read
+  /// through the OpenMP region's shared data, GCC 12 reloaded them per lane as gathers).
+  struct Arrays {
+    std::array<const double*, Dim> pos, vel;
+    const std::uint32_t *idx, *img;  // the particle's entries
+    const double *mass, *inv_h, *pfac, *qfac, *cs, *press, *rho, *u, *omega;
+    std::array<double, Dim> period;
+    double knorm;
+  };
+  struct Sums {
+    std::array<double, 3> acc;
+    double du, min_approach;
+  };
+  /// The 3D pair sums of one particle over its `count` entries: one vectorised loop over the
+  /// neighbours (about 60 in 3D): separations, 1/r (0 outside both supports), the kernel
+  /// gradients F_ab(h_a), F_ab(h_b), velocities, pressures, viscosity and the sums. An entry
+  /// outside both supports has 1/r = 0 and F_a = F_b = 0, so every term of it is 0 without a
+  /// branch. Two stages through a scratch, the second scalar, cost 7.6 against 5.4 ns per pair.
+  /// kImages false: no entry refers to a periodic image (the list's `imaged` flag).
+  template <bool kImages, bool kAdiabatic, bool kViscosity, bool kConductivity>
+  [[gnu::always_inline]] static Sums neighbour_sums(const Arrays& arrays, std::size_t count,
+                                                    const std::array<double, Dim>& xa_in,
+                                                    const std::array<double, Dim>& va_in,
+                                                    const Particle& pa, double inv_ha, double gna,
+                                                    const Coefficients& hydro) {
+    const auto pos = arrays.pos, vel = arrays.vel;
+    const std::uint32_t *const idx = arrays.idx, *const img = arrays.img;
+    const double *const mass = arrays.mass, *const inv_h = arrays.inv_h, *const pfac = arrays.pfac,
+                        *const qfac = arrays.qfac, *const cs = arrays.cs,
+                        *const press = arrays.press, *const rho = arrays.rho, *const u = arrays.u,
+                        *const omega = arrays.omega;
+    const auto period = arrays.period, xa = xa_in, va = va_in;
+    const double knorm = arrays.knorm;
+    double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, min_approach = 0.0;
+#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::uint32_t b = idx[j];
+      double dx[Dim];
+      const double r2 = pairs::separation<kImages, Dim>(xa, pos, b, img[j], period, dx);
+      const double inv_hb = inv_h[b];
+      const double r = std::sqrt(r2);
+      const double inv_r = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
+      const double Fa = gna * Shape::df(r * inv_ha);
+      const double Fb = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
+      double vdotr = 0.0;
+      for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+      const PairTerms t = pair_terms<kAdiabatic, kViscosity, kConductivity>(
+          pa,
+          {pfac[b], qfac[b], cs[b], kConductivity ? press[b] : 0.0, kConductivity ? rho[b] : 0.0,
+           kConductivity ? u[b] : 0.0, kConductivity ? omega[b] : 0.0},
+          mass[b], vdotr * inv_r, inv_r, Fa, Fb, hydro);
+      min_approach = std::min(min_approach, t.approach);
+      acc0 -= t.f * dx[0];
+      acc1 -= t.f * dx[1];
+      if constexpr (Dim > 2) acc2 -= t.f * dx[2];
+      du += t.du;
+    }
+    return {{acc0, acc1, acc2}, du, min_approach};
   }
 
   bool adiabatic_;
