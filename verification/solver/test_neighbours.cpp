@@ -67,7 +67,6 @@ void expect_same_lists(const ParticleSet<Dim>& p, const Box<Dim>& box, bool skin
   // A particle farther than the list's reach from every periodic face has no image entries;
   // open boxes have none at all, periodic ones some.
   const double reach = 2.0 * 1.1 * *std::max_element(p.h.begin(), p.h.end());
-  bool periodic = false;
   for (std::size_t a = 0; a < p.size(); ++a) {
     bool inside = true;
     for (int d = 0; d < Dim; ++d)
@@ -77,6 +76,7 @@ void expect_same_lists(const ParticleSet<Dim>& p, const Box<Dim>& box, bool skin
       EXPECT_EQ(fast.imaged[a], 0) << "particle " << a << " is far from every face";
     }
   }
+  bool periodic = false;
   for (int d = 0; d < Dim; ++d) periodic = periodic || box.periodic[d];
   if (periodic)
     EXPECT_GT(imaged, 0u);

@@ -51,7 +51,7 @@ struct NeighbourList {
   static constexpr int kMaxImage = 7;  // |image| per axis, 4 bits each
   /// Image index along `axis` of a packed code.
   static int image(std::uint32_t code, int axis) { return int((code >> (4 * axis)) & 15u) - 8; }
-  static std::uint32_t pack(const std::array<int, 3>& image) {
+  static constexpr std::uint32_t pack(const std::array<int, 3>& image) {
     return std::uint32_t(image[0] + 8) | (std::uint32_t(image[1] + 8) << 4) |
            (std::uint32_t(image[2] + 8) << 8);
   }
@@ -65,10 +65,10 @@ struct NeighbourList {
     h_built = h;
     offsets.assign(h.size() + 1, 0);
   }
-  static constexpr std::uint32_t kNoImage = 8u | (8u << 4) | (8u << 8);  // pack({0, 0, 0})
   /// Sets `imaged` from the entries (both builders end with it).
   void mark_images() {
     const std::size_t n = offsets.size() - 1;
+    constexpr std::uint32_t kNoImage = pack({0, 0, 0});
     imaged.assign(n, 0);
     for (std::size_t a = 0; a < n; ++a) {
       std::uint32_t any = 0;

@@ -10,44 +10,22 @@
 namespace multigrain::solver::pairs {
 
 /// r_a - r_b of the list entry (b, image) for a particle at xa, per axis into dx; returns
-/// |r_ab|^2.
-template <int Dim>
+/// |r_ab|^2. kImages false: the particle has no image entries (the list's `imaged` flag is 0),
+/// so the image arithmetic is skipped.
+template <int Dim, bool kImages = true>
 inline double separation(const std::array<double, Dim>& xa,
                          const std::array<const double*, Dim>& pos, std::uint32_t b,
                          std::uint32_t image, const std::array<double, Dim>& period,
                          double (&dx)[Dim]) {
   double r2 = 0.0;
   for (int d = 0; d < Dim; ++d) {
-    dx[d] = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
+    if constexpr (kImages)
+      dx[d] = xa[d] - pos[d][b] - NeighbourList::image(image, d) * period[d];
+    else
+      dx[d] = xa[d] - pos[d][b];
     r2 += dx[d] * dx[d];
   }
   return r2;
-}
-
-/// The same for an entry known to refer to b itself (no periodic image): the list's `imaged`
-/// flag is 0 for the particle.
-template <int Dim>
-inline double separation(const std::array<double, Dim>& xa,
-                         const std::array<const double*, Dim>& pos, std::uint32_t b,
-                         double (&dx)[Dim]) {
-  double r2 = 0.0;
-  for (int d = 0; d < Dim; ++d) {
-    dx[d] = xa[d] - pos[d][b];
-    r2 += dx[d] * dx[d];
-  }
-  return r2;
-}
-
-/// One of the two, chosen at compile time by whether the particle has image entries.
-template <bool kImages, int Dim>
-inline double separation(const std::array<double, Dim>& xa,
-                         const std::array<const double*, Dim>& pos, std::uint32_t b,
-                         std::uint32_t image, const std::array<double, Dim>& period,
-                         double (&dx)[Dim]) {
-  if constexpr (kImages)
-    return separation<Dim>(xa, pos, b, image, period, dx);
-  else
-    return separation<Dim>(xa, pos, b, dx);
 }
 
 /// Within the support (radius R) of h_a or of h_b, and not a particle's own entry. Bitwise, not

@@ -142,7 +142,7 @@ class DensityPass {
         for (std::uint64_t k = begin; k < stop; ++k) {
           const std::uint32_t b = idx[k];
           double dx[Dim];
-          const double r2 = pairs::separation<kImages, Dim>(xa, pos, b, img[k], period, dx);
+          const double r2 = pairs::separation<Dim, kImages>(xa, pos, b, img[k], period, dx);
           const double q = std::sqrt(r2) * inv_h;
           const double inside = (r2 < r2max) & (k < end) ? mass[b] : 0.0;
           const double f = Shape::f(q), df = Shape::df(q);

@@ -276,7 +276,7 @@ class ForcePass {
     for (std::size_t j = 0; j < count; ++j) {
       const std::uint32_t b = idx[j];
       double dx[Dim];
-      const double r2 = pairs::separation<kImages, Dim>(xa, pos, b, img[j], period, dx);
+      const double r2 = pairs::separation<Dim, kImages>(xa, pos, b, img[j], period, dx);
       const double inv_hb = inv_h[b];
       const double r = std::sqrt(r2);
       const double inv_r = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
