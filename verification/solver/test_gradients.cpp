@@ -142,6 +142,9 @@ TEST_P(DensityStress, RandomParticlesConvergeFromAPoorGuess) {
   EXPECT_LT(worst, 1e-6);
 }
 INSTANTIATE_TEST_SUITE_P(InitialGuessOffByThree, DensityStress, ::testing::Values(1.0 / 3.0, 3.0));
+// A guess near the root: the list is built at it, so many particles' iterations start on the
+// list's core and end past it, in its skin (the pass extends the pair columns it filled).
+INSTANTIATE_TEST_SUITE_P(InitialGuessNearTheRoot, DensityStress, ::testing::Values(0.97, 1.0));
 
 // A density pass at converged h costs one kernel sum per particle: the Newton step from the
 // root is below the tolerance and is taken. (It once jumped to h/1.3 when the step rounded to

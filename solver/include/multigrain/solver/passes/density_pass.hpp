@@ -43,17 +43,20 @@ class DensityPass {
       bool any_outgrown = false;
       long failed = -1, sums = 0;
       const NeighbourList& list = nb.list();
-#pragma omp parallel for schedule(guided) reduction(|| : any_outgrown) reduction(+ : sums) \
-    if (n > kSerialBelow)
-      for (std::size_t k = 0; k < todo_.size(); ++k) {
-        const std::size_t a = todo_[k];
-        const int status = iterate_h(p, box, list, a, sums);
-        if (status == 1) {
-          outgrown_[a] = 1;
-          any_outgrown = true;
-        } else if (status == 2) {
+#pragma omp parallel reduction(|| : any_outgrown) reduction(+ : sums) if (n > kSerialBelow)
+      {
+        std::vector<double> scratch;  // per thread: one particle's pair columns
+#pragma omp for schedule(guided)
+        for (std::size_t k = 0; k < todo_.size(); ++k) {
+          const std::size_t a = todo_[k];
+          const int status = iterate_h(p, box, list, a, sums, scratch);
+          if (status == 1) {
+            outgrown_[a] = 1;
+            any_outgrown = true;
+          } else if (status == 2) {
 #pragma omp critical
-          failed = std::max(failed, long(a));
+            failed = std::max(failed, long(a));
+          }
         }
       }
       sums_ += sums;
@@ -65,9 +68,11 @@ class DensityPass {
                                  std::to_string(p.id[a]) + " at (" + where +
                                  "), h = " + std::to_string(p.h[a]));
       }
-      if constexpr (fault::kDensityRepeatEvery > 0)
+      if constexpr (fault::kDensityRepeatEvery > 0) {
+        std::vector<double> scratch;
         for (std::size_t a = 0; a < n; a += fault::kDensityRepeatEvery)
-          (void)iterate_h(p, box, list, a, sums_);
+          (void)iterate_h(p, box, list, a, sums_, scratch);
+      }
       if (!any_outgrown) {
         total_sums_ += sums_;
         nb.decide_core(p);
@@ -101,8 +106,9 @@ class DensityPass {
 
  private:
   /// Newton-Raphson for h_a. Returns 0 converged, 1 outgrew the neighbour list, 2 failed.
+  /// scratch: the caller's (per thread), for the pair columns of a.
   int iterate_h(ParticleSet<Dim>& p, const Box<Dim>& box, const NeighbourList& list, std::size_t a,
-                long& sums) const {
+                long& sums, std::vector<double>& scratch) const {
     const double ma = p.m[a];
     double h = p.h[a];
     double lo = 0.0, hi = std::numeric_limits<double>::infinity();  // bracket of the root
@@ -110,6 +116,18 @@ class DensityPass {
     const auto period = image_periods(box);
     std::array<double, Dim> xa;
     for (int d = 0; d < Dim; ++d) xa[d] = p.x[d][a];
+    const std::uint32_t* idx = list.indices.data();
+    const std::uint32_t* img = list.images.data();
+    const double* mass = p.m.data();
+    std::array<const double*, Dim> pos;
+    for (int d = 0; d < Dim; ++d) pos[d] = p.x[d].data();
+    // The entries' |r_ab|^2 and m_b, in two columns filled once for all iterations (extended
+    // when an iteration reaches past the core).
+    // (2D and 3D; 1D reads the particle arrays directly.)
+    const std::size_t most = Dim > 1 ? std::size_t(list.offsets[a + 1] - begin) + kLanes : 0;
+    if (scratch.size() < 2 * most) scratch.resize(2 * most);
+    double *const col_r2 = scratch.data(), *const col_mass = col_r2 + most;
+    std::size_t filled = 0;
     for (int it = 0; it < max_iterations_; ++it) {
       if (!list.covers(a, h)) {
         p.h[a] = h;
@@ -128,32 +146,52 @@ class DensityPass {
       const double r2max = (K::radius * h) * (K::radius * h);
       double w_sum = Shape::f(0.0) * ma;  // self contribution
       double dwdh_sum = -Dim * Shape::f(0.0) * ma;
-      // Raw pointers and a SIMD reduction: the sum order is fixed by the build (vector width),
-      // never by the thread count.
-      const std::uint32_t* idx = list.indices.data();
-      const std::uint32_t* img = list.images.data();
-      const double* mass = p.m.data();
-      std::array<const double*, Dim> pos;
-      for (int d = 0; d < Dim; ++d) pos[d] = p.x[d].data();
-      // Without periodic images among a's entries (most particles of a large box), the
-      // separations skip the image arithmetic.
-      auto sum = [&]<bool kImages>() {
+      const std::size_t count = stop - begin, live = end - begin;
+      if constexpr (Dim == 1) {
+        // About five entries: one loop straight from the particle arrays (the two stages below
+        // cost 3-5 % more here).
+        auto sum = [&]<bool kImages>() {
 #pragma omp simd reduction(+ : w_sum, dwdh_sum)
-        for (std::uint64_t k = begin; k < stop; ++k) {
-          const std::uint32_t b = idx[k];
-          double dx[Dim];
-          const double r2 = pairs::separation<Dim, kImages>(xa, pos, b, img[k], period, dx);
-          const double q = std::sqrt(r2) * inv_h;
-          const double inside = (r2 < r2max) & (k < end) ? mass[b] : 0.0;
-          const double f = Shape::f(q), df = Shape::df(q);
-          w_sum += inside * f;
-          dwdh_sum += -inside * (Dim * f + q * df);
+          for (std::size_t j = 0; j < count; ++j) {
+            const std::uint32_t b = idx[begin + j];
+            double dx[Dim];
+            const double r2 =
+                pairs::separation<Dim, kImages>(xa, pos, b, img[begin + j], period, dx);
+            add_kernel_terms(r2, mass[b], j < live, inv_h, r2max, w_sum, dwdh_sum);
+          }
+        };
+        if (list.imaged[a])
+          sum.template operator()<true>();
+        else
+          sum.template operator()<false>();
+      } else {
+        if (count > filled) {
+          // Stage 1, one entry at a time (safelen(1) keeps GCC from vectorising it with
+          // gathers, which on this machine, AMD Zen 4, cost more than these scalar loads and
+          // stores: alternated A/B at 47^3, 1 thread, 2.43-2.52 against 2.88-3.05 ns per pair).
+          // Without periodic images among a's entries (most particles of a large box), the
+          // separations skip the image arithmetic.
+          auto fill = [&]<bool kImages>() {
+#pragma omp simd safelen(1)
+            for (std::size_t j = filled; j < count; ++j) {
+              double dx[Dim];
+              col_r2[j] = pairs::separation<Dim, kImages>(xa, pos, idx[begin + j], img[begin + j],
+                                                          period, dx);
+              col_mass[j] = mass[idx[begin + j]];
+            }
+          };
+          if (list.imaged[a])
+            fill.template operator()<true>();
+          else
+            fill.template operator()<false>();
+          filled = count;
         }
-      };
-      if (list.imaged[a])
-        sum.template operator()<true>();
-      else
-        sum.template operator()<false>();
+        // Stage 2, vectorised. A SIMD reduction: the sum order is fixed by the build (vector
+        // width), never by the thread count.
+#pragma omp simd reduction(+ : w_sum, dwdh_sum)
+        for (std::size_t j = 0; j < count; ++j)
+          add_kernel_terms(col_r2[j], col_mass[j], j < live, inv_h, r2max, w_sum, dwdh_sum);
+      }
       const double norm = K::norm() / K::h_power(h);
       const double rho_sum = norm * w_sum;
       const double drho_dh = norm * inv_h * dwdh_sum;
@@ -197,6 +235,18 @@ class DensityPass {
     }
     p.h[a] = h;
     return 2;
+  }
+
+  /// One entry's terms of the kernel sums: m_b W and m_b dW/dh (up to the normalisation), 0
+  /// outside the support of h or for a lane past the particle's entries (`live` false).
+  [[gnu::always_inline]] static void add_kernel_terms(double r2, double mb, bool live, double inv_h,
+                                                      double r2max, double& w_sum,
+                                                      double& dwdh_sum) {
+    const double q = std::sqrt(r2) * inv_h;
+    const double inside = (r2 < r2max) & live ? mb : 0.0;
+    const double f = Shape::f(q), df = Shape::df(q);
+    w_sum += inside * f;
+    dwdh_sum += -inside * (Dim * f + q * df);
   }
 
   static constexpr std::uint64_t kLanes = Dim > 1 ? 16 : 1;

@@ -106,7 +106,8 @@ class ForcePass {
     const std::uint64_t* ends = nb.ends();
 #pragma omp parallel if (n > kSerialBelow)
     {
-      // Per-thread scratch for the geometry of one particle's neighbours (1D's two stages).
+      // Per-thread scratch for one particle's neighbours: their values in columns (2D and 3D),
+      // the geometry of 1D's two stages.
       std::vector<double> scratch;
 #pragma omp for schedule(guided)
       for (std::size_t a = 0; a < n; ++a) {
@@ -128,15 +129,18 @@ class ForcePass {
         const std::uint64_t begin = offsets[a];
         const std::size_t count = ends[a] - begin;
         if constexpr (Dim > 1) {
-          // One vectorised loop over the neighbours (neighbour_sums). Without periodic images among
-          // a's entries (most particles of a large box), the separations skip the image arithmetic.
+          // The neighbours' values copied into columns, then one vectorised loop over them
+          // (neighbour_sums). Without periodic images among a's entries (most particles of a
+          // large box), the separations skip the image arithmetic.
+          constexpr std::size_t kColumns = Columns<kViscosity, kConductivity>::kCount;
+          if (scratch.size() < kColumns * count) scratch.resize(kColumns * count);
           const Arrays in{pos, vel,   idx + begin, img + begin, mass,  inv_h,  pfac, qfac,
                           cs,  press, rho,         u,           omega, period, knorm};
           const Sums sums = list.imaged[a]
                                 ? neighbour_sums<true, kAdiabatic, kViscosity, kConductivity>(
-                                      in, count, xa, va, pa, inv_ha, gna, hydro)
+                                      in, count, scratch.data(), xa, va, pa, inv_ha, gna, hydro)
                                 : neighbour_sums<false, kAdiabatic, kViscosity, kConductivity>(
-                                      in, count, xa, va, pa, inv_ha, gna, hydro);
+                                      in, count, scratch.data(), xa, va, pa, inv_ha, gna, hydro);
           acc0 = sums.acc[0];
           acc1 = sums.acc[1];
           acc2 = sums.acc[2];
@@ -251,14 +255,54 @@ class ForcePass {
     std::array<double, 3> acc;
     double du, min_approach;
   };
-  /// The 3D pair sums of one particle over its `count` entries: one vectorised loop over the
-  /// neighbours (about 60 in 3D): separations, 1/r (0 outside both supports), the kernel
-  /// gradients F_ab(h_a), F_ab(h_b), velocities, pressures, viscosity and the sums. An entry
-  /// outside both supports has 1/r = 0 and F_a = F_b = 0, so every term of it is 0 without a
-  /// branch. Two stages through a scratch, the second scalar, cost 7.6 against 5.4 ns per pair.
-  /// kImages false: no entry refers to a periodic image (the list's `imaged` flag).
+  /// The per-neighbour columns of neighbour_sums' first stage: the separation r_ab (Dim), its
+  /// square, v_ab . r_ab, then the neighbour's 1/h, m, P/(Omega rho^2), with viscosity its
+  /// 1/(Omega rho) and c_s, with conductivity its P, rho, u and Omega; `count` entries each, in
+  /// one scratch.
+  template <bool kViscosity, bool kConductivity>
+  struct Columns {
+    static constexpr std::size_t kCount = Dim + 5 + (kViscosity ? 2 : 0) + (kConductivity ? 4 : 0);
+    std::array<double*, Dim> dx;
+    double *r2, *vdotr, *inv_h, *mass, *pfac, *qfac, *cs, *press, *rho, *u, *omega;
+    Columns(double* scratch, std::size_t count) {
+      double* next = scratch;
+      auto take = [&](bool wanted) {
+        double* column = wanted ? next : nullptr;
+        if (wanted) next += count;
+        return column;
+      };
+      for (int d = 0; d < Dim; ++d) dx[d] = take(true);
+      r2 = take(true);
+      vdotr = take(true);
+      inv_h = take(true);
+      mass = take(true);
+      pfac = take(true);
+      qfac = take(kViscosity);
+      cs = take(kViscosity);
+      press = take(kConductivity);
+      rho = take(kConductivity);
+      u = take(kConductivity);
+      omega = take(kConductivity);
+    }
+  };
+  /// The 3D (and 2D) pair sums of one particle over its `count` entries (about 60 in 3D), in two
+  /// stages through `scratch` (Columns<...>::kCount * count doubles):
+  /// 1. one entry at a time: the separation (image included), v_ab . r_ab and the neighbour's
+  ///    values, into contiguous columns;
+  /// 2. one vectorised loop over the columns: 1/r (0 outside both supports), the kernel
+  ///    gradients F_ab(h_a), F_ab(h_b), pressures, viscosity and the sums. An entry outside both
+  ///    supports has 1/r = 0 and F_a = F_b = 0, so every term of it is 0 without a branch.
+  /// Why two stages: as one vectorised loop, GCC 12 read each of the 11 neighbour arrays with a
+  /// gather (22 per 16 lanes), and on this machine (AMD Zen 4) those cost more than stage 1's
+  /// scalar loads and stores. Alternated A/B at 47^3, 1 thread, ns per pair: 5.67-5.96 (one
+  /// loop), 4.80-5.02 (these stages); stage 1 as a pure copy, the separations in stage 2, ran as
+  /// one loop did; stage 2 scalar cost 7.6 against 5.4 (an earlier measurement). The sums'
+  /// order changes with the vector loop's shape, so the bits differ from the single loop's at
+  /// round-off (still the same for any thread count). kImages false: no entry refers to a
+  /// periodic image (the list's `imaged` flag).
   template <bool kImages, bool kAdiabatic, bool kViscosity, bool kConductivity>
   [[gnu::always_inline]] static Sums neighbour_sums(const Arrays& arrays, std::size_t count,
+                                                    double* scratch,
                                                     const std::array<double, Dim>& xa_in,
                                                     const std::array<double, Dim>& va_in,
                                                     const Particle& pa, double inv_ha, double gna,
@@ -271,28 +315,59 @@ class ForcePass {
                         *const omega = arrays.omega;
     const auto period = arrays.period, xa = xa_in, va = va_in;
     const double knorm = arrays.knorm;
-    double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, min_approach = 0.0;
-#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
+    const Columns<kViscosity, kConductivity> col(scratch, count);
+    // Stage 1. safelen(1) keeps it scalar: GCC would otherwise vectorise it with gathers.
+#pragma omp simd safelen(1)
     for (std::size_t j = 0; j < count; ++j) {
       const std::uint32_t b = idx[j];
       double dx[Dim];
-      const double r2 = pairs::separation<Dim, kImages>(xa, pos, b, img[j], period, dx);
-      const double inv_hb = inv_h[b];
+      col.r2[j] = pairs::separation<Dim, kImages>(xa, pos, b, img[j], period, dx);
+      double vdotr = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        col.dx[d][j] = dx[d];
+        vdotr += (va[d] - vel[d][b]) * dx[d];
+      }
+      col.vdotr[j] = vdotr;
+      col.inv_h[j] = inv_h[b];
+      col.mass[j] = mass[b];
+      col.pfac[j] = pfac[b];
+      if constexpr (kViscosity) {
+        col.qfac[j] = qfac[b];
+        col.cs[j] = cs[b];
+      }
+      if constexpr (kConductivity) {
+        col.press[j] = press[b];
+        col.rho[j] = rho[b];
+        col.u[j] = u[b];
+        col.omega[j] = omega[b];
+      }
+    }
+    // Stage 2: entry j's values are row j of the columns.
+    const double *const col_dx0 = col.dx[0], *const col_dx1 = col.dx[Dim > 1 ? 1 : 0],
+                        *const col_dx2 = col.dx[Dim > 2 ? 2 : 0], *const col_r2 = col.r2,
+                        *const col_vdotr = col.vdotr, *const col_inv_h = col.inv_h,
+                        *const col_mass = col.mass, *const col_pfac = col.pfac,
+                        *const col_qfac = col.qfac, *const col_cs = col.cs,
+                        *const col_press = col.press, *const col_rho = col.rho,
+                        *const col_u = col.u, *const col_omega = col.omega;
+    double acc0 = 0.0, acc1 = 0.0, acc2 = 0.0, du = 0.0, min_approach = 0.0;
+#pragma omp simd reduction(+ : acc0, acc1, acc2, du) reduction(min : min_approach)
+    for (std::size_t j = 0; j < count; ++j) {
+      const double r2 = col_r2[j], inv_hb = col_inv_h[j];
       const double r = std::sqrt(r2);
       const double inv_r = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius) ? 1.0 / r : 0.0;
       const double Fa = gna * Shape::df(r * inv_ha);
       const double Fb = pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb);
-      double vdotr = 0.0;
-      for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
       const PairTerms t = pair_terms<kAdiabatic, kViscosity, kConductivity>(
           pa,
-          {pfac[b], qfac[b], cs[b], kConductivity ? press[b] : 0.0, kConductivity ? rho[b] : 0.0,
-           kConductivity ? u[b] : 0.0, kConductivity ? omega[b] : 0.0},
-          mass[b], vdotr * inv_r, inv_r, Fa, Fb, hydro);
+          {col_pfac[j], kViscosity ? col_qfac[j] : 0.0, kViscosity ? col_cs[j] : 0.0,
+           kConductivity ? col_press[j] : 0.0, kConductivity ? col_rho[j] : 0.0,
+           kConductivity ? col_u[j] : 0.0, kConductivity ? col_omega[j] : 0.0},
+          col_mass[j], col_vdotr[j] * inv_r, inv_r, Fa, Fb, hydro);
       min_approach = std::min(min_approach, t.approach);
-      acc0 -= t.f * dx[0];
-      acc1 -= t.f * dx[1];
-      if constexpr (Dim > 2) acc2 -= t.f * dx[2];
+      acc0 -= t.f * col_dx0[j];
+      acc1 -= t.f * col_dx1[j];
+      if constexpr (Dim > 2) acc2 -= t.f * col_dx2[j];
       du += t.du;
     }
     return {{acc0, acc1, acc2}, du, min_approach};
