@@ -8,17 +8,24 @@ Two measures, the deterministic one first:
           uses -march=native) in build-counts/. The pass alone is the difference between two
           repetition counts. Noise cannot move it: the band is 1 %.
   time    x_calibration (ns per pair over the calibration loop's, same process) of the 3D
-          passes of bench_solver at 47^3 particles, 1 thread, fastest of repetitions; the band
-          (NOISE_BAND) is what repeat runs on one quiet machine moved it.
+          passes of bench_solver at 47^3 particles, 1 thread, fastest of repetitions run in a
+          random interleaved order with the calibration loop's, so that a load that comes and
+          goes meets both alike (run in sequence, each benchmark's repetitions together, a
+          passing load moved the ratios of one binary by up to 29 %, interleaved by 7-12 %:
+          benchmarks/README.md); the band (NOISE_BAND) covers what repeat runs moved it.
 
-  compare.py                 measure and compare; exit 1 on a regression beyond the band
-  compare.py --update        measure and write the baseline (benchmarks/baseline/*.json)
+  compare.py                 measure and compare; exit 1 on a regression beyond the band (a time
+                             beyond it is measured again, up to --confirm times, and must stay
+                             beyond it in the fastest of those runs)
+  compare.py --update        measure and write the baseline (benchmarks/baseline/*.json); the
+                             time baseline is the median of --runs runs (default 5 here)
   compare.py --build DIR --counts-build DIR   use other builds (the fault test)
 """
 import argparse
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -42,7 +49,10 @@ TIME_BENCHMARKS = {  # our name: Google Benchmark name
 }
 CALIBRATION = "BM_Calibration/real_time"
 COUNT_BAND = 0.01
-NOISE_BAND = 0.10  # measured: repeat runs moved the fastest-of-7 ratios by 3 % (benchmarks/README.md)
+# Measured: 10 interleaved runs in 20 minutes, one of them beside another job, stayed within
+# -3.8 % and +4.9 % of their median for density, force and the gas step, +8.9 % for the
+# neighbour build (benchmarks/README.md).
+NOISE_BAND = 0.10
 
 
 def run(cmd, **kw):
@@ -86,14 +96,16 @@ def measure_counts(binary):
     return result
 
 
-def measure_time(build, repetitions):
+def measure_time(build, repetitions, interleave=True):
     """x_calibration as the fastest repetition's ns/pair over the calibration loop's fastest,
-    from the same process (the fastest is the least disturbed by other jobs)."""
+    from the same process (the fastest is the least disturbed by other jobs), the repetitions
+    of all of them interleaved in a random order."""
     binary = os.path.join(build, "bin", "bench_solver")
     names = "|".join(re.escape(n) for n in list(TIME_BENCHMARKS.values()) + [CALIBRATION])
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
         run([binary, f"--benchmark_filter=^({names})$", f"--benchmark_repetitions={repetitions}",
-             f"--benchmark_out={f.name}", "--benchmark_out_format=json"])
+             f"--benchmark_out={f.name}", "--benchmark_out_format=json"]
+            + (["--benchmark_enable_random_interleaving=true"] if interleave else []))
         data = json.load(open(f.name))
     fastest = {}
     for b in data["benchmarks"]:
@@ -132,6 +144,13 @@ def main():
     ap.add_argument("--counts-build", default=os.path.join(ROOT, "build-counts"))
     ap.add_argument("--baseline", default=os.path.join(HERE, "baseline"))
     ap.add_argument("--repetitions", type=int, default=7, help="timed repetitions (the fastest counts)")
+    ap.add_argument("--sequential", action="store_true",
+                    help="run each benchmark's repetitions together (Google Benchmark's default), "
+                    "not interleaved: only to measure what interleaving buys")
+    ap.add_argument("--runs", type=int, default=0,
+                    help="timed runs; the median of their ratios counts (default 1, 5 with --update)")
+    ap.add_argument("--confirm", type=int, default=2,
+                    help="timed runs again, at most, to confirm a time beyond the band (default 2)")
     ap.add_argument("--skip-time", action="store_true")
     ap.add_argument("--skip-counts", action="store_true")
     args = ap.parse_args()
@@ -141,7 +160,17 @@ def main():
         measured["counts"] = measure_counts(build_counts(args.counts_build))
     if not args.skip_time:
         print("time (bench_solver, this machine, same process as the calibration loop):", flush=True)
-        measured["time"] = measure_time(args.build, args.repetitions)
+        runs = args.runs or (5 if args.update else 1)
+        if runs < 1 or args.repetitions < 1 or args.confirm < 0:
+            sys.exit("compare: --runs and --repetitions must be at least 1, --confirm at least 0")
+        each = [measure_time(args.build, args.repetitions, not args.sequential) for _ in range(runs)]
+        measured["time"] = {
+            name: {key: statistics.median(r[name][key] for r in each) for key in each[0][name]}
+            for name in each[0]}
+        if runs > 1:
+            for name, value in measured["time"].items():
+                print(f"  median {name:18s} {value['x_calibration']:6.3f} x calibration "
+                      f"({runs} runs)", flush=True)
     if args.update:
         os.makedirs(args.baseline, exist_ok=True)
         for kind, values in measured.items():
@@ -153,10 +182,31 @@ def main():
             print(f"wrote {path}")
         return 0
     bad = []
-    for kind, key, band in (("counts", "instructions", COUNT_BAND), ("time", "x_calibration", NOISE_BAND)):
-        if kind in measured:
-            baseline = json.load(open(os.path.join(args.baseline, f"{kind}.json")))
-            bad += compare(kind, measured[kind], baseline, key, band)
+    if "counts" in measured:
+        baseline = json.load(open(os.path.join(args.baseline, "counts.json")))
+        bad += compare("counts", measured["counts"], baseline, "instructions", COUNT_BAND)
+    if "time" in measured:
+        baseline = json.load(open(os.path.join(args.baseline, "time.json")))
+
+        def beyond_band():
+            return [name for name, now in measured["time"].items() if name in baseline and
+                    now["x_calibration"] / baseline[name]["x_calibration"] - 1 > NOISE_BAND]
+
+        # A load that lasts through most of a run moves it past the band (one binary read 0.95 and
+        # 1.23 x for the gas step in consecutive runs); a regression stays in every run. So a time
+        # beyond the band is measured again, up to --confirm times, keeping each benchmark's
+        # fastest run.
+        for attempt in range(args.confirm):
+            slow = beyond_band()
+            if not slow:
+                break
+            print(f"\ntime: {', '.join(slow)} beyond the band; measuring again to confirm "
+                  f"({attempt + 1}/{args.confirm}), keeping each benchmark's fastest run", flush=True)
+            again = measure_time(args.build, args.repetitions, not args.sequential)
+            for name, value in again.items():
+                if value["x_calibration"] < measured["time"][name]["x_calibration"]:
+                    measured["time"][name] = value
+        bad += compare("time", measured["time"], baseline, "x_calibration", NOISE_BAND)
     if bad:
         print("\nREGRESSION: " + ", ".join(bad))
         return 1

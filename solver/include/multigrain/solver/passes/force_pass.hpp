@@ -294,7 +294,7 @@ class ForcePass {
   ///    supports has 1/r = 0 and F_a = F_b = 0, so every term of it is 0 without a branch.
   /// Why two stages: as one vectorised loop, GCC 12 read each of the 11 neighbour arrays with a
   /// gather (22 per 16 lanes), and on this machine (AMD Zen 4) those cost more than stage 1's
-  /// scalar loads and stores. Alternated A/B at 47^3, 1 thread, ns per pair: 5.67-5.96 (one
+  /// scalar loads and stores. Alternated A/B at 47^3, 1 thread, ns per pair: 5.63-5.97 (one
   /// loop), 4.80-5.02 (these stages); stage 1 as a pure copy, the separations in stage 2, ran as
   /// one loop did; stage 2 scalar cost 7.6 against 5.4 (an earlier measurement). The sums'
   /// order changes with the vector loop's shape, so the bits differ from the single loop's at
