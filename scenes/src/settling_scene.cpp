@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <numeric>
 #include <utility>
 
 #include "multigrain/analytic/settling.hpp"
@@ -211,7 +212,8 @@ SceneSetup settling(const ParamValues& v) {
       [&initial, H, mass_unit](double z) { return initial.mixture_mass_below(z * H) / mass_unit; },
       [&initial, H, &disc](double z) { return initial.mixture_density(z * H) / disc.rho_g0; }, zgas,
       v.number("Lxy"), st);
-  // Dust in |z| <= the dust top only; the gas above carries none.
+  // Dust in |z| <= the dust top only, the gas above carrying none (for the relaxation; then
+  // placed to the mass, below).
   const std::size_t np = st.size();
   for (double d : disc.dtg) {
     auto& eps = st.eps.emplace_back(np, d / (1.0 + dtg_total));
@@ -232,6 +234,51 @@ SceneSetup settling(const ParamValues& v) {
         fmt::format("parameter --relax: {} is neither -1 (the default) nor in [0, 100]", relax));
   if (relax < 0) relax = phys.dim == 3 ? 1.0 : 0.0;
   if (relax > 0) relax_column(phys, relax * 2 * kPi, st);
+  // The dust top placed to the mass, on the column as it will start: the particles in order of
+  // |z| (the two mirrored ones of a 1D height, or a 3D layer before any relaxation, together),
+  // each holding its own mass of the column, and the dust in the reference's mixture mass below
+  // its dust top exactly, the particles the top cuts carrying the dust of their share below
+  // it. With the dust on the particles whose centres lie below the top it sat up to half a
+  // particle's slab off (1D, 3200 particles: 0.017 H at the top, as much as the smallest
+  // grains' fronts fall), and a relaxed 3D column carries its layers away from the heights it
+  // was placed at.
+  double above_dust = 0.0, above_full = 0.0;  // heights that part the top's particles (see
+                                              // extra_results)
+  {
+    std::vector<std::size_t> order(np);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    const auto& zs = st.x[std::size_t(zaxis)];
+    std::stable_sort(order.begin(), order.end(), [&zs](std::size_t a, std::size_t b) {
+      return std::abs(zs[a]) < std::abs(zs[b]);
+    });
+    const double area = phys.dim == 3 ? v.number("Lxy") * v.number("Lxy") : 1.0;
+    const double top_mass = 2.0 * initial.mixture_mass_below(dust_top * H) / mass_unit * area;
+    double below = 0.0;
+    std::size_t first_cut = np, last_dusty = 0;
+    for (std::size_t g = 0; g < np;) {
+      std::size_t end = g + 1;  // a group of equal |z| (to round-off)
+      double group = st.m[order[g]];
+      while (end < np && std::abs(zs[order[end]]) - std::abs(zs[order[g]]) <= 1e-12) {
+        group += st.m[order[end]];
+        ++end;
+      }
+      const double share = std::clamp((top_mass - below) / group, 0.0, 1.0);
+      for (std::size_t k = g; k < end; ++k)
+        for (std::size_t j = 0; j < st.eps.size(); ++j)
+          st.eps[j][order[k]] = share * disc.dtg[j] / (1.0 + dtg_total);
+      if (share < 1.0 && first_cut == np) first_cut = g;
+      if (share > 0.0) last_dusty = end - 1;
+      below += group;
+      g = end;
+    }
+    // Halfway between a group and the next particle up.
+    const auto halfway_up = [&](std::size_t k) {
+      const double z = std::abs(zs[order[k]]);
+      return k + 1 < np ? 0.5 * (z + std::abs(zs[order[k + 1]])) : 2.0 * z;
+    };
+    above_dust = halfway_up(last_dusty);
+    above_full = first_cut == 0 ? 0.0 : halfway_up(first_cut - 1);
+  }
   const double rho0 = initial.mixture_density(0.0) / disc.rho_g0;  // midplane, code units
   s.tmax = v.number("orbits") * 2 * kPi;
   if (const auto outputs = v.integer("outputs"); outputs > 0)
@@ -279,7 +326,7 @@ SceneSetup settling(const ParamValues& v) {
   // taken on the laterally averaged profile (lateral_dust_profile), and dust_above_front gives
   // the share of each species' dust above the reference front (zero in the exact solution; in
   // SPH the front's width and any stranded dust).
-  s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top,
+  s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top, above_dust, above_full,
                      reference_at](const Snapshot& snap) {
     const analytic::SettlingFront ode(disc);
     std::vector<double> relative(species), height(species), exact(species), resolved(species),
@@ -308,7 +355,7 @@ SceneSetup settling(const ParamValues& v) {
         // above it puts the profile's crossing near the dust top from the start).
         bool emptied = false;
         for (std::size_t i = 0; i < snap.size() && !emptied; ++i)
-          emptied = std::abs(snap.x[zaxis][i]) <= dust_top && snap.eps[j][i] < half;
+          emptied = std::abs(snap.x[zaxis][i]) <= above_full && snap.eps[j][i] < half;
         resolved[j] = found && emptied ? 1.0 : 0.0;
       } else {
         double sum = 0.0;
@@ -319,13 +366,16 @@ SceneSetup settling(const ParamValues& v) {
             if (side * snap.x[zaxis][i] >= 0)
               column.push_back({side * snap.x[zaxis][i], snap.eps[j][i]});
           std::sort(column.begin(), column.end(), std::greater<>());
-          // Particles above the dust's column (--zgas) are empty from the start.
+          // Particles above the dust's column (--zgas) are empty from the start; the front has
+          // left the top once the top particle that started with all its dust has lost half.
           std::size_t top = 0;
-          while (top < column.size() && column[top].first > dust_top) ++top;
+          while (top < column.size() && column[top].first > above_dust) ++top;
+          std::size_t full = top;
+          while (full < column.size() && column[full].first > above_full) ++full;
           std::size_t k = top;
           while (k < column.size() && column[k].second < half) ++k;
+          all_resolved = all_resolved && k > full && k < column.size();
           if (k == top || k == column.size()) {
-            all_resolved = all_resolved && k != top;
             sum += column.empty() ? 0.0 : column[std::min(k, column.size() - 1)].first;
             continue;
           }

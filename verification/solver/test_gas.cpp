@@ -8,7 +8,10 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <string>
+#include <tuple>
 
+#include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 #include "multigrain/scenes/scenes.hpp"
 
@@ -243,6 +246,31 @@ TEST(HydrostaticColumn, TheSettlingMixtureStartsInItsOwnBalance) {
   EXPECT_LT(drift["0.1"].second, 1e-2);
   EXPECT_LT(drift["0.1"].second, 2 * drift["1e-6"].second + 1e-3);
   EXPECT_LT(drift["0.1"].first, 2 * drift["1e-6"].first + 1e-3);
+}
+
+TEST(HydrostaticColumn, SettlingColumnHoldsTheReferencesDustToRoundOff) {
+  // The dust top is placed to the mass: each species' dust is the reference column's (its
+  // eps_j times the mixture mass below the dust top), whatever the particles' heights, in 1D
+  // and in a relaxed 3D column. Placed on whole particles it was off by up to half a
+  // particle's dust (1D, 400 particles: ~1e-3 of it).
+  const analytic::SettlingMixtureColumn reference{analytic::SettlingColumnSetup{}};
+  const analytic::SettlingDisc& disc = reference.setup().disc;
+  const double mass_unit = disc.rho_g0 * disc.scale_height();
+  for (const auto& [dim, n, relax] : {std::tuple{"1", "400", "0"}, std::tuple{"1", "333", "0"},
+                                      std::tuple{"3", "8", "0"}, std::tuple{"3", "8", "0.05"}}) {
+    const auto o =
+        run_scene("settling",
+                  {{"dim", dim}, {"n", n}, {"relax", relax}, {"orbits", "1e-6"}, {"outputs", "0"}});
+    const auto& f = o.run.final;
+    const double area = std::string(dim) == "3" ? 0.5 * 0.5 : 1.0;  // --Lxy 0.5 H by default
+    for (std::size_t j = 0; j < f.eps.size(); ++j) {
+      double dust = 0.0;
+      for (std::size_t i = 0; i < f.size(); ++i) dust += f.m[i] * f.eps[j][i];
+      const double expected = 2.0 * area * reference.dust_mass(j) / mass_unit;
+      EXPECT_NEAR(dust / expected, 1.0, 1e-10)
+          << "dim " << dim << ", n " << n << ", relax " << relax << ", species " << j + 1;
+    }
+  }
 }
 
 TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {

@@ -406,16 +406,18 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9}, 0.01,
                    "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                   "(-0.16, +0.13 and +0.14 % measured, the mixture column starting in its own "
-                   "balance and the dust operator moment-normalised; the front where eps_j falls "
-                   "to half the reference's value behind it, against the reference's front)"),
+                   "(+0.97, +0.48 and +0.26 % measured, the mixture column starting in its own "
+                   "balance, its dust top placed to the mass and the dust operator "
+                   "moment-normalised; the front where eps_j falls to half the reference's value "
+                   "behind it, against the reference's front; -0.16, +0.13, +0.14 % with the dust "
+                   "on whole particles, its top up to half a particle off)"),
         list_bound("front_rel_error", {6}, 0.03,
-                   "17 µm: within 3 % (-1.9 % measured); it has fallen only 0.8 H, a few "
+                   "17 µm: within 3 % (+1.54 % measured); it has fallen only 0.8 H, a few "
                    "particle spacings of the thin top (the fronts of the grains below 10 µm "
                    "have not yet left the top particle)"),
         list_bound("front_rel_error", {10}, 0.01,
                    "the largest grains (the paper: better than a few per cent except the "
-                   "largest): +0.08 % measured with the TVA cap, the 1D default (--dust-flux-limit "
+                   "largest): +0.12 % measured with the TVA cap, the 1D default (--dust-flux-limit "
                    "auto); +1.8 % with the dust-flux limiter, which holds them back where tau > "
                    "h/c_s"),
         conserved("dust_mass", 1e-8,
@@ -434,12 +436,12 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9}, 0.01,
                    "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                   "(-0.80, -0.29 and -0.10 % measured; at 800 particles +0.16, +0.02, -0.00 %)"),
+                   "(+0.28, +0.07 and +0.02 % measured; at 800 particles +0.14, +0.03, +0.01 %)"),
         list_bound("front_rel_error", {6}, 0.03,
-                   "17 µm: within 3 % (-2.52 % measured at 400, +0.78 % at 800: a front a few "
+                   "17 µm: within 3 % (+0.90 % measured at 400, +0.64 % at 800: a front a few "
                    "particle spacings below the thin top)"),
         list_bound("front_rel_error", {10}, 0.01,
-                   "the largest grains: -0.01 % measured with the TVA cap (the 1D default; "
+                   "the largest grains: +0.03 % measured with the TVA cap (the 1D default; "
                    "+1.75 % with the dust-flux limiter)"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
@@ -456,12 +458,13 @@ std::vector<Study> all_studies() {
        "",
        0,
        {list_bound("front_rel_error", {6, 7, 8, 9, 10}, 0.01,
-                   "17 µm to 1 mm within 1 % (+0.82, +0.19, +0.04, +0.01 and +0.01 % measured; "
+                   "17 µm to 1 mm within 1 % (+0.64, +0.14, +0.03, +0.01 and +0.01 % measured; "
                    "the front is read to about a fifth of the local particle spacing, so a "
                    "front within 1 % must have fallen some 25 spacings: 17 µm has fallen 24)"),
         list_bound("front_rel_error", {5}, 0.05,
-                   "6 µm, fallen 0.5 H, 7 spacings of the thin column there: within 5 % (+3.39 % "
-                   "measured; +1.59 % at 1600 particles, +0.69 % at 3200: first order)"),
+                   "6 µm, fallen 0.5 H, 7 spacings of the thin column there: within 5 % (+2.73 % "
+                   "measured, +0.14 % at 3200 particles; with the dust on whole particles +3.39, "
+                   "+1.59 and +0.69 % at 800, 1600 and 3200)"),
         conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
@@ -478,9 +481,9 @@ std::vector<Study> all_studies() {
        0,
        {list_bound("front_rel_error", {7, 8, 9, 10}, 0.05,
                    "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of "
-                   "the distance fallen at this coarse resolution (1.15, 0.62, 0.04 and 1.41 % "
-                   "measured against the mixture-balanced reference; 1.09, 1.18, 0.78 and 1.27 % "
-                   "before, against the single-grain ODE, the column placed 1 % out of balance)"),
+                   "the distance fallen at this coarse resolution (+1.61, +0.97, -0.04 and "
+                   "+1.49 % measured against the mixture-balanced reference, the dust top placed "
+                   "to the mass; +1.15, +0.62, +0.04, +1.41 % with the dust on whole layers)"),
         conserved("dust_mass", 1e-5,
                   "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
@@ -496,14 +499,18 @@ std::vector<Study> all_studies() {
        {},
        "",
        0,
-       {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
-                   "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
-                   "fallen, already at 8 across (+0.68, +0.07, -0.11 and -0.49 % measured; theta "
-                   "+2.32, +1.15, +0.62, +0.04 %, and at 16 across 46 to 360 µm +1.33, +1.61, "
-                   "+1.64 %: its scatter between the particles of one height grows with "
-                   "resolution)"),
+       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen, "
+                   "already at 8 across (+0.70, +0.20 and -0.45 % measured; theta +1.61, +0.97, "
+                   "-0.04 %, and at 16 across theta 46 to 360 µm +1.33, +1.61, +1.64 %: its "
+                   "scatter between the particles of one height grows with resolution)"),
+        list_bound("front_rel_error", {6}, 0.03,
+                   "17 µm within 3 % at 8 across (+2.69 % measured; +0.72 % at 16 across). With "
+                   "the dust on whole layers it read +0.68 %: the coarse top layer that the dust "
+                   "top cut then held the dust of its whole slab or none, and that offset "
+                   "happened to offset the lag of the sparse top"),
         list_bound("front_rel_error", {10}, 0.05,
-                   "the largest grains, TVA invalid above ~2 H (+0.25 % measured)"),
+                   "the largest grains, TVA invalid above ~2 H (+0.37 % measured)"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},
@@ -548,11 +555,12 @@ std::vector<Study> all_studies() {
                0,
                {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
                            "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
-                           "fallen (+0.81, +0.18, +0.04 and +0.17 % measured; theta 46 to 360 µm "
-                           "+1.33, +1.61, +1.64 %)"),
-                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.32 % measured)"),
+                           "fallen (+0.72, +0.07, +0.07 and +0.10 % measured, the dust top placed "
+                           "to the mass; with the dust on whole layers +0.81, +0.18, +0.04, "
+                           "+0.17 %; theta 46 to 360 µm +1.33, +1.61, +1.64 %)"),
+                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.21 % measured)"),
                 conserved("dust_mass", 1e-12,
-                          "each species' dust mass kept to round-off (5e-13 measured)")},
+                          "each species' dust mass kept to round-off (1.0e-13 measured)")},
                {"eps6", "eps8", "eps10"}});
   s.push_back({"settling-1d-3200",
                "settling",
@@ -564,11 +572,13 @@ std::vector<Study> all_studies() {
                "",
                0,
                {list_bound("front_rel_error", {5, 6, 7, 8, 9, 10}, 0.01,
-                           "6 µm to 1 mm within 1 % of the distance fallen (+0.69, +0.15, +0.03, "
-                           "+0.01, +0.00 and -0.01 % measured)"),
+                           "6 µm to 1 mm within 1 % of the distance fallen (+0.14, +0.00, -0.01, "
+                           "-0.00, -0.00 and -0.01 % measured, the dust top placed to the mass; "
+                           "+0.69, +0.15, +0.03, +0.01, +0.00, -0.01 % with the dust on whole "
+                           "particles)"),
                 list_bound("front_rel_error", {4}, 0.05,
-                           "2 µm, fallen 0.27 H: within 5 % (+3.55 % measured; +27 % at 800 "
-                           "particles, +7.1 % at 1600)"),
+                           "2 µm, fallen 0.27 H: within 5 % (+1.50 % measured; +3.55 % with the "
+                           "dust on whole particles; 0.77 µm, fallen 0.12 H, +7.1 %)"),
                 conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
                {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",
