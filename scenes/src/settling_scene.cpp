@@ -271,10 +271,10 @@ SceneSetup settling(const ParamValues& v) {
       below += group;
       g = end;
     }
-    // Halfway between a group and the next particle up.
+    // Halfway between a group and the next particle up (none: no height parts them).
     const auto halfway_up = [&](std::size_t k) {
-      const double z = std::abs(zs[order[k]]);
-      return k + 1 < np ? 0.5 * (z + std::abs(zs[order[k + 1]])) : 2.0 * z;
+      return k + 1 < np ? 0.5 * (std::abs(zs[order[k]]) + std::abs(zs[order[k + 1]]))
+                        : std::numeric_limits<double>::infinity();
     };
     above_dust = halfway_up(last_dusty);
     above_full = first_cut == 0 ? 0.0 : halfway_up(first_cut - 1);

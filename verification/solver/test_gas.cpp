@@ -258,11 +258,14 @@ TEST(HydrostaticColumn, SettlingColumnHoldsTheReferencesDustToRoundOff) {
   const double mass_unit = disc.rho_g0 * disc.scale_height();
   for (const auto& [dim, n, relax] : {std::tuple{"1", "400", "0"}, std::tuple{"1", "333", "0"},
                                       std::tuple{"3", "8", "0"}, std::tuple{"3", "8", "0.05"}}) {
-    const auto o =
-        run_scene("settling",
-                  {{"dim", dim}, {"n", n}, {"relax", relax}, {"orbits", "1e-6"}, {"outputs", "0"}});
+    const auto o = run_scene("settling", {{"dim", dim},
+                                          {"n", n},
+                                          {"Lxy", "0.5"},
+                                          {"relax", relax},
+                                          {"orbits", "1e-6"},
+                                          {"outputs", "0"}});
     const auto& f = o.run.final;
-    const double area = std::string(dim) == "3" ? 0.5 * 0.5 : 1.0;  // --Lxy 0.5 H by default
+    const double area = std::string(dim) == "3" ? 0.5 * 0.5 : 1.0;  // the 3D column's --Lxy^2
     for (std::size_t j = 0; j < f.eps.size(); ++j) {
       double dust = 0.0;
       for (std::size_t i = 0; i < f.size(); ++i) dust += f.m[i] * f.eps[j][i];
