@@ -82,13 +82,24 @@ void BM_Force(benchmark::State& state) {
   report(state, sph, pairs);
 }
 
+/// Each pass's share of a step, from the solver's own pass timer (cleared before the timed
+/// loop): pass_us.<pass> in µs per particle-step, particles counted as in us_per_particle_step
+/// (nested scopes, such as drag.relax within drag, are reported as well as their parent).
+void pass_counters(benchmark::State& state, const PassTimer& timer, double particles) {
+  for (const auto& [name, seconds] : timer.seconds)
+    state.counters["pass_us." + name] =
+        benchmark::Counter(seconds * 1e6 / particles, benchmark::Counter::kAvgIterations);
+}
+
 /// Whole steps of a prepared solver, with the per-step counters.
 template <int Dim>
 void time_steps(benchmark::State& state, Solver<Dim, CubicSpline>& sph) {
   const double pairs = support_pairs(sph);
   const double dt = 0.5 * sph.timestep();
+  sph.timer().seconds.clear();
   for (auto _ : state) sph.step(dt);
   report(state, sph, pairs);
+  pass_counters(state, sph.timer(), double(sph.particles().size()));
   // Kernel sums per particle in the last step's density pass (1 at best).
   state.counters["sums_per_particle"] = double(sph.density_sums()) / double(sph.particles().size());
   state.counters["us_per_particle_step"] = benchmark::Counter(
@@ -122,9 +133,11 @@ void BM_TwoFluidStep(benchmark::State& state) {
                                                       state.range(2) != 0, state.range(3) != 0);
   const double dt = 0.5 * sph.timestep();
   // As run() steps between outputs: implicit drag relaxes once per step (Solver::step).
+  sph.timer().seconds.clear();
   for (auto _ : state) sph.step(dt, false);
-  sph.synchronise();
   const double n = double(sph.particles().size() + sph.dust_phase(0).size());
+  pass_counters(state, sph.timer(), n);
+  sph.synchronise();
   state.counters["particles"] = n;
   state.counters["particles_per_s"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);

@@ -46,6 +46,34 @@ struct LateralProfile {
   }
 };
 
+/// The mean particle spacing (m/rho)^(1/dim) of the particles nearest the height |z| = z: in 1D
+/// the nearest two (one a side of the midplane), in 3D the nearest two layers' worth (two times
+/// layer_area over the nearest particle's spacing squared), so that the irregular layers of a
+/// relaxed column average out.
+double spacing_at(const Snapshot& snap, int zaxis, double z, double layer_area) {
+  const std::size_t np = snap.size();
+  const auto& zs = snap.x[std::size_t(zaxis)];
+  const auto spacing = [&](std::size_t i) {
+    return std::pow(snap.m[i] / snap.rho[i], 1.0 / double(snap.dim));
+  };
+  std::vector<std::size_t> order(np);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  const auto nearer = [&](std::size_t a, std::size_t b) {
+    return std::abs(std::abs(zs[a]) - z) < std::abs(std::abs(zs[b]) - z);
+  };
+  std::size_t count = 2;
+  if (snap.dim == 3) {
+    const std::size_t nearest = *std::min_element(order.begin(), order.end(), nearer);
+    const double s = spacing(nearest);
+    count = std::max<std::size_t>(2, std::size_t(std::lround(2.0 * layer_area / (s * s))));
+  }
+  count = std::min(count, np);
+  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(count), order.end(), nearer);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < count; ++k) sum += spacing(order[k]);
+  return sum / double(count);
+}
+
 LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
   const std::size_t n = snap.size(), ns = snap.eps.size();
   LateralProfile p;
@@ -325,12 +353,18 @@ SceneSetup settling(const ParamValues& v) {
   // it: the pair flux of eq. 41 is proportional to sin theta_a sin theta_b), so the front is
   // taken on the laterally averaged profile (lateral_dust_profile), and dust_above_front gives
   // the share of each species' dust above the reference front (zero in the exact solution; in
-  // SPH the front's width and any stranded dust).
+  // SPH the front's width and any stranded dust). front_spacing is the local particle spacing
+  // (m/rho)^(1/dim) at the reference front, in H, and front_error_spacings and
+  // front_fallen_spacings the front's error and the reference's fall in units of it: a front
+  // is read to a fraction of a spacing, so its error relative to the fall can only be small once
+  // the fall spans many spacings (the smallest grains that leave the top have fallen a few).
+  const double layer_area = phys.dim == 3 ? v.number("Lxy") * v.number("Lxy") : 0.0;
   s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top, above_dust, above_full,
-                     reference_at](const Snapshot& snap) {
+                     layer_area, reference_at](const Snapshot& snap) {
     const analytic::SettlingFront ode(disc);
     std::vector<double> relative(species), height(species), exact(species), resolved(species),
-        above(species), ode_height(species), ode_relative(species);
+        above(species), ode_height(species), ode_relative(species), spacing(species),
+        error_spacings(species), fallen_spacings(species);
     const LateralProfile profile =
         snap.dim == 3 ? lateral_dust_profile(snap, zaxis) : LateralProfile{};
     const auto reference = reference_at->at(snap.t / omega);
@@ -394,6 +428,9 @@ SceneSetup settling(const ParamValues& v) {
       if (fall < kNoFall) resolved[j] = 0.0;
       relative[j] = fall < kNoFall ? 0.0 : (height[j] - z_exact) / fall;
       ode_relative[j] = ode_fall < kNoFall ? 0.0 : (height[j] - z_ode) / ode_fall;
+      spacing[j] = spacing_at(snap, zaxis, z_exact, layer_area);
+      error_spacings[j] = (height[j] - z_exact) / spacing[j];
+      fallen_spacings[j] = std::max(fall, 0.0) / spacing[j];
     }
     // Where the terminal-velocity approximation holds: the Stokes number tau_j Omega of the
     // initial column below 1 (tau_j grows as 1/rho towards the top). Above that height the
@@ -405,11 +442,17 @@ SceneSetup settling(const ParamValues& v) {
                            ? 0.0
                            : std::min(disc.zmax, std::sqrt(2.0 * std::log(1.0 / stokes_mid)));
     }
-    return std::map<std::string, std::vector<double>>{
-        {"front_rel_error", relative},    {"front_height", height},
-        {"front_height_exact", exact},    {"front_resolved", resolved},
-        {"dust_above_front", above},      {"tva_valid_below", valid_below},
-        {"front_height_ode", ode_height}, {"front_rel_error_ode", ode_relative}};
+    return std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
+                                                      {"front_height", height},
+                                                      {"front_height_exact", exact},
+                                                      {"front_resolved", resolved},
+                                                      {"dust_above_front", above},
+                                                      {"tva_valid_below", valid_below},
+                                                      {"front_height_ode", ode_height},
+                                                      {"front_rel_error_ode", ode_relative},
+                                                      {"front_spacing", spacing},
+                                                      {"front_error_spacings", error_spacings},
+                                                      {"front_fallen_spacings", fallen_spacings}};
   };
   return s;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <string>
 #include <tuple>
@@ -284,7 +285,8 @@ TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
       run_scene("settling", {{"n", "100"}, {"dtg", "100"}, {"orbits", "0.5"}}, true).extra;
   // (The single-grain ODE starts at zmax = 3 H, far above this column's dust top at ~0.3 H:
   // its errors are large, and must still be finite.)
-  for (const char* key : {"front_rel_error", "front_rel_error_ode", "front_height"})
+  for (const char* key : {"front_rel_error", "front_rel_error_ode", "front_height", "front_spacing",
+                          "front_error_spacings", "front_fallen_spacings"})
     for (const double v : extra.at(key)) EXPECT_TRUE(std::isfinite(v)) << key;
   for (const double v : extra.at("front_rel_error")) EXPECT_LT(std::abs(v), 1e3);
   const auto& rel = extra.at("front_rel_error");
@@ -293,6 +295,57 @@ TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
     if (rel[j] == 0.0) {
       EXPECT_EQ(resolved[j], 0.0) << "species " << j;
     }
+}
+
+TEST(HydrostaticColumn, SettlingFrontSpacingsAreTheColumnsOwnResolutionAtTheFront) {
+  // The front error in particle spacings is the front error over the spacing at the reference
+  // front, and that spacing is the column's m/rho there: in 1D the particles hold equal mass,
+  // so at t ~ 0 it is m over the reference's initial density at that height (the Gaussian
+  // column's own, independent of the particles), to within the column's variation across a
+  // spacing; it grows with height, as the density falls.
+  for (const int dim : {1, 3}) {
+    std::map<std::string, std::string> params{{"orbits", "2"}, {"dim", std::to_string(dim)}};
+    params["n"] = dim == 1 ? "800" : "8";
+    const auto extra = run_scene("settling", params, true).extra;
+    const auto& spacing = extra.at("front_spacing");
+    const auto& exact = extra.at("front_height_exact");
+    const auto& height = extra.at("front_height");
+    const auto& err = extra.at("front_error_spacings");
+    const auto& fallen = extra.at("front_fallen_spacings");
+    int compared = 0;
+    for (std::size_t j = 0; j < spacing.size(); ++j) {
+      EXPECT_GT(spacing[j], 0.0) << "dim " << dim << ", species " << j + 1;
+      // 1D: equal masses m = M/n of the column M ~ sqrt(2 pi) rho_g0 H (gas to 4 H, 1 % dust
+      // below 3 H), so m/rho ~ sqrt(2 pi)/n exp(z^2/2) in H, where rho varies little across a
+      // spacing.
+      if (dim == 1 && exact[j] * spacing[j] < 0.25) {
+        ++compared;
+        EXPECT_NEAR(spacing[j] / (std::sqrt(2.0 * std::numbers::pi) / 800.0 *
+                                  std::exp(0.5 * exact[j] * exact[j])),
+                    1.0, 0.1)
+            << "species " << j + 1 << " at " << exact[j] << " H";
+      }
+      EXPECT_NEAR(err[j] * spacing[j], height[j] - exact[j], 1e-12) << "dim " << dim;
+      EXPECT_GE(fallen[j], 0.0) << "dim " << dim;
+      for (std::size_t k = 0; k < spacing.size(); ++k)
+        if (exact[k] < exact[j] - 0.3) {
+          EXPECT_LT(spacing[k], spacing[j])
+              << "dim " << dim << ", species " << k + 1 << " below " << j + 1;
+          // 1D: m/rho with rho ~ exp(-z^2/2) (the dust-laden column's scale height is within
+          // a few per cent of H at dtg 0.01, the default), where the density varies little
+          // across a spacing (z times the spacing small: not at the coarse top).
+          if (dim == 1 && exact[j] * spacing[j] < 0.25 && exact[k] * spacing[k] < 0.25) {
+            const double expected = std::exp(0.5 * (exact[j] * exact[j] - exact[k] * exact[k]));
+            EXPECT_NEAR(spacing[j] / spacing[k] / expected, 1.0, 0.15)
+                << "species " << j + 1 << " at " << exact[j] << " H over " << k + 1 << " at "
+                << exact[k] << " H";
+          }
+        }
+    }
+    if (dim == 1) {
+      EXPECT_GE(compared, 3) << "fronts where the spacing could be checked";
+    }
+  }
 }
 
 TEST(HydrostaticColumn, TheTvaCapLeavesAResolvedLargeGrainFrontWhereTheFluxLimiterHoldsItBack) {

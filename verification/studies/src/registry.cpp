@@ -443,6 +443,11 @@ std::vector<Study> all_studies() {
         list_bound("front_rel_error", {10}, 0.01,
                    "the largest grains: +0.03 % measured with the TVA cap (the 1D default; "
                    "+1.75 % with the dust-flux limiter)"),
+        list_bound("front_error_spacings", {5, 6, 7, 8, 9}, 0.5,
+                   "every resolved front but the largest's within half a particle spacing of "
+                   "the reference's, the spacing (m/rho) at the reference front (6 µm 0.42, "
+                   "fallen 3.3 spacings; 17 µm 0.10, fallen 11; 46 µm 0.09, fallen 32; the "
+                   "error relative to the fall is about this over the spacings fallen)"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off")},
@@ -465,6 +470,10 @@ std::vector<Study> all_studies() {
                    "6 µm, fallen 0.5 H, 7 spacings of the thin column there: within 5 % (+2.73 % "
                    "measured, +0.14 % at 3200 particles; with the dust on whole particles +3.39, "
                    "+1.59 and +0.69 % at 800, 1600 and 3200)"),
+        list_bound("front_error_spacings", {5, 6, 7, 8, 9}, 0.3,
+                   "6 µm to 360 µm within 0.3 of the local particle spacing (0.21, 0.15, 0.09, "
+                   "0.05, 0.03 measured, fallen 7.5, 23, 66, 172, 386 spacings; at 1600 "
+                   "particles 2 µm, now resolved, 0.21, fallen 4.4)"),
         conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
@@ -511,6 +520,11 @@ std::vector<Study> all_studies() {
                    "happened to offset the lag of the sparse top"),
         list_bound("front_rel_error", {10}, 0.05,
                    "the largest grains, TVA invalid above ~2 H (+0.37 % measured)"),
+        list_bound("front_error_spacings", {4, 5, 6, 7, 8, 9}, 0.5,
+                   "every resolved front but the largest's within half the local particle "
+                   "spacing, (m/rho)^(1/3) at the reference front, of the reference's (2 µm 0.36, "
+                   "fallen 1.3 spacings; 6 µm 0.25, fallen 2.9; 17 µm 0.15, fallen 5.7; 46 µm "
+                   "0.07, fallen 10.5; 130 and 360 µm 0.04 and -0.12, fallen 17 and 27)"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},
@@ -559,6 +573,10 @@ std::vector<Study> all_studies() {
                            "to the mass; with the dust on whole layers +0.81, +0.18, +0.04, "
                            "+0.17 %; theta 46 to 360 µm +1.33, +1.61, +1.64 %)"),
                 list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.21 % measured)"),
+                list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
+                           "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.24, "
+                           "0.19, 0.13, 0.08, 0.02, 0.02, 0.06 measured, fallen 1.0, 2.6, 5.7, 11, "
+                           "21, 35, 54 spacings)"),
                 conserved("dust_mass", 1e-12,
                           "each species' dust mass kept to round-off (1.0e-13 measured)")},
                {"eps6", "eps8", "eps10"}});
@@ -579,6 +597,10 @@ std::vector<Study> all_studies() {
                 list_bound("front_rel_error", {4}, 0.05,
                            "2 µm, fallen 0.27 H: within 5 % (+1.50 % measured; +3.55 % with the "
                            "dust on whole particles; 0.77 µm, fallen 0.12 H, +7.1 %)"),
+                list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
+                           "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.18, "
+                           "0.13, 0.04, 0.00, -0.03, -0.02, -0.00 measured, fallen 2.5, 8.6, 29, "
+                           "91, 267, 692, 1540 spacings)"),
                 conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
                {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",

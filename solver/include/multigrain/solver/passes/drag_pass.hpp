@@ -197,13 +197,22 @@ class DragPass {
       relax_phase(gas, phases[j], j, box, sw.sigma, sw.gamma);
       if (sw.share_after > 0.0) {
         const double f = sw.share_after;
-        for (int d = 0; d < Dim; ++d)
-          for (std::size_t a = 0; a < n; ++a) first_dv_gas_[d][a] += f * dv_gas_[d][a];
+        const std::size_t nd = phases[j].dust->size();
         first_dv_dust_[j] = dv_dust_[j];
-        if (f != 1.0)
-          for (auto& dv : first_dv_dust_[j])
-            for (double& x : dv) x *= f;
-        for (std::size_t a = 0; a < first_heat_.size(); ++a) first_heat_[a] += f * heat_[a];
+        const bool heating = !first_heat_.empty();
+#pragma omp parallel if (n > kSerialBelow)
+        {
+#pragma omp for schedule(static) nowait
+          for (std::size_t a = 0; a < n; ++a) {
+            for (int d = 0; d < Dim; ++d) first_dv_gas_[d][a] += f * dv_gas_[d][a];
+            if (heating) first_heat_[a] += f * heat_[a];
+          }
+          if (f != 1.0) {
+#pragma omp for schedule(static) nowait
+            for (std::size_t b = 0; b < nd; ++b)
+              for (int d = 0; d < Dim; ++d) first_dv_dust_[j][d][b] *= f;
+          }
+        }
       }
     }
   }
@@ -573,18 +582,20 @@ class DragPass {
     // not per pair (the gas's in gas_impulses); with em = expm1(-Gamma tau), 1 - e^-x = -(em_a +
     // em_i + em_a em_i) without cancellation for small x.
     em_dust_[j].resize(ph.dust->size());
-    for (std::size_t b = 0; b < em_dust_[j].size(); ++b)
-      em_dust_[j][b] = std::expm1(-dust_rate_[j][b] * tau);
+    {
+      const std::size_t nd = em_dust_[j].size();
+      double* em = em_dust_[j].data();
+      const double* rate = dust_rate_[j].data();
+#pragma omp parallel for schedule(static) if (nd > kSerialBelow)
+      for (std::size_t b = 0; b < nd; ++b) em[b] = std::expm1(-rate[b] * tau);
+    }
     if (gas.energy) heat_.assign(n, 0.0);
     for_law_and_mode(gas, ph, j,
                      [&]<class Law, Reconstruction kMode>(const Law& law, double value) {
                        gas_impulses<Law, kMode>(gas, ph, j, box, law, value, tau, gamma);
                      });
     dust_side(gas, ph, j, box, dv_dust_[j], gas.energy != nullptr);
-    if (gas.energy) {
-      finish_heat(gas, ph, j);
-      for (std::size_t a = 0; a < n; ++a) gas.energy->value[a] += heat_[a];
-    }
+    if (gas.energy) finish_heat(gas, ph, j);  // and adds it to the energy
     apply(*gas.set, dv_gas_);
     apply(*ph.dust, dv_dust_[j]);
   }
@@ -676,13 +687,15 @@ class DragPass {
       double dv2 = 0.0;
       for (int d = 0; d < Dim; ++d) dv2 += dv_gas_[d][a] * dv_gas_[d][a];
       heat_[a] += q - 0.5 * dv2;
+      gas.energy->value[a] += heat_[a];
     }
   }
 
   static void apply(ParticleSet<Dim>& p, const std::array<std::vector<double>, Dim>& dv) {
     const std::size_t n = p.size();
-    for (int d = 0; d < Dim; ++d)
-      for (std::size_t a = 0; a < n; ++a) p.v[d][a] += dv[d][a];
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a)
+      for (int d = 0; d < Dim; ++d) p.v[d][a] += dv[d][a];
   }
 
   TwoFluid model_;
