@@ -325,8 +325,9 @@ class DragPass {
   /// entry of particle s, into w (entry e at index e - offsets[s]); returns the count. Entries
   /// outside the support of max(h_s, h_b) get k = 0 and r_hat = 0 (branch-free, so it
   /// vectorises). Gas and dust roles are kept whichever side s is on, so both sides compute the
-  /// same numbers for a pair.
-  template <bool kGasSide, class Law, Reconstruction kMode>
+  /// same numbers for a pair. kRatesOnly: k, the rate and r_hat alone (for the relaxation
+  /// rates; u and u* are left unset).
+  template <bool kGasSide, class Law, Reconstruction kMode, bool kRatesOnly = false>
   std::size_t evaluate_pairs(const Gas& gas, const Side& sd, std::size_t s,
                              const std::array<double, Dim>& period, const Law& law, double value,
                              Scratch& w) const {
@@ -344,6 +345,10 @@ class DragPass {
     const double* cs_gas = gas.sound_speed;
     const double cs_s = kGasSide ? cs_gas[s] : 0.0;
     constexpr bool kReconstruct = kMode != Reconstruction::kOff;
+    // The relaxation rates need only k (and r_hat): u only where the law depends on it
+    // (Epstein's supersonic correction).
+    constexpr bool kNeedsU = !kRatesOnly || std::is_same_v<Law, Epstein>;
+    static_assert(!kRatesOnly || !kReconstruct);
     const double* Gs = kReconstruct ? sd.grad_self + s * Dim * Dim : nullptr;
     const double* G_o = sd.grad_other;
     // Hoisted: the kernel's normalisation is a function-local static (a guard check per pair).
@@ -363,7 +368,7 @@ class DragPass {
       for (int d = 0; d < Dim; ++d) {
         rh[d] = dx[d] * inv_r;
         rhat[d][j] = rh[d];
-        u += (vs[d] - vel[d][b]) * rh[d];
+        if constexpr (kNeedsU) u += (vs[d] - vel[d][b]) * rh[d];
       }
       const pairs::DragPairState state{kGasSide ? rho_s : rho_o[b], kGasSide ? rho_o[b] : rho_s,
                                        kGasSide ? cs_s : cs_gas[b], u};
@@ -372,7 +377,7 @@ class DragPass {
       for (int d = 1; d < Dim; ++d) hpow *= inv_h;
       k[j] = inside ? hump * hpow * q * q * Shape::f(q) * rate : 0.0;
       rate_of[j] = rate;
-      u_of[j] = u;
+      if constexpr (!kRatesOnly) u_of[j] = u;
       double offset = 0.0;
       if constexpr (kReconstruct) {
         // S = r_hat^alpha r_hat^beta dv^alpha/dx^beta of each particle (eq. 46), in gas-dust
@@ -388,7 +393,7 @@ class DragPass {
         offset = kGasSide ? pairs::reconstruction_offset<kMode>(r, S_self, S_other)
                           : pairs::reconstruction_offset<kMode>(r, S_other, S_self);
       }
-      us_of[j] = u - offset;
+      if constexpr (!kRatesOnly) us_of[j] = u - offset;
     }
     return count;
   }
@@ -459,8 +464,8 @@ class DragPass {
       Scratch w;
 #pragma omp for schedule(guided)
       for (std::size_t s = 0; s < n; ++s) {
-        const std::size_t count =
-            evaluate_pairs<false, Law, Reconstruction::kOff>(gas, sd, s, period, law, value, w);
+        const std::size_t count = evaluate_pairs<false, Law, Reconstruction::kOff, true>(
+            gas, sd, s, period, law, value, w);
         rate[s] = relaxation_rate(w, m_o, idx + sd.list->offsets[s], count);
       }
     }
