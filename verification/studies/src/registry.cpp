@@ -578,7 +578,8 @@ std::vector<Study> all_studies() {
                            "0.19, 0.13, 0.08, 0.02, 0.02, 0.06 measured, fallen 1.0, 2.6, 5.7, 11, "
                            "21, 35, 54 spacings)"),
                 conserved("dust_mass", 1e-12,
-                          "each species' dust mass kept to round-off (1.0e-13 measured)")},
+                          "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
+                          "gives the same bits at 1 and 2 threads)")},
                {"eps6", "eps8", "eps10"}});
   s.push_back({"settling-1d-3200",
                "settling",
