@@ -300,9 +300,9 @@ TEST(HydrostaticColumn, SettlingFrontErrorsOfADustLadenColumnAreFinite) {
 TEST(HydrostaticColumn, SettlingFrontSpacingsAreTheColumnsOwnResolutionAtTheFront) {
   // The front error in particle spacings is the front error over the spacing at the reference
   // front, and that spacing is the column's m/rho there: in 1D the particles hold equal mass,
-  // so at t ~ 0 it is m over the reference's initial density at that height (the Gaussian
-  // column's own, independent of the particles), to within the column's variation across a
-  // spacing; it grows with height, as the density falls.
+  // so after 2 orbits (the gas column in balance hardly moves) it is m over the Gaussian
+  // column's density at that height (independent of the particles), to within the column's
+  // variation across a spacing; it grows with height, as the density falls.
   for (const int dim : {1, 3}) {
     std::map<std::string, std::string> params{{"orbits", "2"}, {"dim", std::to_string(dim)}};
     params["n"] = dim == 1 ? "800" : "8";

@@ -600,7 +600,7 @@ class DragPass {
                        gas_impulses<Law, kMode>(gas, ph, j, box, law, value, tau, gamma);
                      });
     dust_side(gas, ph, j, box, dv_dust_[j], gas.energy != nullptr);
-    if (gas.energy) finish_heat(gas, ph, j);  // and adds it to the energy
+    if (gas.energy) finish_heat(gas, ph, j);
     apply(*gas.set, dv_gas_);
     apply(*ph.dust, dv_dust_[j]);
   }
@@ -680,7 +680,8 @@ class DragPass {
   /// (vbar_a - vbar_i) per unit mass with dv_ai = -J r_hat the pair's impulse per unit mass of
   /// the partner and vbar the mean of the old and new velocities, written as three sums:
   /// sum_i m_i J u_ai (gas_impulses), (dv_a/2) . sum_i m_i J r_hat = -|dv_a|^2/2, and -sum_i m_i
-  /// J r_hat . dv_i/2 (kept per pair by dust_side): no pass over the pairs of its own.
+  /// J r_hat . dv_i/2 (kept per pair by dust_side): no pass over the pairs of its own. Adds the
+  /// completed heat to the gas's thermal energy (heat_ keeps it, for predict()'s share).
   void finish_heat(const Gas& gas, const Phase& ph, std::size_t j) {
     const std::size_t n = gas.set->size();
     const CrossList& list = *ph.gas_to_dust;
