@@ -1,7 +1,7 @@
 // A writer of Phantom's native dump format, for tests and the fuzz corpus only: synthetic
 // dumps of problems Phantom's fixtures do not cover (dustybox, shock tubes, diffusion), laid
 // out as Phantom writes them (the section order and tags of the real dumps in
-// ../shared/fixtures/phantom, read by readers/src/phantom.cpp): the magic-number record, the
+// verification/fixtures/phantom, read by readers/src/phantom.cpp): the magic-number record, the
 // file id, eight tagged header sections (default int, int*1, int*2, int*4, int*8, default real,
 // real*4, real*8; 8-byte default reals), then two array blocks of which the second (sink
 // particles) is empty.

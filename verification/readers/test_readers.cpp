@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -27,12 +26,6 @@ std::string fmt_full(double v) {
 namespace fs = std::filesystem;
 
 const fs::path kFixtures = fs::path(MULTIGRAIN_FIXTURES_DIR) / "phantom";
-
-/// The shared fixtures (10-species settling), where this machine has them.
-fs::path shared_fixtures() {
-  if (const char* env = std::getenv("MULTIGRAIN_PHANTOM_FIXTURES")) return env;
-  return MULTIGRAIN_SHARED_FIXTURES_DIR;
-}
 
 std::string bytes_of(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -139,8 +132,11 @@ TEST(PhantomReader, UnknownFormatAndMissingFileAreUsageErrors) {
 }
 
 TEST(PhantomReader, TenSpeciesSettlingDumpsHoldEverySpecies) {
-  const fs::path dir = shared_fixtures() / "dustsettle_1fluid_10grains";
-  if (!fs::exists(dir)) GTEST_SKIP() << dir << " is not on this machine";
+  // Committed test data (verification/fixtures/phantom/README.md): a missing file is a failure.
+  const fs::path dir = kFixtures / "dustsettle_10grains";
+  for (const char* file : {"dustsettle_00000", "dustsettle_00001", "dustsettle_00001.allspecies.h5",
+                           "dustsettle_00001.h5"})
+    ASSERT_TRUE(fs::is_regular_file(dir / file)) << dir / file << " is missing";
   // At t = 0 each species' dust mass, sum of m eps_j, is the header's mdust_in; one orbit
   // later Phantom's own update (it evolves sqrt(eps/(1 - eps)), not eps) has moved the largest
   // grains' by 3.5e-4 relative (printed, not asserted: it is Phantom's drift, not ours).
@@ -160,10 +156,14 @@ TEST(PhantomReader, TenSpeciesSettlingDumpsHoldEverySpecies) {
       std::printf("%s species %zu: dust mass %.10e, mdust_in %.10e (relative %.1e)\n", dump, j + 1,
                   m, mdust[j], m / mdust[j] - 1);
     }
-    const SnapshotFile all =
-        multigrain::readers::read_snapshot(dir / (std::string(dump) + ".allspecies.h5"));
-    expect_same(native.snapshot, all.snapshot);
   }
+  // The patched converter's file holds the same ten species as the native dump, bit for bit
+  // (one dump suffices: both go through the same reader; this one has evolved for an orbit).
+  const SnapshotFile native = multigrain::readers::read_snapshot(dir / "dustsettle_00001");
+  const SnapshotFile all =
+      multigrain::readers::read_snapshot(dir / "dustsettle_00001.allspecies.h5");
+  ASSERT_EQ(all.snapshot.eps.size(), 10u);
+  expect_same(native.snapshot, all.snapshot);
   // The stock converter's file holds species 1 only: refused, and the message says why.
   try {
     multigrain::readers::read_snapshot(dir / "dustsettle_00001.h5");
