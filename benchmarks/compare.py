@@ -1,25 +1,40 @@
 #!/usr/bin/python3
-"""Runs the pass benchmarks and compares them with the committed baseline.
+"""Runs the pass benchmarks and compares them: counts against the committed baseline (the verdict),
+time beside it (information), and time between two binaries alternated on this machine (--ab).
 
-Two measures, the deterministic one first:
   counts  instructions and simulated D1 / last-level data-cache misses per pair of each pass
-          (32 KB D1, 8 MB last level), from cachegrind (valgrind) on bench_counts: a 3D lattice of 22^3 particles, one
-          thread, built portably (-march=x86-64-v3, which valgrind decodes; the timed build
-          uses -march=native) in build-counts/. The pass alone is the difference between two
-          repetition counts. Noise cannot move it: the band is 1 %.
+          (32 KB D1, 8 MB last level), from cachegrind (valgrind) on bench_counts: a 3D lattice of
+          22^3 particles, one thread, built portably (-march=x86-64-v3, which valgrind decodes;
+          the timed build uses -march=native) in build-counts/. The pass alone is the difference
+          between two repetition counts. These travel: the same source gives the same
+          instructions on any machine (0.0 % between runs), and the simulated caches are fixed,
+          not the host's. A regression: instructions beyond +1 % (COUNT_BAND), or D1 or LL
+          misses beyond +5 % (MISS_BAND) and by more than MISS_FLOOR per pair (their layout
+          moves them by up to 2 % between runs of unchanged passes, and tiny bases move in
+          relative terms by nothing that costs).
   time    x_calibration (ns per pair over the calibration loop's, same process) of the 3D
           passes of bench_solver at 47^3 particles, 1 thread, fastest of repetitions run in a
-          random interleaved order with the calibration loop's, so that a load that comes and
-          goes meets both alike (run in sequence, each benchmark's repetitions together, a
-          passing load moved the ratios of one binary by up to 29 %, interleaved by 7-12 %:
-          benchmarks/README.md); the band (NOISE_BAND) covers what repeat runs moved it.
+          random interleaved order with the calibration loop's. Printed beside the committed
+          baseline/time.json as information only, never a verdict: on another quiet VM of the
+          same kind the unchanged binary read density +14 %, force +38 %, gas step +24 % against
+          it; the ratio to a scalar loop does not travel between machines (nor between
+          periods of one: benchmarks/README.md).
+  --ab    the time verdict: OTHER (a bench_solver binary, or a build directory holding
+          bin/bench_solver) and this build's bench_solver run alternately, --runs rounds
+          (default 5; ABBA order, so that a drift meets both alike), each round's ratio
+          this/OTHER of x_calibration per pass; reported as median and spread (min-max over
+          rounds). A regression only when the whole spread is beyond the band (--band, default
+          5 %): every round slower by more than it.
 
-  compare.py                 measure and compare; exit 1 on a regression beyond the band (a time
-                             beyond it is measured again, up to --confirm times, and must stay
-                             beyond it in the fastest of those runs)
+  compare.py                 measure and compare; exit 1 on a count regression (time printed
+                             as information)
+  compare.py --ab OTHER      also the A/B of time against OTHER; exit 1 on a count regression
+                             or an A/B time regression (--skip-counts for the A/B alone)
   compare.py --update        measure and write the baseline (benchmarks/baseline/*.json); the
-                             time baseline is the median of --runs runs (default 5 here)
+                             time file, for information, is the median of --runs runs (default 5)
   compare.py --build DIR --counts-build DIR   use other builds (the fault test)
+  --confirm N                accepted and ignored: it re-measured a time beyond the band of the
+                             time baseline, which no longer gives a verdict
 """
 import argparse
 import json
@@ -49,9 +64,18 @@ TIME_BENCHMARKS = {  # our name: Google Benchmark name
 }
 CALIBRATION = "BM_Calibration/real_time"
 COUNT_BAND = 0.01
-# Measured: 10 interleaved runs in 20 minutes, one of them beside another job, stayed within
-# -3.8 % and +4.9 % of their median for density, force and the gas step, +8.9 % for the
-# neighbour build (benchmarks/README.md).
+# Simulated misses move with the heap's layout: between two baselines of unchanged passes
+# (2e0b4f6) D1 misses per pair moved by -2.0 % to +0.2 %, LL by +0.0 % to +0.6 %. A miss
+# regression must pass the relative band and add more than the floor per pair.
+MISS_BAND = 0.05
+MISS_FLOOR = {"d1_misses": 0.02, "ll_misses": 0.005}
+# The A/B band: a regression when every round's ratio is beyond it. One binary's interleaved
+# runs stayed within -3.8 % and +4.9 % of their median (density, force, gas step; the neighbour
+# build +8.9 %: benchmarks/README.md), so a single round's ratio can reach ~9 %; all of --runs
+# rounds beyond 5 % is a change.
+AB_BAND = 0.05
+# The band of the old time verdict against baseline/time.json, kept to mark the information
+# column (a change beyond it is shown, not flagged).
 NOISE_BAND = 0.10
 
 
@@ -96,11 +120,18 @@ def measure_counts(binary):
     return result
 
 
-def measure_time(build, repetitions, interleave=True):
+def bench_solver_of(path):
+    """A bench_solver binary, given itself or a build directory that holds bin/bench_solver."""
+    binary = os.path.join(path, "bin", "bench_solver") if os.path.isdir(path) else path
+    if not (os.path.isfile(binary) and os.access(binary, os.X_OK)):
+        sys.exit(f"compare: no bench_solver at {binary}")
+    return os.path.abspath(binary)
+
+
+def measure_time(binary, repetitions, interleave=True, quiet=False):
     """x_calibration as the fastest repetition's ns/pair over the calibration loop's fastest,
     from the same process (the fastest is the least disturbed by other jobs), the repetitions
     of all of them interleaved in a random order."""
-    binary = os.path.join(build, "bin", "bench_solver")
     names = "|".join(re.escape(n) for n in list(TIME_BENCHMARKS.values()) + [CALIBRATION])
     with tempfile.NamedTemporaryFile(suffix=".json") as f:
         run([binary, f"--benchmark_filter=^({names})$", f"--benchmark_repetitions={repetitions}",
@@ -112,28 +143,109 @@ def measure_time(build, repetitions, interleave=True):
         if b.get("run_type") == "iteration":
             name = b["run_name"]
             fastest[name] = min(fastest.get(name, float("inf")), b["ns_per_pair"])
+    if CALIBRATION not in fastest:
+        sys.exit(f"compare: {binary} ran no {CALIBRATION}")
     result = {}
     for ours, theirs in TIME_BENCHMARKS.items():
+        if theirs not in fastest:
+            print(f"  time   {ours:18s} (not in {binary})", flush=True)
+            continue
         result[ours] = {"x_calibration": fastest[theirs] / fastest[CALIBRATION],
                         "ns_per_pair": fastest[theirs]}
-        print(f"  time   {ours:18s} {result[ours]['x_calibration']:6.3f} x calibration", flush=True)
+        if not quiet:
+            print(f"  time   {ours:18s} {result[ours]['x_calibration']:6.3f} x calibration",
+                  flush=True)
     return result
 
 
-def compare(kind, measured, baseline, key, band):
+def compare_counts(measured, baseline):
+    """The verdict: instructions beyond COUNT_BAND, misses beyond MISS_BAND and MISS_FLOOR."""
     bad = []
-    print(f"\n{kind}: {key}, regression beyond +{band:.0%}")
-    print(f"  {'pass':18s} {'baseline':>12s} {'now':>12s} {'change':>8s}")
+    print(f"\ncounts (the verdict): per pair, regression beyond +{COUNT_BAND:.0%} in instructions, "
+          f"+{MISS_BAND:.0%} and +{MISS_FLOOR['d1_misses']} (D1) / +{MISS_FLOOR['ll_misses']} (LL) "
+          f"in misses")
+    print(f"  {'pass':18s} {'instructions':>12s} {'now':>9s} {'change':>8s}   "
+          f"{'D1 misses':>9s} {'now':>7s} {'change':>8s}   {'LL misses':>9s} {'now':>7s} {'change':>8s}")
     for name, now in measured.items():
         if name not in baseline:
-            print(f"  {name:18s} {'(new)':>12s} {now[key]:12.4g}")
+            print(f"  {name:18s} {'(new)':>12s} {now['instructions']:9.1f}")
             continue
-        base = baseline[name][key]
-        change = now[key] / base - 1.0
-        flag = change > band
-        print(f"  {name:18s} {base:12.4g} {now[key]:12.4g} {change:+8.1%}{'  REGRESSION' if flag else ''}")
-        if flag:
-            bad.append(f"{name} ({kind})")
+        base = baseline[name]
+        cells, flags = [], []
+        for key, fmt in (("instructions", "12.1f"), ("d1_misses", "9.3f"), ("ll_misses", "9.4f")):
+            b, n = base.get(key), now[key]
+            if b is None:
+                cells.append(f"{'-':>9s} {n:7.3f} {'':>8s}")
+                continue
+            change = n / b - 1.0 if b > 0 else (0.0 if n == 0 else float("inf"))
+            if key == "instructions":
+                flag = change > COUNT_BAND
+            else:
+                flag = change > MISS_BAND and n - b > MISS_FLOOR[key]
+            if flag:
+                flags.append({"instructions": "counts", "d1_misses": "D1 misses",
+                              "ll_misses": "LL misses"}[key])
+            now_fmt = "9.1f" if key == "instructions" else "7.3f" if key == "d1_misses" else "7.4f"
+            cells.append(f"{b:{fmt}} {n:{now_fmt}} {change:+8.1%}{'!' if flag else ' '}")
+        print(f"  {name:18s} " + "  ".join(cells) + ("  REGRESSION" if flags else ""))
+        bad += [f"{name} ({f})" for f in flags]
+    return bad
+
+
+def show_time(measured, baseline):
+    """Time beside the committed baseline: information, never a verdict."""
+    print(f"\ntime against baseline/time.json: information, not a verdict (x_calibration does "
+          f"not travel between machines or periods; for a verdict: --ab OTHER_BINARY)")
+    print(f"  {'pass':18s} {'baseline':>10s} {'now':>10s} {'change':>8s}")
+    for name, now in measured.items():
+        if name not in baseline:
+            print(f"  {name:18s} {'(new)':>10s} {now['x_calibration']:10.4g}")
+            continue
+        base = baseline[name]["x_calibration"]
+        change = now["x_calibration"] / base - 1.0
+        note = f"  (beyond {NOISE_BAND:.0%}: measure with --ab)" if abs(change) > NOISE_BAND else ""
+        print(f"  {name:18s} {base:10.4g} {now['x_calibration']:10.4g} {change:+8.1%}{note}")
+
+
+def ab_time(this, other, rounds, repetitions, interleave, band):
+    """Alternated A/B: OTHER (A) and this build (B), ABBA order; per pass the ratios B/A of
+    x_calibration of each round. Returns the passes whose every ratio is beyond +band."""
+    print(f"\ntime A/B (the time verdict): A = {other}\n                            "
+          f"B = {this}\n  {rounds} rounds, ABBA order, fastest of {repetitions} interleaved "
+          f"repetitions each", flush=True)
+    ratios, ns = {}, {}
+    for k in range(rounds):
+        order = (("A", other), ("B", this)) if k % 2 == 0 else (("B", this), ("A", other))
+        got = {}
+        for label, binary in order:
+            got[label] = measure_time(binary, repetitions, interleave, quiet=True)
+        line = []
+        for name in TIME_BENCHMARKS:
+            if name in got["A"] and name in got["B"]:
+                r = got["B"][name]["x_calibration"] / got["A"][name]["x_calibration"]
+                ratios.setdefault(name, []).append(r)
+                ns.setdefault(name, []).append((got["A"][name]["ns_per_pair"],
+                                                got["B"][name]["ns_per_pair"]))
+                line.append(f"{name} {r:.3f}")
+        print(f"  round {k + 1} ({order[0][0]}{order[1][0]}): B/A " + ", ".join(line), flush=True)
+    bad = []
+    print(f"\n  {'pass':18s} {'B/A median':>10s} {'min-max':>13s} {'A ns/pair':>13s} "
+          f"{'B ns/pair':>13s}  verdict (band {band:.0%})")
+    for name, rs in ratios.items():
+        lo, hi, med = min(rs), max(rs), statistics.median(rs)
+        a_ns = [a for a, _ in ns[name]]
+        b_ns = [b for _, b in ns[name]]
+        if lo > 1 + band:
+            verdict = "REGRESSION (every round beyond the band)"
+            bad.append(f"{name} (time)")
+        elif hi < 1 - band:
+            verdict = "faster (every round beyond the band)"
+        elif lo >= 1 - band and hi <= 1 + band:
+            verdict = "within the band"
+        else:
+            verdict = "no verdict: the spread crosses the band (more --runs, a quieter period)"
+        print(f"  {name:18s} {med:10.3f} {lo:6.3f}-{hi:6.3f} {min(a_ns):6.2f}-{max(a_ns):6.2f} "
+              f"{min(b_ns):6.2f}-{max(b_ns):6.2f}  {verdict}")
     return bad
 
 
@@ -148,22 +260,35 @@ def main():
                     help="run each benchmark's repetitions together (Google Benchmark's default), "
                     "not interleaved: only to measure what interleaving buys")
     ap.add_argument("--runs", type=int, default=0,
-                    help="timed runs; the median of their ratios counts (default 1, 5 with --update)")
+                    help="timed runs; the median of their ratios is shown (default 1, 5 with "
+                    "--update); with --ab the rounds of the A/B (default 5)")
     ap.add_argument("--confirm", type=int, default=2,
-                    help="timed runs again, at most, to confirm a time beyond the band (default 2)")
+                    help="accepted for old command lines and ignored: the time baseline no "
+                    "longer gives a verdict, so there is nothing to confirm")
+    ap.add_argument("--ab", metavar="OTHER_BINARY",
+                    help="the time verdict: alternate OTHER_BINARY (bench_solver, or a build "
+                    "directory) with this build's, --runs rounds")
+    ap.add_argument("--band", type=float, default=AB_BAND,
+                    help=f"the A/B band (default {AB_BAND}): a regression when every round's "
+                    "ratio is beyond 1 + band")
     ap.add_argument("--skip-time", action="store_true")
     ap.add_argument("--skip-counts", action="store_true")
     args = ap.parse_args()
+    runs = args.runs or (5 if args.update or args.ab else 1)
+    if runs < 1 or args.repetitions < 1 or args.confirm < 0 or not 0 < args.band < 1:
+        sys.exit("compare: --runs and --repetitions must be at least 1, --confirm at least 0, "
+                 "--band in (0, 1)")
+    if args.ab and (args.update or args.skip_time):
+        sys.exit("compare: --ab measures time; not with --update or --skip-time")
+    this = bench_solver_of(args.build) if not args.skip_time else None
+    other = bench_solver_of(args.ab) if args.ab else None
     measured = {}
     if not args.skip_counts:
         print("counts (cachegrind, portable build):", flush=True)
         measured["counts"] = measure_counts(build_counts(args.counts_build))
-    if not args.skip_time:
+    if not args.skip_time and not args.ab:
         print("time (bench_solver, this machine, same process as the calibration loop):", flush=True)
-        runs = args.runs or (5 if args.update else 1)
-        if runs < 1 or args.repetitions < 1 or args.confirm < 0:
-            sys.exit("compare: --runs and --repetitions must be at least 1, --confirm at least 0")
-        each = [measure_time(args.build, args.repetitions, not args.sequential) for _ in range(runs)]
+        each = [measure_time(this, args.repetitions, not args.sequential) for _ in range(runs)]
         measured["time"] = {
             name: {key: statistics.median(r[name][key] for r in each) for key in each[0][name]}
             for name in each[0]}
@@ -184,33 +309,17 @@ def main():
     bad = []
     if "counts" in measured:
         baseline = json.load(open(os.path.join(args.baseline, "counts.json")))
-        bad += compare("counts", measured["counts"], baseline, "instructions", COUNT_BAND)
+        bad += compare_counts(measured["counts"], baseline)
     if "time" in measured:
-        baseline = json.load(open(os.path.join(args.baseline, "time.json")))
-
-        def beyond_band():
-            return [name for name, now in measured["time"].items() if name in baseline and
-                    now["x_calibration"] / baseline[name]["x_calibration"] - 1 > NOISE_BAND]
-
-        # A load that lasts through most of a run moves it past the band (one binary read 0.95 and
-        # 1.23 x for the gas step in consecutive runs); a regression stays in every run. So a time
-        # beyond the band is measured again, up to --confirm times, keeping each benchmark's
-        # fastest run.
-        for attempt in range(args.confirm):
-            slow = beyond_band()
-            if not slow:
-                break
-            print(f"\ntime: {', '.join(slow)} beyond the band; measuring again to confirm "
-                  f"({attempt + 1}/{args.confirm}), keeping each benchmark's fastest run", flush=True)
-            again = measure_time(args.build, args.repetitions, not args.sequential)
-            for name, value in again.items():
-                if value["x_calibration"] < measured["time"][name]["x_calibration"]:
-                    measured["time"][name] = value
-        bad += compare("time", measured["time"], baseline, "x_calibration", NOISE_BAND)
+        path = os.path.join(args.baseline, "time.json")
+        show_time(measured["time"], json.load(open(path)) if os.path.exists(path) else {})
+    if args.ab:
+        bad += ab_time(this, other, runs, args.repetitions, not args.sequential, args.band)
     if bad:
         print("\nREGRESSION: " + ", ".join(bad))
         return 1
-    print("\nno regression beyond the bands")
+    print("\nno regression beyond the bands"
+          + ("" if args.ab or args.skip_time else " (time not judged: --ab OTHER_BINARY)"))
     return 0
 
 
