@@ -1,10 +1,11 @@
-// The calibration loop: a plain scalar SPH density sum over a prebuilt neighbour list (3D
-// periodic cubic lattice, cubic spline, hfact 1.2, 57 neighbours within 2h), the same work as
-// ../shared/calibrate/pairloop.cpp, written here so that every benchmark of this process can
-// quote its cost as a ratio to it (`x_calibration`). Its ns/pair measures the machine (and
-// whatever else runs on it), not our code: it is deliberately not tuned, so it must stay a
-// one-particle-at-a-time loop with a branchy kernel, minimum-image separations and an index
-// gather, and must not change when the solver does.
+// The calibration loop: our own plain scalar SPH density sum over a prebuilt neighbour list (3D
+// periodic cubic lattice, cubic spline, hfact 1.2, 57 neighbours within 2h), kept in this
+// header so that every benchmark of this process can quote its cost as a ratio to it
+// (`x_calibration`). Its ns/pair measures the machine (and whatever else runs on it), not our
+// code: it is deliberately not tuned, so it must stay a one-particle-at-a-time loop with a
+// branchy kernel, minimum-image separations and an index gather, and must not change when the
+// solver does. The ratio holds within one period of one machine (an A/B), not between machines:
+// benchmarks/compare.py gives no verdict on it against a committed baseline.
 #pragma once
 
 #include <algorithm>
