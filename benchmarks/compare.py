@@ -24,7 +24,7 @@ time beside it (information), and time between two binaries alternated on this m
           (default 5; ABBA order, so that a drift meets both alike), each round's ratio
           this/OTHER of x_calibration per pass; reported as median and spread (min-max over
           rounds). A regression only when the whole spread is beyond the band (--band, default
-          5 %): every round slower by more than it.
+          5 %): every round slower by more than it; no verdict from fewer than 3 rounds.
 
   compare.py                 measure and compare; exit 1 on a count regression (time printed
                              as information)
@@ -74,6 +74,9 @@ MISS_FLOOR = {"d1_misses": 0.02, "ll_misses": 0.005}
 # build +8.9 %: benchmarks/README.md), so a single round's ratio can reach ~9 %; all of --runs
 # rounds beyond 5 % is a change.
 AB_BAND = 0.05
+# Fewer rounds give no verdict: a self A/B of one binary (2 rounds of 1 repetition, load
+# average 2.2 beside a build) read the neighbour build 1.22 and 1.35x "slower" than itself.
+AB_MIN_ROUNDS = 3
 # The band of the old time verdict against baseline/time.json, kept to mark the information
 # column (a change beyond it is shown, not flagged).
 NOISE_BAND = 0.10
@@ -235,7 +238,9 @@ def ab_time(this, other, rounds, repetitions, interleave, band):
         lo, hi, med = min(rs), max(rs), statistics.median(rs)
         a_ns = [a for a, _ in ns[name]]
         b_ns = [b for _, b in ns[name]]
-        if lo > 1 + band:
+        if len(rs) < AB_MIN_ROUNDS:
+            verdict = f"no verdict: {len(rs)} rounds, fewer than {AB_MIN_ROUNDS}"
+        elif lo > 1 + band:
             verdict = "REGRESSION (every round beyond the band)"
             bad.append(f"{name} (time)")
         elif hi < 1 - band:
