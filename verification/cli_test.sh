@@ -179,13 +179,15 @@ head -c 3000 "$(dirname "$0")/fixtures/phantom/dustywave_K1000_00001" > "$tmp/cu
 out=$("$mg" check dustywave "$tmp/cut" 2>&1); rc=$?
 [ $rc -eq 1 ] && grep -q "truncated\|ends inside" <<<"$out" ||
   { echo "FAIL: a truncated Phantom dump: exit $rc, $out"; fail=1; }
-# Phantom's 10-species settling dump against our settling reference, where the shared fixtures
-# are on this machine: one orbit in our time unit (2 pi), ten species, a front for each.
-settle="$(dirname "$0")/../../shared/fixtures/phantom/dustsettle_1fluid_10grains/dustsettle_00001"
-if [ -f "$settle" ] && [ -x /usr/bin/python3 ]; then
+# Phantom's 10-species settling dump (committed test data: a missing file fails) against our
+# settling reference: one orbit in our time unit (2 pi), ten species, a front for each.
+settle="$(dirname "$0")/fixtures/phantom/dustsettle_10grains/dustsettle_00001"
+if [ ! -f "$settle" ]; then
+  echo "FAIL: $settle is missing (verification/fixtures/phantom/README.md)"; fail=1
+else
   "$mg" check settling "$settle" --json "$tmp/s.json" >/dev/null 2>&1 ||
     { echo "FAIL: check settling of Phantom's dump exited non-zero"; fail=1; }
-  /usr/bin/python3 -c 'import json, math, sys
+  python3 -c 'import json, math, sys
 s = json.load(open(sys.argv[1]))["snapshots"][0]
 ok = abs(s["t"] - 2 * math.pi) < 1e-3 and len(s["front_rel_error"]) == 10 and \
      all(("eps%d" % k) in s["errors"] for k in range(1, 11))
