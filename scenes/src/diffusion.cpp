@@ -83,7 +83,7 @@ SceneSetup diffusion(const ParamValues& v) {
     Comparisons c;
     c["eps"] = {radius, total, reference};
     // Phantom's norm for this test (its dustydiffuse check): the error over the particles where
-    // the exact eps > 0 only; its L2 is the rms Phantom prints (../shared/peers/phantom.md).
+    // the exact eps > 0 only; its L2 is the rms Phantom prints (docs/peers.md).
     FieldComparison& support = c["eps_support"];
     for (std::size_t i = 0; i < snap.size(); ++i)
       if (reference[i] > 0.0) {
