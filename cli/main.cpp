@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "multigrain/common/build_info.hpp"
 
 namespace {
 
@@ -106,6 +107,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "multigrain: verification suite and benchmark harness for SPH dust-gas algorithms"};
   app.require_subcommand(1);
+  const auto& build = multigrain::build_info();
+  app.set_version_flag("--version", fmt::format("multigrain {}\ncommit {}\nbuild {}", build.version,
+                                                build.commit, build.flags));
   multigrain::cli::add_analytic_command(app);
   multigrain::cli::add_run_command(app);
   multigrain::cli::add_list_command(app);

@@ -15,6 +15,7 @@
 
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
+#include "multigrain/common/build_info.hpp"
 #include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
 #include "multigrain/studies/studies.hpp"
@@ -188,7 +189,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   solver::SnapshotMetadata meta;
   meta.scene = scene.name;
   meta.params = values.as_text();
-  meta.code_version = "0.1.0";
+  meta.code_version = build_info().version + " " + build_info().commit;
   // A runtime failure leaves the last good state (at most kCheckpointEvery steps old) where
   // --out points, or beside the run, and says so.
   std::string failure_note;

@@ -292,6 +292,15 @@ def check_text(c):
     return fmt_number(c["measured"])
 
 
+def use_text(c):
+    """measured / bound (bound / measured for a lower bound; |order - expected| / half-width for
+    an order): how much of its bound a check uses; '–' where that means nothing."""
+    use = c.get("bound_use")
+    if use is None:
+        return "–"
+    return f"{use:.2f}"
+
+
 def measured_text(c):
     """A non-order check's measurement as the summary table shows it, with its run group."""
     group = f" [{c['group']}]" if c["group"] else ""
@@ -349,6 +358,7 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
                              trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = fmt_number
     env.filters["check"] = check_text
+    env.filters["use"] = use_text
     external = []
     for k, entry in enumerate(results.get("external", [])):
         for snap in entry["check"]["snapshots"]:

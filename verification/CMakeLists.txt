@@ -31,6 +31,8 @@ endif()
 
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:multigrain>)
 set_tests_properties(cli_contract PROPERTIES LABELS "unit;cli")
+add_test(NAME reproduce_from_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_test.sh $<TARGET_FILE:multigrain>)
+set_tests_properties(reproduce_from_json PROPERTIES LABELS "verification;cli")
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:multigrain>)
 set_tests_properties(cli_bad_inputs PROPERTIES LABELS "unit;cli")
 

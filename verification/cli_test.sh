@@ -165,9 +165,14 @@ fi
   { echo "FAIL: check of our own snapshot exited non-zero"; fail=1; }
 if [ -x /usr/bin/python3 ]; then
   /usr/bin/python3 -c 'import json, sys
+# The norms and the removed offset; the lattice-sum prediction of the offset belongs to the run
+# alone (a snapshot from a file does not say which lattice it started from).
+keys = ("L1", "L2", "Linf", "offset", "points")
 run = json.load(open(sys.argv[1]))["errors"]
 chk = json.load(open(sys.argv[2]))["snapshots"][0]["errors"]
-sys.exit(0 if run == chk else 1)' "$tmp/w.json" "$tmp/c.json" ||
+same = run.keys() == chk.keys() and all(
+    {k: v for k, v in run[f].items() if k in keys} == chk[f] for f in run)
+sys.exit(0 if same else 1)' "$tmp/w.json" "$tmp/c.json" ||
     { echo "FAIL: check of a run's snapshot differs from the run's errors"; fail=1; }
 fi
 expect_usage "files" check dustywave

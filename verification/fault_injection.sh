@@ -11,11 +11,12 @@ build=${2:-$src/build-fault-$fault}
 case $fault in
   # Densities 2 % high: every density against its exact value (shock tube, column); the drag
   # rates K/(rho_g rho_d) are 2 % off, so the dust boxes relax at the wrong rate (the dt-order
-  # study sees a floor) and the wave at K = 1 to 100 departs from its exact solution. Isothermal
-  # sound waves pass (a uniformly rescaled kernel cancels in the force, and their densities are
-  # compared relative to the lattice's own mean), and so does fixed-particle diffusion (its rate
-  # is m F (P_a - P_b)/(rho_a rho_b) with P ~ rho: the factor cancels).
-  kernel-norm) expected="sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
+  # study sees a floor) and the wave at K = 1 to 100 departs from its exact solution. The
+  # isothermal sound waves' dynamics pass (a uniformly rescaled kernel cancels in the force), but
+  # the density offset their comparison removes no longer equals the brute-force lattice sum
+  # (2e-2 against a 1e-6 bound). Fixed-particle diffusion passes (its rate is
+  # m F (P_a - P_b)/(rho_a rho_b) with P ~ rho: the factor cancels).
+  kernel-norm) expected="soundwave-1d-order2 soundwave-3d-close sod-order1 settling-gas-equilibrium-3d settling-gas-equilibrium-1d dustybox-phantom dustybox-three-phase dustybox-three-phase-dt-order2 dustywave-twofluid-drag-strength" ;;
   # The one-fluid dust diffuses (and settles) at half the rate: diffusion against Barenblatt,
   # the TVA wave, the settling fronts (1D and 3D); equal sub-species still agree with each other
   # (both halved). The adiabatic wave at K = 100 and the shock at K = 1000 are too near perfect

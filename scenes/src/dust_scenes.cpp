@@ -233,6 +233,10 @@ SceneSetup dustywave(const ParamValues& v) {
             j + 1, kct));
   }
   const auto lattice = wave_lattice(v, phys.dim, n, dx);
+  // The unperturbed lattice's SPH density bias by an independent brute-force sum: the density
+  // offset the comparison removes is checked against it.
+  const double bias =
+      lattice_density_bias(phys.kernel, phys.dim, phys.hfact, lattice.x, lattice.lo, lattice.hi);
   double cross_section = 1.0;
   for (int d = 1; d < phys.dim; ++d) cross_section *= lattice.hi[d] - lattice.lo[d];
   // One set of equal-mass particles of background density rho0, perturbed by the mass
@@ -310,7 +314,7 @@ SceneSetup dustywave(const ParamValues& v) {
     // The mixture against the two-fluid exact solution, which the TVA approximates (its error
     // grows with t_s): rho_g = (1 - eps) rho and rho_d,j = eps_j rho, and the mixture velocity
     // against the exact barycentric one (eq. 31).
-    s.set_compare([exact_params, phases](const Snapshot& snap) {
+    s.set_compare([exact_params, phases, bias](const Snapshot& snap) {
       const auto& problem = analytic::find_problem("dustywave");
       const auto values = ParamValues::parse(problem.params, exact_params);
       const auto exact = problem.evaluate(values, snap.t, snap.x[0]);
@@ -330,30 +334,31 @@ SceneSetup dustywave(const ParamValues& v) {
           momentum[i] += exact_rho[i] * exact_v[i];
           mass[i] += exact_rho[i];
         }
-        c["rho_d" + suffix] = compare_unbiased(snap.x[0], rho_dust, exact_rho);
+        c["rho_d" + suffix] = compare_unbiased(snap.x[0], rho_dust, exact_rho, bias);
       }
       for (std::size_t i = 0; i < np; ++i) {
         rho_gas[i] = gas_fraction[i] * snap.rho[i];
         momentum[i] /= mass[i];  // the barycentric velocity
       }
-      c["rho_g"] = compare_unbiased(snap.x[0], rho_gas, exact.column("rho_g"));
+      c["rho_g"] = compare_unbiased(snap.x[0], rho_gas, exact.column("rho_g"), bias);
       c["v"] = {snap.x[0], snap.v[0], momentum};
       return c;
     });
     return s;
   }
-  s.set_compare([exact_params, phases](const Snapshot& snap) {
+  s.set_compare([exact_params, phases, bias](const Snapshot& snap) {
     const auto& problem = analytic::find_problem("dustywave");
     const auto values = ParamValues::parse(problem.params, exact_params);
     Comparisons c;
     const auto gas = problem.evaluate(values, snap.t, snap.x[0]);
-    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, gas.column("rho_g"));
+    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, gas.column("rho_g"), bias);
     c["v_g"] = {snap.x[0], snap.v[0], gas.column("v_g")};
     for (std::size_t j = 0; j < phases; ++j) {
       const auto& phase = snap.dust_phases[j];
       const auto dust = problem.evaluate(values, snap.t, phase.x[0]);
       const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
-      c["rho_d" + suffix] = compare_unbiased(phase.x[0], phase.rho, dust.column("rho_d" + suffix));
+      c["rho_d" + suffix] = compare_unbiased(phase.x[0], phase.rho, dust.column("rho_d" + suffix),
+                                                 bias);
       c["v_d" + suffix] = {phase.x[0], phase.v[0], dust.column("v_d" + suffix)};
     }
     return c;

@@ -36,6 +36,8 @@ SceneSetup soundwave(const ParamValues& v) {
   const int n = int(v.integer("n"));
   const double dx = wave.L / n;
   const auto lattice = wave_lattice(v, phys.dim, n, dx);
+  const double bias =
+      lattice_density_bias(phys.kernel, phys.dim, phys.hfact, lattice.x, lattice.lo, lattice.hi);
   InitialState& st = s.state;
   st.dim = phys.dim;
   st.lo = lattice.lo;
@@ -66,12 +68,12 @@ SceneSetup soundwave(const ParamValues& v) {
   // The density is compared as a perturbation (compare_unbiased): the unperturbed lattice's own
   // SPH density differs from rho0 by far more than the wave's amplitude in 3D (2e-3 for the
   // close-packed lattice), and is reported as the offset.
-  s.set_compare([wave](const Snapshot& snap) {
+  s.set_compare([wave, bias](const Snapshot& snap) {
     analytic::SoundWave exact(wave);
     const auto ref = exact.evaluate(snap.t, snap.x[0]);
     Comparisons c;
     c["v_g"] = {snap.x[0], snap.v[0], ref.column("v_g")};
-    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, ref.column("rho_g"));
+    c["rho_g"] = compare_unbiased(snap.x[0], snap.rho, ref.column("rho_g"), bias);
     return c;
   });
   return s;

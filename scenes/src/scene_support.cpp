@@ -347,13 +347,15 @@ std::map<std::string, Norms> error_norms(const Comparisons& comparisons) {
   for (const auto& [name, c] : comparisons) {
     Norms n = error_norms(c.simulated, c.exact);
     n.offset = c.offset;
+    n.expected_offset = c.expected_offset;
+    n.offset_error = c.offset_error;
     norms[name] = n;
   }
   return norms;
 }
 
 FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
-                                 std::vector<double> exact) {
+                                 std::vector<double> exact, double expected_bias) {
   // The lattice's SPH density is its background times (1 + b), and so is the perturbation on
   // it: the perturbation relative to the unperturbed SPH density is compared with the exact
   // one relative to its background, rho_sim -> mean_exact + (rho_sim - mean_sim) mean_exact /
@@ -369,7 +371,13 @@ FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<dou
   mean_exact /= count;
   const double scale = mean_sim != 0.0 ? mean_exact / mean_sim : 1.0;
   for (double& x : simulated) x = mean_exact + (x - mean_sim) * scale;
-  return {std::move(coordinate), std::move(simulated), std::move(exact), mean_sim - mean_exact};
+  FieldComparison c{std::move(coordinate), std::move(simulated), std::move(exact),
+                    mean_sim - mean_exact};
+  if (std::isfinite(expected_bias) && mean_exact != 0.0) {
+    c.expected_offset = expected_bias * mean_exact;
+    c.offset_error = std::abs(c.offset - c.expected_offset) / std::abs(mean_exact);
+  }
+  return c;
 }
 
 void SceneSetup::set_compare(std::function<Comparisons(const Snapshot&)> comparison) {

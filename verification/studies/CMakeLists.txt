@@ -10,7 +10,7 @@ set_source_files_properties(src/registry.cpp PROPERTIES COMPILE_OPTIONS -Wno-mis
 
 # Each quick study is a test (label verification); the harness's own tests are unit tests; the
 # full set runs under label long.
-foreach(t test_studies test_harness)
+foreach(t test_studies test_harness test_judge test_lattice_offset)
   add_executable(studies_${t} ${t}.cpp)
   target_link_libraries(studies_${t} PRIVATE multigrain::studies GTest::gtest_main multigrain_flags)
   if(MULTIGRAIN_FP_TRAPS)
@@ -18,7 +18,9 @@ foreach(t test_studies test_harness)
   endif()
 endforeach()
 gtest_discover_tests(studies_test_studies PROPERTIES LABELS "verification" DISCOVERY_TIMEOUT 120)
-gtest_discover_tests(studies_test_harness PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)
+foreach(t test_harness test_judge test_lattice_offset)
+  gtest_discover_tests(studies_${t} PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)
+endforeach()
 add_test(NAME verify_full COMMAND multigrain verify --set full)
 set_tests_properties(verify_full PROPERTIES LABELS "long")
 find_program(MULTIGRAIN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

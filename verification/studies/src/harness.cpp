@@ -64,6 +64,16 @@ json execute(const Study& study, const std::map<std::string, std::string>& param
   json summary = run_summary(study.scene, values, setup, result);
   if (with_profiles && !study.profile_fields.empty() && setup.compare)
     summary["profiles"] = profile_json(setup, result.final, study.profile_fields, 1500);
+  // The fields a particle-by-particle check compares, whole (not thinned), in particle order.
+  std::vector<std::string> compared;
+  for (const Check& c : study.checks)
+    if (c.kind == CheckKind::kSameFields) compared.push_back(c.field);
+  if (!compared.empty() && setup.compare) {
+    const scenes::Comparisons all = setup.compare(result.final);
+    for (const std::string& name : compared)
+      if (const auto it = all.find(name); it != all.end())
+        summary["fields"][name] = it->second.simulated;
+  }
   return summary;
 }
 
@@ -81,9 +91,12 @@ std::vector<std::pair<std::string, std::vector<const RunRecord*>>> groups(
   std::vector<std::pair<std::string, std::vector<const RunRecord*>>> out;
   for (const RunRecord& run : runs) {
     if (!matches(run, check.where)) continue;
+    // The invariance checks compare every selected run with every other: one group.
+    const bool across =
+        check.kind == CheckKind::kSameAcrossRuns || check.kind == CheckKind::kSameFields;
     std::string key;
     for (const Axis& a : study.axes)
-      if (a.name != study.resolution)
+      if (a.name != study.resolution && !across)
         key += (key.empty() ? "" : " ") + a.name + "=" + run.labels.at(a.name);
     auto it = std::find_if(out.begin(), out.end(), [&](const auto& g) { return g.first == key; });
     if (it == out.end()) {
@@ -147,8 +160,16 @@ std::string describe(const Check& c) {
     case CheckKind::kAtLeast:
       return fmt::format("{} {} >= {:.3g}", c.norm, c.field, c.value);
     case CheckKind::kOrder:
-      return fmt::format("order of {} {} >= {:g} (expected {:g})", c.norm, c.field,
-                         c.value - c.tolerance, c.value);
+      return (c.one_sided ? fmt::format("order of {} {} >= {:g} - max({:g}, 2 sigma)", c.norm,
+                                        c.field, c.value, c.tolerance)
+                          : fmt::format("order of {} {} = {:g} +- max({:g}, 2 sigma)", c.norm,
+                                        c.field, c.value, c.tolerance)) +
+             (c.fit_from > 0 ? fmt::format(", fitted from resolution {:g}", c.fit_from) : "");
+    case CheckKind::kSameFields:
+      return fmt::format("{} particle by particle equal across runs to {:.1g}", c.field, c.value);
+    case CheckKind::kOffset:
+      return fmt::format("{} lattice offset = brute-force lattice sum to {:.2g}", c.field,
+                         c.value);
     case CheckKind::kConservation:
       return fmt::format("{} drift <= {:.3g}", c.field, c.value);
     case CheckKind::kListBound: {
@@ -160,7 +181,8 @@ std::string describe(const Check& c) {
     case CheckKind::kSameAcrossRuns:
       return c.value == 0
                  ? fmt::format("{} identical across runs", c.field.empty() ? "all errors" : c.field)
-                 : fmt::format("{} {} equal across runs to {:.1g}", c.norm, c.field, c.value);
+                 : fmt::format("{} norm of {} equal across runs to {:.1g}", c.norm, c.field,
+                               c.value);
   }
   return "";
 }
@@ -192,7 +214,7 @@ std::pair<double, double> fit_order(const std::vector<double>& resolution,
   return {-slope, stderr_slope};
 }
 
-std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>& runs) {
+std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRecord>& runs) {
   std::vector<CheckResult> out;
   for (const Check& check : study.checks) {
     const auto selected = groups(study, runs, check);
@@ -235,6 +257,9 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
         case CheckKind::kOrder: {
           std::vector<double> res, err;
           for (const RunRecord* run : group) {
+            if (check.fit_from > 0 && !run->failed() &&
+                resolution_of(study, *run) < check.fit_from)
+              continue;
             const double e = error_of(*run, check.field, check.norm);
             if (!(e > 0)) {
               r.detail = "a run failed or has no positive error";
@@ -246,8 +271,59 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
           }
           if (res.size() >= 2) {
             std::tie(r.measured, r.uncertainty) = fit_order(res, err);
-            r.passed = r.measured >= check.value - check.tolerance;
+            const double half_width = std::max(check.tolerance, 2.0 * r.uncertainty);
+            r.passed = check.one_sided ? r.measured >= check.value - half_width
+                                       : std::abs(r.measured - check.value) <= half_width;
+            if (!r.passed && !check.one_sided && r.measured > check.value)
+              r.detail = fmt::format("faster than expected ({:.3g} > {:g} + {:.3g}): a "
+                                     "pre-asymptotic range, or the expectation is wrong",
+                                     r.measured, check.value, half_width);
           }
+          break;
+        }
+        case CheckKind::kOffset: {
+          r.measured = 0.0;
+          for (const RunRecord* run : group) {
+            double d = INFINITY;
+            if (!run->failed() && run->summary["errors"].contains(check.field)) {
+              const json& e = run->summary["errors"][check.field];
+              if (e.contains("offset_error") && e["offset_error"].is_number())
+                d = e["offset_error"].get<double>();
+              else
+                r.detail = "the field has no independent lattice sum to compare its offset with";
+            }
+            r.measured = std::max(r.measured, d);
+          }
+          r.passed = std::isfinite(r.measured) && r.measured <= check.value;
+          break;
+        }
+        case CheckKind::kSameFields: {
+          r.measured = 0.0;
+          const RunRecord& first = *group.front();
+          const auto values = [&](const RunRecord& run) -> const json* {
+            if (run.failed() || !run.summary.contains("fields") ||
+                !run.summary["fields"].contains(check.field))
+              return nullptr;
+            return &run.summary["fields"][check.field];
+          };
+          const json* a = values(first);
+          if (group.size() < 2) r.detail = "one run: nothing to compare";
+          for (const RunRecord* run : group) {
+            const json* b = values(*run);
+            if (!a || !b || a->size() != b->size() || a->empty()) {
+              r.measured = INFINITY;
+              r.detail = "a run failed, lacks the field, or has another particle count";
+              break;
+            }
+            double scale = 0.0, worst = 0.0;
+            for (std::size_t i = 0; i < a->size(); ++i) {
+              const double x = (*a)[i].get<double>(), y = (*b)[i].get<double>();
+              scale = std::max(scale, std::abs(x));
+              worst = std::max(worst, std::isfinite(x - y) ? std::abs(x - y) : INFINITY);
+            }
+            r.measured = std::max(r.measured, scale > 0 ? worst / scale : worst);
+          }
+          r.passed = group.size() >= 2 && std::isfinite(r.measured) && r.measured <= check.value;
           break;
         }
         case CheckKind::kConservation: {
@@ -265,6 +341,10 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
           r.measured = 0.0;
           bool ok = true;
           const RunRecord& first = *group.front();
+          if (group.size() < 2) {
+            ok = false;
+            r.detail = "one run: nothing to compare";
+          }
           for (const RunRecord* run : group) {
             if (run->failed() || first.failed()) {
               ok = false;
@@ -273,7 +353,9 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
             if (check.field.empty()) {
               // Bit for bit: every error and conservation number.
               if (run->summary["errors"] != first.summary["errors"] ||
-                  run->summary["conservation"] != first.summary["conservation"]) {
+                  run->summary["conservation"] != first.summary["conservation"] ||
+                  !run->summary.contains("state_digest") ||
+                  run->summary["state_digest"] != first.summary["state_digest"]) {
                 ok = false;
                 r.measured = 1.0;
               }
@@ -287,6 +369,14 @@ std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>&
           r.passed = ok && r.measured <= check.value;
           break;
         }
+      }
+      r.use = bound_use(check, r.measured, r.uncertainty);
+      if (r.passed && r.use > 0.9 && check.tight_reason.empty()) {
+        r.passed = false;
+        r.detail = fmt::format(
+            "passes with {:.0f} % of its bound used and no written reason: a bound comes from an "
+            "error model, not from the last measurement",
+            100 * r.use);
       }
       out.push_back(r);
     }
@@ -318,6 +408,33 @@ std::string labels_text(const RunRecord& run) {
 }
 
 }  // namespace
+
+std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>& runs) {
+  return judge_runs(study, runs);
+}
+
+double bound_use(const Check& check, double measured, double uncertainty) {
+  if (!std::isfinite(measured)) return NAN;
+  switch (check.kind) {
+    case CheckKind::kBound:
+    case CheckKind::kConservation:
+    case CheckKind::kListBound:
+    case CheckKind::kSameFields:
+    case CheckKind::kOffset:
+    case CheckKind::kSameAcrossRuns:
+      if (check.value == 0.0) return NAN;  // bit for bit: no margin to speak of
+      return measured / check.value;
+    case CheckKind::kAtLeast:
+      return measured > 0 ? check.value / measured : INFINITY;
+    case CheckKind::kOrder: {
+      const double half_width = std::max(check.tolerance, 2.0 * uncertainty);
+      if (!(half_width > 0)) return NAN;
+      const double off = check.one_sided ? check.value - measured : std::abs(measured - check.value);
+      return std::max(0.0, off) / half_width;
+    }
+  }
+  return NAN;
+}
 
 Axis axis(const std::string& param, const std::vector<std::string>& values) {
   Axis a{param, {}};
@@ -389,10 +506,9 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
       }
       if (!loaded) {
         try {
+          // The summary records what ran, the harness's thread count included (results do
+          // not depend on it; the study's own parameters are the run record's "params").
           run.summary = execute(study, params, options.profiles);
-          // The thread count is the harness's choice, not the study's: recorded as given.
-          run.summary["params"]["threads"] =
-              run.params.contains("threads") ? run.params.at("threads") : "0";
         } catch (const std::exception& e) {
           run.summary = json{{"failed", e.what()}};
         }
@@ -423,7 +539,7 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
   worker();
   for (auto& t : pool) t.join();
   for (StudyResult& r : results) {
-    r.checks = judge(*r.study, r.runs);
+    r.checks = judge_runs(*r.study, r.runs);
     r.passed =
         std::all_of(r.checks.begin(), r.checks.end(), [](const auto& c) { return c.passed; });
     for (const RunRecord& run : r.runs) r.wall_seconds += run.summary.value("wall_seconds", 0.0);
@@ -490,8 +606,9 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
     for (const CheckResult& c : r.checks) {
       json jc;
       const Check& k = *c.check;
-      static const char* kinds[] = {"bound",        "at_least",         "order",
-                                    "conservation", "same_across_runs", "list_bound"};
+      static const char* kinds[] = {"bound",      "at_least",    "order",
+                                    "conservation", "same_across_runs", "list_bound",
+                                    "same_fields",  "offset"};
       jc["kind"] = kinds[int(k.kind)];
       jc["description"] = describe(k);
       jc["field"] = k.field;
@@ -503,7 +620,14 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
       jc["reason"] = k.reason;
       jc["group"] = c.group;
       jc["measured"] = std::isfinite(c.measured) ? json(c.measured) : json(nullptr);
-      if (k.kind == CheckKind::kOrder) jc["uncertainty"] = c.uncertainty;
+      if (k.kind == CheckKind::kOrder) {
+        jc["uncertainty"] = c.uncertainty;
+        jc["one_sided"] = k.one_sided;
+      }
+      // measured / bound (bound / measured for a lower bound, |order - expected| / half-width
+      // for an order): what the report shows beside every verdict.
+      jc["bound_use"] = std::isfinite(c.use) ? json(c.use) : json(nullptr);
+      if (!k.tight_reason.empty()) jc["tight_reason"] = k.tight_reason;
       jc["passed"] = c.passed;
       jc["detail"] = c.detail;
       j["checks"].push_back(jc);

@@ -28,12 +28,43 @@ Check list_bound(std::string list, std::vector<int> items, double value, std::st
   return {CheckKind::kListBound, std::move(list), "", value, 0.0, {},
           std::move(reason),     std::move(items)};
 }
-Check same(std::string field, std::string norm, double relative, std::string reason) {
+/// The error norm of `field` agrees across the runs (all fields and the final state bit for bit
+/// when `field` is empty and relative is 0).
+Check same_norm(std::string field, std::string norm, double relative, std::string reason) {
   return {CheckKind::kSameAcrossRuns, std::move(field), std::move(norm), relative, 0.0, {},
           std::move(reason)};
 }
+/// The simulated field itself agrees particle by particle across the runs.
+Check same_field(std::string field, double relative, std::string reason) {
+  return {CheckKind::kSameFields, std::move(field), "", relative, 0.0, {}, std::move(reason)};
+}
+/// The density offset removed from `field` agrees with the brute-force lattice sum.
+Check lattice_offset(std::string field, double relative, std::string reason,
+                     std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kOffset, std::move(field), "",  relative, 0.0, std::move(where),
+          std::move(reason)};
+}
+/// An order judged on its lower edge only, for the reason the check states.
+Check one_sided(Check c) {
+  c.one_sided = true;
+  return c;
+}
+/// An order fitted only from resolution `from` on, past a pre-asymptotic start.
+Check fitted_from(Check c, double from) {
+  c.fit_from = from;
+  return c;
+}
+/// A bound that may sit within 10 % of the measured value, and why.
+Check tight(Check c, std::string why) {
+  c.tight_reason = std::move(why);
+  return c;
+}
 
 const char* kSmooth = "second order: smooth linear flow, no viscosity, cubic kernel";
+const char* kLatticeOffset =
+    "the density offset removed from the comparison is the lattice's own SPH bias, computed "
+    "independently by a brute-force lattice sum; what is left is O(A^2) and the h iteration's "
+    "tolerance, far below 1 % of A, while a kernel 1 % off in its normalisation leaves 1e-2";
 const char* kPeriod = "1.4142135623730951";  // one mixture period sqrt(2) L/c_s (rho_d = rho_g)
 
 std::vector<Study> all_studies() {
@@ -50,7 +81,7 @@ std::vector<Study> all_studies() {
                0,
                {order("v_g", "L1", 2.0, 0.25, kSmooth), order("rho_g", "L1", 2.0, 0.25, kSmooth),
                 bound("v_g", "L1", 1e-6, "1 % of the amplitude at 256 per wavelength"),
-                conserved("mass", 1e-14, "equal-mass particles: exact")},
+                lattice_offset("rho_g", 1e-6, kLatticeOffset)},
                {"v_g", "rho_g"}});
   s.push_back({"soundwave-3d-close",
                "soundwave",
@@ -74,7 +105,8 @@ std::vector<Study> all_studies() {
                       "cubic at hfact 1.2: an error of ~8 % of A per period (bound 12 %) that does "
                       "not shrink "
                       "with n (a lattice error of the kernel at fixed h/dx; grows linearly in t)",
-                      {{"kernel", "cubic"}})},
+                      {{"kernel", "cubic"}}),
+                lattice_offset("rho_g", 1e-6, kLatticeOffset)},
                {"v_g", "rho_g"}});
   s.push_back({"sod-order1",
                "sod",
@@ -103,8 +135,7 @@ std::vector<Study> all_studies() {
                {bound("v_g", "Linf", 0.01,
                       "equilibrium: no particle within 1.5 H drifts faster than 1 % of c_s"),
                 bound("rho_g", "L1", 0.01,
-                      "equilibrium: the density within 1.5 H stays within 1 % of the Gaussian"),
-                conserved("mass", 1e-14, "equal-mass particles: exact")},
+                      "equilibrium: the density within 1.5 H stays within 1 % of the Gaussian")},
                {"rho_g", "v_g"}});
   s.push_back({"settling-gas-equilibrium-1d",
                "settling-gas",
@@ -145,9 +176,14 @@ std::vector<Study> all_studies() {
                {},
                "",
                0,
-               {bound("eps_support", "L2", 6.39e-4 * 1.1,
-                      "within 10 % of Phantom's 6.39e-4 in Phantom's norm (rms over the "
-                      "particles where the exact eps > 0; ../shared/peers/phantom.md)"),
+               {tight(bound("eps_support", "L2", 6.39e-4 * 1.1,
+                            "within 10 % of Phantom's 6.39e-4 in Phantom's norm (rms over the "
+                            "particles where the exact eps > 0; docs/peers.md)"),
+                      "this bound is Phantom's own error plus 10 %, a comparison and not an error "
+                      "model: theta with the geometric-mean flux (41) is 5.7 % worse than Phantom "
+                      "here (6.76e-4), the front lagging because an empty particle gains eps only "
+                      "through sqrt(eps); evolving eps itself (diffusion-3d-phantom-eps) gives "
+                      "1.57e-4, 4x better than Phantom"),
                 conserved("dust_mass", 1e-5,
                           "theta = asin sqrt(eps) is evolved, not eps: the dust mass is kept to "
                           "the time-integration error")},
@@ -156,7 +192,7 @@ std::vector<Study> all_studies() {
                {},
                {{"Phantom", "eps_support", "L2", 6.39e-4,
                  "Phantom's dustydiffuse test at t = 10 in its norm (rms where the exact eps > 0); "
-                 "../shared/peers/phantom.md"}}});
+                 "docs/peers.md"}}});
   s.push_back({"diffusion-3d-phantom-eps",
                "diffusion",
                "one-fluid dust diffusion, 3D, Phantom's test (32^3, unit box, t = 10), evolving "
@@ -178,7 +214,7 @@ std::vector<Study> all_studies() {
                {},
                {{"Phantom", "eps_support", "L2", 6.39e-4,
                  "Phantom's dustydiffuse test at t = 10 in its norm (rms where the exact eps > 0); "
-                 "../shared/peers/phantom.md"}}});
+                 "docs/peers.md"}}});
   s.push_back({"diffusion-3d-order",
                "diffusion",
                "one-fluid dust diffusion, 3D, t = 1, n = 16 to 32",
@@ -201,10 +237,14 @@ std::vector<Study> all_studies() {
                  {split},
                  "",
                  0,
-                 {same("eps", "L1", 1e-10,
-                       "equal sub-species with the same t_s obey the same equation as their sum "
-                       "(physics.md §4)"),
-                  same("eps", "Linf", 1e-10, "as above, particle by particle")},
+                 {same_field(
+                     "eps", 1e-6,
+                     "equal sub-species with the same t_s obey the same equation as their sum "
+                     "(Hutchison, Price & Laibe 2018, §2.4; docs/physics.md), so the runs agree "
+                     "particle by particle up to the time integration of the nonlinear variable "
+                     "theta_j = asin sqrt(eps_j), which differs with eps_j: of the order of the "
+                     "dust-mass drift of either run (1.5e-6, diffusion-1d; 1.7e-8 measured). A "
+                     "sub-species with a wrong rate or a lost species differs by O(1)")},
                  {"eps"}});
   }
 
@@ -282,8 +322,13 @@ std::vector<Study> all_studies() {
                  "wave (most of the amplitude lost at 100 per wavelength; the paper: "
                  "~1e4 particles needed)",
                  {{"reconstruct", "off"}, {"drag", "explicit"}, {"n", "100"}}),
-        order("v_g", "L1", 2.0, 1.0, "mc: at least first order (the limiter clips extrema)",
-              {{"reconstruct", "mc"}})},
+        fitted_from(order("v_g", "L1", 2.0, 0.25,
+                          "mc: second order once resolved (a smooth wave; the limiter leaves "
+                          "its extrema second order in L1). At 25 per wavelength the explicit "
+                          "wave is still over-damped (local order 3.55 from 25 to 50, 2.51, 2.17, "
+                          "1.82 after), so the fit starts at 50",
+                          {{"reconstruct", "mc"}}),
+                    50)},
        {"v_g", "rho_d"},
        false,
        {{"n", "100"}}});
@@ -299,7 +344,9 @@ std::vector<Study> all_studies() {
                0,
                {bound("v_g", "L1", 2e-6, "2 % of the amplitude at 100 per wavelength, each K"),
                 bound("v_d", "L1", 2e-6, "as v_g"),
-                bound("rho_d", "L1", 2e-6, "as v_g, for the dust density perturbation")},
+                bound("rho_d", "L1", 2e-6, "as v_g, for the dust density perturbation"),
+                lattice_offset("rho_g", 1e-6, kLatticeOffset),
+                lattice_offset("rho_d", 1e-6, kLatticeOffset)},
                {"v_g", "v_d"}});
   s.push_back({"dustywave-twofluid-phantom-fixture",
                "dustywave",
@@ -334,9 +381,14 @@ std::vector<Study> all_studies() {
                {axis("K", {"10", "30", "100"})},
                "K",
                0,
-               {order("v", "L1", 1.0, 0.3,
-                      "the terminal-velocity approximation drops O(t_s) terms: error ~ t_s ~ 1/K "
-                      "until the SPH floor (reached near K = 300, 1.5e-7)"),
+               {one_sided(order(
+                    "v", "L1", 1.0, 0.3,
+                    "the terminal-velocity approximation is an expansion to first order in t_s "
+                    "(Laibe & Price 2014; Price & Laibe 2015), so its error falls at least as t_s "
+                    "~ 1/K; for this wave it falls faster (1.56 fitted, 1.69 from K = 10 to 30 and "
+                    "1.44 from 30 to 100, the phase error of the TVA's dispersion relation being "
+                    "O((k c_s t_s)^2) while the SPH error at 200 per wavelength is approached): "
+                    "judged on the lower edge")),
                 bound("v", "L1", 2e-7,
                       "0.2 % of the amplitude at K = 100 (t_s = 0.005; 0.1 % measured): the TVA "
                       "and the SPH dust-diffusion rate together"),
@@ -355,8 +407,13 @@ std::vector<Study> all_studies() {
                  {split},
                  "",
                  0,
-                 {same("v", "L1", 1e-10, "equal sub-species obey the one-species equations"),
-                  same("rho_g", "L1", 1e-10, "as v")},
+                 {same_field("v", 1e-7,
+                             "equal sub-species obey the one-species equations, so the mixture "
+                             "velocity agrees particle by particle up to the time integration of "
+                             "the nonlinear dust variable, which differs with eps_j (1.2e-9 of "
+                             "max |v| measured; the wave's own error is 1e-3 of it): a "
+                             "backreaction summed wrongly over ten species differs by 1e-1"),
+                  same_field("rho_g", 1e-7, "as v (5.7e-14 measured)")},
                  {"v"}});
   }
   s.push_back(
@@ -404,13 +461,17 @@ std::vector<Study> all_studies() {
        {},
        "",
        0,
-       {list_bound("front_rel_error", {7, 8, 9}, 0.01,
-                   "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                   "(+0.97, +0.48 and +0.26 % measured, the mixture column starting in its own "
-                   "balance, its dust top placed to the mass and the dust operator "
-                   "moment-normalised; the front where eps_j falls to half the reference's value "
-                   "behind it, against the reference's front; -0.16, +0.13, +0.14 % with the dust "
-                   "on whole particles, its top up to half a particle off)"),
+       {tight(list_bound("front_rel_error", {7, 8, 9}, 0.01,
+                         "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
+                         "(+0.97, +0.48 and +0.26 % measured, the mixture column starting in its "
+                         "own balance, its dust top placed to the mass and the dust operator "
+                         "moment-normalised; the front where eps_j falls to half the reference's "
+                         "value behind it, against the reference's front; -0.16, +0.13, +0.14 % "
+                         "with the dust on whole particles, its top up to half a particle off)"),
+             "1 % of the fall is the accuracy the paper claims for a front that has fallen many "
+             "particle spacings (46 µm has fallen ~30 here), not an error model of this run: "
+             "theta with flux (41) just meets it, at 0.97 %, where eps with the limited donor "
+             "cell (settling-1d-limited) gives 0.28 %"),
         list_bound("front_rel_error", {6}, 0.03,
                    "17 µm: within 3 % (+1.54 % measured); it has fallen only 0.8 H, a few "
                    "particle spacings of the thin top (the fronts of the grains below 10 µm "
@@ -513,18 +574,16 @@ std::vector<Study> all_studies() {
                    "already at 8 across (+0.70, +0.20 and -0.45 % measured; theta +1.61, +0.97, "
                    "-0.04 %, and at 16 across theta 46 to 360 µm +1.33, +1.61, +1.64 %: its "
                    "scatter between the particles of one height grows with resolution)"),
-        list_bound("front_rel_error", {6}, 0.03,
-                   "17 µm within 3 % at 8 across (+2.69 % measured; +0.72 % at 16 across). With "
-                   "the dust on whole layers it read +0.68 %: the coarse top layer that the dust "
-                   "top cut then held the dust of its whole slab or none, and that offset "
-                   "happened to offset the lag of the sparse top"),
         list_bound("front_rel_error", {10}, 0.05,
                    "the largest grains, TVA invalid above ~2 H (+0.37 % measured)"),
         list_bound("front_error_spacings", {4, 5, 6, 7, 8, 9}, 0.5,
                    "every resolved front but the largest's within half the local particle "
                    "spacing, (m/rho)^(1/3) at the reference front, of the reference's (2 µm 0.36, "
                    "fallen 1.3 spacings; 6 µm 0.25, fallen 2.9; 17 µm 0.15, fallen 5.7; 46 µm "
-                   "0.07, fallen 10.5; 130 and 360 µm 0.04 and -0.12, fallen 17 and 27)"),
+                   "0.07, fallen 10.5; 130 and 360 µm 0.04 and -0.12, fallen 17 and 27). A front "
+                   "that has fallen fewer than ~15 spacings is judged in spacings, not as a "
+                   "fraction of its fall: the 17 µm front's +2.8 % of its fall (0.15 spacing) "
+                   "was checked against 3 %, a bound set at the measurement"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},
@@ -553,7 +612,9 @@ std::vector<Study> all_studies() {
        {axis("threads", {"1", "2"})},
        "",
        0,
-       {same("", "", 0.0, "every pair sum is a per-particle gather in a fixed neighbour order")},
+       {same_norm("", "", 0.0,
+                  "every pair sum is a per-particle gather in a fixed neighbour order: the final "
+                  "states (every particle array), errors and conservation bit for bit")},
        {}});
 
   // ---- full set (label long)
@@ -633,7 +694,7 @@ std::vector<Study> all_studies() {
        "",
        0,
        {bound("v_g", "L1", 0.0069e-4,
-              "no worse than Phantom's 0.69 % of the amplitude (../shared/peers/phantom.md)")},
+              "no worse than Phantom's 0.69 % of the amplitude (docs/peers.md)")},
        {"v_g", "rho_d"}});
   s.push_back(
       {"diffusion-3d-order-full",

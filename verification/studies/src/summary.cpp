@@ -5,9 +5,48 @@
 #include <cmath>
 #include <numeric>
 
+#include "multigrain/common/build_info.hpp"
 #include "multigrain/studies/studies.hpp"
 
 namespace multigrain::studies {
+
+namespace {
+
+/// FNV-1a over the bytes of a snapshot's particle arrays (time, positions, velocities, masses,
+/// h, rho, u, eps_j, the dust phases): equal digests mean the same bits, to a collision
+/// probability of 2^-64.
+std::string state_digest(const solver::Snapshot& s) {
+  std::uint64_t hash = 14695981039346656037ull;
+  const auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) {
+      hash ^= p[i];
+      hash *= 1099511628211ull;
+    }
+  };
+  const auto array = [&](const std::vector<double>& a) {
+    const std::size_t n = a.size();
+    mix(&n, sizeof n);
+    if (n > 0) mix(a.data(), n * sizeof(double));
+  };
+  mix(&s.t, sizeof s.t);
+  for (int d = 0; d < 3; ++d) {
+    array(s.x[d]);
+    array(s.v[d]);
+  }
+  for (const auto* a : {&s.m, &s.h, &s.rho, &s.u}) array(*a);
+  for (const auto& e : s.eps) array(e);
+  for (const auto& p : s.dust_phases) {
+    for (int d = 0; d < 3; ++d) {
+      array(p.x[d]);
+      array(p.v[d]);
+    }
+    for (const auto* a : {&p.m, &p.h, &p.rho}) array(*a);
+  }
+  return fmt::format("{:016x}", hash);
+}
+
+}  // namespace
 
 nlohmann::json errors_json(const scenes::SceneSetup& setup, const solver::Snapshot& snap) {
   nlohmann::json errors = nlohmann::json::object();
@@ -18,6 +57,12 @@ nlohmann::json errors_json(const scenes::SceneSetup& setup, const solver::Snapsh
       else
         errors[name] = {{"L1", n.L1}, {"L2", n.L2}, {"Linf", n.Linf}, {"points", n.count}};
       if (n.offset != 0.0) errors[name]["offset"] = n.offset;
+      if (std::isfinite(n.expected_offset)) {
+        // The offset an independent brute-force lattice sum predicts, and the difference
+        // relative to the background: a kernel off in its normalisation shows here.
+        errors[name]["offset_expected"] = n.expected_offset;
+        errors[name]["offset_error"] = n.offset_error;
+      }
     }
   return errors;
 }
@@ -39,6 +84,45 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [k, v] : values.as_text()) params[k] = v;
   j["params"] = params;
+  // The parameters given (the rest are the scene's defaults, in "params"): a run is reproduced
+  // by `multigrain run <scene>` with exactly these.
+  nlohmann::json given = nlohmann::json::object();
+  for (const auto& [k, v] : values.as_text())
+    if (values.was_given(k)) given[k] = v;
+  j["given"] = given;
+  // What ran, resolved: the physics the scene set up (defaults and "auto" choices as taken)
+  // and the binary that ran it, so that the verdict can be reproduced from this JSON alone.
+  const solver::Physics& phys = setup.physics;
+  nlohmann::json resolved;
+  resolved["dim"] = phys.dim;
+  resolved["kernel"] = solver::kernel_name(phys.kernel);
+  resolved["hfact"] = phys.hfact > 0 ? phys.hfact : solver::default_hfact(phys.kernel);
+  resolved["h_tolerance"] = phys.h_tolerance;
+  resolved["courant"] = phys.courant;
+  resolved["force_factor"] = phys.force_factor;
+  resolved["dust_factor"] = phys.dust_factor;
+  resolved["drag_factor"] = phys.drag_factor;
+  resolved["eos"] = phys.adiabatic() ? "adiabatic" : "isothermal";
+  resolved["viscosity_alpha"] =
+      phys.viscosity ? nlohmann::json(phys.viscosity->alpha) : nlohmann::json(nullptr);
+  resolved["conductivity_alpha_u"] =
+      phys.conductivity ? nlohmann::json(phys.conductivity->alpha_u) : nlohmann::json(nullptr);
+  resolved["fixed_particles"] = phys.fixed_particles;
+  resolved["tmax"] = setup.tmax;
+  if (const solver::OneFluid* one = phys.one_fluid()) {
+    resolved["dust"] = "onefluid";
+    resolved["limit_flux"] = one->limit_flux;
+    resolved["stopping_time_cap"] = std::isfinite(one->stopping_time_cap)
+                                        ? nlohmann::json(one->stopping_time_cap)
+                                        : nlohmann::json(nullptr);
+  } else if (std::holds_alternative<solver::TwoFluid>(phys.dust)) {
+    resolved["dust"] = "twofluid";
+  } else {
+    resolved["dust"] = nullptr;
+  }
+  j["resolved"] = resolved;
+  const BuildInfo& build = build_info();
+  j["build"] = {{"version", build.version}, {"commit", build.commit}, {"flags", build.flags}};
   j["dim"] = setup.physics.dim;
   j["kernel"] = solver::kernel_name(setup.physics.kernel);
   j["particles"] = r.final.size();
@@ -55,6 +139,7 @@ nlohmann::json run_summary(const std::string& scene, const ParamValues& values,
   j["dt_max"] = r.dt_max;
   j["stopped_by"] = r.stopped_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by);
   j["errors"] = errors_json(setup, r.final);
+  j["state_digest"] = state_digest(r.final);
   j["warnings"] = setup.warnings;
   if (setup.extra_results)
     for (const auto& [name, list] : setup.extra_results(r.final)) j[name] = list;

@@ -4,6 +4,8 @@
 // (multigrain::analytic).
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <string>
@@ -25,6 +27,9 @@ struct Norms {
   /// The constant removed from the simulated field before comparing (a linear wave's SPH
   /// lattice density bias), 0 where none is.
   double offset = 0.0;
+  /// The offset an independent lattice sum predicts, and |offset - expected| relative to the
+  /// exact background; NaN where no prediction is made.
+  double expected_offset = NAN, offset_error = NAN;
 };
 
 /// Particle averages of |simulated - exact| (L1), its root mean square (L2) and maximum.
@@ -36,6 +41,7 @@ Norms error_norms(const std::vector<double>& simulated, const std::vector<double
 struct FieldComparison {
   std::vector<double> coordinate, simulated, exact;
   double offset = 0.0;
+  double expected_offset = NAN, offset_error = NAN;  // see Norms
 };
 using Comparisons = std::map<std::string, FieldComparison>;
 
@@ -46,8 +52,21 @@ std::map<std::string, Norms> error_norms(const Comparisons& comparisons);
 /// amplitude): the perturbation about the particle mean, relative to that mean, is compared
 /// with the exact one relative to its mean, and the difference of the means is kept as
 /// `offset`. For a uniform lattice the mean is its unperturbed SPH density to O(amplitude^2).
+/// `expected_bias`, when given, is the lattice's relative SPH density bias from an independent
+/// computation (lattice_density_bias): the removed offset is then checked against it.
 FieldComparison compare_unbiased(std::vector<double> coordinate, std::vector<double> simulated,
-                                 std::vector<double> exact);
+                                 std::vector<double> exact, double expected_bias = NAN);
+
+/// The relative SPH density bias b = <rho_SPH> / rho_nominal - 1 of an equal-mass particle
+/// lattice filling a periodic box, by brute force: every particle and periodic image summed
+/// with the kernel written out on its own (Monaghan 1992, ARA&A 30, 543, eq. 2.6 for M4; Morris
+/// 1996, PhD thesis, for M6; normalisations as tabulated by Price 2012, JCP 231, 759, eq. 7), h
+/// iterated to h = hfact (m/rho)^(1/dim) to round-off, averaged over a sample of particles. It
+/// shares no code with the solver's kernels or neighbour search, so a kernel off in its
+/// normalisation shows as a disagreement. NaN for kernels it does not write out (Wendland).
+double lattice_density_bias(solver::KernelKind kernel, int dim, double hfact,
+                            const std::array<std::vector<double>, 3>& x,
+                            const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
 struct SceneSetup {
   Physics physics;

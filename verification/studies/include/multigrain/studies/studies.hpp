@@ -4,6 +4,7 @@
 // in one registry (registry.cpp); this header is the harness that runs and judges them.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -33,12 +34,19 @@ Axis axis(const std::string& param, const std::vector<std::string>& values);
 enum class CheckKind {
   kBound,           // error <= value (on the finest run of each group)
   kAtLeast,         // error >= value: a known defect is reproduced (finest run of each group)
-  kOrder,           // fitted order along the resolution axis >= value - tolerance, per group
+  kOrder,           // fitted order along the resolution axis within value +- max(tolerance,
+                    // 2 sigma), per group; one_sided: only the lower edge
   kConservation,    // conservation drift <= value on every run
-  kSameAcrossRuns,  // the error of `field` (every field if empty) agrees across the runs of
-                    // each group to `value` relative (0: bit for bit)
+  kSameAcrossRuns,  // the error norm of `field` agrees across the runs of each group to `value`
+                    // relative; with no field: the final states (every particle array, by its
+                    // digest), errors and conservation identical, bit for bit
   kListBound,       // max |entry| of the run summary's list `field` (e.g. front_rel_error) over
                     // `items` (1-based; all if empty) <= value, on the finest run of each group
+  kSameFields,      // the simulated field `field`, particle by particle, agrees across the runs
+                    // of each group: max |a_i - b_i| / max |a| <= value
+  kOffset,          // the constant removed from `field` (a lattice's SPH density bias) agrees
+                    // with an independent brute-force lattice sum: |offset - expected| /
+                    // background <= value, on every run
 };
 
 struct Check {
@@ -55,7 +63,22 @@ struct Check {
   std::string reason;
   /// kListBound: the entries judged (1-based), all if empty.
   std::vector<int> items;
+  /// kOrder: only the lower edge is judged, for the reason given in `reason` (e.g. a lattice
+  /// that superconverges); otherwise the order must lie in the band on both sides.
+  bool one_sided = false;
+  /// kOrder: runs coarser than this resolution are left out of the fit (a pre-asymptotic start
+  /// the reason names); 0: every run.
+  double fit_from = 0.0;
+  /// Why the bound may sit within 10 % of the measured value. A check that passes with less
+  /// margin than that and gives no such reason fails: a bound is set from an error model, not at
+  /// the last measurement.
+  std::string tight_reason;
 };
+
+/// How close a check's measurement is to its bound: measured / bound for upper bounds, bound /
+/// measured for lower ones, |order - expected| / half-width for orders; NaN where it means
+/// nothing (bit-for-bit identity).
+double bound_use(const Check& check, double measured, double uncertainty);
 
 /// A number another code reached on the same problem, in our norm of `field`.
 struct PeerReference {
@@ -97,6 +120,8 @@ struct CheckResult {
   double measured = 0.0;
   double uncertainty = 0.0;  // kOrder: standard error of the fitted slope (0 if < 3 points)
   std::string detail;
+  /// bound_use(): measured / bound (or its kind's equivalent); NaN where it means nothing.
+  double use = NAN;
 };
 
 struct RunRecord {
@@ -132,6 +157,9 @@ struct VerifyOptions {
 std::vector<const Study*> select(const std::string& set, const std::string& only);
 
 std::vector<StudyResult> verify(const VerifyOptions& options);
+
+/// The verdicts of a study's checks on finished runs (what verify() does once its runs are in).
+std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>& runs);
 
 /// Every number behind every verdict.
 nlohmann::json to_json(const std::vector<StudyResult>& results, const VerifyOptions& options);
