@@ -2,6 +2,8 @@
 # Configures and builds the release preset (after installing system packages).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keyed on paths relative to the clone: a second clone (CI's) reuses the first's objects.
+export CCACHE_BASEDIR="$PWD"
 bash scripts/setup.sh
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"

@@ -5,6 +5,8 @@
 # MULTIGRAIN_SKIP_SANITIZERS=1 skips the sanitizer stage (CI does not).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache keyed on paths relative to the clone: a second clone (CI's) reuses the first's objects.
+export CCACHE_BASEDIR="$PWD"
 bash scripts/build.sh
 if [ $# -gt 0 ]; then
   exec ctest --test-dir build --output-on-failure -j "$(nproc)" "$@"
