@@ -61,6 +61,13 @@ if(MULTIGRAIN_FAULT)
   message(WARNING "multigrain is built with a deliberate fault: ${MULTIGRAIN_FAULT}")
 endif()
 
+# Mutants for the mutation tests (common/mutants.hpp, verification/mutation_test.sh): a build
+# whose faults are switched at run time by MULTIGRAIN_MUTANT. Never for results.
+option(MULTIGRAIN_MUTANTS "Build the runtime-switchable mutants (mutation tests only)" OFF)
+if(MULTIGRAIN_MUTANTS)
+  target_compile_definitions(multigrain_flags INTERFACE MULTIGRAIN_MUTANTS)
+endif()
+
 enable_testing()
 include(GoogleTest)
 

@@ -12,7 +12,7 @@ add_custom_target(multigrain_build_info
   COMMENT "Recording the commit and flags of this build"
   VERBATIM)
 
-add_library(multigrain_common src/params.cpp src/table.cpp src/atomic_file.cpp
+add_library(multigrain_common src/params.cpp src/table.cpp src/atomic_file.cpp src/mutants.cpp
   ${MULTIGRAIN_BUILD_INFO})
 add_library(multigrain::common ALIAS multigrain_common)
 add_dependencies(multigrain_common multigrain_build_info)

@@ -1,4 +1,5 @@
 // DUSTYWAVE exact solution (see dustywave.hpp; Laibe & Price 2011, MNRAS 418, 1491).
+#include "multigrain/common/mutants.hpp"
 #include "multigrain/analytic/dustywave.hpp"
 
 #include <fmt/format.h>
@@ -71,7 +72,13 @@ DustyWave::DustyWave(DustyWaveSetup setup, Eigen::VectorXcd initial_amplitudes)
   }
   for (std::size_t j = 0; j < species(); ++j) {
     const int r = rho_d_index(j), v = v_d_index(j);
-    const double K = setup_.K[j], rd = setup_.rho_d[j];
+    // The reference-dustywave mutant (common/mutants.hpp): drag coefficients 5 % high.
+#if defined(MULTIGRAIN_MUTANTS)
+    const double K = setup_.K[j] * mutants::factor("reference-dustywave", 1.05);
+#else
+    const double K = setup_.K[j];
+#endif
+    const double rd = setup_.rho_d[j];
     A_(r, v) = -ik * rd;  // (2)
     A_(1, v) += K / rg;   // (3): gas pulled towards each dust species
     A_(1, 1) -= K / rg;

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "multigrain/common/mutants.hpp"
 #include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 #include "problems.hpp"
@@ -96,9 +97,15 @@ double SettlingDisc::rho_gas(double z) const {
 }
 
 double SettlingDisc::stopping_time(std::size_t j, double rho) const {
-  if (!tau_const.empty()) return tau_const[j];
+#if defined(MULTIGRAIN_MUTANTS)
+  // The reference-settling mutant (common/mutants.hpp): every stopping time 5 % long.
+  const double wrong = mutants::factor("reference-settling", 1.05);
+#else
+  constexpr double wrong = 1.0;
+#endif
+  if (!tau_const.empty()) return wrong * tau_const[j];
   // Epstein drag: tau_j = rho_grain s_j / (rho v_th) (physics.md §4, "Stopping-time conventions").
-  return rho_grain * sizes_cm[j] / (rho * thermal_speed());
+  return wrong * rho_grain * sizes_cm[j] / (rho * thermal_speed());
 }
 
 namespace {

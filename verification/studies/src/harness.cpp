@@ -172,11 +172,12 @@ std::string describe(const Check& c) {
                          c.value);
     case CheckKind::kConservation:
       return fmt::format("{} drift <= {:.3g}", c.field, c.value);
-    case CheckKind::kListBound: {
+    case CheckKind::kListBound:
+    case CheckKind::kListAtLeast: {
       std::string which;
       for (int k : c.items) which += (which.empty() ? "" : ",") + std::to_string(k);
-      return fmt::format("|{}{}| <= {:.3g}", c.field, which.empty() ? "" : "[" + which + "]",
-                         c.value);
+      return fmt::format("|{}{}| {} {:.3g}", c.field, which.empty() ? "" : "[" + which + "]",
+                         c.kind == CheckKind::kListBound ? "<=" : ">=", c.value);
     }
     case CheckKind::kSameAcrossRuns:
       return c.value == 0
@@ -235,22 +236,26 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
           r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
           break;
         }
-        case CheckKind::kListBound: {
+        case CheckKind::kListBound:
+        case CheckKind::kListAtLeast: {
+          const bool upper = check.kind == CheckKind::kListBound;
           const RunRecord* run = finest(study, group);
           r.measured = NAN;
           if (!run->failed() && run->summary.contains(check.field)) {
             const json& list = run->summary[check.field];
-            r.measured = 0.0;
+            r.measured = upper ? 0.0 : INFINITY;
             for (std::size_t k = 0; k < list.size(); ++k) {
               const bool wanted = check.items.empty() ||
                                   std::find(check.items.begin(), check.items.end(), int(k + 1)) !=
                                       check.items.end();
               if (!wanted) continue;
-              const double value = list[k].is_number() ? std::abs(list[k].get<double>()) : INFINITY;
-              r.measured = std::max(r.measured, value);
+              const double value = list[k].is_number() ? std::abs(list[k].get<double>())
+                                                        : (upper ? INFINITY : 0.0);
+              r.measured = upper ? std::max(r.measured, value) : std::min(r.measured, value);
             }
           }
-          r.passed = std::isfinite(r.measured) && r.measured <= check.value;
+          r.passed = std::isfinite(r.measured) &&
+                     (upper ? r.measured <= check.value : r.measured >= check.value);
           r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
           break;
         }
@@ -425,6 +430,7 @@ double bound_use(const Check& check, double measured, double uncertainty) {
       if (check.value == 0.0) return NAN;  // bit for bit: no margin to speak of
       return measured / check.value;
     case CheckKind::kAtLeast:
+    case CheckKind::kListAtLeast:
       return measured > 0 ? check.value / measured : INFINITY;
     case CheckKind::kOrder: {
       const double half_width = std::max(check.tolerance, 2.0 * uncertainty);
@@ -608,7 +614,7 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
       const Check& k = *c.check;
       static const char* kinds[] = {"bound",      "at_least",    "order",
                                     "conservation", "same_across_runs", "list_bound",
-                                    "same_fields",  "offset"};
+                                    "same_fields",  "list_at_least", "offset"};
       jc["kind"] = kinds[int(k.kind)];
       jc["description"] = describe(k);
       jc["field"] = k.field;

@@ -24,9 +24,15 @@ Check order(std::string field, std::string norm, double expected, double toleran
 Check conserved(std::string quantity, double value, std::string reason) {
   return {CheckKind::kConservation, std::move(quantity), "", value, 0.0, {}, std::move(reason)};
 }
-Check list_bound(std::string list, std::vector<int> items, double value, std::string reason) {
-  return {CheckKind::kListBound, std::move(list), "", value, 0.0, {},
+Check list_bound(std::string list, std::vector<int> items, double value, std::string reason,
+                 std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kListBound, std::move(list), "",  value, 0.0, std::move(where),
           std::move(reason),     std::move(items)};
+}
+Check list_at_least(std::string list, std::vector<int> items, double value, std::string reason,
+                    std::map<std::string, std::string> where = {}) {
+  return {CheckKind::kListAtLeast, std::move(list), "",  value, 0.0, std::move(where),
+          std::move(reason),       std::move(items)};
 }
 /// The error norm of `field` agrees across the runs (all fields and the final state bit for bit
 /// when `field` is empty and relative is 0).
@@ -304,6 +310,31 @@ std::vector<Study> all_studies() {
                 order("v_d3", "Linf", 2.0, 0.2, "as v_d1, for the stiffest phase (K = 10)")},
                {},
                true});
+  {
+    Axis law{"law",
+             {{"K", {{"K", "1"}}},
+              {"tau", {{"tau", "0.5"}}},
+              {"ts", {{"ts", "0.25"}}},
+              {"epstein", {{"sizes", "0.25"}, {"supersonic", "0"}}},
+              {"epstein-kwok", {{"sizes", "0.25"}, {"supersonic", "1"}}}}};
+    s.push_back({"dustybox-drag-laws",
+                 "dustybox",
+                 "two-fluid DUSTYBOX (1D, 32 per side, implicit drag, dust at Mach 1) under every "
+                 "drag law: K, tau, t_s, Epstein, Epstein with Kwok's supersonic correction",
+                 "quick",
+                 {{"dim", "1"}, {"n", "32"}},
+                 {law},
+                 "",
+                 0,
+                 {bound("v_g", "Linf", 2e-3,
+                        "each law's relaxation against its exact solution (exp(Mt), or Kwok's "
+                        "closed form) to 0.2 % of the initial velocity difference: the implicit "
+                        "drag's error is O((rate dt)^2), 5e-4 at K = 1 and below 1e-4 for the "
+                        "others measured, while a rate 10 % off errs by ~1e-2 at t = 1"),
+                  bound("v_d", "Linf", 2e-3, "as v_g"),
+                  conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
+                 {}});
+  }
   s.push_back(
       {"dustywave-twofluid-reconstruct",
        "dustywave",
@@ -591,17 +622,34 @@ std::vector<Study> all_studies() {
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "
-               "linear and mc reconstruction",
+               "velocity reconstruction off, linear and mc, against the perfect-coupling shock",
                "quick",
                {},
-               {axis("reconstruct", {"linear", "mc"})},
+               {axis("reconstruct", {"off", "linear", "mc"})},
                "",
                0,
                {bound("v_g", "L1", 0.03,
                       "mc: within a few per cent of the perfect-coupling shock (L1 over |x| < "
-                      "0.5, velocities of order 1)",
+                      "0.5, velocities of order 1; 1.29 % measured, linear 1.43 %, off 3.08 %)",
                       {{"reconstruct", "mc"}}),
-                bound("v_d", "L1", 0.03, "as v_g", {{"reconstruct", "mc"}})},
+                bound("v_d", "L1", 0.03, "as v_g", {{"reconstruct", "mc"}}),
+                list_bound("shock_tv_excess", {}, 0.3,
+                           "mc: the limiter removes most of the oscillation that unlimited "
+                           "reconstruction makes behind the shock (the paper's Fig. 5). The gas "
+                           "and dust velocities' total variation beyond the exact profile's, in "
+                           "units of the post-shock plateau, is 0.18 and 0.17 with mc against "
+                           "0.47 for linear: the bound sits between the two regimes",
+                           {{"reconstruct", "mc"}}),
+                list_at_least("shock_tv_excess", {}, 0.3,
+                              "linear: the oscillations reproduced (0.47 and 0.47 measured), so "
+                              "the check above can tell a limiter from none",
+                              {{"reconstruct", "linear"}}),
+                list_bound("shock_overshoot", {}, 0.1,
+                           "mc: velocities at most 10 % above the exact plateau (6.9 % measured "
+                           "for gas and dust, linear 12.6 %, off 1.2 %). The mc overshoot is not "
+                           "yet explained: off has none, so it comes from the reconstructed "
+                           "drag at the shock, not from the viscosity",
+                           {{"reconstruct", "mc"}})},
                {"v_g", "v_d", "rho_g"}});
   s.push_back(
       {"thread-invariance",

@@ -45,6 +45,7 @@
 #include <string_view>
 #include <utility>
 
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/pairs/one_fluid.hpp"
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
@@ -128,7 +129,7 @@ inline double fractions(DustVariable v, const double* value, std::size_t ns, dou
   double total = 0.0;
   for (std::size_t j = 0; j < ns; ++j) {
     if (v == DustVariable::kTheta)
-      root[j] = std::sin(value[j]);
+      root[j] = fault::kDustTransform * std::sin(value[j]);
     else if (v == DustVariable::kEps)
       root[j] = std::sqrt(std::max(value[j], 0.0));  // held >= 0 by the integrators
     else

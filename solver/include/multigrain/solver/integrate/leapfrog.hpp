@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/passes/neighbour_pass.hpp"
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
@@ -85,7 +86,8 @@ class Leapfrog {
     const std::size_t n = p.size();
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a)
-      for (int d = 0; d < Dim; ++d) p.v[d][a] = v_half_[d * n + a] + 0.5 * dt * p.a[d][a];
+      for (int d = 0; d < Dim; ++d)
+        p.v[d][a] = v_half_[d * n + a] + fault::kSecondStage * 0.5 * dt * p.a[d][a];
     for (std::size_t k = 0; k < p.fields.size(); ++k) {
       Field& f = p.fields[k];
       const std::size_t m = f.value.size();

@@ -30,11 +30,11 @@ inline double drag_rate_factor(const ConstK&, double value, const DragPairState&
 }
 /// Constant t_s (the mixture stopping time of eq. 7, pair by pair).
 inline double drag_rate_factor(const ConstTs&, double value, const DragPairState& s) {
-  return 1.0 / ((s.rho_gas + s.rho_dust) * value);
+  return fault::kDragTs / ((s.rho_gas + s.rho_dust) * value);
 }
 /// Constant grain stopping time tau = rho_d/K (K = rho_i/tau pair by pair): 1/(rho_a tau).
 inline double drag_rate_factor(const ConstTau&, double value, const DragPairState& s) {
-  return 1.0 / (s.rho_gas * value);
+  return fault::kDragTau / (s.rho_gas * value);
 }
 /// Epstein (eq. 35) with the gas density of the pair: tau = rho_grain s/(rho_g v_th), so the
 /// factor is v_th/(rho_grain s), v_th = thermal_factor c_s with thermal_factor = sqrt(8/(pi
@@ -42,9 +42,10 @@ inline double drag_rate_factor(const ConstTau&, double value, const DragPairStat
 /// Phantom's get_ts).
 inline double drag_rate_factor(const Epstein& law, double size, const DragPairState& s,
                                double thermal_factor) {
-  double f = thermal_factor * s.cs / (law.grain_density * size);
+  double f = fault::kDragEpstein * thermal_factor * s.cs / (law.grain_density * size);
   if (law.supersonic && s.cs > 0)
-    f *= std::sqrt(1.0 + (9.0 * std::numbers::pi / 128.0) * s.u * s.u / (s.cs * s.cs));
+    f *= std::sqrt(1.0 + fault::kDragKwok * (9.0 * std::numbers::pi / 128.0) * s.u * s.u /
+                             (s.cs * s.cs));
   return f;
 }
 template <class Law>
@@ -69,17 +70,21 @@ inline double reconstruction_offset(Reconstruction mode, double r, double Sa, do
     case Reconstruction::kOff:
       return 0.0;
     case Reconstruction::kLinear:
-      return 0.5 * r * (Sa + Si);
+      return fault::kReconstructSlope * 0.5 * r * (Sa + Si);
     case Reconstruction::kMc:
-      return r * mc_slope(Sa, Si);
+      return fault::kReconstructSlope * r *
+             (fault::kLimiterOff ? 0.5 * (Sa + Si) : mc_slope(Sa, Si));
   }
   return 0.0;
 }
 /// The same with the mode fixed at compile time (for the vectorised pair loops).
 template <Reconstruction kMode>
 inline double reconstruction_offset(double r, double Sa, double Si) {
-  if constexpr (kMode == Reconstruction::kLinear) return 0.5 * r * (Sa + Si);
-  else if constexpr (kMode == Reconstruction::kMc) return r * mc_slope(Sa, Si);
+  if constexpr (kMode == Reconstruction::kLinear)
+    return fault::kReconstructSlope * 0.5 * r * (Sa + Si);
+  else if constexpr (kMode == Reconstruction::kMc)
+    return fault::kReconstructSlope * r *
+           (fault::kLimiterOff ? 0.5 * (Sa + Si) : mc_slope(Sa, Si));
   else return 0.0;
 }
 /// u* itself.

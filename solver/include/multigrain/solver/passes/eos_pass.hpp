@@ -7,6 +7,7 @@
 #include <variant>
 #include <vector>
 
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/physics.hpp"
@@ -58,7 +59,7 @@ class EosPass {
       const double rho = p.rho[a];
       // With dust, P = c_s^2 rho_g = c_s^2 (1 - eps) rho (the paper's eq. 24, isothermal).
       const double gas_fraction = eps ? 1.0 - eps[a] : 1.0;
-      P[a] = cs_iso * cs_iso * gas_fraction * rho;
+      P[a] = fault::kPressure * cs_iso * cs_iso * gas_fraction * rho;
       cs[a] = cs_iso;
       factors(p, a, rho, viscosity_gas_fraction_ ? gas_fraction : 1.0);
     }
@@ -73,7 +74,7 @@ class EosPass {
 #pragma omp parallel for schedule(static) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       const double rho = p.rho[a];
-      P[a] = (gamma - 1.0) * rho * u[a];  // eq. 24
+      P[a] = fault::kPressure * (gamma - 1.0) * rho * u[a];  // eq. 24
       cs[a] = std::sqrt(gamma * P[a] / rho);
       factors(p, a, rho, viscosity_gas_fraction_ && eps ? 1.0 - eps[a] : 1.0);
     }
@@ -82,7 +83,7 @@ class EosPass {
     pfac[a] = P[a] / (p.omega[a] * rho * rho);
     qfac[a] = q_scale / (p.omega[a] * rho);
     inv_h[a] = 1.0 / p.h[a];
-    gnorm[a] = K::norm() / (K::h_power(p.h[a]) * p.h[a]);
+    gnorm[a] = fault::kKernelGradient * K::norm() / (K::h_power(p.h[a]) * p.h[a]);
   }
 
   GasLaw gas_;

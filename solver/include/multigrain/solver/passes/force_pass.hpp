@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/pairs/geometry.hpp"
 #include "multigrain/solver/pairs/hydro.hpp"
@@ -35,8 +36,8 @@ class ForcePass {
         courant_(phys.courant),
         visc_(phys.viscosity && (phys.viscosity->alpha > 0 || phys.viscosity->beta > 0)),
         cond_(phys.adiabatic() && phys.conductivity && phys.conductivity->alpha_u > 0),
-        alpha_(visc_ ? phys.viscosity->alpha : 0.0),
-        beta_(visc_ ? phys.viscosity->beta : 0.0),
+        alpha_(visc_ ? fault::kViscosity * phys.viscosity->alpha : 0.0),
+        beta_(visc_ ? fault::kViscosity * phys.viscosity->beta : 0.0),
         alpha_u_(cond_ ? phys.conductivity->alpha_u : 0.0) {}
 
   /// Writes a (overwriting it) and du/dt; returns the Courant bound.

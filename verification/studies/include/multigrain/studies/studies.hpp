@@ -44,6 +44,8 @@ enum class CheckKind {
                     // `items` (1-based; all if empty) <= value, on the finest run of each group
   kSameFields,      // the simulated field `field`, particle by particle, agrees across the runs
                     // of each group: max |a_i - b_i| / max |a| <= value
+  kListAtLeast,     // min |entry| of the run summary's list `field` over `items` >= value: a
+                    // known defect reproduced (finest run of each group)
   kOffset,          // the constant removed from `field` (a lattice's SPH density bias) agrees
                     // with an independent brute-force lattice sum: |offset - expected| /
                     // background <= value, on every run
