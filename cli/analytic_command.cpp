@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "multigrain/common/mutants.hpp"
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/table.hpp"
 #include "multigrain/scenes/scenes.hpp"
@@ -90,6 +91,11 @@ void add_list_command(CLI::App& app) {
     fmt::print("\nstudies (multigrain verify --only <study>; set quick or full):\n");
     for (const auto& s : studies::registry())
       fmt::print("  {:<34} {:<5} {}\n", s.name, s.set, s.summary);
+    // The mutants exist only in a mutants build (common/mutants.hpp): listed there alone.
+#if defined(MULTIGRAIN_MUTANTS)
+    fmt::print("\nmutants (MULTIGRAIN_MUTANT=<name>; verification/mutation_test.sh):\n");
+    for (const auto& m : mutants::catalogue()) fmt::print("  {:<20} {}\n", m.name, m.what);
+#endif
   });
 }
 

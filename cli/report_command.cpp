@@ -2,11 +2,15 @@
 // `multigrain report` (the same studies rendered into index.html and report.md under --out, by
 // reports/render.py with matplotlib and Jinja2).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,11 +26,13 @@
 #define MULTIGRAIN_REPORTS_DIR "reports"
 #endif
 
+extern char** environ;
+
 namespace multigrain::cli {
 namespace {
 
 struct VerifyCli {
-  std::string set = "quick", only, json, out = "reports/out", cache, snapshots;
+  std::string set = "quick", only, json, out = "reports/out", cache, snapshots, mutants;
   int jobs = 0;
 };
 
@@ -76,6 +82,42 @@ void check_jobs(int jobs) {
         fmt::format("parameter --jobs: {} is outside [0, 256] (0 = one per core)", jobs));
 }
 
+/// The mutation table of verification/mutation_test.sh (its OUT_JSON), checked: a file that is
+/// not one is an error naming it, never an empty table shown as "all killed".
+nlohmann::json read_mutants(const std::string& path) {
+  if (path.empty()) return nullptr;
+  std::ifstream in(path);
+  if (!in) throw ParameterError(fmt::format("parameter --mutants: cannot read '{}'", path));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw ParameterError(fmt::format("parameter --mutants: '{}' is not JSON ({})", path, e.what()));
+  }
+  const bool shaped = j.is_object() && j.contains("killed") && j["killed"].is_number_integer() &&
+                      j.contains("total") && j["total"].is_number_integer() &&
+                      j.contains("mutants") && j["mutants"].is_array() &&
+                      j["total"].get<long>() == long(j["mutants"].size()) &&
+                      j["total"].get<long>() > 0;
+  if (!shaped)
+    throw ParameterError(fmt::format(
+        "parameter --mutants: '{}' is not a mutation table (keys killed, total, mutants; at "
+        "least one mutant) written by verification/mutation_test.sh",
+        path));
+  return j;
+}
+
+/// "mutants killed N of M", naming every survivor.
+void print_mutants(const nlohmann::json& m) {
+  if (m.is_null()) return;
+  std::string survivors;
+  for (const auto& row : m["mutants"])
+    if (!row.value("killed", false))
+      survivors += (survivors.empty() ? "" : ", ") + row.value("name", std::string("?"));
+  fmt::print("mutants killed {} of {}{}\n", m["killed"].get<long>(), m["total"].get<long>(),
+             survivors.empty() ? "" : "; survived: " + survivors);
+}
+
 void verify_command(const VerifyCli& o) {
   check_jobs(o.jobs);
   studies::VerifyOptions options;
@@ -85,12 +127,17 @@ void verify_command(const VerifyCli& o) {
   options.cache = o.cache;
   studies::select(o.set, o.only);  // usage errors before any work
   check_output_path("json", o.json);
+  const nlohmann::json mutants = read_mutants(o.mutants);
   options.progress = progress_printer();
   const auto results = studies::verify(options);
   clear_progress();
   print_verdicts(results);
-  if (!o.json.empty())
-    write_text_atomically(o.json, studies::to_json(results, options).dump(1) + "\n");
+  print_mutants(mutants);
+  if (!o.json.empty()) {
+    nlohmann::json all = studies::to_json(results, options);
+    if (!mutants.is_null()) all["mutants"] = mutants;
+    write_text_atomically(o.json, all.dump(1) + "\n");
+  }
   if (!all_passed(results)) throw std::runtime_error("a study failed its expectation (see above)");
 }
 
@@ -104,6 +151,25 @@ std::filesystem::path reports_dir() {
 std::string python() {
   if (const char* env = std::getenv("MULTIGRAIN_PYTHON")) return env;
   return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+/// Runs argv[0] (searched on PATH when it has no '/') with the given arguments and no shell,
+/// waits for it and returns its exit status (128 + the signal if one ended it); throws when
+/// it cannot be started.
+int run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int started = ::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+  if (started != 0)
+    throw std::runtime_error(
+        fmt::format("cannot start '{}': {}", args[0], std::strerror(started)));
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw std::runtime_error(fmt::format("waiting for '{}' failed", args[0]));
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
 }
 
 /// The report's section on other codes' snapshots: Phantom's own two-fluid DUSTYWAVE dump
@@ -162,6 +228,7 @@ void report_command(const VerifyCli& o) {
     throw std::runtime_error(fmt::format(
         "the report renderer {} is missing (set MULTIGRAIN_REPORTS_DIR to the reports/ folder)",
         renderer.string()));
+  const nlohmann::json mutants = read_mutants(o.mutants);
   studies::VerifyOptions options;
   options.set = o.set;
   options.only = o.only;
@@ -174,13 +241,18 @@ void report_command(const VerifyCli& o) {
   print_verdicts(results);
   nlohmann::json all = studies::to_json(results, options);
   all["external"] = external_snapshots(o.snapshots);
+  print_mutants(mutants);
+  if (!mutants.is_null()) all["mutants"] = mutants;
   const auto results_json = out / "results.json";
   write_text_atomically(results_json, all.dump(1) + "\n");
-  const std::string command = fmt::format("'{}' '{}' '{}' '{}'", python(), renderer.string(),
-                                          results_json.string(), out.string());
-  const int status = std::system(command.c_str());
-  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(fmt::format("rendering the report failed: {}", command));
+  // The renderer runs as a program with its arguments, never through a shell: no path can be
+  // read as a command, whatever quotes or characters it holds.
+  const std::vector<std::string> command = {python(), renderer.string(), results_json.string(),
+                                            out.string()};
+  const int status = run_program(command);
+  if (status != 0)
+    throw std::runtime_error(fmt::format("rendering the report failed (exit status {}): {}",
+                                         status, fmt::join(command, " ")));
   fmt::print("report: {} and {}\n", (out / "index.html").string(), (out / "report.md").string());
   if (!all_passed(results))
     throw std::runtime_error("a study failed its expectation (see the report)");
@@ -190,6 +262,9 @@ void add_common(CLI::App& cmd, VerifyCli& o) {
   cmd.add_option("--set", o.set, "quick (the CI set) or full (every study)")->capture_default_str();
   cmd.add_option("--only", o.only, "only the studies whose name matches this regex");
   cmd.add_option("--jobs", o.jobs, "runs at once (0 = one per core)")->capture_default_str();
+  cmd.add_option("--mutants", o.mutants,
+                 "the mutation table of verification/mutation_test.sh (JSON): printed as "
+                 "'mutants killed N of M' and kept in the results");
 }
 
 }  // namespace

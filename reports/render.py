@@ -359,6 +359,8 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
     env.filters["num"] = fmt_number
     env.filters["check"] = check_text
     env.filters["use"] = use_text
+    # A Markdown table cell: a '|' in the text (|x| <= b) would end the cell.
+    env.filters["cell"] = lambda text: str(text).replace("|", "\\|")
     external = []
     for k, entry in enumerate(results.get("external", [])):
         for snap in entry["check"]["snapshots"]:

@@ -126,6 +126,8 @@ done <<EOF_TABLE
 2|is a directory|run soundwave --out $inputs/adir
 2|does not exist|run soundwave --json /nonexistent-dir/x.json
 2|does not exist|verify --only ^diffusion-equal-split$ --json /nonexistent-dir/v.json
+2|--mutants|verify --only ^diffusion-equal-split$ --mutants $inputs/noise
+2|--mutants|verify --only ^diffusion-equal-split$ --mutants /nonexistent-dir/m.json
 2|does not exist|check dustywave $fixtures/dustywave_K1000_00001 --json /nonexistent-dir/c.json
 EOF_TABLE
 echo "bad_inputs: $count cases"

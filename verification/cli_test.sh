@@ -158,6 +158,15 @@ if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>
     [ -s "$tmp/r/$f" ] || { echo "FAIL: report did not write $f"; fail=1; }
   done
 fi
+# The renderer is started without a shell: an --out holding quotes and a command is a
+# directory name like any other (it once ran the command, then claimed the report was written).
+if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>/dev/null; then
+  hostile="$tmp/it's; touch $tmp/INJECTED; echo '"
+  "$mg" report --only "^diffusion-equal-split$" --out "$hostile" >/dev/null 2>&1 ||
+    { echo "FAIL: report into a path with quotes exited non-zero"; fail=1; }
+  [ -e "$tmp/INJECTED" ] && { echo "FAIL: report --out ran a command from its path"; fail=1; }
+  [ -s "$hostile/index.html" ] || { echo "FAIL: report into a path with quotes wrote no index.html"; fail=1; }
+fi
 # check: another code's snapshot (or ours) against the exact solution. A round trip gives the
 # run's own errors; bad files and options are clear errors.
 "$mg" run dustywave --n 32 --K 10,100 --rhod 0.5,0.5 --tmax 0.05 --out "$tmp/w.h5" --json "$tmp/w.json" >/dev/null 2>&1

@@ -127,28 +127,7 @@ SceneSetup dustyshock(const ParamValues& v) {
   // beyond the exact profile's, both over |x| < 0.5 in units of the plateau velocity. A
   // monotone profile has neither; oscillations behind the shock show in both.
   s.extra_results = [compare = s.compare](const Snapshot& snap) {
-    const Comparisons c = compare(snap);
-    std::map<std::string, std::vector<double>> out;
-    for (const char* field : {"v_g", "v_d"}) {
-      const FieldComparison& f = c.at(field);
-      std::vector<std::size_t> order(f.coordinate.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::sort(order.begin(), order.end(),
-                [&](std::size_t a, std::size_t b) { return f.coordinate[a] < f.coordinate[b]; });
-      double plateau = 0.0, top = -INFINITY, tv_sim = 0.0, tv_exact = 0.0;
-      for (std::size_t k = 0; k < order.size(); ++k) {
-        plateau = std::max(plateau, f.exact[order[k]]);
-        top = std::max(top, f.simulated[order[k]]);
-        if (k > 0) {
-          tv_sim += std::abs(f.simulated[order[k]] - f.simulated[order[k - 1]]);
-          tv_exact += std::abs(f.exact[order[k]] - f.exact[order[k - 1]]);
-        }
-      }
-      const bool ok = plateau > 0 && order.size() > 1;
-      out["shock_overshoot"].push_back(ok ? (top - plateau) / plateau : NAN);
-      out["shock_tv_excess"].push_back(ok ? (tv_sim - tv_exact) / plateau : NAN);
-    }
-    return out;
+    return velocity_oscillations(compare(snap), {"v_g", "v_d"});
   };
   return s;
 }

@@ -137,6 +137,10 @@ SceneSetup sod(const ParamValues& v) {
     c["u_g"] = {xs, u, ref.column("u_g")};
     return c;
   });
+  // The post-shock ringing that the artificial viscosity exists to damp.
+  s.extra_results = [compare = s.compare](const Snapshot& snap) {
+    return velocity_oscillations(compare(snap), {"v_g"});
+  };
   return s;
 }
 

@@ -156,6 +156,31 @@ double initial_h(const Physics& phys, double m, double rho) {
   return hf * std::pow(m / rho, 1.0 / phys.dim);
 }
 
+std::map<std::string, std::vector<double>> velocity_oscillations(
+    const Comparisons& compared, const std::vector<std::string>& fields) {
+  std::map<std::string, std::vector<double>> out;
+  for (const std::string& field : fields) {
+    const FieldComparison& f = compared.at(field);
+    std::vector<std::size_t> order(f.coordinate.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return f.coordinate[a] < f.coordinate[b]; });
+    double plateau = 0.0, top = -INFINITY, tv_sim = 0.0, tv_exact = 0.0;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      plateau = std::max(plateau, f.exact[order[k]]);
+      top = std::max(top, f.simulated[order[k]]);
+      if (k > 0) {
+        tv_sim += std::abs(f.simulated[order[k]] - f.simulated[order[k - 1]]);
+        tv_exact += std::abs(f.exact[order[k]] - f.exact[order[k - 1]]);
+      }
+    }
+    const bool ok = plateau > 0 && order.size() > 1;
+    out["shock_overshoot"].push_back(ok ? (top - plateau) / plateau : NAN);
+    out["shock_tv_excess"].push_back(ok ? (tv_sim - tv_exact) / plateau : NAN);
+  }
+  return out;
+}
+
 std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double shift) {
   // Periodic [-1, 1): left state on [-1, 0), right state on [0, 1). The second interface at
   // x = +-1 launches its waves away from |x| < 0.5, where errors are measured, until t ~ 0.28.

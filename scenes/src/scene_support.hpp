@@ -66,6 +66,13 @@ int stratified_column(const solver::Physics& phys, int n,
 /// particles (mass rhoL/n) on [-1, 0) at the left density and on [0, 1) at the right, at (i +
 /// 1/2 + shift) spacings, the last of each state at i + 1/2 so that none crosses an interface.
 /// Throws ParameterError when n gives no whole number of right-state particles.
+/// What a shock's numerical dissipation and limiters exist to remove: each velocity field's
+/// overshoot above the exact profile's maximum and its total variation beyond the exact one's,
+/// along the compared coordinate, in units of that maximum ("shock_overshoot",
+/// "shock_tv_excess", one entry per field). A monotone profile has neither.
+std::map<std::string, std::vector<double>> velocity_oscillations(
+    const Comparisons& compared, const std::vector<std::string>& fields);
+
 std::vector<double> shock_tube_positions(int n, double rhoL, double rhoR, double shift);
 /// The tube's gas at rest in st (box, positions, mass, h and u of each state), from --n,
 /// --rhoL, --rhoR, --PL, --PR and --gamma.

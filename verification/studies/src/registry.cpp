@@ -128,7 +128,17 @@ std::vector<Study> all_studies() {
                       "within 0.8 % of rho_L on average over |x| < 0.5 at 400 (the standard "
                       "resolution of the test)",
                       {{"n", "400"}}),
-                conserved("energy", 1e-4, "the leapfrog conserves energy to O(dt^2)")},
+                conserved("energy", 1e-4, "the leapfrog conserves energy to O(dt^2)"),
+                list_bound("shock_tv_excess", {}, 0.3,
+                           "the artificial viscosity damps the post-shock ringing: the velocity's "
+                           "total variation beyond the exact profile's, in units of the plateau "
+                           "velocity, stays near 0.1 at every resolution (0.118, 0.121, 0.090 at "
+                           "200, 400, 800: the start-up and the contact's blip, which do not "
+                           "converge away), 1.75 with a quarter of the viscosity"),
+                list_bound("shock_overshoot", {}, 0.03,
+                           "the velocity rises at most 3 % above the exact plateau (1.4, 0.97, "
+                           "0.69 % measured at 200, 400, 800; 6.8 % with a quarter of the "
+                           "viscosity)")},
                {"rho_g", "v_g", "u_g"}});
   s.push_back({"settling-gas-equilibrium-3d",
                "settling-gas",
@@ -312,15 +322,17 @@ std::vector<Study> all_studies() {
                true});
   {
     Axis law{"law",
-             {{"K", {{"K", "1"}}},
-              {"tau", {{"tau", "0.5"}}},
-              {"ts", {{"ts", "0.25"}}},
-              {"epstein", {{"sizes", "0.25"}, {"supersonic", "0"}}},
-              {"epstein-kwok", {{"sizes", "0.25"}, {"supersonic", "1"}}}}};
+             {{"K", {{"K", "1"}, {"tmax", "0.5"}}},
+              {"tau", {{"tau", "0.5"}, {"tmax", "0.25"}}},
+              {"ts", {{"ts", "0.25"}, {"tmax", "0.25"}}},
+              {"epstein", {{"sizes", "0.25"}, {"supersonic", "0"}, {"tmax", "0.25"}}},
+              {"epstein-kwok", {{"sizes", "0.25"}, {"supersonic", "1"}, {"tmax", "0.25"}}}}};
     s.push_back({"dustybox-drag-laws",
                  "dustybox",
                  "two-fluid DUSTYBOX (1D, 32 per side, implicit drag, dust at Mach 1) under every "
-                 "drag law: K, tau, t_s, Epstein, Epstein with Kwok's supersonic correction",
+                 "drag law: K, tau, t_s, Epstein, Epstein with Kwok's supersonic correction, each "
+                 "to about one e-folding of its relaxation (where the velocities depend most on "
+                 "the rate)",
                  "quick",
                  {{"dim", "1"}, {"n", "32"}},
                  {law},
@@ -329,8 +341,9 @@ std::vector<Study> all_studies() {
                  {bound("v_g", "Linf", 2e-3,
                         "each law's relaxation against its exact solution (exp(Mt), or Kwok's "
                         "closed form) to 0.2 % of the initial velocity difference: the implicit "
-                        "drag's error is O((rate dt)^2), 5e-4 at K = 1 and below 1e-4 for the "
-                        "others measured, while a rate 10 % off errs by ~1e-2 at t = 1"),
+                        "drag's error is O((rate dt)^2), 6.2e-4 at K = 1 and 3.6e-5 to 2.9e-4 for "
+                        "the others measured, while a rate off by 10 % errs by 0.1 rate t "
+                        "e^(-rate t) ~ 4e-2 at one e-folding (a Kwok term 4x too strong: 1.8e-2)"),
                   bound("v_d", "Linf", 2e-3, "as v_g"),
                   conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
                  {}});
