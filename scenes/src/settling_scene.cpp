@@ -454,6 +454,21 @@ SceneSetup settling(const ParamValues& v) {
                                                       {"front_error_spacings", error_spacings},
                                                       {"front_fallen_spacings", fallen_spacings}};
   };
+  // Each species' profile error against the reference in units of the reference's own peak
+  // eps_j (L1 over the compared particles / max eps_j): what the figure shows, per species.
+  s.extra_results = [fronts = s.extra_results, compare = s.compare](const Snapshot& snap) {
+    auto out = fronts(snap);
+    const Comparisons c = compare(snap);
+    for (std::size_t j = 0;; ++j) {
+      const auto it = c.find("eps" + std::to_string(j + 1));
+      if (it == c.end()) break;
+      const Norms n = error_norms(it->second.simulated, it->second.exact);
+      double peak = 0.0;
+      for (double e : it->second.exact) peak = std::max(peak, e);
+      out["eps_error_of_peak"].push_back(n.count > 0 && peak > 0 ? n.L1 / peak : NAN);
+    }
+    return out;
+  };
   return s;
 }
 

@@ -60,8 +60,18 @@ json execute(const Study& study, const std::map<std::string, std::string>& param
   const scenes::SceneSetup setup = scene.build(values);
   solver::RunOptions options;
   options.tmax = setup.tmax;
+  // The scene's intermediate outputs, as `multigrain run` takes them (the steps land on their
+  // times, so a run here and there give the same bits).
+  json outputs = json::array();
+  if (setup.output_every > 0) {
+    options.output_every = setup.output_every;
+    options.on_snapshot = [&](const solver::Snapshot& snap) {
+      if (snap.t > 0) outputs.push_back(output_summary(setup, snap));
+    };
+  }
   const solver::RunResult result = solver::run(setup.physics, setup.state, options);
   json summary = run_summary(study.scene, values, setup, result);
+  if (!outputs.empty()) summary["outputs"] = outputs;
   if (with_profiles && !study.profile_fields.empty() && setup.compare)
     summary["profiles"] = profile_json(setup, result.final, study.profile_fields, 1500);
   // The fields a particle-by-particle check compares, whole (not thinned), in particle order.
@@ -167,6 +177,11 @@ std::string describe(const Check& c) {
              (c.fit_from > 0 ? fmt::format(", fitted from resolution {:g}", c.fit_from) : "");
     case CheckKind::kSameFields:
       return fmt::format("{} particle by particle equal across runs to {:.1g}", c.field, c.value);
+    case CheckKind::kFronts:
+      return fmt::format(
+          "every resolved front at every output: within {:g} of its fall once fallen >= {:g} "
+          "spacings, else within {:g} spacing",
+          c.value, c.fallen_spacings, c.tolerance);
     case CheckKind::kOffset:
       return fmt::format("{} lattice offset = brute-force lattice sum to {:.2g}", c.field,
                          c.value);
@@ -176,8 +191,9 @@ std::string describe(const Check& c) {
     case CheckKind::kListAtLeast: {
       std::string which;
       for (int k : c.items) which += (which.empty() ? "" : ",") + std::to_string(k);
-      return fmt::format("|{}{}| {} {:.3g}", c.field, which.empty() ? "" : "[" + which + "]",
-                         c.kind == CheckKind::kListBound ? "<=" : ">=", c.value);
+      return fmt::format("|{}{}| {} {:.3g}{}", c.field, which.empty() ? "" : "[" + which + "]",
+                         c.kind == CheckKind::kListBound ? "<=" : ">=", c.value,
+                         c.every_output ? " at every output" : "");
     }
     case CheckKind::kSameAcrossRuns:
       return c.value == 0
@@ -241,9 +257,18 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
           const bool upper = check.kind == CheckKind::kListBound;
           const RunRecord* run = finest(study, group);
           r.measured = NAN;
-          if (!run->failed() && run->summary.contains(check.field)) {
-            const json& list = run->summary[check.field];
-            r.measured = upper ? 0.0 : INFINITY;
+          std::vector<const json*> moments;  // the outputs judged, the end last
+          if (check.every_output && !run->failed() && run->summary.contains("outputs"))
+            for (const json& o : run->summary["outputs"]) moments.push_back(&o);
+          if (!run->failed()) moments.push_back(&run->summary);
+          if (!moments.empty()) r.measured = upper ? 0.0 : INFINITY;
+          std::size_t judged = 0;
+          for (const json* moment : moments) {
+            if (!moment->contains(check.field)) {
+              r.measured = NAN;
+              break;
+            }
+            const json& list = (*moment)[check.field];
             for (std::size_t k = 0; k < list.size(); ++k) {
               const bool wanted = check.items.empty() ||
                                   std::find(check.items.begin(), check.items.end(), int(k + 1)) !=
@@ -252,11 +277,62 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
               const double value = list[k].is_number() ? std::abs(list[k].get<double>())
                                                         : (upper ? INFINITY : 0.0);
               r.measured = upper ? std::max(r.measured, value) : std::min(r.measured, value);
+              ++judged;
             }
           }
+          if (judged == 0) r.measured = NAN;  // nothing judged is no pass
           r.passed = std::isfinite(r.measured) &&
                      (upper ? r.measured <= check.value : r.measured >= check.value);
-          r.detail = run->failed() ? run->summary["failed"].get<std::string>() : "";
+          r.detail = run->failed() ? run->summary["failed"].get<std::string>()
+                     : judged == 0 ? "no entry of the list to judge"
+                                   : "";
+          break;
+        }
+        case CheckKind::kFronts: {
+          const RunRecord* run = finest(study, group);
+          r.measured = NAN;
+          if (run->failed()) {
+            r.detail = run->summary["failed"].get<std::string>();
+            break;
+          }
+          std::vector<const json*> moments;
+          if (run->summary.contains("outputs"))
+            for (const json& o : run->summary["outputs"]) moments.push_back(&o);
+          moments.push_back(&run->summary);
+          std::size_t judged = 0;
+          double worst = 0.0;
+          std::string where;
+          for (const json* m : moments) {
+            const json& o = *m;
+            if (!o.contains("front_resolved") || !o.contains("front_rel_error") ||
+                !o.contains("front_error_spacings") || !o.contains("front_fallen_spacings")) {
+              worst = INFINITY;
+              where = "a run summary without the front lists";
+              break;
+            }
+            for (std::size_t j = 0; j < o["front_resolved"].size(); ++j) {
+              if (!(o["front_resolved"][j].is_number() && o["front_resolved"][j].get<double>() > 0))
+                continue;
+              const auto number = [&](const char* name) {
+                const json& v = o[name][j];
+                return v.is_number() ? v.get<double>() : NAN;
+              };
+              const double fallen = number("front_fallen_spacings");
+              const double ratio = fallen >= check.fallen_spacings
+                                       ? std::abs(number("front_rel_error")) / check.value
+                                       : std::abs(number("front_error_spacings")) / check.tolerance;
+              ++judged;
+              const double r_j = std::isfinite(ratio) ? ratio : INFINITY;
+              if (r_j > worst) {
+                worst = r_j;
+                where = fmt::format("worst: species {} at t = {:.4g} (fallen {:.3g} spacings)",
+                                    j + 1, o.value("t", o.value("t_end", 0.0)), fallen);
+              }
+            }
+          }
+          r.measured = judged > 0 ? worst : NAN;
+          r.passed = std::isfinite(r.measured) && r.measured <= 1.0;
+          r.detail = judged == 0 ? "no resolved front to judge" : where;
           break;
         }
         case CheckKind::kOrder: {
@@ -383,6 +459,14 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
             "error model, not from the last measurement",
             100 * r.use);
       }
+      r.met = r.passed;
+      if (!check.known_failure.empty()) {
+        r.passed = !r.met;
+        r.detail = r.met ? "a KNOWN FAILURE THAT NOW PASSES: remove the mark (" +
+                               check.known_failure + ")"
+                         : "known failure (" + check.known_failure + ")" +
+                               (r.detail.empty() ? "" : "; " + r.detail);
+      }
       out.push_back(r);
     }
   }
@@ -429,6 +513,8 @@ double bound_use(const Check& check, double measured, double uncertainty) {
     case CheckKind::kSameAcrossRuns:
       if (check.value == 0.0) return NAN;  // bit for bit: no margin to speak of
       return measured / check.value;
+    case CheckKind::kFronts:
+      return measured;  // already the worst front's share of its own bound
     case CheckKind::kAtLeast:
     case CheckKind::kListAtLeast:
       return measured > 0 ? check.value / measured : INFINITY;
@@ -614,7 +700,8 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
       const Check& k = *c.check;
       static const char* kinds[] = {"bound",      "at_least",    "order",
                                     "conservation", "same_across_runs", "list_bound",
-                                    "same_fields",  "list_at_least", "offset"};
+                                    "same_fields",  "list_at_least", "fronts",
+                                    "offset"};
       jc["kind"] = kinds[int(k.kind)];
       jc["description"] = describe(k);
       jc["field"] = k.field;
@@ -634,6 +721,9 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
       // for an order): what the report shows beside every verdict.
       jc["bound_use"] = std::isfinite(c.use) ? json(c.use) : json(nullptr);
       if (!k.tight_reason.empty()) jc["tight_reason"] = k.tight_reason;
+      // "met": the check's own verdict; "passed" counts a known failure that still fails.
+      jc["met"] = c.met;
+      if (!k.known_failure.empty()) jc["known_failure"] = k.known_failure;
       jc["passed"] = c.passed;
       jc["detail"] = c.detail;
       j["checks"].push_back(jc);

@@ -34,6 +34,25 @@ Check list_at_least(std::string list, std::vector<int> items, double value, std:
   return {CheckKind::kListAtLeast, std::move(list), "",  value, 0.0, std::move(where),
           std::move(reason),       std::move(items)};
 }
+/// Every resolved settling front at every output, by the criterion of the settling work: within
+/// 1 % of its fall once it has fallen >= 15 local particle spacings (the front is read to a
+/// fraction of a spacing, so a relative bound means something only once the fall spans many),
+/// within 0.6 of a spacing before.
+Check fronts(std::string reason) {
+  Check c{CheckKind::kFronts, "front", "", 0.01, 0.6, {}, std::move(reason)};
+  return c;
+}
+/// A check that fails today, known and tracked: the study passes while it fails.
+Check known_failure(Check c, std::string where_tracked) {
+  c.known_failure = std::move(where_tracked);
+  return c;
+}
+/// Each species' profile error, L1 in units of the reference's peak eps_j, at every output.
+Check profiles(double bound, std::string reason) {
+  Check c = list_bound("eps_error_of_peak", {}, bound, std::move(reason));
+  c.every_output = true;
+  return c;
+}
 /// The error norm of `field` agrees across the runs (all fields and the final state bit for bit
 /// when `field` is empty and relative is 0).
 Check same_norm(std::string field, std::string norm, double relative, std::string reason) {
@@ -525,6 +544,7 @@ std::vector<Study> all_studies() {
                    "largest): +0.12 % measured with the TVA cap, the 1D default (--dust-flux-limit "
                    "auto); +1.8 % with the dust-flux limiter, which holds them back where tau > "
                    "h/c_s"),
+        known_failure(fronts("every resolved front at every output by the settling criterion (1 % of the fall once fallen 15 spacings, else 0.6 spacing): theta with flux (41) at 400 particles misses it, the 46 µm front 1.55 % off at 9 orbits, fallen 19.6 spacings (0.97 % at 15 orbits)"), "issue 32: settling as accurate as it is fast"), profiles(0.02, "the profile error of each species at every output, L1 over the column in units of the reference's peak eps_j: first order in the spacing (0.9 % at 400 particles, 0.4 % at 800, for the worst species), so 2 % at 400"),
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
                   "integration error")},
@@ -553,6 +573,7 @@ std::vector<Study> all_studies() {
                    "the reference's, the spacing (m/rho) at the reference front (6 µm 0.42, "
                    "fallen 3.3 spacings; 17 µm 0.10, fallen 11; 46 µm 0.09, fallen 32; the "
                    "error relative to the fall is about this over the spacings fallen)"),
+        fronts("every resolved front at every output by the settling criterion (1 % of the fall once fallen 15 spacings, else 0.6 spacing): 0.90 of it used, by 6 µm at 9 orbits, fallen 2.5 spacings (0.54 spacing)"), profiles(0.02, "the profile error of each species at every output, L1 over the column in units of the reference's peak eps_j: first order in the spacing (0.8 % at 400 particles, 0.4 % at 800), so 2 % at 400"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off")},
@@ -579,6 +600,7 @@ std::vector<Study> all_studies() {
                    "6 µm to 360 µm within 0.3 of the local particle spacing (0.21, 0.15, 0.09, "
                    "0.05, 0.03 measured, fallen 7.5, 23, 66, 172, 386 spacings; at 1600 "
                    "particles 2 µm, now resolved, 0.21, fallen 4.4)"),
+        fronts("every resolved front at every output by the settling criterion: 0.82 of it used, by 46 µm at 6 orbits, fallen 26 spacings (0.82 % of its fall)"), profiles(0.01, "the profile error of each species at every output, L1 over the column in units of the reference's peak eps_j: first order in the spacing (0.9 % at 400 particles, 0.4 % at 800), so 1 % at 800"),
         conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
        {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back(
@@ -598,6 +620,7 @@ std::vector<Study> all_studies() {
                    "the distance fallen at this coarse resolution (+1.61, +0.97, -0.04 and "
                    "+1.49 % measured against the mixture-balanced reference, the dust top placed "
                    "to the mass; +1.15, +0.62, +0.04, +1.41 % with the dust on whole layers)"),
+        known_failure(fronts("every resolved front at every output by the settling criterion: theta at 8 across misses it, the 1 mm front 1.28 % off at 12 orbits, fallen 35 spacings"), "issue 32: settling as accurate as it is fast"), known_failure(profiles(0.05, "the profile error of each species at every output in units of the reference's peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % at 400 particles) carried to this column's midplane spacing, about six times coarser; theta at 8 across reaches 17 % for 1 mm and 12 % for 360 µm (the particle values twice the exact peak that the figure shows), 7 % for 130 µm"), "issue 32: settling as accurate as it is fast"),
         conserved("dust_mass", 1e-5,
                   "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
@@ -628,6 +651,7 @@ std::vector<Study> all_studies() {
                    "that has fallen fewer than ~15 spacings is judged in spacings, not as a "
                    "fraction of its fall: the 17 µm front's +2.8 % of its fall (0.15 spacing) "
                    "was checked against 3 %, a bound set at the measurement"),
+        fronts("every resolved front at every output by the settling criterion: 0.61 of it used, by 2 µm at 12 orbits, fallen 1.1 spacings"), known_failure(profiles(0.05, "the profile error of each species at every output in units of the reference's peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % at 400 particles) carried to this column's midplane spacing, about six times coarser; eps with the limited donor cell at 8 across reaches 11.5 % for 1 mm and 10 % for 360 µm, 6.6 % for 130 µm"), "issue 32: settling as accurate as it is fast"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},

@@ -46,6 +46,9 @@ enum class CheckKind {
                     // of each group: max |a_i - b_i| / max |a| <= value
   kListAtLeast,     // min |entry| of the run summary's list `field` over `items` >= value: a
                     // known defect reproduced (finest run of each group)
+  kFronts,          // every resolved settling front at every output and the end: |front_rel_error|
+                    // <= value once it has fallen >= fallen_spacings local spacings, else
+                    // |front_error_spacings| <= tolerance (the finest run of each group)
   kOffset,          // the constant removed from `field` (a lattice's SPH density bias) agrees
                     // with an independent brute-force lattice sum: |offset - expected| /
                     // background <= value, on every run
@@ -71,10 +74,19 @@ struct Check {
   /// kOrder: runs coarser than this resolution are left out of the fit (a pre-asymptotic start
   /// the reason names); 0: every run.
   double fit_from = 0.0;
+  /// List checks: judged at every output of the run ("outputs") as well as at its end.
+  bool every_output = false;
+  /// kFronts: the fall, in local particle spacings, from which a front is judged as a fraction
+  /// of its fall rather than in spacings.
+  double fallen_spacings = 15.0;
   /// Why the bound may sit within 10 % of the measured value. A check that passes with less
   /// margin than that and gives no such reason fails: a bound is set from an error model, not at
   /// the last measurement.
   std::string tight_reason;
+  /// A known failure, and where it is being worked on: the check is run and shown as measured,
+  /// and the study passes only while it still FAILS (strict: a known failure that starts to
+  /// pass is reported, so that the mark is removed and the bound becomes a promise).
+  std::string known_failure;
 };
 
 /// How close a check's measurement is to its bound: measured / bound for upper bounds, bound /
@@ -124,6 +136,8 @@ struct CheckResult {
   std::string detail;
   /// bound_use(): measured / bound (or its kind's equivalent); NaN where it means nothing.
   double use = NAN;
+  /// The verdict of the check itself, before a known failure is taken into account.
+  bool met = false;
 };
 
 struct RunRecord {
