@@ -318,7 +318,7 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
                 return v.is_number() ? v.get<double>() : NAN;
               };
               const double fallen = number("front_fallen_spacings");
-              const double ratio = fallen >= check.fallen_spacings
+              const double ratio = std::isgreaterequal(fallen, check.fallen_spacings)
                                        ? std::abs(number("front_rel_error")) / check.value
                                        : std::abs(number("front_error_spacings")) / check.tolerance;
               ++judged;
@@ -452,7 +452,9 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
         }
       }
       r.use = bound_use(check, r.measured, r.uncertainty);
-      if (r.passed && r.use > 0.9 && check.tight_reason.empty()) {
+      // isgreater: a quiet comparison (use is NaN where it means nothing, and an ordered '>'
+      // on NaN raises the invalid-operation flag that the debug tests trap).
+      if (r.passed && std::isgreater(r.use, 0.9) && check.tight_reason.empty()) {
         r.passed = false;
         r.detail = fmt::format(
             "passes with {:.0f} % of its bound used and no written reason: a bound comes from an "
