@@ -1,6 +1,7 @@
 // `multigrain run <scene>`: runs a scene and prints (or writes) the JSON summary of design.md;
 // `--out FILE.h5` writes the final snapshot (atomically).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <signal.h>
 #include <unistd.h>
@@ -29,10 +30,15 @@ struct RunCliOptions {
 };
 
 /// Set by SIGTERM or SIGINT during a run: the run stops at its next checkpoint (or after the
-/// step, without --checkpoint). The handler is one-shot, so a second signal ends the program.
+/// step, without --checkpoint). A second signal ends the program at once, removing the
+/// temporary of a write in progress (the target keeps its previous content).
 std::atomic<bool> stop_signal{false};
-extern "C" void request_stop(int) {
-  stop_signal.store(true);
+extern "C" void request_stop(int signal_number) {
+  if (stop_signal.exchange(true)) {
+    remove_pending_temporary();
+    ::signal(signal_number, SIG_DFL);
+    ::raise(signal_number);
+  }
 }
 
 /// Installs request_stop for SIGTERM and SIGINT while it lives.
@@ -42,7 +48,7 @@ class StopOnSignal {
     stop_signal.store(false);
     struct sigaction action {};
     action.sa_handler = request_stop;
-    action.sa_flags = SA_RESETHAND;
+    action.sa_flags = 0;
     sigemptyset(&action.sa_mask);
     sigaction(SIGTERM, &action, &old_term_);
     sigaction(SIGINT, &action, &old_int_);
@@ -125,6 +131,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   if (!opts.checkpoint_every.empty() && opts.checkpoint.empty())
     throw ParameterError("parameter --checkpoint-every needs --checkpoint FILE");
   std::map<std::string, std::string> given = given_text(sub, opts.params);
+  const std::map<std::string, std::string> given_by_user = given;
   // A restart continues the checkpoint's own run: its scene and parameters (only the end time
   // and the thread count may change).
   std::optional<readers::SnapshotFile> checkpoint;
@@ -157,6 +164,14 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   }
   const ParamValues values = ParamValues::parse(scene.params, given);
   scenes::SceneSetup setup = scene.build(values);
+  std::vector<std::string> unused;
+  for (const auto& name : values.given_but_unread())
+    if (given_by_user.count(name)) unused.push_back(name);
+  if (!unused.empty())
+    throw ParameterError(fmt::format(
+        "parameter --{}: given, but scene {} does not use it with the other parameters of this "
+        "run (remove it, or give the parameters it applies to)",
+        fmt::join(unused, ", --"), scene.name));
   if (checkpoint) {
     try {
       solver::take_checkpoint_particles(checkpoint->snapshot, setup.state);
@@ -214,15 +229,39 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
     }
   };
   if (checkpoint) ro.resume = &checkpoint->snapshot;
+  // The scene's intermediate outputs, summarised as they come (not kept as snapshots); a
+  // checkpoint carries those so far, so that a restart reports every one.
+  nlohmann::json outputs = nlohmann::json::array();
+  if (checkpoint && !checkpoint->outputs_json.empty()) {
+    outputs = nlohmann::json::parse(checkpoint->outputs_json, nullptr, false);
+    if (!outputs.is_array())
+      throw ParameterError(
+          fmt::format("parameter --restart: {}: attribute outputs is not a JSON array of outputs",
+                      opts.restart));
+  }
+  // The checkpoint on disk, for a failure's message: a write that failed left the previous one.
+  std::string checkpoint_note =
+      checkpoint ? fmt::format("; the checkpoint {} still holds t = {:.6g}, step {}", opts.restart,
+                               checkpoint->snapshot.t, checkpoint->snapshot.step)
+                 : "";
   if (!opts.checkpoint.empty())
     ro.on_checkpoint = [&](const solver::Snapshot& c) {
       // A stop request is honoured at this checkpoint (RunOptions::stop_requested), so it is
       // written whatever the cadence: the stopping state is the file the message names.
-      if (c.step % checkpoint_every == 0 || stop_signal.load())
-        solver::write_hdf5(opts.checkpoint, c, meta);
+      if (c.step % checkpoint_every == 0 || stop_signal.load()) {
+        solver::SnapshotMetadata with_outputs = meta;
+        if (!outputs.empty()) with_outputs.outputs_json = outputs.dump();
+        try {
+          solver::write_hdf5(opts.checkpoint, c, with_outputs);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(fmt::format(
+              "checkpoint at t = {:.6g}, step {} not written: {}{}", c.t, c.step, e.what(),
+              checkpoint_note.empty() ? "; no checkpoint was written before it" : checkpoint_note));
+        }
+        checkpoint_note = fmt::format("; the checkpoint {} holds t = {:.6g}, step {}",
+                                      opts.checkpoint, c.t, c.step);
+      }
     };
-  // The scene's intermediate outputs, summarised as they come (not kept as snapshots).
-  nlohmann::json outputs = nlohmann::json::array();
   if (setup.output_every > 0) {
     ro.output_every = setup.output_every;
     ro.on_snapshot = [&](const solver::Snapshot& snap) {
@@ -308,6 +347,14 @@ void check_output_path(const std::string& option, const std::string& path) {
   if (::access(dir.c_str(), W_OK) != 0)
     throw ParameterError(
         fmt::format("parameter --{}: directory '{}' is not writable", option, dir.string()));
+  // The file itself, as the write will make it (its temporary sibling): a name over the file
+  // system's limit, /proc or a full inode table fail here, not after the run.
+  try {
+    probe_writable(target);
+  } catch (const std::exception& e) {
+    throw ParameterError(
+        fmt::format("parameter --{}: '{}' cannot be written: {}", option, path, e.what()));
+  }
 }
 
 void add_run_command(CLI::App& app) {

@@ -157,6 +157,18 @@ done <<EOF_TABLE
 2|GB of memory|run dustybox --dim 3 --n 100000
 2|GB of memory|MULTIGRAIN_MAX_MEMORY=1e6 run soundwave --dim 1 --n 10000 --tmax 0.1
 2|MULTIGRAIN_MAX_MEMORY|MULTIGRAIN_MAX_MEMORY=lots run soundwave --dim 1 --n 32 --tmax 0.1
+# options that do not apply to the run asked for: refused, not ignored
+2|--ny: given, but|run soundwave --dim 1 --ny 6
+2|--lattice: given, but|run dustywave --dim 1 --lattice cubic
+2|--gamma: given, but|run dustywave --eos isothermal --gamma 1.4
+2|--cdust: given, but|run soundwave --cdust 0.5
+2|--cdrag: given, but|run dustybox --cdrag 0.5
+2|--reconstruct: given, but|run dustywave --method onefluid --reconstruct mc
+2|--Lxy: given, but|run settling --dim 1 --Lxy 0.5
+# an output that cannot be written is refused before the run (the name as the write makes it)
+2|--out: '/proc/x.h5' cannot be written|run soundwave --out /proc/x.h5
+2|--json: 'nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnx.json' cannot be written|run soundwave --json nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnx.json
+2|--checkpoint|run soundwave --checkpoint /sys/c.h5
 EOF_TABLE
 echo "bad_inputs: $count cases"
 [ "$count" -ge 40 ] || { echo "FAIL: only $count cases"; fail=1; }

@@ -218,5 +218,50 @@ ok = len(o) == 2 and abs(o[0]["t"] - 0.4 * math.pi) < 1e-9 and abs(o[1]["t"] - d
      and o[1]["front_rel_error"] == d["front_rel_error"] and o[1]["errors"] == d["errors"] \
      and len(o[0]["front_rel_error"]) == 3 and "eps3" in o[0]["errors"]
 sys.exit(0 if ok else 1)' "$tmp/o.json" || { echo "FAIL: settling outputs: $(head -c 300 "$tmp/o.json")"; fail=1; }
+# A verify cache entry that was edited, truncated, replaced by noise or of the wrong shape is
+# redone, never judged and never a crash: the study gives the verdict of a fresh run.
+"$mg" verify --only '^diffusion-equal-split$' --cache "$tmp/cache" --json "$tmp/v0.json" >/dev/null 2>&1 ||
+  { echo "FAIL: verify with a cache"; fail=1; }
+entries=("$tmp"/cache/*.json)
+for damage in edit truncate noise shape; do
+  "$mg" verify --only '^diffusion-equal-split$' --cache "$tmp/cache" --json "$tmp/v.json" >/dev/null 2>&1
+  python3 - "${entries[0]}" "$damage" <<'PY'
+import json, sys
+path, damage = sys.argv[1:3]
+text = open(path).read()
+if damage == "edit":  # a better error than the run gave, the checksum left as it was
+    entry = json.loads(text)
+    for field in entry["summary"]["errors"].values():
+        for norm in field:
+            field[norm] = 0.0
+    text = json.dumps(entry)
+elif damage == "truncate":
+    text = text[: len(text) // 2]
+elif damage == "noise":
+    text = "\x00\x17garbage"
+else:
+    text = '{"identity": 5, "summary": [], "summary_checksum": 1}'
+open(path, "w").write(text)
+PY
+  if ! "$mg" verify --only '^diffusion-equal-split$' --cache "$tmp/cache" --json "$tmp/v.json" >/dev/null 2>&1; then
+    echo "FAIL: verify with a cache entry damaged ($damage)"; fail=1
+  fi
+  python3 - "$tmp/v.json" "$tmp/v0.json" "$damage" <<'PY' || fail=1
+import json, sys
+now, first = (json.load(open(p)) for p in sys.argv[1:3])
+runs = [r for s in now["studies"] for r in s["runs"]]
+fresh = [r for r in runs if not r["from_cache"]]
+errors = lambda d: [r["summary"]["errors"] for s in d["studies"] for r in s["runs"]]
+if len(fresh) != 1 or errors(now) != errors(first):
+    print(f"FAIL: damaged cache entry ({sys.argv[3]}): {len(fresh)} runs redone, errors "
+          f"{'as' if errors(now) == errors(first) else 'unlike'} a fresh run's")
+    sys.exit(1)
+PY
+done
+# A file name just below the file system's limit (252 bytes + .h5) is written: the write's
+# temporary sibling is shortened to fit, not NAME.tmp.PID past the limit.
+long_name="$tmp/$(printf 'q%.0s' $(seq 252)).h5"
+check "a 255-byte file name" "$mg" run soundwave --dim 1 --n 32 --tmax 0.01 --out "$long_name" --json /dev/null
+[ -f "$long_name" ] || { echo "FAIL: the 255-byte name was not written"; fail=1; }
 rm -rf "$tmp"
 exit $fail

@@ -83,3 +83,68 @@ kill_and_restart() {  # $1: "after <seconds>" or "in-write"
 kill_and_restart "after 0.9"
 kill_and_restart "after 2.4"
 kill_and_restart in-write
+
+# The partial write a SIGKILL left (the last case) belongs to a process that no longer exists:
+# the next write of that file removes it, and leaves a live process's temporary alone.
+compgen -G "kill.h5.tmp.*" >/dev/null || fail "stale temporary: the in-write kill left none"
+sleep 300 &
+alive=$!
+touch "kill.h5.tmp.$alive"
+"$M" run dustywave --dim 3 --n 24 --tmax 0.01 --out kill.h5 --json /dev/null
+stale=$(compgen -G "kill.h5.tmp.*" | grep -v "\.$alive\$" || true)
+[ -z "$stale" ] || fail "stale temporary not removed by the next write: $stale"
+[ -e "kill.h5.tmp.$alive" ] || fail "a live process's temporary was removed"
+kill $alive; rm -f "kill.h5.tmp.$alive"
+echo "stale temporary: removed by the next write of kill.h5; a live process's kept"
+
+# A second signal inside a write ends the program at once, without its temporary: the file on
+# disk keeps its previous content.
+rm -f kill.h5 kill.h5.tmp.*
+MULTIGRAIN_TEST_HOLD_WRITE=2 "$M" run "${args[@]}" --checkpoint kill.h5 --checkpoint-every 100 \
+  --json /dev/null 2>second.err &
+pid=$!
+wait_for kill.h5
+for _ in $(seq 400); do compgen -G "kill.h5.tmp.*" >/dev/null && break; sleep 0.05; done
+compgen -G "kill.h5.tmp.*" >/dev/null || fail "second signal: no write in progress seen"
+kill -TERM $pid; sleep 0.1; kill -TERM $pid
+status=0
+wait $pid || status=$?
+[ $status -eq 143 ] || fail "second signal: exit $status, not 143 (SIGTERM)"
+left=$(compgen -G "kill.h5.tmp.*" || true)
+[ -z "$left" ] || fail "second signal: its temporary is left: $left"
+"$D" kill.h5 kill.h5 >/dev/null || fail "second signal: the checkpoint on disk is not readable"
+echo "second signal inside a write: exit $status, no temporary left, the checkpoint intact"
+
+# A scene with intermediate outputs (settling, 5 per run): a run stopped after its checkpoint
+# at step 200 and restarted reports every output, and the same numbers as the uninterrupted
+# run (the reference column is advanced through the output times whichever were asked for).
+settle=(settling --n 50 --orbits 1 --outputs 5)
+"$M" run "${settle[@]}" --json settle-full.json
+"$M" run "${settle[@]}" --checkpoint settle.h5 --checkpoint-every 200 --max-steps 250 \
+  --json /dev/null 2>/dev/null && fail "settling: --max-steps 250 did not stop the run"
+"$M" run settling --restart settle.h5 --json settle-restarted.json
+/usr/bin/python3 - settle-full.json settle-restarted.json <<'PY' || fail "settling restart differs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+if len(b.get("outputs", [])) != len(a["outputs"]):
+    print(f"{len(b.get('outputs', []))} outputs after the restart, {len(a['outputs'])} without")
+    sys.exit(1)
+diff = [k for k in ("outputs", "errors", "conservation", "steps") if a.get(k) != b.get(k)]
+if diff:
+    print("differ in", diff)
+    sys.exit(1)
+PY
+echo "settling restart: all $(/usr/bin/python3 -c "import json; print(len(json.load(open('settle-full.json'))['outputs']))") outputs, the same numbers as the uninterrupted run"
+
+# A write that fails (here a file size limit, as a full disk) is an error naming the file and
+# the reason, exit 1: no crash inside libhdf5 at exit, no temporary left, and the message says
+# which checkpoint, if any, holds the last state.
+status=0
+(ulimit -f 20; trap '' XFSZ; exec "$M" run "${args[@]}" --checkpoint full-disk.h5 \
+  --checkpoint-every 100 --out full-disk-out.h5 --json /dev/null) 2>full-disk.err || status=$?
+[ $status -eq 1 ] || fail "full disk: exit $status, not 1: $(cat full-disk.err)"
+grep -q "checkpoint at t = .* not written: failed writing full-disk.h5.tmp.*File too large; no checkpoint was written before it" \
+  full-disk.err || fail "full disk: $(cat full-disk.err)"
+left=$(compgen -G "full-disk*.tmp.*" || true)
+[ -z "$left" ] || fail "full disk: temporaries left: $left"
+echo "full disk: exit 1, '$(head -c 120 full-disk.err)...'"

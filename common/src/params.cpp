@@ -42,8 +42,8 @@ std::vector<double> parse_values(const ParamSpec& s, const std::string& text) {
       throw ParameterError(fmt::format("parameter {}: value {} is outside the allowed range {}",
                                        what, x, s.range_text()));
     if (s.integer && x != std::floor(x))
-      throw ParameterError(fmt::format("parameter {}: value {} must be an integer in {}", what, x,
-                                       s.range_text()));
+      throw ParameterError(
+          fmt::format("parameter {}: value {} must be an integer in {}", what, x, s.range_text()));
   }
   return v;
 }
@@ -56,8 +56,8 @@ std::string ParamSpec::range_text() const {
     for (std::size_t i = 0; i < choices.size(); ++i) r += (i ? ", " : "") + choices[i];
     return r + "}";
   }
-  std::string r = fmt::format("{}{}, {}{}", lo_open ? "(" : "[", format_bound(lo),
-                              format_bound(hi), hi_open ? ")" : "]");
+  std::string r = fmt::format("{}{}, {}{}", lo_open ? "(" : "[", format_bound(lo), format_bound(hi),
+                              hi_open ? ")" : "]");
   if (integer) r += " integer";
   return r;
 }
@@ -96,8 +96,7 @@ ParamSpec non_negative(std::string name, std::string default_value, std::string 
                 std::numeric_limits<double>::infinity(), false, true);
 }
 
-ParamSpec integer(std::string name, std::string default_value, std::string help, long lo,
-                  long hi) {
+ParamSpec integer(std::string name, std::string default_value, std::string help, long lo, long hi) {
   ParamSpec s = number(std::move(name), std::move(default_value), "", std::move(help),
                        static_cast<double>(lo), static_cast<double>(hi));
   s.integer = true;
@@ -143,14 +142,13 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
       parts.push_back(text.substr(start, pos - start));
     parts.push_back(text.substr(start));
     if (parts.size() != 3)
-      throw ParameterError(
-          fmt::format("parameter {}: '{}' must be start:stop:count", what, text));
+      throw ParameterError(fmt::format("parameter {}: '{}' must be start:stop:count", what, text));
     const double a = parse_number(parts[0], what);
     const double b = parse_number(parts[1], what);
     const double c = parse_number(parts[2], what);
     if (c < 1 || c != std::floor(c) || c > 1e8)
-      throw ParameterError(fmt::format(
-          "parameter {}: count in '{}' must be an integer in [1, 1e8]", what, text));
+      throw ParameterError(
+          fmt::format("parameter {}: count in '{}' must be an integer in [1, 1e8]", what, text));
     const auto n = static_cast<std::size_t>(c);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -189,8 +187,8 @@ void ParamValues::set(const std::vector<ParamSpec>& specs, const std::string& na
   const ParamSpec& s = find_spec(specs, name);
   if (s.kind == ParamKind::kChoice) {
     if (std::find(s.choices.begin(), s.choices.end(), text) == s.choices.end())
-      throw ParameterError(fmt::format("parameter --{}: '{}' is not one of {}", name, text,
-                                       s.range_text()));
+      throw ParameterError(
+          fmt::format("parameter --{}: '{}' is not one of {}", name, text, s.range_text()));
     choices_[name] = text;
   } else {
     numbers_[name] = parse_values(s, text);
@@ -200,8 +198,7 @@ void ParamValues::set(const std::vector<ParamSpec>& specs, const std::string& na
 
 double ParamValues::number(const std::string& name) const {
   const auto& v = list(name);
-  if (v.size() != 1)
-    throw ParameterError(fmt::format("parameter --{} takes a single value", name));
+  if (v.size() != 1) throw ParameterError(fmt::format("parameter --{} takes a single value", name));
   return v.front();
 }
 
@@ -211,19 +208,28 @@ long ParamValues::integer(const std::string& name) const {
 
 const std::vector<double>& ParamValues::list(const std::string& name) const {
   const auto it = numbers_.find(name);
-  if (it == numbers_.end())
-    throw ParameterError(fmt::format("parameter --{} has no value", name));
+  if (it == numbers_.end()) throw ParameterError(fmt::format("parameter --{} has no value", name));
+  read_->insert(name);
   return it->second;
 }
 
 const std::string& ParamValues::choice(const std::string& name) const {
   const auto it = choices_.find(name);
-  if (it == choices_.end())
-    throw ParameterError(fmt::format("parameter --{} has no value", name));
+  if (it == choices_.end()) throw ParameterError(fmt::format("parameter --{} has no value", name));
+  read_->insert(name);
   return it->second;
 }
 
-std::map<std::string, std::string> ParamValues::as_text() const { return text_; }
+std::vector<std::string> ParamValues::given_but_unread() const {
+  std::vector<std::string> unread;
+  for (const auto& name : given_)
+    if (!read_->count(name)) unread.push_back(name);
+  return unread;
+}
+
+std::map<std::string, std::string> ParamValues::as_text() const {
+  return text_;
+}
 
 std::size_t species_count(const ParamValues& values, const std::vector<std::string>& names) {
   std::size_t n = 1;
@@ -248,9 +254,8 @@ std::vector<double> species_list(const ParamValues& values, const std::string& n
   const auto& v = values.list(name);
   if (v.size() == n) return v;
   if (v.size() == 1) return std::vector<double>(n, v.front());
-  throw ParameterError(
-      fmt::format("parameter --{} has {} values, expected {} (one per species) or 1", name,
-                  v.size(), n));
+  throw ParameterError(fmt::format(
+      "parameter --{} has {} values, expected {} (one per species) or 1", name, v.size(), n));
 }
 
 }  // namespace multigrain

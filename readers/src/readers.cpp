@@ -66,6 +66,8 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
   if (s.dim < 1 || s.dim > 3)
     throw std::runtime_error(fmt::format("{}: dimensions = {} (1 to 3)", path.string(), s.dim));
   f.scene = file.string_attribute("/", "scene");
+  for (const auto& name : file.attribute_names("/"))
+    if (name == "outputs") f.outputs_json = file.string_attribute("/", "outputs");
   if (file.has("parameters"))
     for (const auto& name : file.attribute_names("parameters"))
       f.params[name] = file.string_attribute("parameters", name);

@@ -41,6 +41,7 @@ SceneSetup diffusion(const ParamValues& v) {
   dust.normalise_moment = v.choice("dust-moment") == "normalised";
   dust.variable = dust_variable_of(v);
   phys.dust = dust;
+  apply_dust_numerics(v, phys);
   const double L = v.number("L");
   s.tmax = v.number("tmax");
   if (exact.front(s.tmax) >= 0.5 * L)

@@ -25,9 +25,9 @@ SceneSetup dustybox(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
   phys.dim = dimension_1_or_3(v, "dustybox");
+  static_cast<void>(v.choice("method"));  // its one choice, two-fluid: a --method given applies
   apply_numerics(v, phys);
   phys.gas = Isothermal{v.number("cs")};
-  phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
   const std::size_t phases = phase_count(v, {"rhod", "vd", "K", "tau", "sizes"});
   const auto rho_d = species_list(v, "rhod", phases), v_d = species_list(v, "vd", phases);
@@ -59,6 +59,7 @@ SceneSetup dustybox(const ParamValues& v) {
     // Uniform velocities: nothing to reconstruct (the scene has no --reconstruct).
     phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
+  apply_dust_numerics(v, phys);
   const int n = int(v.integer("n"));
   const double dx = 1.0 / n, shift = v.integer("offset") ? 0.5 * dx : 0.0;
   auto lattice = [&](double offset) {
@@ -186,12 +187,11 @@ SceneSetup dustywave(const ParamValues& v) {
   apply_numerics(v, phys);
   const double cs = v.number("cs"), A = v.number("amp"), L = v.number("L");
   const bool adiabatic = v.choice("eos") == "adiabatic";
-  const double gamma = v.number("gamma");
+  const double gamma = adiabatic ? v.number("gamma") : 1.0;  // --gamma only where it applies
   if (adiabatic)
     phys.gas = Adiabatic{gamma};
   else
     phys.gas = Isothermal{cs};
-  phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
   const std::size_t phases = phase_count(v, {"rhod", "K", "tau"});
   const auto rho_d = species_list(v, "rhod", phases);
@@ -203,8 +203,10 @@ SceneSetup dustywave(const ParamValues& v) {
         "twofluid", "mixture particles have no drag pairs");
     // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
     // are compared with one exact solution.
+    // --dust-energy-flux is the adiabatic gas's (read only there).
     OneFluid dust{given_drag_law(v, K), v.choice("dust-flux-limit") == "on",
-                  v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
+                  v.choice("visc-eps-factor") == "on",
+                  !adiabatic || v.choice("dust-energy-flux") == "enthalpy"};
     dust.variable = dust_variable_of(v);
     phys.dust = dust;
   } else {
@@ -216,6 +218,7 @@ SceneSetup dustywave(const ParamValues& v) {
                                "onefluid", "mixture particles");
     phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
+  apply_dust_numerics(v, phys);
   int n = int(v.integer("n"));
   if (n == 0) n = phys.dim == 1 ? 100 : 64;
   if (n < 8) throw ParameterError(fmt::format("parameter --n: {} is outside [8, 1e7] (or 0)", n));
@@ -357,8 +360,8 @@ SceneSetup dustywave(const ParamValues& v) {
       const auto& phase = snap.dust_phases[j];
       const auto dust = problem.evaluate(values, snap.t, phase.x[0]);
       const std::string suffix = phases == 1 ? "" : std::to_string(j + 1);
-      c["rho_d" + suffix] = compare_unbiased(phase.x[0], phase.rho, dust.column("rho_d" + suffix),
-                                                 bias);
+      c["rho_d" + suffix] =
+          compare_unbiased(phase.x[0], phase.rho, dust.column("rho_d" + suffix), bias);
       c["v_d" + suffix] = {phase.x[0], phase.v[0], dust.column("v_d" + suffix)};
     }
     return c;

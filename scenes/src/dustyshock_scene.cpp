@@ -26,7 +26,6 @@ SceneSetup dustyshock(const ParamValues& v) {
   const double gamma = v.number("gamma");
   phys.gas = Adiabatic{gamma};
   if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
-  phys.drag_factor = v.number("cdrag");
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), dtg = v.number("dtg"),
                K = v.number("K");
   const bool one_fluid = v.choice("method") == "onefluid";
@@ -50,6 +49,7 @@ SceneSetup dustyshock(const ParamValues& v) {
                   v.choice("visc-eps-factor") == "on", v.choice("dust-energy-flux") == "enthalpy"};
     dust.variable = dust_variable_of(v);
     phys.dust = dust;
+    apply_dust_numerics(v, phys);
     shock_tube_gas(v, phys, st);
     const double eps = dtg / (1 + dtg);
     for (auto& m : st.m) m *= 1 + dtg;
@@ -85,6 +85,7 @@ SceneSetup dustyshock(const ParamValues& v) {
                               {"variable", "theta"}},
                              "onefluid", "mixture particles");
   phys.dust = two_fluid_model(v, {K});
+  apply_dust_numerics(v, phys);
   shock_tube_gas(v, phys, st);
   // The dust at the dust-to-gas ratio of each state, half a spacing from the gas.
   InitialState::Phase dust;

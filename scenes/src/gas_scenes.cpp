@@ -26,7 +26,7 @@ SceneSetup soundwave(const ParamValues& v) {
   wave.rho = v.number("rhog");
   wave.cs = v.number("cs");
   wave.adiabatic = v.choice("eos") == "adiabatic";
-  wave.gamma = v.number("gamma");
+  if (wave.adiabatic) wave.gamma = v.number("gamma");
   wave.L = v.number("L");
   wave.amp = v.number("amp");
   if (wave.adiabatic)

@@ -57,11 +57,19 @@ void apply_numerics(const ParamValues& v, Physics& phys) {
   phys.h_tolerance = v.number("htol");
   phys.courant = v.number("ccour");
   phys.force_factor = v.number("cforce");
-  phys.dust_factor = v.number("cdust");
-  phys.dust_mass_tolerance = v.number("dust-mass-tol");
   phys.neighbour_skin = v.number("skin");
   phys.neighbour_core_skin = v.number("core-skin");
   phys.threads = int(v.integer("threads"));
+}
+
+void apply_dust_numerics(const ParamValues& v, Physics& phys) {
+  if (const auto* two = std::get_if<TwoFluid>(&phys.dust);
+      two && two->integration == DragIntegration::kExplicit && v.has("cdrag"))
+    phys.drag_factor = v.number("cdrag");
+  if (std::holds_alternative<OneFluid>(phys.dust)) {
+    phys.dust_factor = v.number("cdust");
+    phys.dust_mass_tolerance = v.number("dust-mass-tol");
+  }
 }
 
 ParamSpec dust_flux_limit_param(const std::string& default_value, bool with_tva) {
@@ -140,8 +148,9 @@ int dimension_1_or_3(const ParamValues& v, const char* scene) {
 
 LatticePoints wave_lattice(const ParamValues& v, int dim, int n, double dx) {
   const int ny = dim == 3 ? int(v.integer("ny")) : 1;
+  // A 1D lattice is a row: no --lattice to choose.
   const LatticeKind kind =
-      v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
+      dim == 3 && v.choice("lattice") == "close" ? LatticeKind::kClosePacked : LatticeKind::kCubic;
   if (dim == 3 && kind == LatticeKind::kClosePacked && ny % 2 != 0)
     throw ParameterError(fmt::format(
         "parameter --ny: {} rows do not tile a periodic close-packed slab; give an even number",

@@ -18,6 +18,10 @@ inline constexpr double kPi = std::numbers::pi;
 std::vector<ParamSpec> numerics_params(const std::string& default_alpha,
                                        const std::string& default_beta);
 void apply_numerics(const ParamValues& v, solver::Physics& phys);
+/// The numerics of the dust method phys.dust holds, read only where they apply (so that one
+/// given where it does not is refused): --cdrag with explicit two-fluid drag, --cdust and
+/// --dust-mass-tol with one-fluid dust. Call once phys.dust is set.
+void apply_dust_numerics(const ParamValues& v, solver::Physics& phys);
 /// --dust-flux-limit on|off of the one-fluid scenes (solver::OneFluid::limit_flux), with the
 /// scene's default; with_tva adds tva (solver::OneFluid::stopping_time_cap at 1/Omega) for a
 /// scene that has an Omega, and auto (the scene picks by dimension).

@@ -116,14 +116,36 @@ class ReferenceAt {
     setup.disc = disc;
     initial_ = std::make_shared<const analytic::SettlingMixtureColumn>(setup);
     column_ = initial_;
+    stop_column_ = initial_;
+  }
+  /// The reference is advanced through the output times k `every` / `omega` (s; `every` in
+  /// code units, as the run's output times) in order, whichever of them were asked for: the
+  /// column at t is then the same bits whatever was asked before (a restart asks for fewer).
+  void stop_every(double every, double omega) {
+    every_ = every;
+    omega_ = omega;
   }
   /// The column advanced to t (s).
   std::shared_ptr<const analytic::SettlingMixtureColumn> at(double t) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (column_->time() != t) {
-      auto column = column_->time() < t
-                        ? std::make_shared<analytic::SettlingMixtureColumn>(*column_)
-                        : std::make_shared<analytic::SettlingMixtureColumn>(initial_->setup());
+    if (column_->time() == t) return column_;
+    // The last output time at or before t, reached output time by output time from t = 0.
+    long stop = 0;
+    while (every_ > 0 && double(stop + 1) * every_ / omega_ <= t) ++stop;
+    if (stop < stop_index_) {
+      stop_index_ = 0;
+      stop_column_ = initial_;
+    }
+    while (stop_index_ < stop) {
+      auto next = std::make_shared<analytic::SettlingMixtureColumn>(*stop_column_);
+      ++stop_index_;
+      next->advance(double(stop_index_) * every_ / omega_);
+      stop_column_ = std::move(next);
+    }
+    if (stop_column_->time() == t) {
+      column_ = stop_column_;
+    } else {
+      auto column = std::make_shared<analytic::SettlingMixtureColumn>(*stop_column_);
       column->advance(t);
       column_ = std::move(column);
     }
@@ -134,7 +156,9 @@ class ReferenceAt {
 
  private:
   std::mutex mutex_;
-  std::shared_ptr<const analytic::SettlingMixtureColumn> initial_, column_;
+  std::shared_ptr<const analytic::SettlingMixtureColumn> initial_, column_, stop_column_;
+  long stop_index_ = 0;
+  double every_ = 0.0, omega_ = 1.0;
 };
 
 /// Quenched relaxation of the column with its dust frozen in place: the scene's physics run for
@@ -178,6 +202,7 @@ SceneSetup settling(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
   phys.dim = dimension_1_or_3(v, "settling");
+  static_cast<void>(v.choice("method"));  // its one choice, one-fluid: a --method given applies
   apply_numerics(v, phys);
   const analytic::SettlingDisc disc = analytic::settling_disc_from(v);
   disc.validate();
@@ -205,6 +230,7 @@ SceneSetup settling(const ParamValues& v) {
                    : flux == "limited" ? DustFlux::kLimited
                                        : DustFlux::kMean;
   phys.dust = dust;
+  apply_dust_numerics(v, phys);
   double dtg_total = 0.0;
   for (double d : disc.dtg) dtg_total += d;
   const double zmax = disc.zmax;
@@ -239,7 +265,7 @@ SceneSetup settling(const ParamValues& v) {
       phys, int(v.integer("n")),
       [&initial, H, mass_unit](double z) { return initial.mixture_mass_below(z * H) / mass_unit; },
       [&initial, H, &disc](double z) { return initial.mixture_density(z * H) / disc.rho_g0; }, zgas,
-      v.number("Lxy"), st);
+      phys.dim == 3 ? v.number("Lxy") : 0.0, st);  // --Lxy is the 3D box's
   // Dust in |z| <= the dust top only, the gas above carrying none (for the relaxation; then
   // placed to the mass, below).
   const std::size_t np = st.size();
@@ -311,6 +337,7 @@ SceneSetup settling(const ParamValues& v) {
   s.tmax = v.number("orbits") * 2 * kPi;
   if (const auto outputs = v.integer("outputs"); outputs > 0)
     s.output_every = s.tmax / double(outputs);
+  reference_at->stop_every(s.output_every, omega);
   s.coordinate = "z";
   for (std::size_t j = 0; j < disc.species(); ++j) {
     const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * rho0) * omega;

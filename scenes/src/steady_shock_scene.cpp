@@ -56,12 +56,12 @@ SceneSetup dustyshock_steady(const ParamValues& v) {
   apply_numerics(v, phys);
   const double cs = v.number("cs");
   phys.gas = Isothermal{cs};
-  phys.drag_factor = v.number("cdrag");
   const double rho_g = v.number("rhog");
   const std::size_t phases = phase_count(v, {"rhod", "K"});
   const auto rho_d = species_list(v, "rhod", phases);
   const auto K = species_list(v, "K", phases);
   phys.dust = two_fluid_model(v, K);
+  apply_dust_numerics(v, phys);
 
   analytic::DustyShockDragSetup exact;
   exact.cs = cs;

@@ -3,7 +3,12 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "multigrain/common/atomic_file.hpp"
 
@@ -44,8 +49,8 @@ void string_attribute(hid_t obj, const std::string& name, const std::string& val
 template <class T>
 void number_attribute(hid_t obj, const std::string& name, T value, hid_t type) {
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
-  Handle attr(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
-              H5Aclose, "attribute " + name);
+  Handle attr(H5Acreate2(obj, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+              "attribute " + name);
   check(H5Awrite(attr.get(), type, &value), name);
 }
 
@@ -53,8 +58,8 @@ void dataset(hid_t file, const std::string& name, const std::vector<double>& dat
              const std::string& units, const std::string& description) {
   const hsize_t dims[1] = {data.size()};
   Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, "dataspace " + name);
-  Handle set(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
-                        H5P_DEFAULT, H5P_DEFAULT),
+  Handle set(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
              H5Dclose, "dataset " + name);
   if (!data.empty())
     check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), name);
@@ -98,13 +103,33 @@ std::string first_difference(const Snapshot& a, const Snapshot& b) {
   return "";
 }
 
+namespace {
+
+/// Writes `bytes` to `path` with every error checked (a full disk, a file size limit).
+void write_bytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(path.c_str(), "wb"),
+                                                            std::fclose);
+  if (!out) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (std::fwrite(bytes.data(), 1, bytes.size(), out.get()) != bytes.size() ||
+      std::fflush(out.get()) != 0)
+    throw std::runtime_error("failed writing " + path.string() + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
 void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
                 const SnapshotMetadata& meta) {
   // Our messages say what failed; HDF5's own diagnostic stack stays off the user's terminal.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                "file " + tmp.string());
+  // The file is built in memory (HDF5's core driver, no backing store) and written to disk by
+  // us: a failed write (disk full) is then an ordinary error, and libhdf5 is never left
+  // holding a file it could not close (which crashed at exit).
+  std::vector<unsigned char> image;
+  {
+    Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access list");
+    check(H5Pset_fapl_core(access.get(), std::size_t(1) << 20, 0), "core driver");
+    Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get()), H5Fclose,
+                "file " + path.string() + " in memory");
     const hid_t root = file.get();
     number_attribute(root, "time", s.t, H5T_NATIVE_DOUBLE);
     number_attribute(root, "step", s.step, H5T_NATIVE_LONG);
@@ -113,9 +138,10 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
     string_attribute(root, "scene", meta.scene);
     string_attribute(root, "code", "multigrain " + meta.code_version);
     string_attribute(root, "units", meta.units);
+    if (!meta.outputs_json.empty()) string_attribute(root, "outputs", meta.outputs_json);
     {
-      Handle params(H5Gcreate2(root, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                    H5Gclose, "group parameters");
+      Handle params(H5Gcreate2(root, "parameters", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                    "group parameters");
       for (const auto& [k, v] : meta.params) string_attribute(params.get(), k, v);
     }
     const char* axes[3] = {"x", "y", "z"};
@@ -129,9 +155,9 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
     dataset(root, "rho", s.rho, "mass/length^dim", "density (SPH sum)");
     if (!s.u.empty()) dataset(root, "u", s.u, "length^2/time^2", "specific thermal energy");
     for (std::size_t j = 0; j < s.eps.size(); ++j)
-      dataset(root, "eps" + std::to_string(j + 1), s.eps[j], "1",
-              "dust fraction rho_d,j/rho of species " + std::to_string(j + 1) +
-                  " (one-fluid dust)");
+      dataset(
+          root, "eps" + std::to_string(j + 1), s.eps[j], "1",
+          "dust fraction rho_d,j/rho of species " + std::to_string(j + 1) + " (one-fluid dust)");
     // Two-fluid dust phases, each in its own group with the same datasets.
     for (std::size_t j = 0; j < s.dust_phases.size(); ++j) {
       const auto& ph = s.dust_phases[j];
@@ -156,7 +182,13 @@ void write_hdf5(const std::filesystem::path& path, const Snapshot& s,
         number_attribute(g.get(), name, value, H5T_NATIVE_DOUBLE);
     }
     check(H5Fflush(root, H5F_SCOPE_GLOBAL), "flush");
-  });
+    const ssize_t size = H5Fget_file_image(root, nullptr, 0);
+    if (size <= 0) throw std::runtime_error("HDF5: no file image of " + path.string());
+    image.resize(std::size_t(size));
+    if (H5Fget_file_image(root, image.data(), image.size()) != size)
+      throw std::runtime_error("HDF5: incomplete file image of " + path.string());
+  }
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_bytes(tmp, image); });
 }
 
 }  // namespace multigrain::solver

@@ -1,11 +1,13 @@
 // Runs studies (in parallel across runs, resuming from a cache of finished runs) and judges
 // their checks: error bounds, fitted convergence orders, conservation, invariance.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <mutex>
 #include <numeric>
@@ -41,6 +43,33 @@ std::string build_identity() {
   return identity;
 }
 
+/// The checksum a cache entry carries of its summary: an entry edited, truncated or corrupted
+/// since it was written is redone, not judged (the judge reads the summary as the run wrote it).
+std::string summary_checksum(const json& summary) {
+  return fmt::format("{:016x}", fnv1a(summary.dump()));
+}
+
+/// The summary of a cache entry written by this build for this run, or null when the entry is
+/// of another build, lacks what the caller needs, or fails its checksum.
+json cached_summary(const std::filesystem::path& path, bool need_profiles) {
+  std::ifstream in(path);
+  const json stored = json::parse(in, nullptr, false);
+  if (!stored.is_object()) return nullptr;
+  const auto identity = stored.find("identity");
+  if (identity == stored.end() || !identity->is_string() ||
+      identity->get<std::string>() != build_identity())
+    return nullptr;
+  const auto summary = stored.find("summary");
+  const auto checksum = stored.find("summary_checksum");
+  if (summary == stored.end() || !summary->is_object() || checksum == stored.end() ||
+      !checksum->is_string() || checksum->get<std::string>() != summary_checksum(*summary))
+    return nullptr;
+  if (summary->contains("failed") && !(*summary)["failed"].is_string()) return nullptr;
+  if (need_profiles && !summary->contains("profiles") && !summary->contains("failed"))
+    return nullptr;
+  return *summary;
+}
+
 std::string cache_key(const std::string& scene, const std::map<std::string, std::string>& params) {
   std::string text = build_identity() + "|" + scene;
   for (const auto& [k, v] : params) text += "|" + k + "=" + v;
@@ -58,6 +87,11 @@ json execute(const Study& study, const std::map<std::string, std::string>& param
   const scenes::SceneInfo& scene = scenes::find_scene(study.scene);
   const ParamValues values = ParamValues::parse(scene.params, params);
   const scenes::SceneSetup setup = scene.build(values);
+  // A study's parameter that its scene does not read is a mistake in the study: what it says
+  // it ran is not what ran.
+  if (const auto unread = values.given_but_unread(); !unread.empty())
+    throw std::runtime_error(fmt::format("study {}: parameter --{} is not used by scene {}",
+                                         study.name, fmt::join(unread, ", --"), scene.name));
   solver::RunOptions options;
   options.tmax = setup.tmax;
   // The scene's intermediate outputs, as `multigrain run` takes them (the steps land on their
@@ -611,57 +645,63 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
   std::mutex report_mutex;
   std::size_t done = 0;
   const auto start = std::chrono::steady_clock::now();
+  // An error outside a run (the cache cannot be written, say) stops the workers and is thrown
+  // once they have joined: never std::terminate from a thread.
+  std::exception_ptr worker_error;
+  const auto run_one = [&](std::size_t q) {
+    const Study& study = *studies[queue[q].study];
+    RunRecord& run = results[queue[q].study].runs[queue[q].run];
+    std::map<std::string, std::string> params = run.params;
+    if (jobs > 1 && !params.contains("threads")) params["threads"] = "1";
+    const std::filesystem::path cached =
+        options.cache.empty() ? std::filesystem::path()
+                              : options.cache / (cache_key(study.scene, run.params) + ".json");
+    bool loaded = false;
+    if (!cached.empty() && std::filesystem::exists(cached)) {
+      json summary = cached_summary(cached, options.profiles && !study.profile_fields.empty());
+      if (!summary.is_null()) {  // else unreadable, tampered or stale: redo the run
+        run.summary = std::move(summary);
+        loaded = run.from_cache = true;
+      }
+    }
+    if (!loaded) {
+      try {
+        // The summary records what ran, the harness's thread count included (results do
+        // not depend on it; the study's own parameters are the run record's "params").
+        run.summary = execute(study, params, options.profiles);
+      } catch (const std::exception& e) {
+        run.summary = json{{"failed", e.what()}};
+      }
+      if (!cached.empty())
+        write_text_atomically(cached, json{{"identity", build_identity()},
+                                           {"scene", study.scene},
+                                           {"params", run.params},
+                                           {"summary", run.summary},
+                                           {"summary_checksum", summary_checksum(run.summary)}}
+                                          .dump());
+    }
+    std::lock_guard lock(report_mutex);
+    ++done;
+    if (options.progress) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double left = elapsed / double(done) * double(queue.size() - done);
+      options.progress(fmt::format(
+          "[{}/{}] {} {}: {}{}; {:.0f} s elapsed, ~{:.0f} s left", done, queue.size(), study.name,
+          labels_text(run),
+          run.failed() ? "FAILED " + run.summary["failed"].get<std::string>()
+                       : fmt::format("{:.2f} s", run.summary.value("wall_seconds", 0.0)),
+          run.from_cache ? " (cached)" : "", elapsed, left));
+    }
+  };
   const auto worker = [&] {
     for (std::size_t q = next++; q < queue.size(); q = next++) {
-      const Study& study = *studies[queue[q].study];
-      RunRecord& run = results[queue[q].study].runs[queue[q].run];
-      std::map<std::string, std::string> params = run.params;
-      if (jobs > 1 && !params.contains("threads")) params["threads"] = "1";
-      const std::filesystem::path cached =
-          options.cache.empty() ? std::filesystem::path()
-                                : options.cache / (cache_key(study.scene, run.params) + ".json");
-      bool loaded = false;
-      if (!cached.empty() && std::filesystem::exists(cached)) {
-        try {
-          std::ifstream in(cached);
-          json stored = json::parse(in);
-          if (stored.value("identity", "") == build_identity() &&
-              (!options.profiles || study.profile_fields.empty() ||
-               stored["summary"].contains("profiles") || stored["summary"].contains("failed"))) {
-            run.summary = stored["summary"];
-            loaded = run.from_cache = true;
-          }
-        } catch (const std::exception&) {
-          loaded = false;  // unreadable: redo the run
-        }
-      }
-      if (!loaded) {
-        try {
-          // The summary records what ran, the harness's thread count included (results do
-          // not depend on it; the study's own parameters are the run record's "params").
-          run.summary = execute(study, params, options.profiles);
-        } catch (const std::exception& e) {
-          run.summary = json{{"failed", e.what()}};
-        }
-        if (!cached.empty())
-          write_text_atomically(cached, json{{"identity", build_identity()},
-                                             {"scene", study.scene},
-                                             {"params", run.params},
-                                             {"summary", run.summary}}
-                                            .dump());
-      }
-      std::lock_guard lock(report_mutex);
-      ++done;
-      if (options.progress) {
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const double left = elapsed / double(done) * double(queue.size() - done);
-        options.progress(fmt::format(
-            "[{}/{}] {} {}: {}{}; {:.0f} s elapsed, ~{:.0f} s left", done, queue.size(), study.name,
-            labels_text(run),
-            run.failed() ? "FAILED " + run.summary["failed"].get<std::string>()
-                         : fmt::format("{:.2f} s", run.summary.value("wall_seconds", 0.0)),
-            run.from_cache ? " (cached)" : "", elapsed, left));
+      try {
+        run_one(q);
+      } catch (...) {
+        std::lock_guard lock(report_mutex);
+        if (!worker_error) worker_error = std::current_exception();
+        next = queue.size();
       }
     }
   };
@@ -669,6 +709,7 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
   for (int i = 1; i < jobs; ++i) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (worker_error) std::rethrow_exception(worker_error);
   for (StudyResult& r : results) {
     r.checks = judge_runs(*r.study, r.runs);
     r.passed =

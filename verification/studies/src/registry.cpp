@@ -716,29 +716,41 @@ std::vector<Study> all_studies() {
 
   // ---- full set (label long)
   // ---------------------------------------------------------------------
-  s.push_back({"settling-3d-limited-16",
-               "settling",
-               "settling-3d-limited at twice the resolution: 16 across at the midplane (20 436 "
-               "particles), 15 orbits",
-               "full",
-               {{"dim", "3"}, {"n", "16"}, {"variable", "eps"}, {"dust-flux", "limited"}},
-               {},
-               "",
-               0,
-               {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
-                           "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
-                           "fallen (+0.72, +0.07, +0.07 and +0.10 % measured, the dust top placed "
-                           "to the mass; with the dust on whole layers +0.81, +0.18, +0.04, "
-                           "+0.17 %; theta 46 to 360 µm +1.33, +1.61, +1.64 %)"),
-                list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.21 % measured)"),
-                list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
-                           "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.24, "
-                           "0.19, 0.13, 0.08, 0.02, 0.02, 0.06 measured, fallen 1.0, 2.6, 5.7, 11, "
-                           "21, 35, 54 spacings)"),
-                conserved("dust_mass", 1e-12,
-                          "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
-                          "gives the same bits at 1 and 2 threads)")},
-               {"eps6", "eps8", "eps10"}});
+  s.push_back(
+      {"settling-3d-limited-16",
+       "settling",
+       "settling-3d-limited at twice the resolution: 16 across at the midplane (20 436 "
+       "particles), 15 orbits",
+       "full",
+       {{"dim", "3"}, {"n", "16"}, {"variable", "eps"}, {"dust-flux", "limited"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
+                   "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
+                   "fallen (+0.72, +0.07, +0.07 and +0.10 % measured, the dust top placed "
+                   "to the mass; with the dust on whole layers +0.81, +0.18, +0.04, "
+                   "+0.17 %; theta 46 to 360 µm +1.33, +1.61, +1.64 %)"),
+        list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.21 % measured)"),
+        list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
+                   "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.24, "
+                   "0.19, 0.13, 0.08, 0.02, 0.02, 0.06 measured, fallen 1.0, 2.6, 5.7, 11, "
+                   "21, 35, 54 spacings)"),
+        fronts("every resolved front at every output by the settling criterion (1 % of "
+               "the fall once fallen 15 spacings, else 0.6 spacing): 0.45 of it used, by "
+               "0.77 um at 9 orbits, fallen 0.6 spacings"),
+        known_failure(profiles(0.025,
+                               "the profile error of each species at every output in units of the "
+                               "reference's peak eps_j: settling-3d-limited's 5 % halved, were the "
+                               "error first order in the spacing. It grows instead: 1 mm 16.7 % "
+                               "(11.5 % at 8 across), 360 um 13.6 %, and the grains that hardly "
+                               "move (0.1 um) 0.5 % at 3 orbits to 2.2 % at 15, growing with time "
+                               "as the 3D column's layers jostle"),
+                      "issue 32: settling as accurate as it is fast"),
+        conserved("dust_mass", 1e-12,
+                  "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
+                  "gives the same bits at 1 and 2 threads)")},
+       {"eps6", "eps8", "eps10"}});
   s.push_back({"settling-1d-3200",
                "settling",
                "settling-1d-800 at four times its resolution, 3200 particles: the fronts from 6 µm "
@@ -760,6 +772,20 @@ std::vector<Study> all_studies() {
                            "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.18, "
                            "0.13, 0.04, 0.00, -0.03, -0.02, -0.00 measured, fallen 2.5, 8.6, 29, "
                            "91, 267, 692, 1540 spacings)"),
+                fronts("every resolved front at every output by the settling criterion (1 % of "
+                       "the fall once fallen 15 spacings, else 0.6 spacing): 0.46 of it used, by "
+                       "46 um at 3 orbits, fallen 47 spacings"),
+                known_failure(
+                    profiles(0.0025,
+                             "the profile error of each species at every output, L1 over the "
+                             "column in units of the reference's peak eps_j: settling-1d-800's "
+                             "1 % at a quarter of the spacing, were the error first order in the "
+                             "spacing. It is not: the 1 mm grains' 0.83, 0.41, 0.33 and 0.56 % at "
+                             "400, 800, 1600 and 3200 particles (360 um 0.63, 0.27, 0.30, 0.45 %), "
+                             "and the reference's 400 cells are no finer than 400 particles at the "
+                             "midplane (3 orbits, 1600 particles: 1 mm 0.15 % against 400 cells, "
+                             "0.33 % against 1600, 0.38 % against 3200)"),
+                    "issue 32: settling as accurate as it is fast"),
                 conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
                {"eps4", "eps6", "eps8", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",

@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -43,12 +44,10 @@ struct ParamSpec {
 // Small builders so parameter tables read as one line each.
 ParamSpec number(std::string name, std::string default_value, std::string unit, std::string help,
                  double lo, double hi, bool lo_open = false, bool hi_open = false);
-ParamSpec positive(std::string name, std::string default_value, std::string unit,
-                   std::string help);
+ParamSpec positive(std::string name, std::string default_value, std::string unit, std::string help);
 ParamSpec non_negative(std::string name, std::string default_value, std::string unit,
                        std::string help);
-ParamSpec integer(std::string name, std::string default_value, std::string help, long lo,
-                  long hi);
+ParamSpec integer(std::string name, std::string default_value, std::string help, long lo, long hi);
 ParamSpec list(ParamSpec spec);  // turns a number spec into a comma-list spec
 ParamSpec choice(std::string name, std::string default_value, std::vector<std::string> choices,
                  std::string help);
@@ -72,12 +71,17 @@ class ParamValues {
   [[nodiscard]] std::map<std::string, std::string> as_text() const;
   /// Programmatic override (validated like user input).
   void set(const std::vector<ParamSpec>& specs, const std::string& name, const std::string& text);
+  /// The given parameters whose value was never read (by this object or a copy of it): after a
+  /// scene is built, those that do not apply to the run asked for (--ny in 1D, say).
+  [[nodiscard]] std::vector<std::string> given_but_unread() const;
 
  private:
   std::map<std::string, std::vector<double>> numbers_;
   std::map<std::string, std::string> choices_;
   std::map<std::string, std::string> text_;
   std::set<std::string> given_;
+  /// Names whose value was read; shared by copies (a scene may keep one).
+  std::shared_ptr<std::set<std::string>> read_ = std::make_shared<std::set<std::string>>();
 };
 
 /// Parses "a,b,c" or "start:stop:count" (count points, both ends included) into numbers.
@@ -90,8 +94,7 @@ double parse_number(const std::string& text, const std::string& what);
 /// to n). Returns n; throws ParameterError naming the mismatched parameters otherwise.
 std::size_t species_count(const ParamValues& values, const std::vector<std::string>& names);
 /// The list `name` broadcast to n entries (see species_count).
-std::vector<double> species_list(const ParamValues& values, const std::string& name,
-                                 std::size_t n);
+std::vector<double> species_list(const ParamValues& values, const std::string& name, std::size_t n);
 
 /// The entry of `entries` (anything with a `name` member) called `name`; otherwise a
 /// ParameterError "unknown <kind> '<name>' (known: a, b, ...)".

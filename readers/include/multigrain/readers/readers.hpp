@@ -22,6 +22,8 @@ struct SnapshotFile {
   /// Scene parameters the file carries (multigrain's `parameters` group; none for Phantom).
   std::map<std::string, std::string> params;
   std::string scene;  // the scene that wrote it (multigrain), else ""
+  /// A multigrain checkpoint's intermediate outputs so far (JSON text), else "".
+  std::string outputs_json;
   /// The periodic box, where the file says (Phantom: xmin ... zmax).
   std::array<double, 3> lo{}, hi{};
   bool box_known = false;

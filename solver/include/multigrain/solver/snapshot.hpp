@@ -37,6 +37,9 @@ struct SnapshotMetadata {
   std::string scene;
   std::map<std::string, std::string> params;
   std::string code_version;
+  /// A checkpoint's intermediate outputs so far (the run's JSON "outputs", as JSON text), so
+  /// that a restart reports all of them; empty: none (not written).
+  std::string outputs_json = {};
   std::string units = "code units (G-free, scene-defined); see scene help";
 };
 
