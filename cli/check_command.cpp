@@ -256,6 +256,13 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     params = phantom_params(scene.name, file, x_shift, derived);
   }
   for (auto& [k, v] : params) sources[k] = derived.contains(k) ? derived[k] : "file";
+  // A value the file gives is the file's fault, not the command line's: named as such (exit 1).
+  for (const auto& [k, v] : params) try {
+      static_cast<void>(ParamValues::parse(scene.params, {{k, v}}));
+    } catch (const ParameterError& e) {
+      throw std::runtime_error(fmt::format("{}: the file's value of {} ('{}', {}) is refused: {}",
+                                           path, k, v, sources[k], e.what()));
+    }
   const auto has_param = [&](const std::string& name) {
     return std::any_of(scene.params.begin(), scene.params.end(),
                        [&](const ParamSpec& s) { return s.name == name; });

@@ -105,6 +105,33 @@ std::string explain(CLI::App& app, int argc, char** argv, const CLI::ParseError&
   return error.what();
 }
 
+/// `text` with every byte that is not printable UTF-8 written as \xNN: a message may quote a
+/// value read from a corrupted file, and a terminal or a log must get text.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t length = c < 0x80           ? 1
+                         : (c >> 5) == 0x6  ? 2
+                         : (c >> 4) == 0xe  ? 3
+                         : (c >> 3) == 0x1e ? 4
+                                            : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k)
+      valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (length == 1 && c < 0x20 && c != '\n' && c != '\t') valid = false;
+    if (length == 1 && c == 0x7f) valid = false;
+    if (!valid) {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+      continue;
+    }
+    out.append(text, i, length);
+    i += length;
+  }
+  return out;
+}
+
 /// An option given an empty value (`--out ""`) is refused, not taken as not given: every option
 /// that takes a value, in every command.
 void refuse_empty_values(CLI::App& app) {
@@ -140,10 +167,10 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "multigrain: error: {}\n", explain(app, argc, argv, e));
     return 2;
   } catch (const multigrain::ParameterError& e) {
-    fmt::print(stderr, "multigrain: error: {}\n", e.what());
+    fmt::print(stderr, "multigrain: error: {}\n", printable(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "multigrain: error: {}\n", e.what());
+    fmt::print(stderr, "multigrain: error: {}\n", printable(e.what()));
     return 1;
   }
   // What was printed must have reached its reader: a full disk or a closed stdout is a failure,

@@ -158,6 +158,14 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
             "only --tmax and --threads may change",
             name, name, it == checkpoint->params.end() ? "its default" : it->second));
     }
+    // A value the checkpoint gives is the file's fault, not the command line's (exit 1).
+    for (const auto& [name, text] : checkpoint->params) try {
+        static_cast<void>(ParamValues::parse(scene.params, {{name, text}}));
+      } catch (const ParameterError& e) {
+        throw std::runtime_error(
+            fmt::format("{}: the checkpoint's value of {} ('{}') is refused: {}", opts.restart,
+                        name, text, e.what()));
+      }
     std::map<std::string, std::string> merged = checkpoint->params;
     for (const auto& [name, text] : given) merged[name] = text;
     given = merged;

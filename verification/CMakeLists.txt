@@ -35,6 +35,9 @@ add_test(NAME reproduce_from_json COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repro
 set_tests_properties(reproduce_from_json PROPERTIES LABELS "verification;cli")
 add_test(NAME cli_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.sh $<TARGET_FILE:multigrain>)
 set_tests_properties(cli_bad_inputs PROPERTIES LABELS "unit;cli")
+add_test(NAME cli_corrupt_files COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_files_test.py
+  $<TARGET_FILE:multigrain> ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/phantom 100)
+set_tests_properties(cli_corrupt_files PROPERTIES LABELS "cli")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
   add_subdirectory(solver)

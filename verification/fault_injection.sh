@@ -24,8 +24,10 @@ case $fault in
   # The one-fluid dust diffuses (and settles) at half the rate: diffusion against Barenblatt,
   # the TVA wave, the settling fronts (1D and 3D); equal sub-species still agree with each other
   # (both halved). The adiabatic wave at K = 100 and the shock at K = 1000 are too near perfect
-  # coupling to notice.
-  dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-order dustywave-onefluid-tva settling-1d settling-3d" ;;
+  # coupling to notice. Measured (mutants build at 6e0716b's registry, every front now checked):
+  # also the eps-variable diffusion beside Phantom (L2 3.2e-3 against 3.2e-4) and every settling
+  # column, the limited ones included (fronts 21-29 % off against 1 %).
+  dust-rate) expected="diffusion-1d diffusion-3d-phantom diffusion-3d-phantom-eps diffusion-3d-order dustywave-onefluid-tva settling-1d settling-1d-limited settling-1d-800 settling-3d settling-3d-limited" ;;
   # Two-fluid drag at half K: the boxes relax at half the rate and the wave at K = 1 to 100
   # departs from its exact solution. Near perfect coupling (K = 1000: the Fig. 5 tube) the
   # solution hardly depends on K, so that study passes; the steady finite-drag shock does not

@@ -3,6 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace multigrain::readers::detail {
@@ -101,6 +107,10 @@ std::vector<std::string> H5File::attribute_names(const std::string& object) cons
   return names;
 }
 
+bool H5File::has_attribute(const std::string& object, const std::string& name) const {
+  return H5Aexists_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
 std::string H5File::string_attribute(const std::string& object, const std::string& name) const {
   Closer a{H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose};
   if (a.id < 0) fail(fmt::format("no attribute '{}' on '{}'", name, object));
@@ -136,6 +146,34 @@ bool is_hdf5(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return false;
   return H5Fis_hdf5(path.c_str()) > 0;
+}
+
+void refuse_if_libhdf5_crashes(const std::filesystem::path& path,
+                               const std::function<void()>& read) {
+  const pid_t child = ::fork();
+  if (child < 0)
+    throw std::runtime_error(fmt::format("{}: cannot check the file in a child process: {}",
+                                         path.string(), std::strerror(errno)));
+  if (child == 0) {
+    // The child's verdict is its exit: it writes nothing and flushes nothing of the parent's.
+    int status = 0;
+    try {
+      read();
+    } catch (...) {
+      status = 3;
+    }
+    ::_exit(status);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0)
+    if (errno != EINTR)
+      throw std::runtime_error(fmt::format("{}: lost the child process checking it: {}",
+                                           path.string(), std::strerror(errno)));
+  if (WIFSIGNALED(status))
+    throw std::runtime_error(fmt::format(
+        "{}: corrupt HDF5 file: libhdf5 crashed reading it (signal {}, {}); the file cannot be "
+        "read",
+        path.string(), WTERMSIG(status), ::strsignal(WTERMSIG(status))));
 }
 
 }  // namespace multigrain::readers::detail

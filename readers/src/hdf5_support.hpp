@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ class H5File {
   /// Every value of a numeric dataset, converted to double (row-major).
   [[nodiscard]] std::vector<double> read(const std::string& dataset) const;
   [[nodiscard]] std::vector<std::string> attribute_names(const std::string& object) const;
+  [[nodiscard]] bool has_attribute(const std::string& object, const std::string& name) const;
   [[nodiscard]] std::string string_attribute(const std::string& object,
                                              const std::string& name) const;
   [[nodiscard]] double number_attribute(const std::string& object, const std::string& name) const;
@@ -36,5 +38,12 @@ class H5File {
 
 /// Whether the file starts with the HDF5 signature.
 bool is_hdf5(const std::filesystem::path& path);
+
+/// Runs `read` once in a child process first: libhdf5 (1.10) itself crashes on some corrupted
+/// files (a bit flipped in an attribute message segfaults inside H5Aiterate2), which no check
+/// of ours before the call can rule out. A child that dies by a signal is reported as a
+/// runtime_error naming the file; otherwise (read or threw) the caller reads for real.
+void refuse_if_libhdf5_crashes(const std::filesystem::path& path,
+                               const std::function<void()>& read);
 
 }  // namespace multigrain::readers::detail

@@ -353,7 +353,19 @@ SnapshotFile read_phantom_native(const std::filesystem::path& path) {
   return read_phantom_native_bytes(bytes.str(), path.string());
 }
 
+namespace {
+SnapshotFile read_phantom_hdf5_here(const std::filesystem::path& path);
+}  // namespace
+
 SnapshotFile read_phantom_hdf5(const std::filesystem::path& path) {
+  detail::refuse_if_libhdf5_crashes(path, [&] { read_phantom_hdf5_here(path); });
+  return read_phantom_hdf5_here(path);
+}
+
+namespace {
+
+/// read_phantom_hdf5 in this process.
+SnapshotFile read_phantom_hdf5_here(const std::filesystem::path& path) {
   const std::string name = path.string();
   detail::H5File file(path);
   Header header;
@@ -391,5 +403,7 @@ SnapshotFile read_phantom_hdf5(const std::filesystem::path& path) {
   }
   return phantom_snapshot(std::move(header), std::move(arrays), name, "phantom-h5");
 }
+
+}  // namespace
 
 }  // namespace multigrain::readers

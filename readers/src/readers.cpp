@@ -45,9 +45,19 @@ bool positive(double v) {
   return std::isfinite(v) && std::isgreater(v, 0.0);
 }
 
+SnapshotFile read_multigrain_hdf5_here(const std::filesystem::path& path);
+
 }  // namespace
 
 SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
+  detail::refuse_if_libhdf5_crashes(path, [&] { read_multigrain_hdf5_here(path); });
+  return read_multigrain_hdf5_here(path);
+}
+
+namespace {
+
+/// read_multigrain_hdf5 in this process.
+SnapshotFile read_multigrain_hdf5_here(const std::filesystem::path& path) {
   detail::H5File file(path);
   SnapshotFile f;
   f.format = "multigrain";
@@ -66,8 +76,7 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
   if (s.dim < 1 || s.dim > 3)
     throw std::runtime_error(fmt::format("{}: dimensions = {} (1 to 3)", path.string(), s.dim));
   f.scene = file.string_attribute("/", "scene");
-  for (const auto& name : file.attribute_names("/"))
-    if (name == "outputs") f.outputs_json = file.string_attribute("/", "outputs");
+  if (file.has_attribute("/", "outputs")) f.outputs_json = file.string_attribute("/", "outputs");
   if (file.has("parameters"))
     for (const auto& name : file.attribute_names("parameters"))
       f.params[name] = file.string_attribute("parameters", name);
@@ -138,6 +147,8 @@ SnapshotFile read_multigrain_hdf5(const std::filesystem::path& path) {
   f.header["time"] = {s.t};
   return f;
 }
+
+}  // namespace
 
 SnapshotFile read_csv(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);

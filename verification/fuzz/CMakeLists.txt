@@ -8,7 +8,7 @@
 # Standalone (run.sh configures this folder with clang): the libFuzzer executables, built from
 # the readers' and parameters' sources with -fsanitize=fuzzer,address,undefined.
 cmake_minimum_required(VERSION 3.25)
-set(fuzz_targets phantom csv params)
+set(fuzz_targets phantom csv params snapshot cache)
 
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(multigrain_fuzz LANGUAGES C CXX)
@@ -24,14 +24,16 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(HDF5 REQUIRED COMPONENTS C)
   find_package(fmt REQUIRED)
   set(root ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+  find_package(nlohmann_json REQUIRED)
   add_library(fuzz_code STATIC ${root}/readers/src/phantom.cpp ${root}/readers/src/readers.cpp
-    ${root}/readers/src/hdf5_support.cpp ${root}/common/src/params.cpp)
+    ${root}/readers/src/hdf5_support.cpp ${root}/common/src/params.cpp
+    ${root}/verification/studies/src/cache_entry.cpp)
   target_include_directories(fuzz_code PUBLIC ${root}/readers/include ${root}/solver/include
-    ${root}/common/include)
+    ${root}/common/include ${root}/verification/studies/include)
   set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g -O1)
   target_compile_options(fuzz_code PUBLIC ${sanitizers} -Wall -Wextra -Werror)
-  target_link_libraries(fuzz_code PUBLIC fmt::fmt HDF5::HDF5)
+  target_link_libraries(fuzz_code PUBLIC fmt::fmt HDF5::HDF5 nlohmann_json::nlohmann_json)
   foreach(t IN LISTS fuzz_targets)
     add_executable(fuzz_${t} fuzz_${t}.cpp)
     target_link_libraries(fuzz_${t} PRIVATE fuzz_code)
@@ -43,6 +45,8 @@ endif()
 set(code_of_phantom multigrain::readers)
 set(code_of_csv multigrain::readers)
 set(code_of_params multigrain::common)
+set(code_of_snapshot multigrain::readers)
+set(code_of_cache multigrain::studies)
 foreach(t IN LISTS fuzz_targets)
   add_executable(fuzz_replay_${t} fuzz_${t}.cpp replay_main.cpp)
   target_link_libraries(fuzz_replay_${t} PRIVATE ${code_of_${t}} multigrain_flags)

@@ -17,12 +17,13 @@ cmake --build "$build" -j "$(nproc)" >/dev/null
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 status=0
-for target in phantom csv params; do
+for target in phantom csv params snapshot cache; do
   mkdir -p "$work/$target" "$work/findings-$target"
   cp "$here/corpus/$target/"* "$work/$target/"
   cp "$here/regressions/$target/"* "$work/$target/" 2>/dev/null || true
   max_len=4096
   [ "$target" = params ] && max_len=512
+  [ "$target" = snapshot ] && max_len=16384  # our smallest HDF5 files are ~10 KB
   if ! (cd "$work/findings-$target" && "$build/fuzz_$target" -max_total_time="$seconds" \
       -max_len=$max_len -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
       "$work/$target" >"$work/$target.log" 2>&1); then

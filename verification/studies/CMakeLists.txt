@@ -1,6 +1,6 @@
 # The verification studies and their harness (`multigrain verify`, `multigrain report`).
 add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
-  src/stress_studies.cpp)
+  src/stress_studies.cpp src/cache_entry.cpp)
 add_library(multigrain::studies ALIAS multigrain_studies)
 target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(multigrain_studies

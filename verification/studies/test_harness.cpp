@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <set>
 
+#include "multigrain/studies/cache_entry.hpp"
 #include "multigrain/studies/studies.hpp"
 
 namespace {
@@ -30,6 +31,25 @@ TEST(StudyRegistry, NamesAreUniqueAndEveryStudyIsComplete) {
         EXPECT_NO_THROW(multigrain::ParamValues::parse(scene.params, p)) << s.name;
       }
   }
+}
+
+TEST(CacheEntry, ItsOwnEntryIsReusedAndAnyChangeToItIsRedone) {
+  using nlohmann::json;
+  const json summary = {{"errors", {{"v_g", {{"L1", 1.25e-3}, {"Linf", 4e-3}}}}},
+                        {"wall_seconds", 0.5}};
+  const std::string text =
+      multigrain::studies::cache_entry("build-a", "dustywave", {{"n", "32"}}, summary).dump();
+  EXPECT_EQ(multigrain::studies::cached_summary(text, "build-a", false), summary);
+  // Another build, a changed number (the checksum left as it was), a cut, noise, a summary that
+  // lacks the profiles a report needs: each is redone, never reused.
+  EXPECT_TRUE(multigrain::studies::cached_summary(text, "build-b", false).is_null());
+  json edited = json::parse(text);
+  edited["summary"]["errors"]["v_g"]["L1"] = 0.0;
+  EXPECT_TRUE(multigrain::studies::cached_summary(edited.dump(), "build-a", false).is_null());
+  EXPECT_TRUE(multigrain::studies::cached_summary(text.substr(0, text.size() / 2), "build-a", false)
+                  .is_null());
+  EXPECT_TRUE(multigrain::studies::cached_summary("\x01garbage", "build-a", false).is_null());
+  EXPECT_TRUE(multigrain::studies::cached_summary(text, "build-a", true).is_null());
 }
 
 TEST(StudySelection, RefusesUnknownSetsBadPatternsAndEmptySelections) {

@@ -16,21 +16,13 @@
 #include <thread>
 
 #include "multigrain/common/atomic_file.hpp"
+#include "multigrain/studies/cache_entry.hpp"
 #include "multigrain/studies/studies.hpp"
 
 namespace multigrain::studies {
 namespace {
 
 using nlohmann::json;
-
-/// FNV-1a, 64 bit: a cache key, not a security measure.
-std::uint64_t fnv1a(const std::string& data, std::uint64_t hash = 14695981039346656037ull) {
-  for (unsigned char c : data) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
 
 /// The running binary's contents: a cached run is reused only by the same build.
 std::string build_identity() {
@@ -41,33 +33,6 @@ std::string build_identity() {
     return fmt::format("{:016x}", fnv1a(text.str()));
   }();
   return identity;
-}
-
-/// The checksum a cache entry carries of its summary: an entry edited, truncated or corrupted
-/// since it was written is redone, not judged (the judge reads the summary as the run wrote it).
-std::string summary_checksum(const json& summary) {
-  return fmt::format("{:016x}", fnv1a(summary.dump()));
-}
-
-/// The summary of a cache entry written by this build for this run, or null when the entry is
-/// of another build, lacks what the caller needs, or fails its checksum.
-json cached_summary(const std::filesystem::path& path, bool need_profiles) {
-  std::ifstream in(path);
-  const json stored = json::parse(in, nullptr, false);
-  if (!stored.is_object()) return nullptr;
-  const auto identity = stored.find("identity");
-  if (identity == stored.end() || !identity->is_string() ||
-      identity->get<std::string>() != build_identity())
-    return nullptr;
-  const auto summary = stored.find("summary");
-  const auto checksum = stored.find("summary_checksum");
-  if (summary == stored.end() || !summary->is_object() || checksum == stored.end() ||
-      !checksum->is_string() || checksum->get<std::string>() != summary_checksum(*summary))
-    return nullptr;
-  if (summary->contains("failed") && !(*summary)["failed"].is_string()) return nullptr;
-  if (need_profiles && !summary->contains("profiles") && !summary->contains("failed"))
-    return nullptr;
-  return *summary;
 }
 
 std::string cache_key(const std::string& scene, const std::map<std::string, std::string>& params) {
@@ -658,7 +623,11 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
                               : options.cache / (cache_key(study.scene, run.params) + ".json");
     bool loaded = false;
     if (!cached.empty() && std::filesystem::exists(cached)) {
-      json summary = cached_summary(cached, options.profiles && !study.profile_fields.empty());
+      std::ifstream in(cached, std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      json summary = cached_summary(text.str(), build_identity(),
+                                    options.profiles && !study.profile_fields.empty());
       if (!summary.is_null()) {  // else unreadable, tampered or stale: redo the run
         run.summary = std::move(summary);
         loaded = run.from_cache = true;
@@ -673,12 +642,8 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
         run.summary = json{{"failed", e.what()}};
       }
       if (!cached.empty())
-        write_text_atomically(cached, json{{"identity", build_identity()},
-                                           {"scene", study.scene},
-                                           {"params", run.params},
-                                           {"summary", run.summary},
-                                           {"summary_checksum", summary_checksum(run.summary)}}
-                                          .dump());
+        write_text_atomically(
+            cached, cache_entry(build_identity(), study.scene, run.params, run.summary).dump());
     }
     std::lock_guard lock(report_mutex);
     ++done;
