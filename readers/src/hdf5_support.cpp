@@ -155,7 +155,9 @@ void refuse_if_libhdf5_crashes(const std::filesystem::path& path,
     throw std::runtime_error(fmt::format("{}: cannot check the file in a child process: {}",
                                          path.string(), std::strerror(errno)));
   if (child == 0) {
-    // The child's verdict is its exit: it writes nothing and flushes nothing of the parent's.
+    // The child's verdict is its exit: it writes nothing and flushes nothing of the parent's. A
+    // fault ends it by its signal, whatever handler the parent had (a sanitizer's, a fuzzer's).
+    for (const int fault : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) ::signal(fault, SIG_DFL);
     int status = 0;
     try {
       read();
@@ -174,6 +176,12 @@ void refuse_if_libhdf5_crashes(const std::filesystem::path& path,
         "{}: corrupt HDF5 file: libhdf5 crashed reading it (signal {}, {}); the file cannot be "
         "read",
         path.string(), WTERMSIG(status), ::strsignal(WTERMSIG(status))));
+  // 0: it read; 3: it threw (the read here gives the message). Anything else ended it early.
+  if (!WIFEXITED(status) || (WEXITSTATUS(status) != 0 && WEXITSTATUS(status) != 3))
+    throw std::runtime_error(fmt::format(
+        "{}: corrupt HDF5 file: reading it ended its child process with status {}; the file "
+        "cannot be read",
+        path.string(), WIFEXITED(status) ? WEXITSTATUS(status) : -1));
 }
 
 }  // namespace multigrain::readers::detail

@@ -55,6 +55,10 @@ foreach(t IN LISTS fuzz_targets)
       ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t})
   set_tests_properties(fuzz_replay_${t} PROPERTIES LABELS "unit")
 endforeach()
+# libhdf5's own overreads and leaks on corrupted files (in the child process our readers ask
+# first) are libhdf5's: the suppressions run.sh uses, for the sanitizer build's replay.
+set_tests_properties(fuzz_replay_snapshot PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan.supp:allocator_may_return_null=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 add_executable(fuzz_make_corpus make_corpus.cpp)
 target_link_libraries(fuzz_make_corpus PRIVATE multigrain_flags)
 if(NOT MULTIGRAIN_SANITIZE)
