@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(MULTIGRAIN_WERROR "Treat warnings in multigrain's own code as errors" ON)
 option(MULTIGRAIN_NATIVE "Tune for the build machine (-march=native)" ON)
 option(MULTIGRAIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MULTIGRAIN_BENCHMARK_PROGRAMS "Build the Google Benchmark programs (timings: not in the sanitizer build)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

@@ -6,12 +6,13 @@ function(multigrain_benchmark name)
   set_tests_properties(${name}_smoke PROPERTIES LABELS "bench")
 endfunction()
 
-set(MULTIGRAIN_BENCH_LIBS multigrain::analytic)
-set(MULTIGRAIN_BENCH_SMOKE_FILTER ".")
-multigrain_benchmark(bench_analytic bench_analytic.cpp)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/solver.cmake)
+if(MULTIGRAIN_BENCHMARK_PROGRAMS)
+  set(MULTIGRAIN_BENCH_LIBS multigrain::analytic)
+  set(MULTIGRAIN_BENCH_SMOKE_FILTER ".")
+  multigrain_benchmark(bench_analytic bench_analytic.cpp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/solver.cmake)
+  endif()
 endif()
 
 # Phantom's log times (phantom_times.py, which the phantom_*.sh scripts use) against recorded and

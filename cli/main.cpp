@@ -10,6 +10,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -169,6 +170,11 @@ int main(int argc, char** argv) {
   } catch (const multigrain::ParameterError& e) {
     fmt::print(stderr, "multigrain: error: {}\n", printable(e.what()));
     return 2;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr,
+               "multigrain: error: out of memory: the run is too large for the memory this "
+               "process may use (the machine's, or a limit such as ulimit -v)\n");
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "multigrain: error: {}\n", printable(e.what()));
     return 1;

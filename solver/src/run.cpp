@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -348,6 +349,14 @@ RunResult run_with(const Physics& physics, const InitialState& init, const RunOp
   } catch (const std::runtime_error& e) {
     if (opt.on_failure) opt.on_failure(last_good, e.what());
     throw;
+  } catch (const std::bad_alloc&) {
+    // Out of memory in a serial part of a pass: a message and the last good state, as any
+    // runtime failure (the last good state is already held).
+    const std::string what = "out of memory at t = " + std::to_string(sph.time()) + ", step " +
+                             std::to_string(sph.steps()) +
+                             ": the run outgrew this machine's memory";
+    if (opt.on_failure) opt.on_failure(last_good, what);
+    throw std::runtime_error(what);
   }
   sph.synchronise();
   if (result.stopped_by.empty() && sph.time() < opt.tmax * (1.0 - 1e-14))

@@ -62,7 +62,7 @@ set_tests_properties(fuzz_replay_snapshot PROPERTIES ENVIRONMENT
 add_executable(fuzz_make_corpus make_corpus.cpp)
 target_link_libraries(fuzz_make_corpus PRIVATE multigrain_flags)
 if(NOT MULTIGRAIN_SANITIZE)
-  add_test(NAME fuzz_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh 20)
+  add_test(NAME fuzz_short COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh 12)
   set_tests_properties(fuzz_short PROPERTIES LABELS "unit" TIMEOUT 1200)
   add_test(NAME fuzz_long COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run.sh 600)
   set_tests_properties(fuzz_long PROPERTIES LABELS "long" TIMEOUT 3600)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -45,46 +46,57 @@ std::vector<std::vector<Entry>> gather(const ParticleSet<Dim>& Q, const Particle
   }
   const auto period = image_periods(box);
   std::string error;
+  std::size_t out_of_memory_at = 0;  // the particle (+1) whose list did not fit, if any
   const std::size_t n = Q.size();
 #pragma omp parallel for schedule(guided) if (n > 4096)
-  for (std::size_t q = 0; q < n; ++q) {
-    const double rq = reach * Q.h[q], rq2 = rq * rq;
-    std::array<std::vector<int>, 3> cell, image;
-    bool too_wide = false;
-    for (int d = 0; d < Dim; ++d)
-      too_wide |= !detail::axis_cells(g, box, d, Q.x[d][q], rq, NeighbourList::kMaxImage, cell[d],
-                                      image[d]);
-    for (int d = Dim; d < 3; ++d) {
-      cell[d] = {0};
-      image[d] = {0};
-    }
-    if (too_wide) {
+  for (std::size_t q = 0; q < n; ++q) try {
+      const double rq = reach * Q.h[q], rq2 = rq * rq;
+      std::array<std::vector<int>, 3> cell, image;
+      bool too_wide = false;
+      for (int d = 0; d < Dim; ++d)
+        too_wide |= !detail::axis_cells(g, box, d, Q.x[d][q], rq, NeighbourList::kMaxImage, cell[d],
+                                        image[d]);
+      for (int d = Dim; d < 3; ++d) {
+        cell[d] = {0};
+        image[d] = {0};
+      }
+      if (too_wide) {
 #pragma omp critical
-      error = "cross-set neighbour search: the kernel support of particle " +
-              std::to_string(Q.id[q]) + " spans more than " +
-              std::to_string(NeighbourList::kMaxImage) + " periodic box lengths";
-      continue;
-    }
-    auto& out = found[q];
-    for (std::size_t i = 0; i < cell[0].size(); ++i)
-      for (std::size_t j = 0; j < cell[1].size(); ++j)
-        for (std::size_t k = 0; k < cell[2].size(); ++k) {
-          const std::array<int, 3> im{image[0][i], image[1][j], image[2][k]};
-          const std::array<int, 3> cc{cell[0][i], cell[1][j], cell[2][k]};
-          std::array<int, Dim> c;
-          for (int d = 0; d < Dim; ++d) c[d] = cc[d];
-          const std::size_t ci = g.index(c);
-          for (std::size_t s = start[ci]; s < start[ci + 1]; ++s) {
-            const std::uint32_t t = members[s];
-            double r2 = 0.0;
-            for (int d = 0; d < Dim; ++d) {
-              const double dx = Q.x[d][q] - T.x[d][t] - im[d] * period[d];
-              r2 += dx * dx;
+        error = "cross-set neighbour search: the kernel support of particle " +
+                std::to_string(Q.id[q]) + " spans more than " +
+                std::to_string(NeighbourList::kMaxImage) + " periodic box lengths";
+        continue;
+      }
+      auto& out = found[q];
+      for (std::size_t i = 0; i < cell[0].size(); ++i)
+        for (std::size_t j = 0; j < cell[1].size(); ++j)
+          for (std::size_t k = 0; k < cell[2].size(); ++k) {
+            const std::array<int, 3> im{image[0][i], image[1][j], image[2][k]};
+            const std::array<int, 3> cc{cell[0][i], cell[1][j], cell[2][k]};
+            std::array<int, Dim> c;
+            for (int d = 0; d < Dim; ++d) c[d] = cc[d];
+            const std::size_t ci = g.index(c);
+            for (std::size_t s = start[ci]; s < start[ci + 1]; ++s) {
+              const std::uint32_t t = members[s];
+              double r2 = 0.0;
+              for (int d = 0; d < Dim; ++d) {
+                const double dx = Q.x[d][q] - T.x[d][t] - im[d] * period[d];
+                r2 += dx * dx;
+              }
+              if (r2 < rq2 && keep(q, t, r2)) out.emplace_back(t, NeighbourList::pack(im));
             }
-            if (r2 < rq2 && keep(q, t, r2)) out.emplace_back(t, NeighbourList::pack(im));
           }
-        }
-  }
+    } catch (const std::bad_alloc&) {
+      // A failed allocation must not escape the parallel region (std::terminate), and nothing
+      // here may allocate: the message is written after the region.
+#pragma omp atomic write
+      out_of_memory_at = q + 1;
+    }
+  if (out_of_memory_at > 0)
+    throw std::runtime_error("cross-set neighbour search: out of memory at particle " +
+                             std::to_string(Q.id[out_of_memory_at - 1]) +
+                             ": the smoothing lengths grew, or the run is too large for this "
+                             "machine");
   if (!error.empty()) throw std::runtime_error(error);
   return found;
 }

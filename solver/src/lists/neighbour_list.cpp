@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -127,6 +128,7 @@ void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double ker
   std::vector<std::size_t> chunk_begin(threads + 1, n);
   std::vector<std::uint64_t> own(n + 1, 0), own_core(n, 0);
   std::string error;
+  std::size_t out_of_memory_at = 0;  // the first particle (+1) of a share that did not fit
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -145,89 +147,103 @@ void build_neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box, double ker
     reserve_huge(imgs, (end - begin) * 64);
     std::array<std::vector<int>, Dim> axis_cell, axis_image;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> skin_entries;
-    for (std::size_t a = begin; a < end; ++a) {
-      const double ha = p.h[a], ra = reach * ha, ra2 = ra * ra;
-      bool too_wide = false;
-      for (int d = 0; d < Dim; ++d)
-        too_wide |= !detail::axis_cells(g, box, d, p.x[d][a], ra, NeighbourList::kMaxImage,
-                                        axis_cell[d], axis_image[d]);
-      if (too_wide) {
+    // An allocation that fails in here must not escape the parallel region (std::terminate,
+    // no message, no last good state): it is recorded and thrown after it.
+    try {
+      for (std::size_t a = begin; a < end; ++a) {
+        const double ha = p.h[a], ra = reach * ha, ra2 = ra * ra;
+        bool too_wide = false;
+        for (int d = 0; d < Dim; ++d)
+          too_wide |= !detail::axis_cells(g, box, d, p.x[d][a], ra, NeighbourList::kMaxImage,
+                                          axis_cell[d], axis_image[d]);
+        if (too_wide) {
 #pragma omp critical
-        error = "neighbour search: the kernel support of particle " + std::to_string(p.id[a]) +
-                " (" + std::to_string(ra) + ") spans more than " +
-                std::to_string(NeighbourList::kMaxImage) +
-                " periodic box lengths; use a longer box or more particles";
-        continue;
-      }
-      const std::size_t before = buf.size();
-      std::array<int, 3> image{0, 0, 0};
-      std::array<double, Dim> shifted;  // r_a minus the image displacement
-      auto visit = [&](std::size_t cell) {
-        const std::uint32_t code = NeighbourList::pack(image);
-        const bool own_image = image == std::array<int, 3>{0, 0, 0};
-        for (std::size_t k = start[cell]; k < start[cell + 1]; ++k) {
-          const std::uint32_t b = members[k];
-          if (b == a && own_image) continue;
-          double r2 = 0.0;
-          for (int d = 0; d < Dim; ++d) {
-            const double dx = shifted[d] - p.x[d][b];
-            r2 += dx * dx;
-          }
-          if (r2 < ra2) {
-            // Core entries first, the skin after them (see NeighbourList).
-            const double core = core_reach * std::max(ha, p.h[b]);
-            const bool in_core = r2 < core * core;
-            if (in_core) {
-              buf.push_back(b);
-              imgs.push_back(code);
-            } else {
-              skin_entries.emplace_back(b, code);
-            }
-            const double rb = reach * p.h[b];
-            if (!(r2 < rb * rb)) {  // b does not gather a: mirror entry (b, a, -image)
-              const std::array<int, 3> back{-image[0], -image[1], -image[2]};
-              mir.push_back({b, std::uint32_t(a), NeighbourList::pack(back), in_core});
-            }
-          }
+          error = "neighbour search: the kernel support of particle " + std::to_string(p.id[a]) +
+                  " (" + std::to_string(ra) + ") spans more than " +
+                  std::to_string(NeighbourList::kMaxImage) +
+                  " periodic box lengths; use a longer box or more particles";
+          continue;
         }
-      };
-      std::array<int, 3> cc{0, 0, 0};
-      for (std::size_t i = 0; i < axis_cell[0].size(); ++i) {
-        cc[0] = axis_cell[0][i];
-        image[0] = axis_image[0][i];
-        shifted[0] = p.x[0][a] - image[0] * period[0];
-        if constexpr (Dim == 1) {
-          visit(std::size_t(cc[0]));
-        } else {
-          for (std::size_t j = 0; j < axis_cell[1].size(); ++j) {
-            cc[1] = axis_cell[1][j];
-            image[1] = axis_image[1][j];
-            shifted[1] = p.x[1][a] - image[1] * period[1];
-            if constexpr (Dim == 2) {
-              visit(g.index({cc[0], cc[1]}));
-            } else {
-              for (std::size_t l = 0; l < axis_cell[2].size(); ++l) {
-                cc[2] = axis_cell[2][l];
-                image[2] = axis_image[2][l];
-                shifted[2] = p.x[2][a] - image[2] * period[2];
-                visit(g.index({cc[0], cc[1], cc[2]}));
+        const std::size_t before = buf.size();
+        std::array<int, 3> image{0, 0, 0};
+        std::array<double, Dim> shifted;  // r_a minus the image displacement
+        auto visit = [&](std::size_t cell) {
+          const std::uint32_t code = NeighbourList::pack(image);
+          const bool own_image = image == std::array<int, 3>{0, 0, 0};
+          for (std::size_t k = start[cell]; k < start[cell + 1]; ++k) {
+            const std::uint32_t b = members[k];
+            if (b == a && own_image) continue;
+            double r2 = 0.0;
+            for (int d = 0; d < Dim; ++d) {
+              const double dx = shifted[d] - p.x[d][b];
+              r2 += dx * dx;
+            }
+            if (r2 < ra2) {
+              // Core entries first, the skin after them (see NeighbourList).
+              const double core = core_reach * std::max(ha, p.h[b]);
+              const bool in_core = r2 < core * core;
+              if (in_core) {
+                buf.push_back(b);
+                imgs.push_back(code);
+              } else {
+                skin_entries.emplace_back(b, code);
+              }
+              const double rb = reach * p.h[b];
+              if (!(r2 < rb * rb)) {  // b does not gather a: mirror entry (b, a, -image)
+                const std::array<int, 3> back{-image[0], -image[1], -image[2]};
+                mir.push_back({b, std::uint32_t(a), NeighbourList::pack(back), in_core});
+              }
+            }
+          }
+        };
+        std::array<int, 3> cc{0, 0, 0};
+        for (std::size_t i = 0; i < axis_cell[0].size(); ++i) {
+          cc[0] = axis_cell[0][i];
+          image[0] = axis_image[0][i];
+          shifted[0] = p.x[0][a] - image[0] * period[0];
+          if constexpr (Dim == 1) {
+            visit(std::size_t(cc[0]));
+          } else {
+            for (std::size_t j = 0; j < axis_cell[1].size(); ++j) {
+              cc[1] = axis_cell[1][j];
+              image[1] = axis_image[1][j];
+              shifted[1] = p.x[1][a] - image[1] * period[1];
+              if constexpr (Dim == 2) {
+                visit(g.index({cc[0], cc[1]}));
+              } else {
+                for (std::size_t l = 0; l < axis_cell[2].size(); ++l) {
+                  cc[2] = axis_cell[2][l];
+                  image[2] = axis_image[2][l];
+                  shifted[2] = p.x[2][a] - image[2] * period[2];
+                  visit(g.index({cc[0], cc[1], cc[2]}));
+                }
               }
             }
           }
         }
+        own_core[a] = buf.size() - before;
+        for (const auto& [b, code] : skin_entries) {
+          buf.push_back(b);
+          imgs.push_back(code);
+        }
+        skin_entries.clear();
+        own[a + 1] = buf.size() - before;
       }
-      own_core[a] = buf.size() - before;
-      for (const auto& [b, code] : skin_entries) {
-        buf.push_back(b);
-        imgs.push_back(code);
-      }
-      skin_entries.clear();
-      own[a + 1] = buf.size() - before;
+    } catch (const std::bad_alloc&) {
+      // Nothing that allocates here: the message is written after the region.
+#pragma omp atomic write
+      out_of_memory_at = begin + 1;
     }
     buffers[t] = std::move(buf);
     image_buffers[t] = std::move(imgs);
     mirrors[t] = std::move(mir);
   }
+  if (out_of_memory_at > 0)
+    throw std::runtime_error(
+        "neighbour search: out of memory for the neighbour lists (one thread's share, from "
+        "particle " +
+        std::to_string(p.id[out_of_memory_at - 1]) +
+        "): the smoothing lengths grew, or the run is too large for this machine");
   if (!error.empty()) throw std::runtime_error(error);
 
   // Pass 2 (serial, so the order is fixed): entries of a are its own core, the mirrored core
