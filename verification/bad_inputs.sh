@@ -19,6 +19,8 @@ printf '# t = 1\ny,vy\n0.5,0\n' > "$inputs/nox.csv"
 printf '# t = 1\nx,vx,m,rho\n' > "$inputs/header-only.csv"
 printf '# t = nan\nx,vx,m,rho\n0.5,0,1,1\n' > "$inputs/t-nan.csv"
 printf '# t = -1\nx,vx,m,rho\n0.5,0,1,1\n' > "$inputs/negtime.csv"
+printf '# t = 1\nx,vx,m,rho\n0.5,0,-1,1\n' > "$inputs/negmass.csv"
+printf '# t = 1\nx,vx,m,rho,eps1\n0.5,0,1,1,1.5\n' > "$inputs/eps-over-1.csv"
 mkdir "$inputs/adir"
 "$mg" run soundwave --dim 1 --n 32 --tmax 0.1 --out "$inputs/snap.h5" --json "$inputs/snap.json"
 "$mg" run soundwave --dim 1 --n 32 --tmax 100 --max-steps 150 --checkpoint "$inputs/ck.h5" \
@@ -149,6 +151,9 @@ done <<EOF_TABLE
 1|no particles to compare|check soundwave $inputs/header-only.csv --format csv
 1|not finite and >= 0|check soundwave $inputs/t-nan.csv --format csv
 1|not finite and >= 0|check soundwave $inputs/negtime.csv --format csv
+# values in a file outside their range: the file, the line, the column and the range
+1|negmass.csv:3: column 'm': -1 is not in (0, inf)|check soundwave $inputs/negmass.csv --format csv
+1|eps-over-1.csv:3: column 'eps1': 1.5 is not in \[0, 1\]|check diffusion $inputs/eps-over-1.csv --format csv
 # exact solutions at their extremes: a refusal with the range, never an abort or a NaN
 2|--t|analytic dustybox --t -1
 2|1e-6|analytic dustybox --rhod 1e-12,1 --K 1,1

@@ -240,6 +240,25 @@ SnapshotFile read_csv_text(const std::string& text, const std::string& name) {
                                              line_number, columns[c], cells[c]));
       row[columns[c]] = value;
     }
+    // The ranges our own HDF5 reader holds a file to: a mass or density that is not positive,
+    // a negative energy or a dust fraction outside [0, 1] is the file's error, not a result.
+    const auto require_in = [&](const std::string& column, auto allowed, const char* range) {
+      const auto it = row.find(column);
+      if (it != row.end() && !allowed(it->second))
+        throw std::runtime_error(fmt::format("{}:{}: column '{}': {} is not in {}", name,
+                                             line_number, column, it->second, range));
+    };
+    require_in(
+        "m", [](double v) { return v > 0; }, "(0, inf)");
+    require_in(
+        "h", [](double v) { return v > 0; }, "(0, inf)");
+    require_in(
+        "rho", [](double v) { return v > 0; }, "(0, inf)");
+    require_in(
+        "u", [](double v) { return v >= 0; }, "[0, inf)");
+    for (int j = 1; row.contains("eps" + std::to_string(j)); ++j)
+      require_in(
+          "eps" + std::to_string(j), [](double v) { return v >= 0 && v <= 1; }, "[0, 1]");
     const double type_value = row.contains("type") ? row["type"] : 0.0;
     if (!(type_value >= 0 && type_value <= 100) || type_value != std::floor(type_value))
       throw std::runtime_error(
