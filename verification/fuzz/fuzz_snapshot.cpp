@@ -13,6 +13,7 @@
 #include <string>
 
 #include "multigrain/readers/readers.hpp"
+#include "snapshot_invariants.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path path =
@@ -24,15 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const auto file = multigrain::readers::read_snapshot(path, "auto");
-    const auto& s = file.snapshot;
-    for (int d = 0; d < s.dim; ++d)
-      if (s.x[std::size_t(d)].size() != s.size() || s.v[std::size_t(d)].size() != s.size())
-        std::abort();
-    if (s.h.size() != s.size() || s.rho.size() != s.size()) std::abort();
-    for (const auto& eps : s.eps)
-      if (eps.size() != s.size()) std::abort();
-    for (const auto& phase : s.dust_phases)
-      if (phase.h.size() != phase.size() || phase.x[0].size() != phase.size()) std::abort();
+    multigrain::fuzz::abort_unless_consistent(file.snapshot, file.snapshot.dim);
   } catch (const std::exception&) {
     // A clear error is the right answer to a bad file.
   }
