@@ -200,9 +200,30 @@ void phantom_settling_frame(solver::Snapshot& s, const readers::SnapshotFile& f,
   std::swap(s.v[1], s.v[2]);
   for (int d = 0; d < 3; ++d)
     for (double& x : s.x[d]) x *= udist / H;
+  // h and rho too: a spacing (m/rho)^(1/3) is read in H like the heights it divides (the front's
+  // error in spacings was in udist, 4x too many for Phantom's 10 au unit).
+  const double volume_per_udist3 = std::pow(udist / H, 3);
+  for (double& h : s.h) h *= udist / H;
+  for (double& rho : s.rho) rho /= volume_per_udist3;
   s.t *= utime * omega;
   frame["length_unit_H_per_udist"] = udist / H;
   frame["time_unit_per_utime"] = utime * omega;
+}
+
+/// Phantom's 3D column in our frame: its box width in H and the particles across it at the
+/// midplane, from the smallest h (the densest layer) over the header's hfact.
+std::pair<double, double> phantom_column_geometry(const solver::Snapshot& s,
+                                                  const readers::SnapshotFile& f,
+                                                  const std::map<std::string, double>& frame,
+                                                  const std::string& path) {
+  const double to_H = frame.at("length_unit_H_per_udist");
+  const double Lxy = (f.hi[0] - f.lo[0]) * to_H, hfact = header_value(f, "hfact", 1.2);
+  if (!(Lxy > 0) || !std::isfinite(Lxy) || s.h.empty())
+    throw std::runtime_error(
+        fmt::format("{}: a settling column {} H wide (header xmax - xmin) with {} gas particles",
+                    path, Lxy, s.h.size()));
+  const double h_min = *std::min_element(s.h.begin(), s.h.end());  // in H (the frame's)
+  return {Lxy, std::max(8.0, std::round(Lxy / (h_min / hfact)))};
 }
 
 json totals_json(const solver::Snapshot& s, const readers::SnapshotFile& f) {
@@ -281,14 +302,29 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     params[k] = v;
     sources[k] = "given";
   }
-  const ParamValues values = ParamValues::parse(scene.params, params);
+  ParamValues values = ParamValues::parse(scene.params, params);
+  solver::Snapshot snap = file.snapshot;
+  std::map<std::string, double> frame_scales;
+  if (scene.name == "settling" && file.format.starts_with("phantom")) {
+    phantom_settling_frame(snap, file, values, frame_scales);
+    // The column's width and midplane resolution from the dump: our scene's default 200 across
+    // is a 1D count (4e7 particles in 3D, 80 GB, built only to be compared against), and its
+    // particles set where the dust top parts a layer, which a column unlike the file's misplaces.
+    if (values.integer("dim") == 3 && file.box_known) {
+      const auto& [Lxy, across] = phantom_column_geometry(snap, file, frame_scales, path);
+      for (const auto& [name, value, note] :
+           {std::tuple{"Lxy", Lxy, "file (box width in H)"},
+            std::tuple{"n", across, "file (box width over the midplane spacing h/hfact)"}})
+        if (!given.contains(name)) {
+          params[name] = fmt::format("{}", value);
+          sources[name] = note;
+        }
+      values = ParamValues::parse(scene.params, params);
+    }
+  }
   for (const auto& spec : scene.params)
     if (!sources.contains(spec.name)) sources[spec.name] = "default";
   const scenes::SceneSetup setup = scene.build(values);
-  solver::Snapshot snap = file.snapshot;
-  std::map<std::string, double> frame_scales;
-  if (scene.name == "settling" && file.format.starts_with("phantom"))
-    phantom_settling_frame(snap, file, values, frame_scales);
   if (x_shift != 0.0) {
     // Into our frame; positions wrapped into [0, L).
     const double L = values.number("L");
@@ -367,7 +403,7 @@ void check_command(const scenes::SceneInfo& scene, const CLI::App& sub, const Ch
   out["snapshots"] = json::array();
   for (const auto& file : o.files)
     out["snapshots"].push_back(check_file(scene, given, file, o.format));
-  const std::string text = out.dump(2) + "\n";
+  const std::string text = json_text(out, 2);
   if (o.json.empty())
     std::cout << text;
   else

@@ -27,6 +27,13 @@ void check_output_path(const std::string& option, const std::string& path);
 void check_distinct_paths(const std::vector<std::pair<std::string, std::string>>& paths,
                           const std::vector<std::pair<std::string, std::string>>& may_share = {});
 
+/// JSON text for a file or stdout. Strings from outside (a path, a Phantom header's fileident)
+/// may hold bytes that are not UTF-8, which JSON cannot carry: each is written as U+FFFD, where
+/// nlohmann's default would throw after the run.
+inline std::string json_text(const nlohmann::json& j, int indent) {
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 /// `multigrain check`'s JSON for one snapshot (for the report's external-snapshot section).
 nlohmann::json check_snapshot(const std::string& problem,
                               const std::map<std::string, std::string>& given,

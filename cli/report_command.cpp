@@ -136,7 +136,7 @@ void verify_command(const VerifyCli& o) {
   if (!o.json.empty()) {
     nlohmann::json all = studies::to_json(results, options);
     if (!mutants.is_null()) all["mutants"] = mutants;
-    write_text_atomically(o.json, all.dump(1) + "\n");
+    write_text_atomically(o.json, json_text(all, 1));
   }
   if (!all_passed(results)) throw std::runtime_error("a study failed its expectation (see above)");
 }
@@ -244,7 +244,7 @@ void report_command(const VerifyCli& o) {
   print_mutants(mutants);
   if (!mutants.is_null()) all["mutants"] = mutants;
   const auto results_json = out / "results.json";
-  write_text_atomically(results_json, all.dump(1) + "\n");
+  write_text_atomically(results_json, json_text(all, 1));
   // The renderer runs as a program with its arguments, never through a shell: no path can be
   // read as a command, whatever quotes or characters it holds.
   const std::vector<std::string> command = {python(), renderer.string(), results_json.string(),

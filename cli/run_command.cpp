@@ -258,7 +258,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
       // written whatever the cadence: the stopping state is the file the message names.
       if (c.step % checkpoint_every == 0 || stop_signal.load()) {
         solver::SnapshotMetadata with_outputs = meta;
-        if (!outputs.empty()) with_outputs.outputs_json = outputs.dump();
+        if (!outputs.empty()) with_outputs.outputs_json = json_text(outputs, -1);
         try {
           solver::write_hdf5(opts.checkpoint, c, with_outputs);
         } catch (const std::exception& e) {
@@ -290,7 +290,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   if (!out.empty()) solver::write_hdf5(out, result.final, meta);
   nlohmann::json summary = studies::run_summary(scene.name, values, setup, result);
   if (!outputs.empty()) summary["outputs"] = outputs;
-  const std::string text = summary.dump(2) + "\n";
+  const std::string text = json_text(summary, 2);
   if (opts.json.empty())
     std::cout << text;
   else

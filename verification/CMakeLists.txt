@@ -38,6 +38,9 @@ set_tests_properties(cli_bad_inputs PROPERTIES LABELS "unit;cli")
 add_test(NAME cli_corrupt_files COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_files_test.py
   $<TARGET_FILE:multigrain> ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/phantom 100)
 set_tests_properties(cli_corrupt_files PROPERTIES LABELS "cli")
+add_test(NAME analytic_extremes COMMAND /usr/bin/python3
+  ${CMAKE_CURRENT_SOURCE_DIR}/analytic_extremes.py $<TARGET_FILE:multigrain>)
+set_tests_properties(analytic_extremes PROPERTIES LABELS "unit;cli")
 if(NOT MULTIGRAIN_SANITIZE)
   add_test(NAME cli_out_of_memory COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_memory_test.sh
     $<TARGET_FILE:multigrain>)

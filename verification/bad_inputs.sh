@@ -22,6 +22,15 @@ printf '# t = -1\nx,vx,m,rho\n0.5,0,1,1\n' > "$inputs/negtime.csv"
 printf '# t = 1\nx,vx,m,rho\n0.5,0,-1,1\n' > "$inputs/negmass.csv"
 printf '# t = 1\nx,vx,m,rho,eps1\n0.5,0,1,1,1.5\n' > "$inputs/eps-over-1.csv"
 mkdir "$inputs/adir"
+# Phantom's own dump with one value made bad, as another code might have written it.
+settle="$fixtures/dustsettle_10grains/dustsettle_00001"
+edit="$(cd "$(dirname "$0")" && pwd)/phantom_edit.py"
+python3 "$edit" "$settle" "$inputs/p-eps.dump" dustfrac 3 7 1.5
+python3 "$edit" "$settle" "$inputs/p-negeps.dump" dustfrac 1 1 -0.1
+python3 "$edit" "$settle" "$inputs/p-h0.dump" h 1 5 0
+python3 "$edit" "$settle" "$inputs/p-time.dump" time 1 1 -1
+python3 "$edit" "$settle" "$inputs/p-hfact.dump" hfact 1 1 0
+python3 "$edit" "$settle" "$inputs/p-x-nan.dump" x 1 9 nan
 "$mg" run soundwave --dim 1 --n 32 --tmax 0.1 --out "$inputs/snap.h5" --json "$inputs/snap.json"
 "$mg" run soundwave --dim 1 --n 32 --tmax 100 --max-steps 150 --checkpoint "$inputs/ck.h5" \
   --checkpoint-every 100 --out "$inputs/stopped.h5" --json "$inputs/ck.json" 2>/dev/null
@@ -154,13 +163,36 @@ done <<EOF_TABLE
 # values in a file outside their range: the file, the line, the column and the range
 1|negmass.csv:3: column 'm': -1 is not in (0, inf)|check soundwave $inputs/negmass.csv --format csv
 1|eps-over-1.csv:3: column 'eps1': 1.5 is not in \[0, 1\]|check diffusion $inputs/eps-over-1.csv --format csv
+# values in another code's file outside their range: the file, the array, the particle, the range
+1|array 'dustfrac' 3, particle 7: 1.5 is not in \[0, 1\]|check settling $inputs/p-eps.dump
+1|array 'dustfrac' 1, particle 1: -0.1 is not in \[0, 1\]|check settling $inputs/p-negeps.dump
+1|particle 5 of type 1 has mass|check settling $inputs/p-h0.dump
+1|time = -1 (hfact in (0, inf), time in \[0, inf))|check settling $inputs/p-time.dump
+1|hfact = 0|check settling $inputs/p-hfact.dump
+1|array 'x' holds a non-finite value (nan) at particle 9|check settling $inputs/p-x-nan.dump
+# lists longer than any run takes are refused before they are expanded
+2|'0:1:100000000' holds 100000000 values; at most 100|analytic dustybox --rhod 0:1:100000000
+2|holds 100000000 values; at most 100|run dustybox --rhod 0:1:100000000
+2|--x: '0:1:1e7' holds 10000000 values; at most 1000000|analytic dustywave --x 0:1:1e7
+2|--t: '0:1:1e9' holds 1000000000 values; at most 1000000|analytic dustywave --t 0:1:1e9
 # exact solutions at their extremes: a refusal with the range, never an abort or a NaN
 2|--t|analytic dustybox --t -1
 2|1e-6|analytic dustybox --rhod 1e-12,1 --K 1,1
+2|species 1's drag rate|analytic dustywave --K 1e300
+2|species 1's drag rate|analytic dustywave --tau 1e-300
+2|below double precision|analytic dustywave --K 0 --t 1e300
+2|linearisation holds only|analytic dustywave --K 0 --t 1e4
+2|below double precision|analytic soundwave --t 1e300
+2|integrated up to 1e+09 orbits|analytic settling --t 1e300
+2|--x: a starting height of inf cm|analytic settling-front --t 15 --x 1e300
+1|rho_d = inf at x = -0.5|analytic dustyshock --dtg 1e300 --t 0.2
 # runs that cannot finish or cannot fit
 1|cannot finish|run dustywave --method onefluid --K 1e-300
 2|GB of memory|run dustybox --dim 3 --n 100000
 2|GB of memory|MULTIGRAIN_MAX_MEMORY=1e6 run soundwave --dim 1 --n 10000 --tmax 0.1
+2|the run's 101000 particles (1000 gas or mixture, 100 dust phase(s)|MULTIGRAIN_MAX_MEMORY=5e7 run dustybox --dim 1 --n 1000 --rhod 0.1:1:100 --K 1
+2|100 one-fluid species): 1e+04 particles|MULTIGRAIN_MAX_MEMORY=2e7 run dustywave --method onefluid --dim 1 --n 10000 --rhod 0.001 --species 100
+2|a stratified column of 200 across|MULTIGRAIN_MAX_MEMORY=1e9 run settling --dim 3
 2|MULTIGRAIN_MAX_MEMORY|MULTIGRAIN_MAX_MEMORY=lots run soundwave --dim 1 --n 32 --tmax 0.1
 # options that do not apply to the run asked for: refused, not ignored
 2|--ny: given, but|run soundwave --dim 1 --ny 6
@@ -170,6 +202,8 @@ done <<EOF_TABLE
 2|--cdrag: given, but|run dustybox --cdrag 0.5
 2|--reconstruct: given, but|run dustywave --method onefluid --reconstruct mc
 2|--Lxy: given, but|run settling --dim 1 --Lxy 0.5
+2|--gamma: given, but problem dustywave|analytic dustywave --gamma 1.4
+2|--gamma: given, but problem soundwave|analytic soundwave --eos isothermal --gamma 2
 # an output that cannot be written is refused before the run (the name as the write makes it)
 2|--out: '/proc/x.h5' cannot be written|run soundwave --out /proc/x.h5
 2|--json: 'nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnx.json' cannot be written|run soundwave --json nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnx.json

@@ -6,6 +6,7 @@
 #include <gsl/gsl_poly.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -86,12 +87,137 @@ DustyWave::DustyWave(DustyWaveSetup setup, Eigen::VectorXcd initial_amplitudes)
     A_(v, v) = -K / rd;  // (4)
     A_(v, 1) = K / rd;
   }
+  // Scaling and squaring loses the wave to round-off as the drag rate outruns it: against a
+  // long-double exp(At) (1 species, rho_g = rho_d = 1, t = 0.3) the error relative to the
+  // perturbation is 2e-12 at a rate of 3e5 k cs, 3e-9 at 3e7 and 4e-7 at 3e9, 5 % at 3e14 (K =
+  // 1e15 printed a wave 5 % off, and K = 1e25 none at all). Refused past 1e8 k cs.
+  // A trace species (rho_d/rho_g <= 1e-10) that is that stiff is solved apart (trace_solution):
+  // its backreaction is below 1e-10 of the wave, and the rest is exact. A trace of 1e-12 at K =
+  // 1e3 had given the gas's wave 0.7 % off, through a rate of 1e15.
+  constexpr double kMaxStiffness = 1e8, kTrace = 1e-10;
+  for (std::size_t j = 0; j < species(); ++j) {
+    const double per_K = 1.0 / setup_.rho_d[j] + 1.0 / setup_.rho_g;
+    const double rate = setup_.K[j] * per_K, wave = k_ * setup_.cs;
+    if (rate <= kMaxStiffness * wave) {
+      solved_.push_back(j);
+    } else if (setup_.rho_d[j] <= kTrace * setup_.rho_g) {
+      trace_.push_back(j);
+    } else {
+      throw ParameterError(fmt::format(
+          "parameter --K: species {}'s drag rate K (1/rho_d + 1/rho_g) = {:g} is {:g} times the "
+          "wave's k cs; exp(A t) is exact to 1e-8 of the wave only up to 1e8 times (K <= {:g} "
+          "here); the perfectly coupled limit is the dusty sound wave of speed "
+          "cs sqrt(rho_g/rho)",
+          j + 1, rate, rate / wave, kMaxStiffness * wave / per_K));
+    }
+  }
+  // The system solved by exp(A t): the gas and the species that are not trace ones.
+  std::vector<int> rows;
+  for (int g = 0; g < gas_vars_; ++g) rows.push_back(g);
+  for (std::size_t j : solved_) {
+    rows.push_back(rho_d_index(j));
+    rows.push_back(v_d_index(j));
+  }
+  const auto m = Eigen::Index(rows.size());
+  A_solved_ = Eigen::MatrixXcd::Zero(m, m);
+  X0_solved_ = Eigen::VectorXcd(m);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    X0_solved_(a) = X0_(rows[std::size_t(a)]);
+    for (Eigen::Index b = 0; b < m; ++b)
+      A_solved_(a, b) = A_(rows[std::size_t(a)], rows[std::size_t(b)]);
+  }
+  for (std::size_t j : trace_) A_solved_(1, 1) += setup_.K[j] / rg;  // its drag on the gas: none
+  solved_rows_ = std::move(rows);
+  if (!trace_.empty()) {
+    // The gas velocity as a sum of modes, v_g(t) = sum_i a_i e^{lambda_i t}, drives the traces.
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> modes(A_solved_);
+    const Eigen::FullPivLU<Eigen::MatrixXcd> lu(modes.eigenvectors());
+    if (modes.info() != Eigen::Success || !lu.isInvertible() || lu.rcond() < 1e-10)
+      throw ParameterError(
+          "dustywave: the gas's modes have no well-conditioned basis to drive the trace dust "
+          "species (rho_d <= 1e-10 rho_g) with; give them a weaker drag");
+    const Eigen::VectorXcd c = lu.solve(X0_solved_);
+    mode_rates_ = modes.eigenvalues();
+    gas_velocity_modes_ = modes.eigenvectors().row(1).transpose().cwiseProduct(c);
+  }
+  stationary_after_ = stationary_time();
+}
+
+double DustyWave::stationary_time() const {
+  // A species without drag streams freely (its density grows as t): never stationary.
+  for (double K : setup_.K)
+    if (K == 0.0) return std::numeric_limits<double>::infinity();
+  const Eigen::VectorXcd lambda =
+      Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(A_solved_, false).eigenvalues();
+  const double scale = A_solved_.cwiseAbs().maxCoeff();
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const auto& l : lambda) {
+    if (std::abs(l) <= 1e-10 * scale) continue;  // a stationary mode (dust at rest, gas uniform)
+    slowest = std::min(slowest, -l.real());
+  }
+  // e^{-40} = 4e-18: every moving mode at round-off of its start.
+  return slowest > 0 ? 40.0 / slowest : std::numeric_limits<double>::infinity();
 }
 
 Eigen::VectorXcd DustyWave::amplitudes(double t) const {
-  const Eigen::MatrixXcd At = A_ * t;
-  const Eigen::MatrixXcd E = At.exp();
-  return E * X0_;
+  // Past the time every moving mode has decayed to round-off the state no longer changes:
+  // evaluated there, as the limit t -> inf. Scaling and squaring at t = 1e300 had lost the
+  // stationary dust density (1 - 6.3e-7 at x = 0, K = 1000) and printed the background.
+  const double t_eval = std::min(t, stationary_after_);
+  constexpr double kMaxPhase = 1e10;  // radians: past it, an undamped phase is round-off
+  if (k_ * setup_.cs * t_eval > kMaxPhase)
+    throw ParameterError(fmt::format(
+        "parameter --t: {} puts the wave's phase k cs t at {:g} radians, below double "
+        "precision for a wave that has not decayed by then; allowed t <= {:g} (1e10 / (k cs))",
+        t, k_ * setup_.cs * t_eval, kMaxPhase / (k_ * setup_.cs)));
+  const Eigen::VectorXcd solved = (A_solved_ * t_eval).exp() * X0_solved_;
+  Eigen::VectorXcd X(X0_.size());
+  for (std::size_t a = 0; a < solved_rows_.size(); ++a)
+    X(solved_rows_[a]) = solved(Eigen::Index(a));
+  for (std::size_t j : trace_) trace_solution(j, t_eval, X);
+  if (!X.allFinite())
+    throw ParameterError(fmt::format("dustywave: exp(A t) is not finite at t = {}", t));
+  // The linear solution holds while each density perturbation is small against its background;
+  // one as large as it would make the density negative (K = 0: the dust's grows as A k cs t).
+  const auto refuse_nonlinear = [&](const char* field, std::complex<double> amplitude,
+                                    double background) {
+    if (std::abs(amplitude) >= background)
+      throw ParameterError(fmt::format(
+          "parameter --t: at t = {} the linear solution's {} perturbation is {:g} of its "
+          "background, so the density would be negative: the linearisation holds only while "
+          "it is << 1; give a smaller --t or --amp",
+          t, field, std::abs(amplitude) / background));
+  };
+  refuse_nonlinear("rho_g", X(0), setup_.rho_g);
+  for (std::size_t j = 0; j < species(); ++j)
+    refuse_nonlinear("rho_d", X(rho_d_index(j)), setup_.rho_d[j]);
+  return X;
+}
+
+void DustyWave::trace_solution(std::size_t j, double t, Eigen::VectorXcd& X) const {
+  // dv_d/dt = r (v_g - v_d), r = K/rho_d, with v_g = sum_i a_i e^{lambda_i t}:
+  // v_d = sum_i a_i r/(r + lambda_i) e^{lambda_i t} + (v_d(0) - sum_i a_i r/(r + lambda_i))
+  // e^{-rt}, and d rho_d/dt = -i k rho_d v_d integrates each exponential, (e^{lambda t} -
+  // 1)/lambda.
+  const double r = setup_.K[j] / setup_.rho_d[j];
+  const auto grown = [t](Complex lambda) {  // (e^{lambda t} - 1)/lambda, t where lambda t ~ 0
+    const Complex lt = lambda * t;
+    if (std::abs(lt) < 1e-8) return t * (1.0 + 0.5 * lt);
+    return lt.real() < -745.0 ? -1.0 / lambda : (std::exp(lt) - 1.0) / lambda;
+  };
+  const auto decayed = [](Complex lt) { return lt.real() < -745.0 ? Complex(0.0) : std::exp(lt); };
+  Complex v = 0.0, integral = 0.0, forced = 0.0;
+  for (Eigen::Index i = 0; i < mode_rates_.size(); ++i) {
+    const Complex amplitude = gas_velocity_modes_(i) * r / (r + mode_rates_(i));
+    forced += amplitude;
+    v += amplitude * decayed(mode_rates_(i) * t);
+    integral += amplitude * grown(mode_rates_(i));
+  }
+  const Complex transient = X0_(v_d_index(j)) - forced;
+  v += transient * decayed(Complex(-r * t));
+  integral += transient * grown(Complex(-r));
+  X(v_d_index(j)) = v;
+  X(rho_d_index(j)) = X0_(rho_d_index(j)) - Complex(0.0, k_) * setup_.rho_d[j] * integral;
 }
 
 Eigen::VectorXcd DustyWave::frequencies() const {
@@ -215,7 +341,7 @@ ProblemInfo dustywave_problem() {
     s.K = drag_coefficients(v, s.rho_g, s.rho_d);
     s.cs = v.number("cs");
     s.adiabatic = v.choice("eos") == "adiabatic";
-    s.gamma = v.number("gamma");
+    if (s.adiabatic) s.gamma = v.number("gamma");  // an isothermal gas has none
     s.L = v.number("L");
     s.mode = int(v.integer("mode"));
     s.amp = v.number("amp");

@@ -240,6 +240,14 @@ ProblemInfo settling_problem() {
   p.default_t = "15";
   p.default_x = "0:7.5:16";
   p.evaluate = [](const ParamValues& v, double t, const std::vector<double>& x) {
+    // Past 1e9 orbits GSL's integration broke down ("problem with user-supplied function" at
+    // t = 1e300); by then every grain the paper's column holds has settled (the slowest, 0.1
+    // um, falls by e in ~1.6e6 orbits). Refused with the range, not returned as a failure.
+    constexpr double kMaxOrbits = 1e9;
+    if (t > kMaxOrbits)
+      throw ParameterError(
+          fmt::format("parameter --t: {} orbits; the column's PDE is integrated up to {:g} orbits",
+                      t, kMaxOrbits));
     SettlingColumnSetup s;
     s.disc = settling_disc_from(v);
     s.nz = static_cast<std::size_t>(v.integer("nz"));

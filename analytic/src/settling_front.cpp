@@ -4,10 +4,9 @@
 // Mathis, Rumpl & Nordsieck 1977, ApJ 217, 425 (MRN size distribution).
 #include <fmt/format.h>
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_sf_expint.h>
 
 #include <cmath>
-#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -109,51 +108,71 @@ double SettlingDisc::stopping_time(std::size_t j, double rho) const {
   return wrong * rho_grain * sizes_cm[j] / (rho * thermal_speed());
 }
 
-namespace {
-
-struct FrontOde {
-  const SettlingDisc* disc;
-  std::size_t j;
-  double omega2;
-};
-
-// u = ln|z|: du/dt = -tau_j(z) Omega^2, tau_j with the gas-only density (test-particle limit).
-int front_rhs(double /*t*/, const double y[], double dydt[], void* params) {
-  const auto* p = static_cast<const FrontOde*>(params);
-  const double z = std::exp(y[0]);
-  dydt[0] = -p->disc->stopping_time(p->j, p->disc->rho_gas(z)) * p->omega2;
-  return std::isfinite(dydt[0]) ? GSL_SUCCESS : GSL_EBADFUNC;
-}
-
-struct DriverDeleter {
-  void operator()(gsl_odeiv2_driver* d) const { gsl_odeiv2_driver_free(d); }
-};
-
-}  // namespace
-
 SettlingFront::SettlingFront(SettlingDisc disc) : disc_(std::move(disc)) {
   disc_.validate();
 }
 
+namespace {
+
+/// E1(w) for w > 0, 0 where it underflows (w > ~700: a grain so high that it falls at once).
+double exponential_integral_e1(double w) {
+  if (w > 750.0) return 0.0;  // e^{-w}/w below the smallest double (and w may be infinite)
+  gsl_sf_result r;
+  const int status = gsl_sf_expint_E1_e(w, &r);
+  if (status == GSL_EUNDRFLW) return 0.0;
+  if (status != GSL_SUCCESS)
+    throw std::runtime_error(
+        fmt::format("settling front: E1({}) failed: {}", w, detail::gsl_last_error()));
+  return r.val;
+}
+
+}  // namespace
+
 double SettlingFront::height(std::size_t j, double z0, double t) const {
   if (j >= disc_.species()) throw std::out_of_range("SettlingFront::height: species index");
   if (!(t >= 0)) throw ParameterError(fmt::format("parameter --t: {} must be >= 0", t));
+  if (!std::isfinite(z0))
+    throw ParameterError(
+        fmt::format("parameter --x: a starting height of {} cm is not finite", z0));
   if (z0 == 0 || t == 0) return z0;
-  FrontOde ode{&disc_, j, disc_.omega() * disc_.omega()};
-  gsl_odeiv2_system sys{front_rhs, nullptr, 1, &ode};
-  // First step: a small fraction of the local settling time 1/(tau Omega^2), at most t.
-  const double rate = disc_.stopping_time(j, disc_.rho_gas(z0)) * ode.omega2;
-  const double h0 = std::min(t, 1e-3 / rate);
   detail::gsl_errors_as_status();
-  std::unique_ptr<gsl_odeiv2_driver, DriverDeleter> driver(
-      gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, h0, 1e-13, 0.0));
-  gsl_odeiv2_driver_set_nmax(driver.get(), 1000000);
-  double time = 0, y[1] = {std::log(std::abs(z0))};
-  const int status = gsl_odeiv2_driver_apply(driver.get(), &time, t, y);
-  if (status != GSL_SUCCESS)
-    throw std::runtime_error(fmt::format("settling-front ODE failed: {} ({})", gsl_strerror(status),
-                                         detail::gsl_last_error()));
-  return std::copysign(std::exp(y[0]), z0);
+  const double omega2 = disc_.omega() * disc_.omega(), H = disc_.scale_height();
+  // tau_j = tau0 exp(z^2/2H^2) (Epstein, tau ~ 1/rho_g), or a constant tau_j: with w = z^2/2H^2,
+  // dz/dt = -tau Omega^2 z integrates to E1(w(t)) = E1(w0) + 2 tau0 Omega^2 t, and to
+  // z = z0 exp(-tau Omega^2 t) when tau is constant. Closed forms hold at every t: the ODE they
+  // replace had run out of steps at t = 1e300 or a size of 1e300 um.
+  const double tau0 = disc_.stopping_time(j, disc_.rho_g0);
+  if (!disc_.tau_const.empty()) return z0 * std::exp(-tau0 * omega2 * t);
+  const double w0 = 0.5 * (z0 / H) * (z0 / H);
+  // Near the midplane tau = tau0 (1 + w): below w0 = 1e-17 the correction is below round-off.
+  if (w0 < 1e-17) return z0 * std::exp(-tau0 * omega2 * t);
+  const double target = exponential_integral_e1(w0) + 2.0 * tau0 * omega2 * t;
+  if (!std::isfinite(target)) return std::copysign(0.0, z0);
+  // Solve E1(e^l) = target for l = ln w, decreasing in l: bracketed by ln w0 (E1 <= target)
+  // and -gamma - target - 1 (E1(w) ~ -gamma - ln w for small w, so E1 >= target there).
+  constexpr double kEulerGamma = 0.57721566490153286;
+  // ln w0 from z0 itself: w0 overflows for a start above ~1e154 H, its logarithm does not.
+  double hi = 2.0 * std::log(std::abs(z0) / H) - std::log(2.0),
+         lo = std::min(hi, -kEulerGamma - target - 1.0);
+  if (lo < -1500.0) return std::copysign(0.0, z0);  // z ~ e^{-750} H: below the smallest double
+  double l = 0.5 * (lo + hi);
+  for (int it = 0; it < 200; ++it) {
+    // Below w = e^{-40} the series E1 = -gamma - ln w + w - ... is exact to round-off (and
+    // takes l itself: e^l underflows to 0 below -745, where E1(0) is GSL's domain error).
+    const double w = std::exp(l);
+    const double e1 = l < -40.0 ? -kEulerGamma - l + w : exponential_integral_e1(w);
+    const double excess = e1 - target;
+    (excess > 0 ? lo : hi) = l;
+    // Newton in l (dE1/dl = -e^{-w}), kept inside the bracket; else bisection.
+    const double newton = l + excess / std::exp(-w);
+    const double next = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+    if (std::abs(next - l) <= 1e-15 * std::max(1.0, std::abs(l))) {
+      l = next;
+      break;
+    }
+    l = next;
+  }
+  return std::copysign(H * std::sqrt(2.0) * std::exp(0.5 * l), z0);
 }
 
 double SettlingFront::front_height(std::size_t j, double t) const {

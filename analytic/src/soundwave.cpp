@@ -1,6 +1,8 @@
 // Linear gas sound wave (see soundwave.hpp).
 #include "multigrain/analytic/soundwave.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -22,6 +24,14 @@ SoundWave::SoundWave(SoundWaveSetup setup)
 }
 
 Table SoundWave::evaluate(double t, const std::vector<double>& x) const {
+  // The phase k (x - cs t) past ~1e10 radians is below double precision (t = 1e300 had
+  // printed a wave at a phase that is only round-off).
+  constexpr double kMaxPhase = 1e10;
+  if (k_ * setup_.cs * t > kMaxPhase)
+    throw ParameterError(fmt::format(
+        "parameter --t: {} puts the wave's phase k cs t at {:g} radians, below double precision; "
+        "allowed t <= {:g} (1e10 / (k cs))",
+        t, k_ * setup_.cs * t, kMaxPhase / (k_ * setup_.cs)));
   const std::size_t m = x.size();
   Table table;
   table.add("x", m) = x;
@@ -62,7 +72,7 @@ ProblemInfo soundwave_problem() {
     s.rho = v.number("rhog");
     s.cs = v.number("cs");
     s.adiabatic = v.choice("eos") == "adiabatic";
-    s.gamma = v.number("gamma");
+    if (s.adiabatic) s.gamma = v.number("gamma");  // an isothermal gas has none
     s.L = v.number("L");
     s.mode = int(v.integer("mode"));
     s.amp = v.number("amp");

@@ -34,13 +34,21 @@ double available_memory_bytes() {
 }
 
 void check_particle_budget(double particles, int dim, const std::string& what) {
-  const double need = particles * bytes_per_particle(dim), have = available_memory_bytes();
+  check_run_budget(particles, 0.0, dim, what);
+}
+
+void check_run_budget(double particles, double species_particles, int dim,
+                      const std::string& what) {
+  const double need =
+      particles * bytes_per_particle(dim) + species_particles * kBytesPerParticleSpecies;
+  const double have = available_memory_bytes();
   if (std::isgreater(need, have))
     throw ParameterError(fmt::format(
         "{}: {:.3g} particles would need about {:.3g} GB of memory, more than the {:.3g} GB "
-        "available (estimated at {:.0f} bytes per particle; MULTIGRAIN_MAX_MEMORY lowers the "
-        "limit)",
-        what, particles, need / 1e9, have / 1e9, bytes_per_particle(dim)));
+        "available (estimated at {:.0f} bytes per particle and {:.0f} per particle and one-fluid "
+        "species; MULTIGRAIN_MAX_MEMORY lowers the limit)",
+        what, particles, need / 1e9, have / 1e9, bytes_per_particle(dim),
+        kBytesPerParticleSpecies));
 }
 
 }  // namespace multigrain

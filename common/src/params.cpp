@@ -35,7 +35,7 @@ std::vector<double> parse_values(const ParamSpec& s, const std::string& text) {
   if (s.kind == ParamKind::kNumber) {
     v.push_back(parse_number(text, what));
   } else {
-    v = parse_number_list(text, what);
+    v = parse_number_list(text, what, s.max_values);
   }
   for (double x : v) {
     if (!in_range(s, x))
@@ -133,8 +133,13 @@ double parse_number(const std::string& text, const std::string& what) {
   return value;
 }
 
-std::vector<double> parse_number_list(const std::string& text, const std::string& what) {
+std::vector<double> parse_number_list(const std::string& text, const std::string& what,
+                                      std::size_t max_values) {
   std::vector<double> out;
+  const auto refuse_count = [&](double count) {
+    throw ParameterError(fmt::format("parameter {}: '{}' holds {} values; at most {} are allowed",
+                                     what, text, count, max_values));
+  };
   if (text.find(':') != std::string::npos) {
     std::vector<std::string> parts;
     std::size_t start = 0;
@@ -146,15 +151,18 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const double a = parse_number(parts[0], what);
     const double b = parse_number(parts[1], what);
     const double c = parse_number(parts[2], what);
-    if (c < 1 || c != std::floor(c) || c > 1e8)
-      throw ParameterError(
-          fmt::format("parameter {}: count in '{}' must be an integer in [1, 1e8]", what, text));
+    if (c < 1 || c != std::floor(c))
+      throw ParameterError(fmt::format("parameter {}: count in '{}' must be an integer in [1, {}]",
+                                       what, text, max_values));
+    if (c > static_cast<double>(max_values)) refuse_count(c);
     const auto n = static_cast<std::size_t>(c);
     out.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       out[i] = n == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
     return out;
   }
+  const auto commas = static_cast<std::size_t>(std::count(text.begin(), text.end(), ','));
+  if (commas >= max_values) refuse_count(static_cast<double>(commas + 1));
   std::size_t start = 0;
   while (true) {
     const std::size_t pos = text.find(',', start);

@@ -160,9 +160,9 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
               fmt::format("{}: array '{}' holds a non-finite value ({}) at particle {}", name, tag,
                           a[i], i + 1));
   }
-  if (!std::isfinite(hfact) || hfact <= 0 || !std::isfinite(t))
-    throw std::runtime_error(
-        fmt::format("{}: header hfact = {}, time = {} (finite, hfact > 0)", name, hfact, t));
+  if (!std::isfinite(hfact) || !(hfact > 0) || !std::isfinite(t) || t < 0)
+    throw std::runtime_error(fmt::format(
+        "{}: header hfact = {}, time = {} (hfact in (0, inf), time in [0, inf))", name, hfact, t));
   const bool adiabatic = header.contains("ieos") && first(header, "ieos", name) == 2;
   const auto& fractions = arrays["dustfrac"];
   if (nsmall > 0 && int(fractions.size()) < nsmall)
@@ -213,6 +213,20 @@ SnapshotFile phantom_snapshot(Header header, Arrays arrays, const std::string& n
           fmt::format("{}: particle {} of type {} has mass {} and h {} (both must be positive)",
                       name, a + 1, type, m, h));
     const double rho = m * std::pow(hfact / h, 3);
+    // The checks our own files pass (readers.cpp): a density that overflows or underflows, a
+    // negative energy or a dust fraction outside [0, 1] is the file's error, not a result.
+    if (!std::isfinite(rho) || !(rho > 0))
+      throw std::runtime_error(fmt::format(
+          "{}: particle {}: density m (hfact/h)^3 = {} from m = {}, h = {} is not in (0, inf)",
+          name, a + 1, rho, m, h));
+    if (type == 1 && energy && !((*energy)[a] >= 0))
+      throw std::runtime_error(fmt::format("{}: array 'u', particle {}: {} is not in [0, inf)",
+                                           name, a + 1, (*energy)[a]));
+    if (type == 1)
+      for (int j = 0; j < nsmall; ++j)
+        if (const double e = fractions[std::size_t(j)][a]; !(e >= 0 && e <= 1))
+          throw std::runtime_error(fmt::format(
+              "{}: array 'dustfrac' {}, particle {}: {} is not in [0, 1]", name, j + 1, a + 1, e));
     if (type == 1) {
       append(s, a, m, h, rho);
       if (energy) s.u.push_back((*energy)[a]);

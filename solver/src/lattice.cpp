@@ -103,11 +103,18 @@ StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
       (half_mass(mid) < target ? lo : hi) = mid;
     }
     z = hi;
-    if (counts.size() > 100000) throw std::runtime_error("stratified column: too many layers");
+    if (counts.size() > 100000)
+      throw ParameterError(fmt::format(
+          "a stratified column of {} across to z = {}: more than 100000 layers in its upper half",
+          n_midplane, zmax));
   }
   // 2. Equal masses that fill the column exactly; each layer at its slab's mass midpoint.
   double particles = 0.0;
   for (int k : counts) particles += double(k) * k;
+  // Both halves, before a single position is stored.
+  check_particle_budget(
+      2.0 * particles, 3,
+      fmt::format("a stratified column of {} across to z = {}", n_midplane, zmax));
   StratifiedColumn out;
   out.mass = total * area / particles;
   out.points.lo = {0.0, 0.0, -zmax};

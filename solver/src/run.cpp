@@ -1,6 +1,8 @@
 // Dispatch from a runtime initial state to the templated solver, and run diagnostics.
 #include "multigrain/solver/run.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "multigrain/common/memory_budget.hpp"
 #include "multigrain/solver/solver.hpp"
 
 namespace multigrain::solver {
@@ -452,6 +455,15 @@ void take_checkpoint_particles(const Snapshot& c, InitialState& state) {
 RunResult run(const Physics& physics, const InitialState& initial, const RunOptions& options) {
   physics.validate();
   if (initial.dim != physics.dim) throw std::invalid_argument("initial state dimension mismatch");
+  // The whole state against memory before the solver's lists and scratch are allocated: each
+  // lattice was checked alone, but many phases or species can sum past what the machine has.
+  double particles = double(initial.size());
+  for (const auto& phase : initial.dust_phases) particles += double(phase.size());
+  check_run_budget(
+      particles, double(initial.size()) * double(initial.eps.size()), physics.dim,
+      fmt::format("the run's {} particles ({} gas or mixture, {} dust phase(s), {} "
+                  "one-fluid species)",
+                  particles, initial.size(), initial.dust_phases.size(), initial.eps.size()));
   switch (physics.dim) {
     case 1:
       return run_dim<1>(physics, initial, options);

@@ -7,6 +7,8 @@
 #include <numbers>
 
 #include "multigrain/analytic/dustywave.hpp"
+#include "multigrain/analytic/soundwave.hpp"
+#include "multigrain/common/params.hpp"
 
 using namespace multigrain::analytic;
 
@@ -89,9 +91,10 @@ TEST(DustyWave, NoDragGivesGasSoundWaveAtCs) {
 
 TEST(DustyWave, StrongDragGivesWaveAtModifiedSoundSpeed) {
   // ts -> 0: the mixture carries a wave at ct = cs (1 + rho_d/rho_g)^(-1/2); initial velocity
-  // amplitude ct A makes it a single right-going wave. Corrections are O(k ct ts) ~ 1e-9 here.
+  // amplitude ct A makes it a single right-going wave. Corrections are O(k ct ts) ~ 2e-8 here
+  // (K = 1e8: the stiffest drag the exact solution takes, 3e7 times k cs).
   DustyWaveSetup s;
-  s.K = {1e9};
+  s.K = {1e8};
   const double ct = 1.0 / std::sqrt(2.0);
   s.vfac = ct;
   DustyWave wave(s);
@@ -229,4 +232,84 @@ TEST(DustyWave, FourSpeciesModeOfBenitezLlambay2019) {
                                                  std::abs(std::complex<double>(-0.874365, -0.145215))));
   }
   EXPECT_LT(ratio_error, 2e-6);
+}
+
+// t -> inf: every moving mode decays and the dust keeps a stationary density, the projection of
+// the start on A's null space, c cos kx with c = -k rho_d^2 A vfac cs / K (left null vector
+// (1, 0, -rho_g/rho_d, i k rho_g rho_d/K) of the one-species matrix). At t = 1e300 scaling
+// and squaring had lost it and printed the background.
+TEST(DustyWave, LongTimeLimitIsTheStationaryDustDensity) {
+  DustyWaveSetup s;
+  s.K = {1000.0};
+  const DustyWave wave(s);
+  const double k = 2 * std::numbers::pi, c = -k * 1.0 * 1e-4 * 1.0 / 1000.0;
+  const std::vector<double> x{0.0, 0.1, 0.3, 0.6};
+  for (double t : {1e4, 1e6, 1e300}) {
+    const auto tab = wave.evaluate(t, x);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // To a few ulps of the background 1 (2.2e-16 each) that the perturbation rides on.
+      EXPECT_NEAR(tab.column("rho_d")[i] - 1.0, c * std::cos(k * x[i]), 5e-16) << "t " << t;
+      EXPECT_NEAR(tab.column("rho_g")[i], 1.0, 1e-16) << "t " << t;
+      EXPECT_NEAR(tab.column("v_g")[i], 0.0, 1e-16) << "t " << t;
+      EXPECT_NEAR(tab.column("v_d")[i], 0.0, 1e-16) << "t " << t;
+    }
+  }
+}
+
+// K = 0: the dust streams freely, rho_d = rho_d0 (1 + A sin kx) - rho_d0 A vfac cs k t cos kx,
+// until that perturbation reaches its background (the density would go negative): refused then,
+// as is an undamped phase past double precision.
+TEST(DustyWave, FreeStreamingDustIsExactUntilTheLinearisationFails) {
+  DustyWaveSetup s;
+  s.K = {0.0};
+  const DustyWave wave(s);
+  const double k = 2 * std::numbers::pi;
+  const std::vector<double> x{0.0, 0.2, 0.45};
+  const auto tab = wave.evaluate(10.0, x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double expected = 1.0 + 1e-4 * std::sin(k * x[i]) - 1e-4 * k * 10.0 * std::cos(k * x[i]);
+    EXPECT_NEAR(tab.column("rho_d")[i], expected, 1e-14);
+    EXPECT_NEAR(tab.column("v_d")[i], 1e-4 * std::sin(k * x[i]), 1e-17);
+  }
+  EXPECT_THROW(wave.evaluate(1e4, x), multigrain::ParameterError);    // 6.3 of the background
+  EXPECT_THROW(wave.evaluate(1e300, x), multigrain::ParameterError);  // phase 6e300 rad
+}
+
+// A drag rate past 1e8 k cs is refused: K = 1e15 had printed a wave 5 % off, K = 1e25 none.
+TEST(DustyWave, DragTooStiffForTheMatrixExponentialIsRefused) {
+  for (double K : {1e9, 1e15, 1e300}) {
+    DustyWaveSetup s;
+    s.K = {K};
+    EXPECT_THROW(DustyWave{s}, multigrain::ParameterError) << "K " << K;
+  }
+  // A little dust is as stiff (its stopping time is rho_d/K), and refused unless it is a trace
+  // (rho_d <= 1e-10 rho_g: solved apart, below).
+  DustyWaveSetup little;
+  little.rho_d = {1e-9};
+  EXPECT_THROW(DustyWave{little}, multigrain::ParameterError);
+  little.rho_d = {1e-300};
+  EXPECT_NO_THROW(DustyWave{little});
+}
+
+// eps -> 0 with a stiff drag: a trace of 1e-12 at K = 1e3 (drag rate 1e15) is solved apart,
+// driven by the gas and without backreaction. The gas is then the dust-free sound wave (the
+// SoundWave class: an independent formula) and the trace moves with it, to O(t_s k cs) = 6e-12.
+// Through exp(A t) of the whole system the gas had been 0.7 % of its wave off.
+TEST(DustyWave, StiffTraceDustRidesOnTheDustFreeSoundWave) {
+  DustyWaveSetup s;
+  s.rho_d = {1e-12};
+  s.K = {1e3};
+  const DustyWave wave(s);
+  const SoundWave gas(SoundWaveSetup{});
+  const std::vector<double> x{0.05, 0.3, 0.77};
+  for (double t : {0.0, 0.37, 2.5}) {
+    const auto dusty = wave.evaluate(t, x);
+    const auto free = gas.evaluate(t, x);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_NEAR(dusty.column("rho_g")[i], free.column("rho_g")[i], 1e-15) << t;
+      EXPECT_NEAR(dusty.column("v_g")[i], free.column("v_g")[i], 1e-15) << t;
+      EXPECT_NEAR(dusty.column("v_d")[i], free.column("v_g")[i], 1e-4 * 1e-11) << t;
+      EXPECT_NEAR(dusty.column("rho_d")[i] / 1e-12, free.column("rho_g")[i], 1e-4 * 1e-11) << t;
+    }
+  }
 }

@@ -42,7 +42,9 @@ class DustyWave {
   [[nodiscard]] double wavenumber() const { return k_; }
   [[nodiscard]] const DustyWaveSetup& setup() const { return setup_; }
   [[nodiscard]] const Eigen::MatrixXcd& matrix() const { return A_; }
-  /// Complex amplitudes at time t, X(t) = exp(A t) X(0).
+  /// Complex amplitudes at time t, X(t) = exp(A t) X(0). A t where the solution cannot be
+  /// evaluated (an undamped phase past double precision) or is no longer linear (a density
+  /// perturbation as large as its background) is refused (ParameterError naming --t).
   [[nodiscard]] Eigen::VectorXcd amplitudes(double t) const;
   /// Mode frequencies omega (perturbations ∝ exp(i(kx - omega t))), omega = i * eig(A).
   [[nodiscard]] Eigen::VectorXcd frequencies() const;
@@ -62,11 +64,22 @@ class DustyWave {
   [[nodiscard]] std::vector<std::string> column_names() const;
 
  private:
+  /// The time after which every moving mode has decayed to round-off (infinity if one never
+  /// does): the state there is the limit t -> inf.
+  [[nodiscard]] double stationary_time() const;
+  /// Species j, a stiff trace, at t into X: driven by the gas's modes, without backreaction.
+  void trace_solution(std::size_t j, double t, Eigen::VectorXcd& X) const;
   DustyWaveSetup setup_;
   int gas_vars_ = 2;
   double k_ = 0.0;
   Eigen::MatrixXcd A_;
   Eigen::VectorXcd X0_;
+  double stationary_after_ = 0.0;
+  // The species solved with the gas by exp(A t), and the stiff traces solved apart.
+  std::vector<std::size_t> solved_, trace_;
+  std::vector<int> solved_rows_;  // rows of the full state vector in the solved system
+  Eigen::MatrixXcd A_solved_;
+  Eigen::VectorXcd X0_solved_, mode_rates_, gas_velocity_modes_;
 };
 
 /// The three roots omega of the one-species dispersion relation (Laibe & Price 2011, eq. 8 of

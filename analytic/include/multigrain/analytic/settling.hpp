@@ -68,8 +68,9 @@ struct SettlingDisc {
 /// (1) Settling of single grains in the test-particle limit: each grain moves at its terminal
 /// velocity dz/dt = -tau_j(z) Omega^2 z (Price & Laibe 2015, §4.5; physics.md §6 (a)), with
 /// tau_j evaluated with the GAS density rho_g(z) only (no backreaction, dust mass neglected).
-/// Integrated in u = ln|z| with GSL odeiv2 (rk8pd, adaptive, absolute tolerance 1e-13 on u, i.e.
-/// relative 1e-13 on z). The motion is symmetric about the midplane.
+/// With w = z^2/2H^2 the Epstein tau_j = tau0 e^w integrates in closed form, E1(w(t)) = E1(w0)
+/// + 2 tau0 Omega^2 t (GSL's E1, inverted by safeguarded Newton in ln w), and a constant tau_j to
+/// z0 exp(-tau Omega^2 t): exact at every t. The motion is symmetric about the midplane.
 class SettlingFront {
  public:
   explicit SettlingFront(SettlingDisc disc);

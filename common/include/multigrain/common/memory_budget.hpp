@@ -12,6 +12,9 @@ namespace multigrain {
 inline double bytes_per_particle(int dim) {
   return dim <= 1 ? 512.0 : dim == 2 ? 1024.0 : 2048.0;
 }
+/// Bytes each one-fluid dust species adds to a mixture particle: its dust variable, rates,
+/// predictor and flux scratch, 16 fields of 8 bytes (an upper estimate, as above).
+inline constexpr double kBytesPerParticleSpecies = 128.0;
 
 /// The memory this process may use: MemAvailable of /proc/meminfo, or $MULTIGRAIN_MAX_MEMORY
 /// (bytes) when set and smaller. Infinity when neither can be read.
@@ -21,5 +24,8 @@ double available_memory_bytes();
 /// caught too) would need more than the available memory; `what` names the parameters that set
 /// the count (e.g. "--n 100000 in 3D").
 void check_particle_budget(double particles, int dim, const std::string& what);
+/// The same for a whole run: `particles` of every set, `species_particles` the mixture
+/// particles times their one-fluid species (each costs kBytesPerParticleSpecies more).
+void check_run_budget(double particles, double species_particles, int dim, const std::string& what);
 
 }  // namespace multigrain

@@ -34,6 +34,10 @@ struct ParamSpec {
   bool hi_open = false;
   bool integer = false;
   std::vector<std::string> choices;  // for kChoice
+  /// For kList: the most values a list may hold, checked before a start:stop:count is expanded.
+  /// Every list parameter is per species or per phase, and the solver takes at most 100 of each.
+  std::size_t max_values = kMaxListValues;
+  static constexpr std::size_t kMaxListValues = 100;
 
   /// "(0, inf)", "[1, 10]", "{isothermal, adiabatic}", with "integer" where relevant.
   [[nodiscard]] std::string range_text() const;
@@ -85,8 +89,10 @@ class ParamValues {
 };
 
 /// Parses "a,b,c" or "start:stop:count" (count points, both ends included) into numbers.
-/// `what` names the parameter in error messages.
-std::vector<double> parse_number_list(const std::string& text, const std::string& what);
+/// `what` names the parameter in error messages. A list longer than `max_values` is refused
+/// before any value is stored, so a count of 1e8 costs nothing.
+std::vector<double> parse_number_list(const std::string& text, const std::string& what,
+                                      std::size_t max_values);
 /// Parses one finite double; throws ParameterError naming `what` on failure.
 double parse_number(const std::string& text, const std::string& what);
 
