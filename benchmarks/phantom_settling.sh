@@ -6,7 +6,14 @@
 # particle-step, and the settling fronts and eps_j errors against our references at that time
 # (Phantom's dump read by `multigrain check settling`); then Phantom over ours both ways.
 #
-#   bash benchmarks/phantom_settling.sh [--keep DIR] PHANTOM_BIN_DIR [ROUNDS] [VARIABLE] [DUST_FLUX]
+#   bash benchmarks/phantom_settling.sh [--keep DIR] [--like-for-like] PHANTOM_BIN_DIR [ROUNDS]
+#        [VARIABLE] [DUST_FLUX]
+#
+# --like-for-like: ours on Phantom's own column (--column phantom: its close-packed lattice 16
+# across a 2 H box, 24 layers deep, stretched in z; gas to the dust top, --zgas 3; quintic
+# kernel, hfact 1.0; not relaxed), the same 21 504 particles, with Phantom's variable sqrt(eps/(1
+# - eps)) (--variable sqrt-dtg) and no flux limiter, as Phantom runs; then the same column with
+# VARIABLE (default eps) and our limiter. Without it, the earlier comparison below.
 #
 # VARIABLE: our --variable (default theta); DUST_FLUX: our --dust-flux for VARIABLE eps (mean,
 # donor or limited; default: the scene's).
@@ -25,11 +32,13 @@
 # 2 H x 2.45 H box): per particle-step and to the end time are both printed because they
 # differ.
 set -euo pipefail
-usage="usage: $0 [--keep DIR] PHANTOM_BIN_DIR [ROUNDS] [VARIABLE] [DUST_FLUX]"
+usage="usage: $0 [--keep DIR] [--like-for-like] PHANTOM_BIN_DIR [ROUNDS] [VARIABLE] [DUST_FLUX]"
 keep=${KEEP:-}
+like=0
 while [ $# -gt 0 ]; do
   case $1 in
     --keep) keep=${2:?$usage}; shift 2 ;;
+    --like-for-like) like=1; shift ;;
     --keep=*) keep=${1#--keep=}; shift ;;
     -h | --help) echo "$usage"; exit 0 ;;
     --) shift; break ;;
@@ -39,7 +48,7 @@ while [ $# -gt 0 ]; do
 done
 bin=$(cd "${1:?$usage}" && pwd)
 rounds=${2:-2}
-variable=${3:-theta}
+variable=${3:-$([ "$like" = 1 ] && echo eps || echo theta)}
 flux_args=()
 [ -n "${4:-}" ] && flux_args=(--dust-flux "$4")
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -120,22 +129,30 @@ for ((i = 1; i <= rounds; ++i)); do
     "$times"
   params=$(python3 -c "import json; p = json.load(open('$check'))['snapshots'][0]['params']; print(p['sizes'], p['dtg'], p['rhog0'])")
   read -r sizes dtg rhog0 <<< "$params"
-  # Without the limiter the 5.6 mm grains (Stokes number above 1 from 2.47 H) run only in the
-  # unrelaxed column: in the relaxed one the open top has expanded to lower densities, and the
-  # first step's dust flux overshoots (the dust-mass guard stops it). So: limiter off on the
-  # column as placed, limiter on (the scene's default) on the relaxed one (its default).
-  for limit in off on; do
-    relax=-1
-    [ "$limit" = off ] && relax=0
+  if [ "$like" = 1 ]; then
+    # Phantom's column and numerics (the first), then our variable and limiter on it.
+    phantom_column=(--column phantom --n 16 --Lxy 2 --zgas 3 --kernel quintic --hfact 1
+                    --relax 0)
+    variants=("phantom-like|${phantom_column[*]} --variable sqrt-dtg --dust-flux-limit off"
+              "phantom-column-$variable|${phantom_column[*]} --variable $variable ${flux_args[*]}")
+  else
+    # Without the limiter the 5.6 mm grains (Stokes number above 1 from 2.47 H) run only in the
+    # unrelaxed column: in the relaxed one the open top has expanded to lower densities, and
+    # the first step's dust flux overshoots (the dust-mass guard stops it). So: limiter off on
+    # the column as placed, limiter on (the scene's default) on the relaxed one (its default).
+    variants=("limiter-off|--n 16 --dust-flux-limit off --relax 0 --variable $variable ${flux_args[*]}"
+              "limiter-on|--n 16 --dust-flux-limit on --relax -1 --variable $variable ${flux_args[*]}")
+  fi
+  for variant in "${variants[@]}"; do
+    name=${variant%%|*}
+    read -r -a args <<< "${variant#*|}"
     out=()
-    [ -n "$keep" ] && out=(--out "round$i/ours-limiter-$limit.h5")
-    "$mg" run settling --dim 3 --n 16 --sizes "$sizes" --dtg "$dtg" --rhog0 "$rhog0" \
-      --orbits 0.5 --threads 2 --dust-flux-limit "$limit" --relax "$relax" \
-      --variable "$variable" "${flux_args[@]}" --json "round$i/ours-limiter-$limit.json" \
-      "${out[@]}" 2> "round$i/ours-limiter-$limit.log"
-    report "ours ($variable${4:+ $4}), limiter $limit, relax $relax" \
-      "round$i/ours-limiter-$limit.json" "round$i/ours-limiter-$limit.numbers"
-    ratios "round$i/phantom/numbers" "round$i/ours-limiter-$limit.numbers"
+    [ -n "$keep" ] && out=(--out "round$i/ours-$name.h5")
+    "$mg" run settling --dim 3 --sizes "$sizes" --dtg "$dtg" --rhog0 "$rhog0" \
+      --orbits 0.5 --threads 2 "${args[@]}" --json "round$i/ours-$name.json" \
+      "${out[@]}" 2> "round$i/ours-$name.log"
+    report "ours: $name" "round$i/ours-$name.json" "round$i/ours-$name.numbers"
+    ratios "round$i/phantom/numbers" "round$i/ours-$name.numbers"
   done
 done
 [ -n "$keep" ] && echo "kept: $work"

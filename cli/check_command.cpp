@@ -210,20 +210,41 @@ void phantom_settling_frame(solver::Snapshot& s, const readers::SnapshotFile& f,
   frame["time_unit_per_utime"] = utime * omega;
 }
 
-/// Phantom's 3D column in our frame: its box width in H and the particles across it at the
-/// midplane, from the smallest h (the densest layer) over the header's hfact.
-std::pair<double, double> phantom_column_geometry(const solver::Snapshot& s,
-                                                  const readers::SnapshotFile& f,
-                                                  const std::map<std::string, double>& frame,
-                                                  const std::string& path) {
+/// Phantom's 3D column in our frame, as our scene's parameters: its box width in H, and its
+/// lattice when the particle count is that of Phantom's dustsettle column n across (n x rows x
+/// 24, scenes' --column phantom), else our layers with n from the midplane spacing h/hfact.
+struct PhantomColumn {
+  std::map<std::string, std::string> params, notes;
+};
+PhantomColumn phantom_column_geometry(const solver::Snapshot& s, const readers::SnapshotFile& f,
+                                      const std::map<std::string, double>& frame, double zmax,
+                                      const std::string& path) {
   const double to_H = frame.at("length_unit_H_per_udist");
   const double Lxy = (f.hi[0] - f.lo[0]) * to_H, hfact = header_value(f, "hfact", 1.2);
   if (!(Lxy > 0) || !std::isfinite(Lxy) || s.h.empty())
     throw std::runtime_error(
         fmt::format("{}: a settling column {} H wide (header xmax - xmin) with {} gas particles",
                     path, Lxy, s.h.size()));
+  PhantomColumn c;
+  c.params["Lxy"] = fmt::format("{}", Lxy);
+  c.notes["Lxy"] = "file (box width in H)";
+  for (int n = 8; n <= 2000; ++n) {
+    const double row = Lxy / n * std::sqrt(3.0) / 2.0;
+    const auto rows = 2 * std::max(1L, std::lround(zmax / row));
+    if (std::size_t(n) * std::size_t(rows) * 24 == s.size()) {
+      c.params["n"] = std::to_string(n);
+      c.params["column"] = "phantom";
+      c.params["zgas"] = fmt::format("{}", zmax);
+      c.notes["n"] = "file (its particle count is Phantom's column n across)";
+      c.notes["column"] = "file (Phantom's dustsettle lattice)";
+      c.notes["zgas"] = "file (Phantom's gas ends at the dust top)";
+      return c;
+    }
+  }
   const double h_min = *std::min_element(s.h.begin(), s.h.end());  // in H (the frame's)
-  return {Lxy, std::max(8.0, std::round(Lxy / (h_min / hfact)))};
+  c.params["n"] = fmt::format("{}", std::max(8.0, std::round(Lxy / (h_min / hfact))));
+  c.notes["n"] = "file (box width over the midplane spacing h/hfact)";
+  return c;
 }
 
 json totals_json(const solver::Snapshot& s, const readers::SnapshotFile& f) {
@@ -311,13 +332,12 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     // is a 1D count (4e7 particles in 3D, 80 GB, built only to be compared against), and its
     // particles set where the dust top parts a layer, which a column unlike the file's misplaces.
     if (values.integer("dim") == 3 && file.box_known) {
-      const auto& [Lxy, across] = phantom_column_geometry(snap, file, frame_scales, path);
-      for (const auto& [name, value, note] :
-           {std::tuple{"Lxy", Lxy, "file (box width in H)"},
-            std::tuple{"n", across, "file (box width over the midplane spacing h/hfact)"}})
+      const PhantomColumn column =
+          phantom_column_geometry(snap, file, frame_scales, values.number("zmax"), path);
+      for (const auto& [name, value] : column.params)
         if (!given.contains(name)) {
-          params[name] = fmt::format("{}", value);
-          sources[name] = note;
+          params[name] = value;
+          sources[name] = column.notes.at(name);
         }
       values = ParamValues::parse(scene.params, params);
     }

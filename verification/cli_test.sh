@@ -203,8 +203,12 @@ else
     { echo "FAIL: check settling of Phantom's dump exited non-zero"; fail=1; }
   python3 -c 'import json, math, sys
 s = json.load(open(sys.argv[1]))["snapshots"][0]
+# and the column read as Phantom set it up (dustsettle.setup: npartx = 8, x over 0.5 code
+# units of 10 au, 2 H at H = 2.5 au): our scene on its lattice, 8 across a 2 H box.
 ok = abs(s["t"] - 2 * math.pi) < 1e-3 and len(s["front_rel_error"]) == 10 and \
-     all(("eps%d" % k) in s["errors"] for k in range(1, 11))
+     all(("eps%d" % k) in s["errors"] for k in range(1, 11)) and \
+     s["params"]["column"] == "phantom" and s["params"]["n"] == "8" and \
+     abs(float(s["params"]["Lxy"]) - 2) < 1e-3
 sys.exit(0 if ok else 1)' "$tmp/s.json" || { echo "FAIL: check settling: $(head -c 300 "$tmp/s.json")"; fail=1; }
 fi
 # Settling's intermediate outputs: errors and fronts at each of --outputs equally spaced times,

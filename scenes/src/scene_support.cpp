@@ -218,7 +218,7 @@ int gaussian_column(const Physics& phys, int n, double rho0, double H, double zm
 
 int stratified_column(const Physics& phys, int n, const std::function<double(double)>& mass_below,
                       const std::function<double(double)>& density, double zmax, double Lxy,
-                      InitialState& st) {
+                      InitialState& st, bool phantom_lattice) {
   st.dim = phys.dim;
   // Mass from the bottom, -zmax, to z.
   auto cumulative = [&](double z) { return std::copysign(mass_below(z), z) + mass_below(zmax); };
@@ -233,15 +233,19 @@ int stratified_column(const Physics& phys, int n, const std::function<double(dou
     st.x = line.x;
     stretch_map(st.x[0], -zmax, zmax, cumulative, density);
   } else {
-    // Layers whose in-plane count follows the local spacing (nearly isotropic everywhere).
-    const auto column = make_stratified_column(
-        Lxy, n, zmax, [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
+    // Layers whose in-plane count follows the local spacing (nearly isotropic everywhere), or
+    // Phantom's one stretched lattice.
+    const auto column =
+        phantom_lattice ? make_phantom_column(Lxy, n, zmax, cumulative, density)
+                        : make_stratified_column(
+                              Lxy, n, zmax,
+                              [&](double z) { return cumulative(z) - 0.5 * column_mass; }, density);
     m = column.mass;
     st.x = column.points.x;
     st.periodic = {true, true, false};
     for (int d = 0; d < 2; ++d) {
       st.lo[d] = 0;
-      st.hi[d] = Lxy;
+      st.hi[d] = column.points.hi[d];
     }
   }
   st.lo[zaxis] = -zmax;

@@ -62,10 +62,12 @@ int gaussian_column(const solver::Physics& phys, int n, double rho0, double H, d
                     double Lxy, InitialState& st);
 /// The same for any column even in z on [-zmax, zmax]: `mass_below(z)`, the column mass from
 /// the midplane to |z| (per unit area), and `density(z)`.
+/// `phantom_lattice` (3D): Phantom's column instead (solver::make_phantom_column), Lxy wide in x
+/// and as deep in y as its 24 layers make it (st.hi[1]).
 int stratified_column(const solver::Physics& phys, int n,
                       const std::function<double(double)>& mass_below,
                       const std::function<double(double)>& density, double zmax, double Lxy,
-                      InitialState& st);
+                      InitialState& st, bool phantom_lattice = false);
 /// The periodic pair of shock tubes of the sod and dustyshock scenes on [-1, 1): equal-mass
 /// particles (mass rhoL/n) on [-1, 0) at the left density and on [0, 1) at the right, at (i +
 /// 1/2 + shift) spacings, the last of each state at i + 1/2 so that none crosses an interface.

@@ -265,7 +265,8 @@ SceneSetup settling(const ParamValues& v) {
       phys, int(v.integer("n")),
       [&initial, H, mass_unit](double z) { return initial.mixture_mass_below(z * H) / mass_unit; },
       [&initial, H, &disc](double z) { return initial.mixture_density(z * H) / disc.rho_g0; }, zgas,
-      phys.dim == 3 ? v.number("Lxy") : 0.0, st);  // --Lxy is the 3D box's
+      phys.dim == 3 ? v.number("Lxy") : 0.0, st,  // --Lxy is the 3D box's
+      phys.dim == 3 && v.choice("column") == "phantom");
   // Dust in |z| <= the dust top only, the gas above carrying none (for the relaxation; then
   // placed to the mass, below).
   const std::size_t np = st.size();
@@ -305,7 +306,7 @@ SceneSetup settling(const ParamValues& v) {
     std::stable_sort(order.begin(), order.end(), [&zs](std::size_t a, std::size_t b) {
       return std::abs(zs[a]) < std::abs(zs[b]);
     });
-    const double area = phys.dim == 3 ? v.number("Lxy") * v.number("Lxy") : 1.0;
+    const double area = phys.dim == 3 ? (st.hi[0] - st.lo[0]) * (st.hi[1] - st.lo[1]) : 1.0;
     const double top_mass = 2.0 * initial.mixture_mass_below(dust_top * H) / mass_unit * area;
     double below = 0.0;
     std::size_t first_cut = np, last_dusty = 0;
@@ -385,7 +386,7 @@ SceneSetup settling(const ParamValues& v) {
   // front_fallen_spacings the front's error and the reference's fall in units of it: a front
   // is read to a fraction of a spacing, so its error relative to the fall can only be small once
   // the fall spans many spacings (the smallest grains that leave the top have fallen a few).
-  const double layer_area = phys.dim == 3 ? v.number("Lxy") * v.number("Lxy") : 0.0;
+  const double layer_area = phys.dim == 3 ? (st.hi[0] - st.lo[0]) * (st.hi[1] - st.lo[1]) : 0.0;
   s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top, above_dust, above_full,
                      layer_area, reference_at](const Snapshot& snap) {
     const analytic::SettlingFront ode(disc);
@@ -510,6 +511,12 @@ std::vector<ParamSpec> settling_params() {
           integer("dim", "1", "dimensions (1 or 3)", 1, 3),
           choice("method", "onefluid", {"onefluid"}, "dust method (MULTIGRAIN mixture particles)"),
           positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
+          choice("column", "layers", {"layers", "phantom"},
+                 "3D: the column's lattice: layers whose in-plane count follows the local "
+                 "spacing (nearly isotropic), or Phantom's dustsettle column, one close-packed "
+                 "lattice n across --Lxy in x, 24 layers deep in y, stretched in z (for a like-"
+                 "for-like comparison: with --Lxy 2 --zgas 3 --kernel quintic --hfact 1 "
+                 "--relax 0 and n = Phantom's npartx it is Phantom's set-up)"),
           number("zgas", "-1", "H",
                  "top of the gas column, in scale heights: the dust fills the gas that the "
                  "gas Gaussian holds below --zmax, the gas above it holds the column in the "

@@ -143,4 +143,36 @@ StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
   return out;
 }
 
+StratifiedColumn make_phantom_column(double Lx, int n, double zmax,
+                                     const std::function<double(double)>& cumulative,
+                                     const std::function<double(double)>& density) {
+  const double dx = Lx / n, row = dx * std::sqrt(3.0) / 2.0;
+  const int rows = 2 * std::max(1, int(std::lround(zmax / row)));  // even: rows alternate
+  constexpr int kLayers = 24;  // Phantom's 2 dz = 4 sqrt(6)/npartx for a box 0.5 wide
+  const LatticePoints lattice =
+      make_lattice(3, LatticeKind::kClosePacked, {n, rows, kLayers}, dx, {0.0, 0.0, 0.0});
+  StratifiedColumn out;
+  out.points.spacing = dx;
+  out.points.lo = {0.0, 0.0, -zmax};
+  out.points.hi = {lattice.hi[0], lattice.hi[2], zmax};
+  out.points.x[0] = lattice.x[0];
+  out.points.x[1] = lattice.x[2];  // the layers across y
+  // Up z, the rows unwrapped: make_lattice wraps a layer's shifted top row to the bottom (right
+  // for a periodic y, not for a column). Row j of layer k (ABC) sits at (j + 1/2) step + (k mod
+  // 3) step/3; less the mean shift step/3 that is symmetric about the middle, and at uniform
+  // mass fractions (3 j + k mod 3 + 1/2)/(3 rows) of the column once stretched.
+  auto& z = out.points.x[2];
+  z.resize(lattice.x[1].size());
+  for (std::size_t p = 0; p < z.size(); ++p) {
+    const std::size_t j = (p / std::size_t(n)) % std::size_t(rows);
+    const std::size_t k = p / (std::size_t(n) * std::size_t(rows));
+    const double fraction = (3.0 * double(j) + double(k % 3) + 0.5) / (3.0 * rows);
+    z[p] = -zmax + 2.0 * zmax * fraction;
+  }
+  stretch_map(z, -zmax, zmax, cumulative, density);
+  const double area = out.points.hi[0] * out.points.hi[1];
+  out.mass = cumulative(zmax) * area / double(out.points.x[0].size());
+  return out;
+}
+
 }  // namespace multigrain::solver

@@ -8,6 +8,7 @@ multigrain_test(solver_test_dust verification test_dust.cpp)
 # Linked with the SPH library alone: the solver stands without the analytic library and scenes.
 set(MULTIGRAIN_TEST_LIBS multigrain::solver)
 multigrain_test(solver_test_pairs unit test_pairs.cpp)
+multigrain_test(solver_test_lattice unit test_lattice.cpp)
 multigrain_test(solver_test_solver unit test_solver.cpp)
 target_link_libraries(solver_test_solver PRIVATE Eigen3::Eigen)
 multigrain_test(solver_test_drag unit test_drag.cpp)

@@ -44,4 +44,15 @@ StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
                                         const std::function<double(double)>& half_mass,
                                         const std::function<double(double)>& density);
 
+/// The column as Phantom's dustsettle set-up builds it (setup_dustsettle.f90 at f68ddd7, with
+/// set_unifdis 'closepacked' stretched along the vertical): one close-packed lattice of spacing
+/// dx = Lx/n, n along x, 24 layers deep in y (Ly = 24 sqrt(6)/3 dx, Phantom's 2 dz), and rows
+/// in z (an even count, the nearest to 2 zmax/(sqrt(3)/2 dx)) spread uniformly over [-zmax,
+/// zmax], then stretched in z so that equal masses follow `cumulative(z)`, the mass per unit
+/// area from -zmax. The in-plane count is the same at every height: the spacing is anisotropic
+/// (flat sheets where rho is low), which is Phantom's column, kept to compare like for like.
+StratifiedColumn make_phantom_column(double Lx, int n, double zmax,
+                                     const std::function<double(double)>& cumulative,
+                                     const std::function<double(double)>& density);
+
 }  // namespace multigrain::solver
