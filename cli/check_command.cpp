@@ -14,6 +14,7 @@
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
+#include "multigrain/solver/lattice.hpp"
 
 namespace multigrain::cli {
 namespace {
@@ -229,9 +230,7 @@ PhantomColumn phantom_column_geometry(const solver::Snapshot& s, const readers::
   c.params["Lxy"] = fmt::format("{}", Lxy);
   c.notes["Lxy"] = "file (box width in H)";
   for (int n = 8; n <= 2000; ++n) {
-    const double row = Lxy / n * std::sqrt(3.0) / 2.0;
-    const auto rows = 2 * std::max(1L, std::lround(zmax / row));
-    if (std::size_t(n) * std::size_t(rows) * 24 == s.size()) {
+    if (solver::phantom_column_size(Lxy, n, zmax) == s.size()) {
       c.params["n"] = std::to_string(n);
       c.params["column"] = "phantom";
       c.params["zgas"] = fmt::format("{}", zmax);

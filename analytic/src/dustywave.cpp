@@ -95,11 +95,12 @@ DustyWave::DustyWave(DustyWaveSetup setup, Eigen::VectorXcd initial_amplitudes)
   // its backreaction is below 1e-10 of the wave, and the rest is exact. A trace of 1e-12 at K =
   // 1e3 had given the gas's wave 0.7 % off, through a rate of 1e15.
   constexpr double kMaxStiffness = 1e8, kTrace = 1e-10;
+  std::vector<std::size_t> solved;
   for (std::size_t j = 0; j < species(); ++j) {
     const double per_K = 1.0 / setup_.rho_d[j] + 1.0 / setup_.rho_g;
     const double rate = setup_.K[j] * per_K, wave = k_ * setup_.cs;
     if (rate <= kMaxStiffness * wave) {
-      solved_.push_back(j);
+      solved.push_back(j);
     } else if (setup_.rho_d[j] <= kTrace * setup_.rho_g) {
       trace_.push_back(j);
     } else {
@@ -114,7 +115,7 @@ DustyWave::DustyWave(DustyWaveSetup setup, Eigen::VectorXcd initial_amplitudes)
   // The system solved by exp(A t): the gas and the species that are not trace ones.
   std::vector<int> rows;
   for (int g = 0; g < gas_vars_; ++g) rows.push_back(g);
-  for (std::size_t j : solved_) {
+  for (std::size_t j : solved) {
     rows.push_back(rho_d_index(j));
     rows.push_back(v_d_index(j));
   }

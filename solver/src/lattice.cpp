@@ -143,14 +143,30 @@ StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
   return out;
 }
 
+namespace {
+
+constexpr int kPhantomLayers = 24;  // Phantom's 2 dz = 4 sqrt(6)/npartx for a box 0.5 wide
+
+/// Rows of Phantom's column up z: an even count (rows alternate), the nearest to 2 zmax over
+/// the row spacing sqrt(3)/2 dx.
+int phantom_rows(double Lx, int n, double zmax) {
+  const double row = Lx / n * std::sqrt(3.0) / 2.0;
+  return 2 * std::max(1, int(std::lround(zmax / row)));
+}
+
+}  // namespace
+
+std::size_t phantom_column_size(double Lx, int n, double zmax) {
+  return std::size_t(n) * std::size_t(phantom_rows(Lx, n, zmax)) * kPhantomLayers;
+}
+
 StratifiedColumn make_phantom_column(double Lx, int n, double zmax,
                                      const std::function<double(double)>& cumulative,
                                      const std::function<double(double)>& density) {
-  const double dx = Lx / n, row = dx * std::sqrt(3.0) / 2.0;
-  const int rows = 2 * std::max(1, int(std::lround(zmax / row)));  // even: rows alternate
-  constexpr int kLayers = 24;  // Phantom's 2 dz = 4 sqrt(6)/npartx for a box 0.5 wide
+  const double dx = Lx / n;
+  const int rows = phantom_rows(Lx, n, zmax);
   const LatticePoints lattice =
-      make_lattice(3, LatticeKind::kClosePacked, {n, rows, kLayers}, dx, {0.0, 0.0, 0.0});
+      make_lattice(3, LatticeKind::kClosePacked, {n, rows, kPhantomLayers}, dx, {0.0, 0.0, 0.0});
   StratifiedColumn out;
   out.points.spacing = dx;
   out.points.lo = {0.0, 0.0, -zmax};

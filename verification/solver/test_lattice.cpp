@@ -31,6 +31,7 @@ TEST(PhantomColumn, HoldsPhantomsParticleCountsMassAndMassCoordinate) {
     const StratifiedColumn c = make_phantom_column(Lx, n, zmax, below, density);
     const std::size_t np = c.points.x[0].size();
     EXPECT_EQ(np, phantom_count) << "npartx " << n;
+    EXPECT_EQ(phantom_column_size(Lx, n, zmax), phantom_count) << "npartx " << n;
     // Phantom's box: 2 dz = 4 sqrt(6)/npartx for x in [-0.25, 0.25], i.e. 8 sqrt(6) dx deep.
     EXPECT_NEAR(c.points.hi[1], 8 * std::sqrt(6.0) * Lx / n, 1e-12);
     // Equal masses holding the column: m N = M(zmax) Lx Ly.

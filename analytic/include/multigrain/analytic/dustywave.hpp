@@ -75,8 +75,8 @@ class DustyWave {
   Eigen::MatrixXcd A_;
   Eigen::VectorXcd X0_;
   double stationary_after_ = 0.0;
-  // The species solved with the gas by exp(A t), and the stiff traces solved apart.
-  std::vector<std::size_t> solved_, trace_;
+  // The stiff traces solved apart (the other species are solved with the gas by exp(A t)).
+  std::vector<std::size_t> trace_;
   std::vector<int> solved_rows_;  // rows of the full state vector in the solved system
   Eigen::MatrixXcd A_solved_;
   Eigen::VectorXcd X0_solved_, mode_rates_, gas_velocity_modes_;

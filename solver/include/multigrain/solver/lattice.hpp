@@ -51,6 +51,8 @@ StratifiedColumn make_stratified_column(double Lxy, int n_midplane, double zmax,
 /// zmax], then stretched in z so that equal masses follow `cumulative(z)`, the mass per unit
 /// area from -zmax. The in-plane count is the same at every height: the spacing is anisotropic
 /// (flat sheets where rho is low), which is Phantom's column, kept to compare like for like.
+/// The particles of that column, n x rows x 24, without building it (to recognise a dump's).
+std::size_t phantom_column_size(double Lx, int n, double zmax);
 StratifiedColumn make_phantom_column(double Lx, int n, double zmax,
                                      const std::function<double(double)>& cumulative,
                                      const std::function<double(double)>& density);
