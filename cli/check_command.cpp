@@ -289,9 +289,12 @@ json check_file(const scenes::SceneInfo& scene, const std::map<std::string, std:
     if (!file.scene.empty() && file.scene != scene.name)
       throw ParameterError(
           fmt::format("{} was written by scene '{}', not '{}'", path, file.scene, scene.name));
+    // The file holds every value of its run, defaults too; a default taken as given would
+    // clash with a parameter that excludes it (--sizes beside the default --smin) and turn a
+    // scene's "was it given" choices, so only the values that differ from the default count.
     for (const auto& [k, v] : file.params)
       if (std::any_of(scene.params.begin(), scene.params.end(),
-                      [&](const ParamSpec& s) { return s.name == k; }))
+                      [&](const ParamSpec& s) { return s.name == k && s.default_value != v; }))
         params[k] = v;
   } else {
     params = phantom_params(scene.name, file, x_shift, derived);

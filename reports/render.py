@@ -64,6 +64,22 @@ def error(run, field, norm):
     return None if e is None else e.get(norm)
 
 
+def matches(run, where):
+    return all(run["labels"].get(k) == v for k, v in where.items())
+
+
+def peer_rows(study):
+    """Each peer's number beside ours from the run its labels name (none: the last run)."""
+    out = []
+    for p in study.get("peers", []):
+        where = p.get("where") or {}
+        runs = [r for r in study["runs"] if matches(r, where)] if where else study["runs"][-1:]
+        ours = error(runs[-1], p["field"], p["norm"]) if runs else None
+        out.append(dict(p, ours=ours,
+                        run=" ".join(f"{k}={v}" for k, v in sorted(where.items()))))
+    return out
+
+
 def finest(study, runs):
     good = [r for r in runs if ok(r) and "resolution" in r]
     if not good:
@@ -105,7 +121,19 @@ def convergence_figure(study):
             pts.sort()
             xs, ys = zip(*pts)
             label = f"{norm} {field}" + (f" [{key}]" if key else "")
-            ax.loglog(xs, ys, "o-", label=label)
+            line, = ax.loglog(xs, ys, "o-", label=label)
+            # Another code's errors on the same runs (a peer placed by its labels), open marks.
+            theirs = [(r["resolution"], p["value"]) for p in study.get("peers", [])
+                      if p["field"] == field and p["norm"] == norm and p.get("where")
+                      for r in runs if ok(r) and matches(r, p["where"])]
+            if theirs:
+                theirs.sort()
+                tx, ty = zip(*theirs)
+                code = study["peers"][0]["code"]
+                ax.loglog(tx, ty, "s--", mfc="none", color=line.get_color(), alpha=0.7,
+                          label=f"{label} ({code})")
+                rows += [{"group": key, "field": field, "norm": norm, "resolution": x,
+                          "error": y, "code": code} for x, y in theirs]
             p = expected.get((field, norm, key))
             if p is not None:
                 ax.loglog(xs, [ys[-1] * (x / xs[-1]) ** (-p) for x in xs], ":", color="grey")
@@ -395,6 +423,7 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
             error = "; ".join(measured_text(c) for c in bounds) or "–"
         sections.append({
             "study": study, "figures": figures, "cheapest": cheapest,
+            "peers": peer_rows(study),
             "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,
             "order_text": "; ".join(f"{c['field']} {check_text(c)}" for c in orders) or "–",
             "error_text": error,

@@ -132,6 +132,22 @@ class RenderTest(unittest.TestCase):
         self.assertIsNotNone(png)
         self.assertEqual({r["group"] for r in rows}, {"method=a", "method=b"})
 
+    def test_a_peer_stands_beside_the_run_its_labels_name(self):
+        good = json.loads(json.dumps(self.results["studies"][0]))
+        good["peers"] = [{"code": "Other", "field": "v_g", "norm": "L1", "value": 3e-3,
+                          "source": "by hand", "where": {"method": "b", "n": "50"}},
+                         {"code": "Other", "field": "v_g", "norm": "L1", "value": 7e-4,
+                          "source": "by hand", "where": {"method": "b", "n": "100"}}]
+        rows = render.peer_rows(good)
+        # method b at n = 50 has error 1/50, not the last run's (b, 100: 1/100).
+        self.assertAlmostEqual(rows[0]["ours"], 1.0 / 50)
+        self.assertAlmostEqual(rows[1]["ours"], 1.0 / 100)
+        self.assertEqual(rows[0]["run"], "method=b n=50")
+        _, conv = render.convergence_figure(good)
+        theirs = [r for r in conv if r.get("code") == "Other"]
+        self.assertEqual([(r["resolution"], r["error"]) for r in theirs], [(50, 3e-3), (100, 7e-4)])
+        self.assertEqual({r["group"] for r in theirs}, {"method=b"})
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -192,7 +192,8 @@ done <<EOF_TABLE
 2|GB of memory|MULTIGRAIN_MAX_MEMORY=1e6 run soundwave --dim 1 --n 10000 --tmax 0.1
 2|the run's 101000 particles (1000 gas or mixture, 100 dust phase(s)|MULTIGRAIN_MAX_MEMORY=5e7 run dustybox --dim 1 --n 1000 --rhod 0.1:1:100 --K 1
 2|100 one-fluid species): 1e+04 particles|MULTIGRAIN_MAX_MEMORY=2e7 run dustywave --method onefluid --dim 1 --n 10000 --rhod 0.001 --species 100
-2|a stratified column of 200 across|MULTIGRAIN_MAX_MEMORY=1e9 run settling --dim 3
+2|a stratified column of 200 across|MULTIGRAIN_MAX_MEMORY=1e9 run settling --dim 3 --n 200
+2|--n: 7 is neither -1|run settling --n 7
 2|MULTIGRAIN_MAX_MEMORY|MULTIGRAIN_MAX_MEMORY=lots run soundwave --dim 1 --n 32 --tmax 0.1
 # options that do not apply to the run asked for: refused, not ignored
 2|--ny: given, but|run soundwave --dim 1 --ny 6

@@ -222,6 +222,43 @@ ok = len(o) == 2 and abs(o[0]["t"] - 0.4 * math.pi) < 1e-9 and abs(o[1]["t"] - d
      and o[1]["front_rel_error"] == d["front_rel_error"] and o[1]["errors"] == d["errors"] \
      and len(o[0]["front_rel_error"]) == 3 and "eps3" in o[0]["errors"]
 sys.exit(0 if ok else 1)' "$tmp/o.json" || { echo "FAIL: settling outputs: $(head -c 300 "$tmp/o.json")"; fail=1; }
+# The TVA's height of validity per species against its closed form: the initial mixture column
+# is a Gaussian of scale height H/sqrt(1 + dtg) below the dust top, so tau_j Omega = St_j(0)
+# exp((1 + dtg) z^2/2H^2) reaches 1 at z = H sqrt(2 ln(1/St_j(0))/(1 + dtg)); the share of
+# each species' dust above that height is the column's above it (uniform eps at the start).
+"$mg" run settling --n 200 --sizes 1000,3000,10000,400000 --orbits 0.001 --json "$tmp/tva.json" 2>/dev/null ||
+  { echo "FAIL: settling with large grains exited non-zero"; fail=1; }
+python3 -c 'import json, math, sys
+d = json.load(open(sys.argv[1]))
+st, z, share = d["stokes_midplane"], d["tva_valid_below"], d["tva_invalid_dust_share"]
+closed = [0.0 if s >= 1 else min(3.0, math.sqrt(2 * math.log(1 / s) / 1.01)) for s in st]
+# The mass share above z of the mixture Gaussian up to the dust top (2.988 H), to a particle
+# (1/200 of the column).
+top, w = 2.988, math.sqrt(2 / 1.01)
+above = [(math.erf(top / w) - math.erf(min(c, top) / w)) / math.erf(top / w) for c in closed]
+ok = len(st) == 4 and all(abs(a - b) < 1e-6 for a, b in zip(z, closed)) and \
+     closed[0] == 3.0 and 0 < closed[2] < closed[1] < 3.0 and closed[3] == 0.0 and \
+     share[0] == 0.0 and 0 < share[1] < share[2] and \
+     all(abs(a - b) < 1 / 200 for a, b in zip(share[1:3], above[1:3]))
+sys.exit(0 if ok else 1)' "$tmp/tva.json" || { echo "FAIL: TVA heights: $(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d.get(\"stokes_midplane\"), d.get(\"tva_valid_below\"), d.get(\"tva_invalid_dust_share\"))" "$tmp/tva.json")"; fail=1; }
+# The 3D column's default (--n -1: 8 across, 2 554 particles) and the scatter of eps_j about the
+# one-height average: zero in the limit t -> 0, where every layer carries one dust fraction.
+"$mg" run settling --dim 3 --relax 0 --orbits 1e-6 --species 3 --json "$tmp/s3.json" 2>/dev/null ||
+  { echo "FAIL: 3D settling at its default resolution exited non-zero"; fail=1; }
+python3 -c 'import json, sys
+d = json.load(open(sys.argv[1]))
+ok = d["particles"] == 2554 and len(d["eps_scatter"]) == 3 and max(d["eps_scatter"]) < 1e-5
+sys.exit(0 if ok else 1)' "$tmp/s3.json" || { echo "FAIL: 3D default: $(head -c 300 "$tmp/s3.json")"; fail=1; }
+# check on our own snapshot of a run given --sizes (its file holds the default --smin too, which
+# must not count as given beside --sizes): the run's own errors.
+"$mg" run settling --n 60 --sizes 1,100 --orbits 0.05 --out "$tmp/own.h5" --json "$tmp/own.json" 2>/dev/null ||
+  { echo "FAIL: settling --sizes --out exited non-zero"; fail=1; }
+"$mg" check settling "$tmp/own.h5" --json "$tmp/own-check.json" 2>"$tmp/own-check.err" ||
+  { echo "FAIL: check of our own --sizes snapshot: $(cat "$tmp/own-check.err")"; fail=1; }
+python3 -c 'import json, sys
+run, chk = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))["snapshots"][0]
+sys.exit(0 if run["errors"] == chk["errors"] and run["front_height"] == chk["front_height"] else 1)' \
+  "$tmp/own.json" "$tmp/own-check.json" || { echo "FAIL: check of our own snapshot differs from its run"; fail=1; }
 # A verify cache entry that was edited, truncated, replaced by noise or of the wrong shape is
 # redone, never judged and never a crash: the study gives the verdict of a fresh run.
 "$mg" verify --only '^diffusion-equal-split$' --cache "$tmp/cache" --json "$tmp/v0.json" >/dev/null 2>&1 ||

@@ -44,6 +44,15 @@ struct LateralProfile {
         return {z[k + 1] + (half - e[k + 1]) * (z[k] - z[k + 1]) / (e[k] - e[k + 1]), true};
     return {z[0], false};
   }
+  /// eps_j at height |z| = zi, linear between grid points (the top value above the grid).
+  [[nodiscard]] double at(std::size_t j, double zi) const {
+    if (z.empty()) return 0.0;
+    const double k = std::clamp((z.front() - zi) / dz, 0.0, double(z.size() - 1));
+    const auto k0 = std::size_t(k);
+    const std::size_t k1 = std::min(k0 + 1, z.size() - 1);
+    const double w = k - double(k0);
+    return (1 - w) * eps[j][k0] + w * eps[j][k1];
+  }
 };
 
 /// The mean particle spacing (m/rho)^(1/dim) of the particles nearest the height |z| = z: in 1D
@@ -74,13 +83,15 @@ double spacing_at(const Snapshot& snap, int zaxis, double z, double layer_area) 
   return sum / double(count);
 }
 
-LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
+/// `width` scales each particle's smoothing length in the average: 1 for the profile the fronts
+/// are read on; 1/4 (support h/2, less than a layer spacing) for the average over one height only.
+LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis, double width = 1.0) {
   const std::size_t n = snap.size(), ns = snap.eps.size();
   LateralProfile p;
   double top = 0.0, h_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     top = std::max(top, std::abs(snap.x[zaxis][i]));
-    h_min = std::min(h_min, snap.h[i]);
+    h_min = std::min(h_min, width * snap.h[i]);
   }
   p.dz = 0.1 * h_min;
   const auto cells = std::size_t(top / p.dz) + 1;
@@ -88,7 +99,7 @@ LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
   std::vector<double> weight(cells, 0.0);
   for (std::size_t k = 0; k < cells; ++k) p.z.push_back(top - double(k) * p.dz);
   for (std::size_t i = 0; i < n; ++i) {
-    const double zi = std::abs(snap.x[zaxis][i]), hi = snap.h[i];
+    const double zi = std::abs(snap.x[zaxis][i]), hi = width * snap.h[i];
     // Grid points within 2 h of the particle: top - k dz in [zi - 2h, zi + 2h].
     const double k_lo = std::max(0.0, std::ceil((top - zi - 2 * hi) / p.dz));
     const double k_hi = std::min(double(cells - 1), std::floor((top - zi + 2 * hi) / p.dz));
@@ -111,9 +122,10 @@ LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis) {
 /// advanced (on a copy: a caller may still hold the previous time's column).
 class ReferenceAt {
  public:
-  explicit ReferenceAt(const analytic::SettlingDisc& disc) {
+  ReferenceAt(const analytic::SettlingDisc& disc, std::size_t cells) {
     analytic::SettlingColumnSetup setup;
     setup.disc = disc;
+    setup.nz = cells;
     initial_ = std::make_shared<const analytic::SettlingMixtureColumn>(setup);
     column_ = initial_;
     stop_column_ = initial_;
@@ -241,7 +253,8 @@ SceneSetup settling(const ParamValues& v) {
   // 2.988 H for the default 0.01), above it the gas tail. Placed as the gas Gaussian times (1 +
   // dtg), the column was out of balance by the dust's weight and contracted by that much
   // (-0.01 H at 2 H), settling the dust with it.
-  const auto reference_at = std::make_shared<ReferenceAt>(disc);
+  const auto reference_at =
+      std::make_shared<ReferenceAt>(disc, std::size_t(v.integer("reference-cells")));
   const analytic::SettlingMixtureColumn& initial = reference_at->initial();
   const double dust_top = initial.faces().back() / H;  // code units
   // The gas column reaches above the dust (--zgas): with vacuum right above the dust top it
@@ -259,10 +272,16 @@ SceneSetup settling(const ParamValues& v) {
         "parameter --zgas: {} is neither -1 (the default: --zmax + 1) nor in [--zmax, 10] = [{}, "
         "10] (the gas column cannot end below the dust)",
         zgas, zmax));
+  // -1: the dimension's default. 200 across a 3D column would be 8e6 particles.
+  long resolution = v.integer("n");
+  if (resolution != -1 && resolution < 8)
+    throw ParameterError(fmt::format(
+        "parameter --n: {} is neither -1 (the default) nor in [8, 10000000]", resolution));
+  if (resolution == -1) resolution = phys.dim == 3 ? 8 : 200;
   InitialState& st = s.state;
   const double mass_unit = disc.rho_g0 * H;  // column mass in code units
   const int zaxis = stratified_column(
-      phys, int(v.integer("n")),
+      phys, int(resolution),
       [&initial, H, mass_unit](double z) { return initial.mixture_mass_below(z * H) / mass_unit; },
       [&initial, H, &disc](double z) { return initial.mixture_density(z * H) / disc.rho_g0; }, zgas,
       phys.dim == 3 ? v.number("Lxy") : 0.0, st,  // --Lxy is the 3D box's
@@ -334,20 +353,36 @@ SceneSetup settling(const ParamValues& v) {
     above_dust = halfway_up(last_dusty);
     above_full = first_cut == 0 ? 0.0 : halfway_up(first_cut - 1);
   }
-  const double rho0 = initial.mixture_density(0.0) / disc.rho_g0;  // midplane, code units
   s.tmax = v.number("orbits") * 2 * kPi;
   if (const auto outputs = v.integer("outputs"); outputs > 0)
     s.output_every = s.tmax / double(outputs);
   reference_at->stop_every(s.output_every, omega);
   s.coordinate = "z";
+  // Where each species' terminal-velocity approximation holds: below the height at which its
+  // Stokes number tau_j Omega, with tau_j of the initial column's mixture density (a Gaussian of
+  // scale height H/sqrt(1 + dtg) below the dust top), reaches 1. Above it the one-fluid result,
+  // and the reference that shares the approximation, are not physics.
+  std::vector<double> tva_valid(disc.species()), stokes_midplane(disc.species());
   for (std::size_t j = 0; j < disc.species(); ++j) {
-    const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * rho0) * omega;
-    const double valid = stokes_mid >= 1.0 ? 0.0 : std::sqrt(2.0 * std::log(1.0 / stokes_mid));
+    const auto stokes = [&](double z) {
+      return disc.stopping_time(j, initial.mixture_density(z * H)) * omega;
+    };
+    stokes_midplane[j] = stokes(0.0);
+    double& valid = tva_valid[j];
+    if (stokes(0.0) >= 1.0) {
+      valid = 0.0;
+    } else if (stokes(dust_top) < 1.0) {
+      valid = zmax;
+    } else {
+      double lo = 0.0, hi = dust_top;
+      for (int it = 0; it < 60; ++it) (stokes(0.5 * (lo + hi)) < 1.0 ? lo : hi) = 0.5 * (lo + hi);
+      valid = 0.5 * (lo + hi);
+    }
     if (valid < zmax)
       s.warnings.push_back(fmt::format(
           "species {} ({:.3g} um): the terminal-velocity approximation fails above |z| = {:.2f} H "
           "(Stokes number tau Omega > 1 there; {:.2g} at the midplane)",
-          j + 1, disc.sizes_cm[j] / 1e-4, valid, stokes_mid));
+          j + 1, disc.sizes_cm[j] / 1e-4, valid, stokes(0.0)));
   }
   const std::size_t species = disc.species();
   s.set_compare([disc, H, omega, zaxis, species, reference_at](const Snapshot& snap) {
@@ -387,8 +422,8 @@ SceneSetup settling(const ParamValues& v) {
   // is read to a fraction of a spacing, so its error relative to the fall can only be small once
   // the fall spans many spacings (the smallest grains that leave the top have fallen a few).
   const double layer_area = phys.dim == 3 ? (st.hi[0] - st.lo[0]) * (st.hi[1] - st.lo[1]) : 0.0;
-  s.extra_results = [disc, H, omega, zaxis, species, dtg_total, dust_top, above_dust, above_full,
-                     layer_area, reference_at](const Snapshot& snap) {
+  s.extra_results = [disc, H, omega, zaxis, species, dust_top, above_dust, above_full, layer_area,
+                     reference_at, tva_valid, stokes_midplane](const Snapshot& snap) {
     const analytic::SettlingFront ode(disc);
     std::vector<double> relative(species), height(species), exact(species), resolved(species),
         above(species), ode_height(species), ode_relative(species), spacing(species),
@@ -460,27 +495,57 @@ SceneSetup settling(const ParamValues& v) {
       error_spacings[j] = (height[j] - z_exact) / spacing[j];
       fallen_spacings[j] = std::max(fall, 0.0) / spacing[j];
     }
-    // Where the terminal-velocity approximation holds: the Stokes number tau_j Omega of the
-    // initial column below 1 (tau_j grows as 1/rho towards the top). Above that height the
-    // one-fluid result, and the PDE reference that shares its approximation, are not physics.
-    std::vector<double> valid_below(species);
+    // The share of each species' dust that sits where its TVA does not hold (above
+    // tva_valid_below): what of the comparison is the approximation's and not physics.
+    std::vector<double> invalid_share(species, 0.0);
     for (std::size_t j = 0; j < species; ++j) {
-      const double stokes_mid = disc.stopping_time(j, disc.rho_g0 * (1.0 + dtg_total)) * omega;
-      valid_below[j] = stokes_mid >= 1.0
-                           ? 0.0
-                           : std::min(disc.zmax, std::sqrt(2.0 * std::log(1.0 / stokes_mid)));
+      double above_valid = 0.0, all = 0.0;
+      for (std::size_t i = 0; i < snap.size(); ++i) {
+        const double md = snap.m[i] * snap.eps[j][i];
+        all += md;
+        if (tva_valid[j] < disc.zmax && std::abs(snap.x[zaxis][i]) > tva_valid[j])
+          above_valid += md;
+      }
+      invalid_share[j] = all > 0 ? above_valid / all : 0.0;
     }
-    return std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
-                                                      {"front_height", height},
-                                                      {"front_height_exact", exact},
-                                                      {"front_resolved", resolved},
-                                                      {"dust_above_front", above},
-                                                      {"tva_valid_below", valid_below},
-                                                      {"front_height_ode", ode_height},
-                                                      {"front_rel_error_ode", ode_relative},
-                                                      {"front_spacing", spacing},
-                                                      {"front_error_spacings", error_spacings},
-                                                      {"front_fallen_spacings", fallen_spacings}};
+    // 3D: the rms scatter of each species' eps_j about its laterally averaged profile, in units
+    // of the reference's peak eps_j (|z| <= zmax, the compared particles): how unevenly the
+    // particles of one height carry their dust, which a laterally averaged front hides. The
+    // average is over one height only (a kernel of h/4, support h/2, narrower than the spacing
+    // between layers), so that a profile's own vertical change is not counted as scatter.
+    std::vector<double> scatter;
+    const LateralProfile one_height =
+        snap.dim == 3 ? lateral_dust_profile(snap, zaxis, 0.25) : LateralProfile{};
+    if (snap.dim == 3)
+      for (std::size_t j = 0; j < species; ++j) {
+        double sum = 0.0, peak = 0.0;
+        std::size_t count = 0;
+        for (std::size_t i = 0; i < snap.size(); ++i) {
+          const double zi = std::abs(snap.x[zaxis][i]);
+          if (zi > disc.zmax) continue;
+          const double d = snap.eps[j][i] - one_height.at(j, zi);
+          sum += d * d;
+          peak = std::max(peak, reference->eps(j, zi * H));
+          ++count;
+        }
+        scatter.push_back(count > 0 && peak > 0 ? std::sqrt(sum / double(count)) / peak : NAN);
+      }
+    auto results =
+        std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
+                                                   {"front_height", height},
+                                                   {"front_height_exact", exact},
+                                                   {"front_resolved", resolved},
+                                                   {"dust_above_front", above},
+                                                   {"tva_valid_below", tva_valid},
+                                                   {"tva_invalid_dust_share", invalid_share},
+                                                   {"stokes_midplane", stokes_midplane},
+                                                   {"front_height_ode", ode_height},
+                                                   {"front_rel_error_ode", ode_relative},
+                                                   {"front_spacing", spacing},
+                                                   {"front_error_spacings", error_spacings},
+                                                   {"front_fallen_spacings", fallen_spacings}};
+    if (!scatter.empty()) results["eps_scatter"] = scatter;
+    return results;
   };
   // Each species' profile error against the reference in units of the reference's own peak
   // eps_j (L1 over the compared particles / max eps_j): what the figure shows, per species.
@@ -505,9 +570,10 @@ std::vector<ParamSpec> settling_params() {
   append(
       p,
       {
-          integer("n", "200",
-                  "1D: particles in the column; 3D: particles across x and y at the midplane", 8,
-                  10000000),
+          integer("n", "-1",
+                  "1D: particles in the column (-1: 200); 3D: particles across x and y at the "
+                  "midplane (-1: 8, the quick study's column, 2 554 particles)",
+                  -1, 10000000),
           integer("dim", "1", "dimensions (1 or 3)", 1, 3),
           choice("method", "onefluid", {"onefluid"}, "dust method (MULTIGRAIN mixture particles)"),
           positive("Lxy", "0.5", "H", "3D: box width in x and y, in scale heights"),
@@ -523,6 +589,10 @@ std::vector<ParamSpec> settling_params() {
                  "hydrostatic balance of the reference (with none, the column expands and "
                  "lifts the dust fronts by ~0.03 H); -1 = --zmax + 1",
                  -1.0, 10.0),
+          integer("reference-cells", "400",
+                  "finite-volume cells of the reference column (analytic settling --nz) on [0, "
+                  "--zmax]",
+                  4, 1000000),
           positive("orbits", "15", "2 pi/Omega", "end time in orbits at R"),
           integer("outputs", "5",
                   "equally spaced times up to --orbits at which the JSON's \"outputs\" give "

@@ -1,13 +1,14 @@
 # The verification studies and their harness (`multigrain verify`, `multigrain report`).
 add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
-  src/stress_studies.cpp src/cache_entry.cpp)
+  src/stress_studies.cpp src/settling_phantom_studies.cpp src/cache_entry.cpp)
 add_library(multigrain::studies ALIAS multigrain_studies)
 target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(multigrain_studies
   PUBLIC multigrain::scenes nlohmann_json::nlohmann_json
   PRIVATE multigrain::common multigrain_flags fmt::fmt)
 # The registry's entries name only the fields they set; the rest keep their defaults.
-set_source_files_properties(src/registry.cpp src/stress_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+set_source_files_properties(src/registry.cpp src/stress_studies.cpp
+  src/settling_phantom_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 
 # Each quick study is a test (label verification); the harness's own tests are unit tests; the
 # full set runs under label long.

@@ -718,7 +718,8 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
                             {"field", p.field},
                             {"norm", p.norm},
                             {"value", p.value},
-                            {"source", p.source}});
+                            {"source", p.source},
+                            {"where", p.where}});
     j["axes"] = json::array();
     for (const Axis& a : s.axes) {
       json labels = json::array();

@@ -832,6 +832,7 @@ std::vector<Study> all_studies() {
               "first order while r_c spans few spacings (the front is a kink of eps): 1.0 from 16 "
               "to 24, 1.35 from 32 to 48")},
        {"eps"}});
+  for (Study& phantom : settling_phantom_studies()) s.push_back(std::move(phantom));
   for (Study& stress : stress_studies()) s.push_back(std::move(stress));
   return s;
 }

@@ -97,11 +97,13 @@ struct Check {
 /// nothing (bit-for-bit identity).
 double bound_use(const Check& check, double measured, double uncertainty);
 
-/// A number another code reached on the same problem, in our norm of `field`.
+/// A number another code reached on the same problem, in our norm of `field`; `where` names the
+/// run it stands beside by its axis labels (e.g. {"n", "16"}; empty: the study's last run).
 struct PeerReference {
   std::string code, field, norm;
   double value = 0.0;
   std::string source;
+  std::map<std::string, std::string> where = {};
 };
 
 struct Study {
