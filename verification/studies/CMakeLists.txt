@@ -1,6 +1,13 @@
 # The verification studies and their harness (`multigrain verify`, `multigrain report`).
+# The committed baseline of each run's cost (scripts/expected_costs.py), compiled in.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/expected_costs.json MULTIGRAIN_EXPECTED_COSTS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/expected_costs.json)
+configure_file(src/expected_costs_baseline.cpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp @ONLY)
 add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
-  src/stress_studies.cpp src/settling_phantom_studies.cpp src/cache_entry.cpp)
+  src/stress_studies.cpp src/settling_phantom_studies.cpp src/cache_entry.cpp
+  src/expected_costs.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp)
 add_library(multigrain::studies ALIAS multigrain_studies)
 target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(multigrain_studies

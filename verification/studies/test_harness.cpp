@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <set>
 
+#include "multigrain/common/atomic_file.hpp"
 #include "multigrain/studies/cache_entry.hpp"
 #include "multigrain/studies/studies.hpp"
+#include "src/expected_costs.hpp"
 
 namespace {
 
@@ -50,6 +52,46 @@ TEST(CacheEntry, ItsOwnEntryIsReusedAndAnyChangeToItIsRedone) {
                   .is_null());
   EXPECT_TRUE(multigrain::studies::cached_summary("\x01garbage", "build-a", false).is_null());
   EXPECT_TRUE(multigrain::studies::cached_summary(text, "build-a", true).is_null());
+}
+
+// The progress estimate knows what every quick run costs (a study added without measuring it
+// would make the main job's estimate a guess: scripts/expected_costs.py writes the baseline).
+TEST(ExpectedCosts, EveryQuickRunHasABaselineCost) {
+  const detail::ExpectedCosts costs{std::filesystem::path()};
+  for (const Study& s : registry()) {
+    if (s.set != "quick") continue;
+    std::vector<std::string> names = {s.name};
+    for (const Axis& a : s.axes) {
+      std::vector<std::string> next;
+      for (const std::string& n : names)
+        for (const Variant& v : a.values) next.push_back(n + " " + a.name + "=" + v.label);
+      names = next;
+    }
+    // labels_text orders the labels by axis name (a std::map); with one axis that is the order.
+    if (s.axes.size() > 1) continue;
+    for (const std::string& n : names) EXPECT_TRUE(costs.of(n).has_value()) << n;
+  }
+}
+
+TEST(ExpectedCosts, ARecordedCostWinsAndADamagedFileIsTakenAsEmpty) {
+  const auto dir = std::filesystem::temp_directory_path() / "multigrain-costs-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string run = "settling-1d";
+  const double baseline = detail::ExpectedCosts(std::filesystem::path()).of(run).value();
+  {
+    detail::ExpectedCosts costs(dir);
+    costs.record(run, 123.0);
+    costs.record("nonsense", -1.0);  // not a cost: dropped
+    costs.save();
+  }
+  EXPECT_EQ(detail::ExpectedCosts(dir).of(run), 123.0);
+  EXPECT_FALSE(detail::ExpectedCosts(dir).of("nonsense").has_value());
+  for (const char* damage : {"{\"runs\": {\"settling-1d\": \"fast\"}}", "not json", "[1, 2]"}) {
+    multigrain::write_text_atomically(dir / "costs.json", damage);
+    EXPECT_EQ(detail::ExpectedCosts(dir).of(run), baseline) << damage;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(StudySelection, RefusesUnknownSetsBadPatternsAndEmptySelections) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "expected_costs.hpp"
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/studies/cache_entry.hpp"
 #include "multigrain/studies/studies.hpp"
@@ -604,6 +605,44 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
     for (std::size_t r = 0; r < results[s].runs.size(); ++r) queue.push_back({s, r});
   }
   if (!options.cache.empty()) std::filesystem::create_directories(options.cache);
+  // Each run's expected cost (its last measurement, else the baseline, else the mean of the
+  // known ones), for the estimate; the costliest start first, so that a long run begun last
+  // does not hold the set back alone.
+  detail::ExpectedCosts costs(options.cache);
+  const auto run_name = [&](const Job& job) {
+    const std::string labels = labels_text(results[job.study].runs[job.run]);
+    return studies[job.study]->name + (labels.empty() ? "" : " " + labels);
+  };
+  std::map<std::string, double> expected;
+  double known_sum = 0.0;
+  std::size_t unknown = 0;
+  for (const Job& job : queue)
+    if (const auto e = costs.of(run_name(job))) {
+      expected[run_name(job)] = *e;
+      known_sum += *e;
+    }
+  const double fallback =
+      expected.empty() ? 1.0 : known_sum / double(expected.size());  // per run, s
+  for (const Job& job : queue)
+    if (!expected.contains(run_name(job))) {
+      expected[run_name(job)] = fallback;
+      ++unknown;
+    }
+  std::stable_sort(queue.begin(), queue.end(), [&](const Job& a, const Job& b) {
+    return expected[run_name(a)] > expected[run_name(b)];
+  });
+  // The machine's speed against the expected costs, from the runs done here: their wall
+  // seconds over their expected seconds.
+  double expected_total = 0.0, expected_done = 0.0, ran_expected = 0.0, ran_seconds = 0.0;
+  for (const Job& job : queue) expected_total += expected[run_name(job)];
+  if (options.progress)
+    options.progress(fmt::format(
+        "expected: {} runs, ~{:.0f} s at {} at once ({} of them without a recorded cost, "
+        "counted at the mean of the rest; costs from {})",
+        queue.size(), expected_total / double(jobs), jobs, unknown,
+        options.cache.empty()
+            ? detail::ExpectedCosts::baseline_source()
+            : "the cache's last runs, else " + detail::ExpectedCosts::baseline_source()));
   // Runs share the cores: each takes one thread when several run at once (results do not
   // depend on the thread count), unless its study sets --threads itself.
   std::atomic<std::size_t> next{0};
@@ -647,10 +686,21 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
     }
     std::lock_guard lock(report_mutex);
     ++done;
+    expected_done += expected[run_name(queue[q])];
+    if (!loaded && !run.failed()) {
+      const double seconds = run.summary.value("wall_seconds", 0.0);
+      ran_expected += expected[run_name(queue[q])];
+      ran_seconds += seconds;
+      costs.record(run_name(queue[q]), seconds);
+      costs.save();
+    }
     if (options.progress) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double left = elapsed / double(done) * double(queue.size() - done);
+      // The expected seconds still to run (those running now included), at this machine's
+      // speed, shared by the runs at once.
+      const double speed = ran_expected > 0 ? ran_seconds / ran_expected : 1.0;
+      const double left = speed * (expected_total - expected_done) / double(jobs);
       options.progress(fmt::format(
           "[{}/{}] {} {}: {}{}; {:.0f} s elapsed, ~{:.0f} s left", done, queue.size(), study.name,
           labels_text(run),
