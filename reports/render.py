@@ -98,6 +98,20 @@ def order_checks(study):
     return [c for c in study["checks"] if c["kind"] == "order"]
 
 
+def resolution_label(study):
+    """What the resolution axis holds: N^(1/nu) for particle counts, the inverse of a step
+    size, or the swept parameter itself."""
+    axis = study["resolution"]
+    if axis == "n":
+        nu = study.get("resolved_dims") or 0
+        dims = [r["summary"].get("dim") for r in study["runs"] if ok(r)]
+        nu = nu or (dims[0] if dims else 1)
+        return f"N^(1/{nu}), N the particle count" if nu != 1 else "N, the particle count"
+    if study.get("resolution_inverted"):
+        return f"1/{axis}"
+    return axis
+
+
 def convergence_figure(study):
     """Error against resolution per group and field of each order check, the expected slope
     drawn through the finest point."""
@@ -120,7 +134,7 @@ def convergence_figure(study):
                 continue
             pts.sort()
             xs, ys = zip(*pts)
-            label = f"{norm} {field}" + (f" [{key}]" if key else "")
+            label = f"{norm}({field_label(study, runs[0], field)})" + (f" [{key}]" if key else "")
             line, = ax.loglog(xs, ys, "o-", label=label)
             # Another code's errors on the same runs (a peer placed by its labels), open marks.
             theirs = [(r["resolution"], p["value"]) for p in study.get("peers", [])
@@ -142,17 +156,70 @@ def convergence_figure(study):
     if not rows:
         plt.close(fig)
         return None, []
-    res = "N^(1/nu)" if study["resolution"] == "n" else study["resolution"]
-    ax.set_xlabel(f"resolution {res}")
-    ax.set_ylabel("error")
+    ax.set_xlabel(resolution_label(study))
+    norms = sorted({norm for _, norm in fields})
+    ax.set_ylabel(f"{' / '.join(norms)} error of the field (code units)")
     ax.set_title(f"{study['name']}: convergence (dotted: expected slope)", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
     return fig_bytes(fig), rows
 
 
+def grain_sizes_um(params):
+    """The settling scene's grain radii in µm, as it derives them from its parameters."""
+    if params.get("sizes"):
+        text = params["sizes"]
+        if ":" in text:
+            a, b, n = (float(v) for v in text.split(":"))
+            n = int(n)
+            return [a + (b - a) * i / (n - 1) if n > 1 else a for i in range(n)]
+        return [float(v) for v in text.split(",")]
+    smin, smax, n = float(params["smin"]), float(params["smax"]), int(params["species"])
+    return [smin * (smax / smin) ** (i / (n - 1)) if n > 1 else smin for i in range(n)]
+
+
+def size_text(um):
+    return f"{um / 1000:.3g} mm" if um >= 1000 else f"{um:.3g} µm"
+
+
+def field_label(study, run, field):
+    """A field's name as a reader knows it: ε_j with its grain size for settling."""
+    if study["scene"] == "settling" and field.startswith("eps") and field[3:].isdigit():
+        j = int(field[3:])
+        params = run["summary"].get("params", {})
+        try:
+            return f"ε_{j} ({size_text(grain_sizes_um(params)[j - 1])})"
+        except (KeyError, ValueError, IndexError, ZeroDivisionError):
+            return f"ε_{j}"
+    return field
+
+
+def axis_units(study):
+    """The coordinate's and the time's units: the settling scene's code units are H and 1/Ω
+    (time also in orbits, 2π/Ω); the other scenes' are their own code units (see their help)."""
+    if study["scene"] in ("settling", "settling-gas"):
+        return "H", lambda t: f"t = {t:.4g}/Ω = {t / (2 * math.pi):.3g} orbits"
+    return "code units", lambda t: f"t = {t:.4g}"
+
+
+def groups_with_own_exact(panels, field):
+    """The groups whose exact solution of `field` is not one an earlier group already has:
+    each gets its own curve (a shared one is drawn once)."""
+    seen, out = [], []
+    for key, _, prof in panels:
+        f = prof["fields"].get(field)
+        if not f:
+            continue
+        exact = sorted(zip(f["coordinate"], f["exact"]))
+        if exact not in seen:
+            seen.append(exact)
+            out.append(key)
+    return out
+
+
 def profile_figure(study):
-    """The finest run of each group: particles against the exact solution, per field."""
+    """The finest run of each group: particles against that group's exact solution, per field,
+    with the residual (simulated - exact) under each."""
     fields = study["profile_fields"]
     if not fields:
         return None, []
@@ -169,31 +236,46 @@ def profile_figure(study):
         panels.append((key, run, prof))
     if not panels:
         return None, []
-    fig, axes = plt.subplots(1, len(fields), figsize=(4.6 * len(fields), 3.6), squeeze=False)
+    fig, axes = plt.subplots(2, len(fields), figsize=(4.8 * len(fields), 5.4), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 1.3]}, sharex="col")
+    length, time_text = axis_units(study)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     rows = []
     for i, field in enumerate(fields):
-        ax = axes[0][i]
-        exact_drawn = False
-        for key, run, prof in panels:
+        ax, res = axes[0][i], axes[1][i]
+        own_exact = groups_with_own_exact(panels, field)
+        for g, (key, run, prof) in enumerate(panels):
             f = prof["fields"].get(field)
             if not f:
                 continue
-            label = key or "simulation"
-            ax.plot(f["coordinate"], f["simulated"], ".", ms=2.5, label=label)
-            if not exact_drawn:
-                ax.plot(f["coordinate"], f["exact"], "-", color="black", lw=1, label="exact")
-                exact_drawn = True
+            colour = colours[g % len(colours)]
+            order = sorted(range(len(f["coordinate"])), key=lambda k: f["coordinate"][k])
+            xs = [f["coordinate"][k] for k in order]
+            sim = [f["simulated"][k] for k in order]
+            exact = [f["exact"][k] for k in order]
+            ax.plot(xs, sim, ".", ms=2.5, color=colour, label=key or "simulation")
+            if key in own_exact:
+                shared = len(own_exact) == 1
+                ax.plot(xs, exact, "-", lw=1, color="black" if shared else colour,
+                        label="exact" if shared else f"exact [{key}]")
+            res.plot(xs, [a - b for a, b in zip(sim, exact)], ".", ms=2, color=colour)
             rows += [{"group": key, "field": field, "t": prof["t"], prof["coordinate"]: c,
-                      "simulated": s, "exact": e}
-                     for c, s, e in zip(f["coordinate"], f["simulated"], f["exact"])]
+                      "simulated": s_, "exact": e}
+                     for c, s_, e in zip(f["coordinate"], f["simulated"], f["exact"])]
         coordinate = panels[0][2]["coordinate"]
-        ax.set_xlabel(coordinate)
-        ax.set_ylabel(field)
+        label = field_label(study, panels[0][1], field)
+        res.set_xlabel(f"{coordinate} [{length}]")
+        ax.set_ylabel(label)
+        res.set_ylabel("simulated − exact", fontsize=8)
+        res.axhline(0.0, color="black", lw=0.6)
         at = "".join(f", {k} = {v}" for k, v in where.items())
-        ax.set_title(f"{field} at t = {panels[0][2]['t']:.4g}{at}", fontsize=9)
-        ax.legend(fontsize=6, markerscale=3)
-        ax.grid(True, alpha=0.3)
+        ax.set_title(f"{label}, {time_text(panels[0][2]['t'])}{at}", fontsize=8)
+        ax.legend(fontsize=6, markerscale=3, loc="best", framealpha=0.6)
+        for a in (ax, res):
+            a.grid(True, alpha=0.3)
+            a.tick_params(labelsize=7)
     fig.suptitle(study["name"], fontsize=10)
+    fig.tight_layout()
     return fig_bytes(fig), rows
 
 

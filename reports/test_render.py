@@ -148,6 +148,29 @@ class RenderTest(unittest.TestCase):
         self.assertEqual([(r["resolution"], r["error"]) for r in theirs], [(50, 3e-3), (100, 7e-4)])
         self.assertEqual({r["group"] for r in theirs}, {"method=b"})
 
+    def test_every_group_has_its_own_exact_curve(self):
+        def panel(key, exact):
+            return (key, None, {"fields": {"v": {"coordinate": [0, 1], "simulated": exact,
+                                                 "exact": exact}}})
+        # Different exact solutions (drag K = 1 and 10): a curve each; the same: one.
+        self.assertEqual(render.groups_with_own_exact(
+            [panel("K=1", [0.0, 1.0]), panel("K=10", [0.0, 2.0])], "v"), ["K=1", "K=10"])
+        self.assertEqual(render.groups_with_own_exact(
+            [panel("a", [0.0, 1.0]), panel("b", [0.0, 1.0])], "v"), ["a"])
+
+    def test_axes_name_what_they_hold(self):
+        good = self.results["studies"][0]
+        self.assertEqual(render.resolution_label(good), "N, the particle count")
+        inverted = dict(good, resolution="ccour", resolution_inverted=True)
+        self.assertEqual(render.resolution_label(inverted), "1/ccour")
+        self.assertEqual(render.resolution_label(dict(good, resolution="K")), "K")
+        settling = {"scene": "settling"}
+        run = {"summary": {"params": {"smin": "0.1", "smax": "1000", "species": "10"}}}
+        self.assertEqual(render.field_label(settling, run, "eps10"), "ε_10 (1 mm)")
+        self.assertEqual(render.field_label(settling, run, "eps1"), "ε_1 (0.1 µm)")
+        run = {"summary": {"params": {"sizes": "1,3000"}}}
+        self.assertEqual(render.field_label(settling, run, "eps2"), "ε_2 (3 mm)")
+
 
 if __name__ == "__main__":
     unittest.main()

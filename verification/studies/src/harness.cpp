@@ -1,12 +1,16 @@
 // Runs studies (in parallel across runs, resuming from a cache of finished runs) and judges
 // their checks: error bounds, fitted convergence orders, conservation, invariance.
+#include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <fstream>
 #include <mutex>
@@ -17,6 +21,7 @@
 
 #include "expected_costs.hpp"
 #include "multigrain/common/atomic_file.hpp"
+#include "multigrain/common/build_info.hpp"
 #include "multigrain/studies/cache_entry.hpp"
 #include "multigrain/studies/studies.hpp"
 
@@ -746,6 +751,14 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
   out["set"] = options.set;
   out["only"] = options.only;
   out["build"] = build_identity();
+  // Where and from what these results came: a reader of the report needs the commit, the
+  // compiler and its flags, the machine and the date (timing and host fields, not results).
+  const BuildInfo& info = build_info();
+  out["code"] = {{"version", info.version}, {"commit", info.commit}, {"flags", info.flags}};
+  std::array<char, 256> host{};
+  out["host"] = gethostname(host.data(), host.size() - 1) == 0 ? std::string(host.data()) : "";
+  out["cores"] = std::thread::hardware_concurrency();
+  out["date"] = fmt::format("{:%Y-%m-%d %H:%M:%S} UTC", fmt::gmtime(std::time(nullptr)));
   bool all = true;
   json studies = json::array();
   for (const StudyResult& r : results) {
