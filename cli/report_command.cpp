@@ -184,10 +184,13 @@ nlohmann::json external_snapshots(const std::string& dir) {
     nlohmann::json entry;
     entry["source"] =
         "Phantom 2026.0.1, two-fluid DUSTYWAVE, 24 x 12 x 12, K = 1000, t = 0.1 (its own dump)";
-    entry["command"] = "multigrain check dustywave " + fixture.string() + " --K 1000";
+    // Named relative to the source tree: the page carries no path of the machine it was made on.
+    const std::string shown = "verification/fixtures/phantom/dustywave_K1000_00001";
+    entry["command"] = "multigrain check dustywave " + shown + " --K 1000";
+    nlohmann::json snapshot = check_snapshot("dustywave", {{"K", "1000"}}, fixture.string(), "auto");
+    snapshot["file"] = shown;
     entry["check"] = {{"problem", "dustywave"},
-                      {"snapshots", nlohmann::json::array({check_snapshot(
-                                        "dustywave", {{"K", "1000"}}, fixture.string(), "auto")})}};
+                      {"snapshots", nlohmann::json::array({snapshot})}};
     out.push_back(entry);
   }
   if (dir.empty()) return out;

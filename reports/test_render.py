@@ -171,6 +171,38 @@ class RenderTest(unittest.TestCase):
         run = {"summary": {"params": {"sizes": "1,3000"}}}
         self.assertEqual(render.field_label(settling, run, "eps2"), "ε_2 (3 mm)")
 
+    def test_every_markdown_table_row_has_its_header_s_cells(self):
+        # A check whose text holds |x| (the settling rows once broke the table so).
+        results = json.loads(json.dumps(self.results))
+        results["studies"][0]["checks"][1]["description"] = "L1 over |x| < 0.5"
+        results["studies"][0]["checks"][1]["reason"] = "within |v| <= 1 % of A"
+        path = os.path.join(self.dir, "pipes.json")
+        with open(path, "w") as f:
+            json.dump(results, f)
+        out = os.path.join(self.dir, "pipes")
+        render.render(path, out)
+        with open(os.path.join(out, "report.md")) as f:
+            lines = f.read().splitlines()
+
+        def cells(line):  # unescaped '|' separate the cells
+            count, escaped = 0, False
+            for ch in line:
+                count += ch == "|" and not escaped
+                escaped = ch == "\\" and not escaped
+            return count
+
+        tables, header = 0, None
+        for line in lines:
+            if not line.startswith("|"):
+                header = None
+                continue
+            if header is None:
+                header, tables = cells(line), tables + 1
+                continue
+            self.assertEqual(cells(line), header, line)
+        self.assertGreater(tables, 2)
+        self.assertIn("\\|x\\|", "\n".join(lines))
+
 
 if __name__ == "__main__":
     unittest.main()
