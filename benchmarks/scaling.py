@@ -9,9 +9,11 @@ Writes the data as CSV (for plots) and prints the table.
 """
 import argparse
 import csv
+import datetime
 import json
 import math
 import os
+import platform
 import subprocess
 import tempfile
 
@@ -74,8 +76,12 @@ def main():
         f"{r['pass']} N={r['particles']}: {r['speedup_vs_1_thread']:.2f}" for r in rows
         if r["threads"] == 2 and r["particles"] > 0))
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    # When and where: the report shows a committed file as a baseline of that date and machine.
+    measured = f"{datetime.date.today().isoformat()}, {os.cpu_count()}-core {platform.node()}"
+    for r in rows:
+        r["measured"] = measured
     fields = ["pass", "threads", "particles", "ms_per_call", "ns_per_particle", "speedup_vs_1_thread",
-              "alpha", "alpha_stderr"]
+              "alpha", "alpha_stderr", "measured"]
     with open(args.out + ".tmp", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

@@ -335,7 +335,11 @@ def scaling_figure(path):
             ns = [float(r["particles"]) for r in pts]
             ts = [float(r["ns_per_particle"]) for r in pts]
             alpha = next((float(r["alpha"]) for r in mine if r["alpha"]), float("nan"))
-            fits.append({"pass": name, "threads": threads, "alpha": alpha})
+            # Outside the target 1.0 +- 0.1: flagged, with which way (below: a fixed cost that
+            # small N does not amortise; above: worse than O(N)).
+            flag = "" if abs(alpha - 1.0) <= 0.1 else (
+                "below the target" if alpha < 0.9 else "ABOVE the target: worse than O(N)")
+            fits.append({"pass": name, "threads": threads, "alpha": alpha, "flag": flag})
             ax.loglog(ns, ts, style + "o", color=f"C{k}", ms=4,
                       label=f"{name}, {threads} thread{'s' if threads != '1' else ''}, α = {alpha:.3f}")
     ax.set_xlabel("particles N")
@@ -344,6 +348,12 @@ def scaling_figure(path):
     ax.legend(fontsize=7)
     png = fig_bytes(fig)
     return png, rows, fits
+
+
+def scaling_measured(rows):
+    """When and where the scaling data were measured (its 'measured' column)."""
+    dates = sorted({r.get("measured") or "" for r in rows} - {""})
+    return "; ".join(dates) or "an unrecorded date and machine"
 
 
 def write_csv(path, rows):
@@ -534,6 +544,7 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
     png, rows, fits = scaling_figure(scaling_csv)
     if png:
         scaling = {"file": "figures/scaling.png", "data": "data/scaling.csv", "fits": fits,
+                   "measured": scaling_measured(rows),
                    "uri": "data:image/png;base64," + base64.b64encode(png).decode()}
         write_atomically(os.path.join(out, scaling["file"]), png, "wb")
         write_csv(os.path.join(out, scaling["data"]), rows)

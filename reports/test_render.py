@@ -84,7 +84,20 @@ class RenderTest(unittest.TestCase):
         with open(os.path.join(out, "report.md")) as f:
             md = f.read()
         self.assertIn("density (1 thread) 0.987", md)
+        self.assertNotIn("density (1 thread) 0.987 (**", md)
+        # 0.912 is inside 1.0 +- 0.1; an exponent outside it is flagged.
         self.assertIn("density (2 threads) 0.912", md)
+        self.assertNotIn("0.912 (**", md)
+        self.assertIn("an unrecorded date and machine, not measured in this run", md)
+        rows[5]["alpha"] = 0.814
+        for r in rows:
+            r["measured"] = "2026-12-17, 2-core VM"
+        render.write_csv(path, rows)
+        render.render(os.path.join(self.dir, "results.json"), out, path)
+        with open(os.path.join(out, "report.md")) as f:
+            md = f.read()
+        self.assertIn("density (2 threads) 0.814 (**below the target**)", md)
+        self.assertIn("Baseline of 2026-12-17, 2-core VM, not measured in this run", md)
         # Without the file: no section, no figure.
         bare = os.path.join(self.dir, "bare")
         render.render(os.path.join(self.dir, "results.json"), bare, os.path.join(self.dir, "none"))
