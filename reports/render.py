@@ -470,6 +470,55 @@ def measured_text(c):
     return f"{c['norm']} {c['field']} {check_text(c)}{group}"
 
 
+# The paper's figures (Hutchison, Price & Laibe 2018) and the studies that reproduce each.
+PAPER_FIGURES = [
+    ("Fig. 1", "one species split into ten equal ones behaves as one",
+     ["diffusion-equal-split", "dustywave-onefluid-equal-split"]),
+    ("Figs. 2-3", "ten grain sizes settling in a disc column",
+     ["settling-1d", "settling-1d-limited", "settling-1d-800", "settling-3d",
+      "settling-3d-limited", "settling-3d-phantom", "settling-3d-limited-16", "settling-1d-3200",
+      "settling-3d-phantom-full"]),
+    ("Fig. 4", "two-fluid DUSTYWAVE with velocity reconstruction off, linear, mc",
+     ["dustywave-twofluid-reconstruct"]),
+    ("Fig. 5", "two-fluid DUSTYSHOCK with reconstruction, and the steady finite-drag shock",
+     ["dustyshock-twofluid", "dustyshock-steady"]),
+]
+TOPICS = [("gas", "Gas"), ("onefluid", "One-fluid dust"), ("twofluid", "Two-fluid dust"),
+          ("settling", "Settling"), ("peers", "Beside other codes"), ("stress", "Stress matrix"),
+          ("other", "Other")]
+
+
+def topic_of(study):
+    """The topic a study belongs to, by its scene and name."""
+    name, scene = study["name"], study["scene"]
+    if name.startswith("stress-"):
+        return "stress"
+    if "phantom" in name:
+        return "peers"
+    if scene in ("soundwave", "sod", "settling-gas"):
+        return "gas"
+    if scene == "settling":
+        return "settling"
+    if scene == "diffusion" or "onefluid" in name:
+        return "onefluid"
+    if scene in ("dustybox", "dustywave", "dustyshock", "dustyshock-steady"):
+        return "twofluid" if name != "thread-invariance" else "other"
+    return "other"
+
+
+def contents(sections):
+    """The contents: the paper's figures first, then every study by topic."""
+    present = {s["study"]["name"] for s in sections}
+    figures = [{"figure": f, "what": what, "studies": [n for n in names if n in present]}
+               for f, what, names in PAPER_FIGURES]
+    topics = []
+    for key, title in TOPICS:
+        names = [s["study"]["name"] for s in sections if s["topic"] == key]
+        if names:
+            topics.append({"id": "topic-" + key, "title": title, "studies": names})
+    return {"figures": [f for f in figures if f["studies"]], "topics": topics}
+
+
 def render(results_path, out, scaling_csv=SCALING_CSV):
     with open(results_path) as f:
         results = json.load(f)
@@ -514,7 +563,7 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
             expect = "; ".join(c["description"] for c in study["checks"])
             error = "; ".join(measured_text(c) for c in bounds) or "–"
         sections.append({
-            "study": study, "figures": figures, "cheapest": cheapest,
+            "study": study, "figures": figures, "cheapest": cheapest, "topic": topic_of(study),
             "peers": peer_rows(study),
             "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,
             "order_text": "; ".join(f"{c['field']} {check_text(c)}" for c in orders) or "–",
@@ -551,7 +600,11 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
     stress = stress_rows(results)
     if stress:
         write_csv(os.path.join(out, "data", "stress-matrix.csv"), stress)
+    # The page in the contents' order: by topic (the paper's figures link into them).
+    order = {key: k for k, (key, _) in enumerate(TOPICS)}
+    sections.sort(key=lambda s: order[s["topic"]])
     context = {"results": results, "sections": sections, "external": external,
+               "contents": contents(sections), "topics": TOPICS,
                "stress": stress,
                "scaling": scaling,
                "passed": sum(1 for s in results["studies"] if s["passed"]),

@@ -216,6 +216,17 @@ class RenderTest(unittest.TestCase):
         self.assertGreater(tables, 2)
         self.assertIn("\\|x\\|", "\n".join(lines))
 
+    def test_every_link_of_the_page_has_its_target(self):
+        import re
+        html = self.read("index.html")
+        targets = set(re.findall(r'id="([^"]+)"', html))
+        links = set(re.findall(r'href="#([^"]+)"', html))
+        self.assertIn("contents", targets)
+        self.assertIn("good-study", links)
+        self.assertFalse(links - targets, links - targets)
+        # The topic the hand-made studies belong to heads their sections.
+        self.assertIn('id="topic-gas"', html)
+
 
 if __name__ == "__main__":
     unittest.main()
