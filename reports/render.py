@@ -236,13 +236,20 @@ def profile_figure(study):
         panels.append((key, run, prof))
     if not panels:
         return None, []
-    fig, axes = plt.subplots(2, len(fields), figsize=(4.8 * len(fields), 5.4), squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1.3]}, sharex="col")
+    per_row = min(len(fields), 5)
+    rows_of_fields = (len(fields) + per_row - 1) // per_row
+    fig, grid = plt.subplots(2 * rows_of_fields, per_row, figsize=(4.2 * per_row,
+                                                                   4.8 * rows_of_fields),
+                             squeeze=False, sharex="col",
+                             gridspec_kw={"height_ratios": [3, 1.3] * rows_of_fields})
+    for k in range(len(fields), rows_of_fields * per_row):  # unused panels
+        grid[2 * (k // per_row)][k % per_row].set_visible(False)
+        grid[2 * (k // per_row) + 1][k % per_row].set_visible(False)
     length, time_text = axis_units(study)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     rows = []
     for i, field in enumerate(fields):
-        ax, res = axes[0][i], axes[1][i]
+        ax, res = grid[2 * (i // per_row)][i % per_row], grid[2 * (i // per_row) + 1][i % per_row]
         own_exact = groups_with_own_exact(panels, field)
         for g, (key, run, prof) in enumerate(panels):
             f = prof["fields"].get(field)
@@ -275,6 +282,48 @@ def profile_figure(study):
             a.grid(True, alpha=0.3)
             a.tick_params(labelsize=7)
     fig.suptitle(study["name"], fontsize=10)
+    fig.tight_layout()
+    return fig_bytes(fig), rows
+
+
+def section_figure(study):
+    """The paper's Fig. 2: each species' dust density rho eps_j in a cross-section of the 3D
+    column (the finest run's particles within half a spacing of the box's middle in y)."""
+    runs = [r for r in study["runs"] if ok(r) and (r["summary"].get("profiles") or {}).get("section")]
+    if not runs:
+        return None, []
+    run = finest(study, runs)
+    prof = run["summary"]["profiles"]
+    sec = prof["section"]
+    species = len(sec["rho_d"])
+    per_row = min(species, 5)
+    nrows = (species + per_row - 1) // per_row
+    fig, grid = plt.subplots(nrows, per_row, figsize=(2.6 * per_row, 4.4 * nrows), squeeze=False,
+                             sharey=True)
+    length, time_text = axis_units(study)
+    rows = []
+    for j in range(nrows * per_row):
+        ax = grid[j // per_row][j % per_row]
+        if j >= species:
+            ax.set_visible(False)
+            continue
+        values = sec["rho_d"][j]
+        floor = max(max(values) * 1e-4, 1e-300) if values else 1e-300
+        logs = [math.log10(max(v, floor)) for v in values]
+        im = ax.scatter(sec["x"], sec["z"], c=logs, s=6, cmap="viridis", linewidths=0)
+        ax.set_title(field_label(study, run, f"eps{j + 1}").replace("ε_", "ρ_d,"), fontsize=8)
+        ax.set_xlabel(f"x [{length}]", fontsize=8)
+        if j % per_row == 0:
+            ax.set_ylabel(f"z [{length}]", fontsize=8)
+        ax.tick_params(labelsize=7)
+        cb = fig.colorbar(im, ax=ax, fraction=0.08, pad=0.02)
+        cb.set_label("log10 ρ_d [ρ_g0]", fontsize=7)
+        cb.ax.tick_params(labelsize=6)
+        rows += [{"species": j + 1, "x": x, "z": z, "rho_d": v}
+                 for x, z, v in zip(sec["x"], sec["z"], values)]
+    fig.suptitle(f"{study['name']}: dust density of each species, cross-section at y = "
+                 f"{sec['y']:.3g} {length}, {time_text(prof['t'])} (the paper's Fig. 2)",
+                 fontsize=9)
     fig.tight_layout()
     return fig_bytes(fig), rows
 
@@ -529,7 +578,8 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
         name = study["name"]
         figures = []
         for kind, (png, rows) in (("convergence", convergence_figure(study)),
-                                  ("profile", profile_figure(study))):
+                                  ("profile", profile_figure(study)),
+                                  ("section", section_figure(study))):
             if png:
                 figures.append({"kind": kind, "png": png, "file": f"figures/{name}-{kind}.png",
                                 "data": f"data/{name}-{kind}.csv"})

@@ -227,6 +227,22 @@ class RenderTest(unittest.TestCase):
         # The topic the hand-made studies belong to heads their sections.
         self.assertIn('id="topic-gas"', html)
 
+    def test_a_3d_column_s_cross_section_draws_every_species(self):
+        r = run({"n": "8"}, 100, 1e-3, 1.0)
+        r["summary"]["dim"] = 3
+        r["summary"]["params"] = {"smin": "0.1", "smax": "1000", "species": "3"}
+        r["summary"]["profiles"] = {"coordinate": "z", "t": 2 * 3.141592653589793, "fields": {},
+                                    "section": {"y": 0.25, "x": [0.1, 0.2], "z": [-1.0, 1.0],
+                                                "rho_d": [[1e-5, 2e-5], [1e-4, 0.0], [3e-3, 1e-3]]}}
+        st = study("settling-3d", True, [r], [], [{"name": "n", "values": ["8"]}])
+        st["scene"] = "settling"
+        png, rows = render.section_figure(st)
+        self.assertIsNotNone(png)
+        self.assertEqual([(x["species"], x["rho_d"]) for x in rows if x["z"] == 1.0],
+                         [(1, 2e-5), (2, 0.0), (3, 1e-3)])
+        # No section (a 1D run): no figure.
+        self.assertEqual(render.section_figure(self.results["studies"][0]), (None, []))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -484,7 +484,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
                   "integration error")},
-       {"eps4", "eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back(
       {"settling-1d-limited",
        "settling",
@@ -519,7 +519,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off")},
-       {"eps4", "eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back(
       {"settling-1d-800",
        "settling",
@@ -549,7 +549,7 @@ std::vector<Study> all_studies() {
                  "of the reference's peak eps_j: first order in the spacing (0.9 % at 400 "
                  "particles, 0.4 % at 800), so 1 % at 800"),
         conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
-       {"eps4", "eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back(
       {"settling-3d",
        "settling",
@@ -582,7 +582,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-5,
                   "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
-       {"eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back(
       {"settling-3d-limited",
        "settling",
@@ -622,7 +622,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},
-       {"eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "
@@ -750,7 +750,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-12,
                   "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
                   "gives the same bits at 1 and 2 threads)")},
-       {"eps6", "eps8", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back({"settling-1d-3200",
                "settling",
                "settling-1d-800 at four times its resolution, 3200 particles: the fronts from 6 µm "
@@ -787,7 +787,7 @@ std::vector<Study> all_studies() {
                              "0.33 % against 1600, 0.38 % against 3200)"),
                     "issue 32: settling as accurate as it is fast"),
                 conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
-               {"eps4", "eps6", "eps8", "eps10"}});
+               {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
   s.push_back({"soundwave-1d-order2-full",
                "soundwave",
                "linear sound wave in 1D, n = 64 to 512",

@@ -209,6 +209,31 @@ nlohmann::json profile_json(const scenes::SceneSetup& setup, const solver::Snaps
                            {"exact", exact},
                            {"offset", c.offset}};
   }
+  // A 3D one-fluid run: a cross-section through the middle of the box in y (the particles
+  // within half a mean spacing of it), x, the vertical and each species' dust density rho
+  // eps_j, as the paper's Fig. 2 draws the settled column.
+  if (snap.dim == 3 && !snap.eps.empty() && snap.size() > 0) {
+    double y_lo = snap.x[1][0], y_hi = y_lo, volume = 0.0;
+    for (std::size_t i = 0; i < snap.size(); ++i) {
+      y_lo = std::min(y_lo, snap.x[1][i]);
+      y_hi = std::max(y_hi, snap.x[1][i]);
+      volume += snap.m[i] / snap.rho[i];
+    }
+    const double spacing = std::cbrt(volume / double(snap.size()));
+    const double y_mid = 0.5 * (y_lo + y_hi);
+    nlohmann::json x = nlohmann::json::array(), z = nlohmann::json::array(),
+                   rho_d = nlohmann::json::array();
+    std::vector<nlohmann::json> per_species(snap.eps.size(), nlohmann::json::array());
+    for (std::size_t i = 0; i < snap.size(); ++i) {
+      if (std::abs(snap.x[1][i] - y_mid) > 0.5 * spacing) continue;
+      x.push_back(snap.x[0][i]);
+      z.push_back(snap.x[2][i]);
+      for (std::size_t j = 0; j < snap.eps.size(); ++j)
+        per_species[j].push_back(snap.rho[i] * snap.eps[j][i]);
+    }
+    for (auto& r : per_species) rho_d.push_back(std::move(r));
+    out["section"] = {{"y", y_mid}, {"x", x}, {"z", z}, {"rho_d", rho_d}};
+  }
   return out;
 }
 
