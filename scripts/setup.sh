@@ -7,7 +7,8 @@ packages=(build-essential cmake ninja-build ccache pkg-config
   libcli11-dev nlohmann-json3-dev libfmt-dev
   python3-matplotlib python3-jinja2
   clang libclang-rt-14-dev  # clang and libFuzzer: the fuzz targets (verification/fuzz)
-  valgrind)  # cachegrind: the instruction counts of benchmarks/compare.py
+  valgrind  # cachegrind: the instruction counts of benchmarks/compare.py
+  chromium)  # headless: the report opened in a browser (reports/browser_test.py)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -35,3 +35,12 @@ set_tests_properties(verify_full PROPERTIES LABELS "long")
 find_program(MULTIGRAIN_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME report_renderer COMMAND ${MULTIGRAIN_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/reports/test_render.py)
 set_tests_properties(report_renderer PROPERTIES LABELS "unit")
+# The report in headless Chromium (scripts/setup.sh installs it): figures decoded, no errors.
+find_program(MULTIGRAIN_CHROMIUM NAMES chromium chromium-browser)
+if(MULTIGRAIN_CHROMIUM)
+  add_test(NAME report_browser COMMAND ${MULTIGRAIN_SYSTEM_PYTHON}
+    ${PROJECT_SOURCE_DIR}/reports/browser_test.py ${MULTIGRAIN_CHROMIUM})
+  set_tests_properties(report_browser PROPERTIES LABELS "unit" TIMEOUT 300)
+else()
+  message(WARNING "chromium not found: the report's browser test is not built (scripts/setup.sh installs it)")
+endif()
