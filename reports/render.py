@@ -236,22 +236,29 @@ def profile_figure(study):
         panels.append((key, run, prof))
     if not panels:
         return None, []
-    per_row = min(len(fields), 5)
-    rows_of_fields = (len(fields) + per_row - 1) // per_row
+    # The cells drawn: each field with every group overlaid, or, for the paper's Figs. 4 and 5
+    # (a velocity-reconstruction axis), each group in a panel of its own, as the paper draws
+    # off, linear and mc side by side.
+    by_group = any(a["name"] == "reconstruct" for a in study["axes"]) and len(panels) > 1
+    cells = [(field, [p]) for field in fields for p in panels] if by_group else \
+        [(field, panels) for field in fields]
+    per_row = len(panels) if by_group else min(len(fields), 5)
+    rows_of_fields = (len(cells) + per_row - 1) // per_row
     fig, grid = plt.subplots(2 * rows_of_fields, per_row, figsize=(4.2 * per_row,
                                                                    4.8 * rows_of_fields),
                              squeeze=False, sharex="col",
                              gridspec_kw={"height_ratios": [3, 1.3] * rows_of_fields})
-    for k in range(len(fields), rows_of_fields * per_row):  # unused panels
+    for k in range(len(cells), rows_of_fields * per_row):  # unused panels
         grid[2 * (k // per_row)][k % per_row].set_visible(False)
         grid[2 * (k // per_row) + 1][k % per_row].set_visible(False)
     length, time_text = axis_units(study)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     rows = []
-    for i, field in enumerate(fields):
+    for i, (field, shown) in enumerate(cells):
         ax, res = grid[2 * (i // per_row)][i % per_row], grid[2 * (i // per_row) + 1][i % per_row]
-        own_exact = groups_with_own_exact(panels, field)
-        for g, (key, run, prof) in enumerate(panels):
+        own_exact = groups_with_own_exact(shown, field)
+        for key, run, prof in shown:
+            g = [p[0] for p in panels].index(key)
             f = prof["fields"].get(field)
             if not f:
                 continue
@@ -276,6 +283,8 @@ def profile_figure(study):
         res.set_ylabel("simulated − exact", fontsize=8)
         res.axhline(0.0, color="black", lw=0.6)
         at = "".join(f", {k} = {v}" for k, v in where.items())
+        if by_group:
+            at += f", {shown[0][0]}"
         ax.set_title(f"{label}, {time_text(panels[0][2]['t'])}{at}", fontsize=8)
         ax.legend(fontsize=6, markerscale=3, loc="best", framealpha=0.6)
         for a in (ax, res):
@@ -653,7 +662,17 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
     # The page in the contents' order: by topic (the paper's figures link into them).
     order = {key: k for k, (key, _) in enumerate(TOPICS)}
     sections.sort(key=lambda s: order[s["topic"]])
+    # Known deviations: every check marked as a known failure, and every bound set within 10 %
+    # of its measurement, each with its reason, in one list.
+    deviations = [{"study": sec["study"]["name"], "check": c["description"],
+                   "kind": "known failure" if c.get("known_failure") else "bound within 10 %",
+                   "why": c["reason"] + (f" ({c['known_failure']})" if c.get("known_failure")
+                                         else f" (within 10 % because: {c['tight_reason']})"),
+                   "measured": check_text(c)}
+                  for sec in sections for c in sec["study"]["checks"]
+                  if c.get("known_failure") or c.get("tight_reason")]
     context = {"results": results, "sections": sections, "external": external,
+               "deviations": deviations,
                "contents": contents(sections), "topics": TOPICS,
                "stress": stress,
                "scaling": scaling,

@@ -243,6 +243,24 @@ class RenderTest(unittest.TestCase):
         # No section (a 1D run): no figure.
         self.assertEqual(render.section_figure(self.results["studies"][0]), (None, []))
 
+    def test_known_failures_and_tight_bounds_are_listed_as_deviations(self):
+        results = json.loads(json.dumps(self.results))
+        results["studies"][0]["checks"][1]["tight_reason"] = "the bound is a peer's number"
+        results["studies"][1]["checks"][0]["known_failure"] = "issue 99"
+        path = os.path.join(self.dir, "deviations.json")
+        with open(path, "w") as f:
+            json.dump(results, f)
+        out = os.path.join(self.dir, "deviations")
+        render.render(path, out)
+        with open(os.path.join(out, "report.md")) as f:
+            md = f.read()
+        self.assertIn("2 checks whose bound is not yet the expected physics", md)
+        self.assertIn("| [bad-study](#bad-study) | bound check | known failure |", md)
+        self.assertIn("(issue 99)", md)
+        self.assertIn("within 10 % because: the bound is a peer's number", md)
+        # None: no section.
+        self.assertNotIn("Known deviations", self.read("report.md"))
+
 
 if __name__ == "__main__":
     unittest.main()
