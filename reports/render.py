@@ -531,7 +531,7 @@ def measured_text(c):
 # The paper's figures (Hutchison, Price & Laibe 2018) and the studies that reproduce each.
 PAPER_FIGURES = [
     ("Fig. 1", "one species split into ten equal ones behaves as one",
-     ["diffusion-equal-split", "dustywave-onefluid-equal-split"]),
+     ["diffusion-equal-split", "dustywave-onefluid-equal-split", "dustyshock-onefluid-equal-split"]),
     ("Figs. 2-3", "ten grain sizes settling in a disc column",
      ["settling-1d", "settling-1d-limited", "settling-1d-800", "settling-3d",
       "settling-3d-limited", "settling-3d-phantom", "settling-3d-limited-16", "settling-1d-3200",

@@ -407,6 +407,29 @@ std::vector<Study> all_studies() {
                   same_field("rho_g", 1e-7, "as v (5.7e-14 measured)")},
                  {"v"}});
   }
+  s.push_back({"dustyshock-onefluid-equal-split",
+               "dustyshock",
+               "the paper's Fig. 1, the shock: one-fluid DUSTYSHOCK (dust-to-gas ratio 1, K = "
+               "1000) with the dust as one species or as ten equal sub-species (same grains, "
+               "K_j = K/10, dtg shared) moves as one",
+               "quick",
+               {{"method", "onefluid"}},
+               {axis("species", {"1", "10"})},
+               "",
+               0,
+               {same_field("v", 1e-5,
+                           "equal sub-species obey the one-species equations, so the velocity "
+                           "agrees particle by particle up to the time integration of the "
+                           "nonlinear dust variable theta_j, which differs with eps_j (the "
+                           "mixture's velocity and density differ by 2e-8 of their maxima, "
+                           "5-6x less at half the step: the integration's, not the method's); a "
+                           "backreaction summed wrongly over ten species differs by 1e-1"),
+                same_field("rho_g", 1e-5,
+                           "as v: (1 - sum eps_j) rho, the ten sin^2 theta_j summed against one "
+                           "(1.2e-6 measured)"),
+                same_field("rho_d", 1e-5,
+                           "as rho_g, the ten species' dust density summed (1.3e-6 measured)")},
+               {"v", "rho_g", "rho_d"}});
   s.push_back(
       {"dustywave-onefluid-adiabatic",
        "dustywave",
