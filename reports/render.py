@@ -15,6 +15,7 @@ import io
 import json
 import math
 import os
+import shutil
 import sys
 import tempfile
 
@@ -578,6 +579,24 @@ def contents(sections):
 
 
 def render(results_path, out, scaling_csv=SCALING_CSV):
+    """Renders into a staging folder inside `out` and moves the files into place only once
+    all of them are written: a render that fails leaves the previous report whole."""
+    os.makedirs(out, exist_ok=True)
+    stage = tempfile.mkdtemp(dir=out, prefix=".render-")
+    try:
+        render_into(results_path, stage, scaling_csv)
+        for sub in ("figures", "data"):
+            os.makedirs(os.path.join(out, sub), exist_ok=True)
+            for name in sorted(os.listdir(os.path.join(stage, sub))):
+                os.replace(os.path.join(stage, sub, name), os.path.join(out, sub, name))
+        # The pages last: until they move, the previous pages stand.
+        for name in ("report.md", "index.html"):
+            os.replace(os.path.join(stage, name), os.path.join(out, name))
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def render_into(results_path, out, scaling_csv):
     with open(results_path) as f:
         results = json.load(f)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)

@@ -261,6 +261,27 @@ class RenderTest(unittest.TestCase):
         # None: no section.
         self.assertNotIn("Known deviations", self.read("report.md"))
 
+    def test_a_failed_render_leaves_the_previous_report_whole(self):
+        def figure_bytes():
+            folder = os.path.join(self.dir, "figures")
+            return {n: open(os.path.join(folder, n), "rb").read() for n in os.listdir(folder)}
+
+        before = {name: self.read(name) for name in ("index.html", "report.md")}
+        figures = figure_bytes()
+        results = json.loads(json.dumps(self.results))
+        for r in results["studies"][0]["runs"]:  # new figures for the first study ...
+            r["summary"]["errors"]["v_g"]["L1"] *= 3
+        # ... and a study the renderer cannot read, after it.
+        results["studies"].append(dict(results["studies"][0], name="late-study", runs=None))
+        path = os.path.join(self.dir, "broken.json")
+        with open(path, "w") as f:
+            json.dump(results, f)
+        with self.assertRaises(Exception):
+            render.render(path, self.dir)
+        self.assertEqual({name: self.read(name) for name in before}, before)
+        self.assertEqual(figure_bytes(), figures)
+        self.assertFalse([f for f in os.listdir(self.dir) if f.startswith(".render-")])
+
 
 if __name__ == "__main__":
     unittest.main()
