@@ -113,6 +113,26 @@ def resolution_label(study):
     return axis
 
 
+def refinement_rates(rows):
+    """The observed order at every refinement, log(e_i/e_i+1)/log(r_i+1/r_i), per group and
+    field of the convergence data (ours only), as a table row per refinement."""
+    out = []
+    series = {}
+    for r in rows:
+        if r.get("code"):
+            continue
+        series.setdefault((r["group"], r["field"], r["norm"]), []).append((r["resolution"],
+                                                                           r["error"]))
+    for (group, field, norm), pts in series.items():
+        pts.sort()
+        for (r0, e0), (r1, e1) in zip(pts, pts[1:]):
+            rate = (math.log(e0 / e1) / math.log(r1 / r0)
+                    if e0 > 0 and e1 > 0 and r1 != r0 else None)
+            out.append({"group": group, "field": field, "norm": norm, "from": r0, "to": r1,
+                        "error_from": e0, "error_to": e1, "rate": rate})
+    return out
+
+
 def convergence_figure(study):
     """Error against resolution per group and field of each order check, the expected slope
     drawn through the finest point."""
@@ -241,6 +261,7 @@ def profile_figure(study):
     # (a velocity-reconstruction axis), each group in a panel of its own, as the paper draws
     # off, linear and mc side by side.
     by_group = any(a["name"] == "reconstruct" for a in study["axes"]) and len(panels) > 1
+    differences = len(panels) == 2 and any(c["kind"] == "same_fields" for c in study["checks"])
     cells = [(field, [p]) for field in fields for p in panels] if by_group else \
         [(field, panels) for field in fields]
     per_row = len(panels) if by_group else min(len(fields), 5)
@@ -258,6 +279,7 @@ def profile_figure(study):
     for i, (field, shown) in enumerate(cells):
         ax, res = grid[2 * (i // per_row)][i % per_row], grid[2 * (i // per_row) + 1][i % per_row]
         own_exact = groups_with_own_exact(shown, field)
+        first = None
         for key, run, prof in shown:
             g = [p[0] for p in panels].index(key)
             f = prof["fields"].get(field)
@@ -273,7 +295,17 @@ def profile_figure(study):
                 shared = len(own_exact) == 1
                 ax.plot(xs, exact, "-", lw=1, color="black" if shared else colour,
                         label="exact" if shared else f"exact [{key}]")
-            res.plot(xs, [a - b for a, b in zip(sim, exact)], ".", ms=2, color=colour)
+            if differences:
+                # Equal sub-species against one species (the paper's Fig. 1): the difference
+                # between the runs, particle by particle (in order of the coordinate).
+                if first is None:
+                    first = (key, sim)
+                elif len(first[1]) == len(sim):
+                    res.plot(xs, [a - b for a, b in zip(sim, first[1])], ".", ms=2,
+                             color=colour, label=f"{key} − {first[0]}")
+                    res.legend(fontsize=6, markerscale=3)
+            else:
+                res.plot(xs, [a - b for a, b in zip(sim, exact)], ".", ms=2, color=colour)
             rows += [{"group": key, "field": field, "t": prof["t"], prof["coordinate"]: c,
                       "simulated": s_, "exact": e}
                      for c, s_, e in zip(f["coordinate"], f["simulated"], f["exact"])]
@@ -281,7 +313,7 @@ def profile_figure(study):
         label = field_label(study, panels[0][1], field)
         res.set_xlabel(f"{coordinate} [{length}]")
         ax.set_ylabel(label)
-        res.set_ylabel("simulated − exact", fontsize=8)
+        res.set_ylabel("difference of runs" if differences else "simulated − exact", fontsize=8)
         res.axhline(0.0, color="black", lw=0.6)
         at = "".join(f", {k} = {v}" for k, v in where.items())
         if by_group:
@@ -605,10 +637,13 @@ def render_into(results_path, out, scaling_csv):
     for study in results["studies"]:
         name = study["name"]
         figures = []
+        conv_rows = []
         for kind, (png, rows) in (("convergence", convergence_figure(study)),
                                   ("profile", profile_figure(study)),
                                   ("section", section_figure(study))):
             if png:
+                if kind == "convergence":
+                    conv_rows = rows
                 figures.append({"kind": kind, "png": png, "file": f"figures/{name}-{kind}.png",
                                 "data": f"data/{name}-{kind}.csv"})
                 write_csv(os.path.join(out, "data", f"{name}-{kind}.csv"), rows)
@@ -642,6 +677,7 @@ def render_into(results_path, out, scaling_csv):
             error = "; ".join(measured_text(c) for c in bounds) or "–"
         sections.append({
             "study": study, "figures": figures, "cheapest": cheapest, "topic": topic_of(study),
+            "rates": refinement_rates(conv_rows),
             "peers": peer_rows(study),
             "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,
             "order_text": "; ".join(f"{c['field']} {check_text(c)}" for c in orders) or "–",

@@ -282,6 +282,16 @@ class RenderTest(unittest.TestCase):
         self.assertEqual(figure_bytes(), figures)
         self.assertFalse([f for f in os.listdir(self.dir) if f.startswith(".render-")])
 
+    def test_the_observed_order_at_every_refinement(self):
+        _, rows = render.convergence_figure(self.results["studies"][0])
+        rates = {(r["group"], r["from"], r["to"]): r["rate"] for r in render.refinement_rates(rows)}
+        # method a: error 1/n^2, method b: 1/n, at n = 25, 50, 100.
+        self.assertAlmostEqual(rates[("method=a", 25, 50)], 2.0)
+        self.assertAlmostEqual(rates[("method=a", 50, 100)], 2.0)
+        self.assertAlmostEqual(rates[("method=b", 50, 100)], 1.0)
+        self.assertEqual(len(rates), 4)
+        self.assertIn("| method=a | L1(v_g) | 50 → 100 |", self.read("report.md"))
+
 
 if __name__ == "__main__":
     unittest.main()
