@@ -10,6 +10,7 @@ of benchmarks/scaling.py, plotted in a performance section. Every file is
 written to a temporary name and renamed, so an interrupted render leaves the previous report.
 """
 import base64
+import bisect
 import csv
 import io
 import json
@@ -226,13 +227,26 @@ def axis_units(study):
 def groups_with_own_exact(panels, field):
     """The groups whose exact solution of `field` is not one an earlier group already has:
     each gets its own curve (a shared one is drawn once)."""
+    def same(a, b):
+        # b's exact interpolated at a's coordinates: one solution if nearly all points agree
+        # (particles of two runs sit a little apart, and a jump moves between them).
+        xs, ys = zip(*b)
+        scale = max(1e-300, max(abs(v) for _, v in a + b))
+        agree = 0
+        for x, y in a:
+            k = min(max(bisect.bisect_left(xs, x), 1), len(xs) - 1)
+            x0, x1, y0, y1 = xs[k - 1], xs[k], ys[k - 1], ys[k]
+            yb = y0 if x1 == x0 else y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+            agree += abs(yb - y) <= 1e-6 * scale
+        return agree >= 0.98 * len(a)
+
     seen, out = [], []
     for key, _, prof in panels:
         f = prof["fields"].get(field)
-        if not f:
+        if not f or not f["coordinate"]:
             continue
         exact = sorted(zip(f["coordinate"], f["exact"]))
-        if exact not in seen:
+        if not any(len(exact) > 1 and len(e) > 1 and same(exact, e) for e in seen):
             seen.append(exact)
             out.append(key)
     return out

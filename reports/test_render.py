@@ -170,6 +170,12 @@ class RenderTest(unittest.TestCase):
             [panel("K=1", [0.0, 1.0]), panel("K=10", [0.0, 2.0])], "v"), ["K=1", "K=10"])
         self.assertEqual(render.groups_with_own_exact(
             [panel("a", [0.0, 1.0]), panel("b", [0.0, 1.0])], "v"), ["a"])
+        # One solution at particles a little apart (two runs of the same problem): one curve.
+        line = [i / 100 for i in range(101)]
+        a = ("a", None, {"fields": {"v": {"coordinate": line, "exact": [2 * x for x in line]}}})
+        moved = [x + 1e-3 for x in line]
+        b = ("b", None, {"fields": {"v": {"coordinate": moved, "exact": [2 * x for x in moved]}}})
+        self.assertEqual(render.groups_with_own_exact([a, b], "v"), ["a"])
 
     def test_axes_name_what_they_hold(self):
         good = self.results["studies"][0]
