@@ -384,6 +384,56 @@ def section_figure(study):
     return fig_bytes(fig), rows
 
 
+def fronts_figure(study):
+    """Settling: each resolved front's error against grain size, as a share of its fall and in
+    particle spacings against the spacings fallen (a front is read to a fraction of a spacing, so
+    its relative error can be small only once it has fallen many)."""
+    if study["scene"] != "settling" or is_stress(study):
+        return None, []
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
+    rows = []
+    for g, (key, runs) in enumerate(groups(study).items()):
+        run = finest(study, runs)
+        s = run["summary"] if ok(run) else {}
+        if "front_rel_error" not in s:
+            continue
+        try:
+            sizes = grain_sizes_um(s.get("params", {}))
+        except (KeyError, ValueError, ZeroDivisionError):
+            continue
+        resolved = s.get("front_resolved", [1] * len(sizes))
+        pts = [(sz, 100 * e, es, fs) for sz, e, es, fs, r in
+               zip(sizes, s["front_rel_error"], s.get("front_error_spacings", []),
+                   s.get("front_fallen_spacings", []), resolved) if r]
+        if not pts:
+            continue
+        label = key or "finest run"
+        left.semilogx([p[0] for p in pts], [p[1] for p in pts], "o-", ms=4, label=label)
+        right.loglog([max(p[3], 1e-3) for p in pts], [max(abs(p[2]), 1e-4) for p in pts], "o",
+                     ms=4, label=label)
+        rows += [{"group": key, "size_um": p[0], "front_rel_error_percent": p[1],
+                  "front_error_spacings": p[2], "front_fallen_spacings": p[3]} for p in pts]
+    if not rows:
+        plt.close(fig)
+        return None, []
+    left.axhline(0.0, color="black", lw=0.6)
+    for y in (-1, 1):
+        left.axhline(y, color="grey", lw=0.6, ls=":")
+    left.set_xlabel("grain radius [µm]")
+    left.set_ylabel("front error [% of its fall]")
+    left.set_title("resolved fronts at the end (dotted: ±1 %)", fontsize=8)
+    right.set_xlabel("reference front's fall [particle spacings]")
+    right.set_ylabel("|front error| [particle spacings]")
+    right.set_title("the same fronts in particle spacings", fontsize=8)
+    for a in (left, right):
+        a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=6)
+        a.tick_params(labelsize=7)
+    fig.suptitle(f"{study['name']}: settling fronts", fontsize=9)
+    fig.tight_layout()
+    return fig_bytes(fig), rows
+
+
 def work_precision(study):
     """Wall time against error per group (method), and the cheapest group at each accuracy."""
     if not study["resolution"] or len(groups(study)) < 2 or not study["checks"]:
@@ -654,7 +704,8 @@ def render_into(results_path, out, scaling_csv):
         conv_rows = []
         for kind, (png, rows) in (("convergence", convergence_figure(study)),
                                   ("profile", profile_figure(study)),
-                                  ("section", section_figure(study))):
+                                  ("section", section_figure(study)),
+                                  ("fronts", fronts_figure(study))):
             if png:
                 if kind == "convergence":
                     conv_rows = rows

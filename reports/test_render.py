@@ -298,6 +298,22 @@ class RenderTest(unittest.TestCase):
         self.assertEqual(len(rates), 4)
         self.assertIn("| method=a | L1(v_g) | 50 → 100 |", self.read("report.md"))
 
+    def test_settling_fronts_against_grain_size_and_spacings_fallen(self):
+        r = run({}, 400, 1e-3, 1.0)
+        r["summary"].update({"params": {"smin": "1", "smax": "100", "species": "3"},
+                             "front_rel_error": [0.05, 0.004, -0.001],
+                             "front_resolved": [0, 1, 1],
+                             "front_error_spacings": [0.5, 0.1, -0.02],
+                             "front_fallen_spacings": [1.0, 25.0, 120.0]})
+        st = study("settling-1d", True, [r], [], [])
+        st["scene"], st["resolution"] = "settling", ""
+        png, rows = render.fronts_figure(st)
+        self.assertIsNotNone(png)
+        # The unresolved front (1 um) is left out; sizes 10 and 100 um, errors in per cent.
+        self.assertEqual([(round(x["size_um"]), x["front_rel_error_percent"]) for x in rows],
+                         [(10, 0.4), (100, -0.1)])
+        self.assertEqual(render.fronts_figure(self.results["studies"][0]), (None, []))
+
 
 if __name__ == "__main__":
     unittest.main()
