@@ -88,7 +88,7 @@ TEST(ExpectedCosts, ARecordedCostWinsAndADamagedFileIsTakenAsEmpty) {
   EXPECT_EQ(detail::ExpectedCosts(dir).of(run), 123.0);
   EXPECT_FALSE(detail::ExpectedCosts(dir).of("nonsense").has_value());
   for (const char* damage : {"{\"runs\": {\"settling-1d\": \"fast\"}}", "not json", "[1, 2]"}) {
-    multigrain::write_text_atomically(dir / "costs.json", damage);
+    multigrain::write_text_atomically(dir / ".expected-costs.json", damage);
     EXPECT_EQ(detail::ExpectedCosts(dir).of(run), baseline) << damage;
   }
   std::filesystem::remove_all(dir);

@@ -42,7 +42,8 @@ const std::map<std::string, double>& baseline() {
 
 ExpectedCosts::ExpectedCosts(const std::filesystem::path& cache) {
   if (cache.empty()) return;
-  file_ = cache / "costs.json";
+  // Hidden, beside the entries: not one of them (a script that reads *.json reads runs only).
+  file_ = cache / ".expected-costs.json";
   std::ifstream in(file_, std::ios::binary);
   if (!in) return;
   std::ostringstream text;

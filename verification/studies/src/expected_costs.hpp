@@ -10,17 +10,17 @@
 namespace multigrain::studies::detail {
 
 /// The wall seconds each run (named "study labels", as the progress line names it) is expected
-/// to take: its last measurement in the cache's costs.json (written by any build: a run that a
-/// new build must redo still costs about what it did), else the committed baseline
+/// to take: its last measurement in the cache's .expected-costs.json (written by any build: a run
+/// that a new build must redo still costs about what it did), else the committed baseline
 /// (verification/studies/expected_costs.json, measured on one 2-core machine), else unknown. An
-/// estimate only: an unreadable costs.json is taken as empty and rewritten.
+/// estimate only: an unreadable .expected-costs.json is taken as empty and rewritten.
 class ExpectedCosts {
  public:
   explicit ExpectedCosts(const std::filesystem::path& cache);
   [[nodiscard]] std::optional<double> of(const std::string& run) const;
   /// A finished run's wall seconds, kept by save().
   void record(const std::string& run, double seconds);
-  /// Writes costs.json atomically into the cache (nothing without one).
+  /// Writes .expected-costs.json atomically into the cache (nothing without one).
   void save() const;
   /// Where the baseline was measured (its "measured" text).
   [[nodiscard]] static std::string baseline_source();
