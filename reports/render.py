@@ -261,7 +261,7 @@ def profile_figure(study):
     panels = []
     where = study.get("profile_where") or {}
     for key, runs in groups(study).items():
-        runs = [r for r in runs if all(r["labels"].get(k) == v for k, v in where.items())]
+        runs = [r for r in runs if matches(r, where)]
         if not runs:
             continue
         run = finest(study, runs)

@@ -63,6 +63,16 @@ class RenderTest(unittest.TestCase):
             json.dump(results, f)
         render.render(path, self.dir)
 
+    def render_variant(self, results, name):
+        """Renders `results` into its own folder `name`; returns its report.md."""
+        path = os.path.join(self.dir, name + ".json")
+        with open(path, "w") as f:
+            json.dump(results, f)
+        out = os.path.join(self.dir, name)
+        render.render(path, out)
+        with open(os.path.join(out, "report.md")) as f:
+            return f.read()
+
     def read(self, name):
         with open(os.path.join(self.dir, name)) as f:
             return f.read()
@@ -195,13 +205,7 @@ class RenderTest(unittest.TestCase):
         results = json.loads(json.dumps(self.results))
         results["studies"][0]["checks"][1]["description"] = "L1 over |x| < 0.5"
         results["studies"][0]["checks"][1]["reason"] = "within |v| <= 1 % of A"
-        path = os.path.join(self.dir, "pipes.json")
-        with open(path, "w") as f:
-            json.dump(results, f)
-        out = os.path.join(self.dir, "pipes")
-        render.render(path, out)
-        with open(os.path.join(out, "report.md")) as f:
-            lines = f.read().splitlines()
+        lines = self.render_variant(results, "pipes").splitlines()
 
         def cells(line):  # unescaped '|' separate the cells
             count, escaped = 0, False
@@ -253,13 +257,7 @@ class RenderTest(unittest.TestCase):
         results = json.loads(json.dumps(self.results))
         results["studies"][0]["checks"][1]["tight_reason"] = "the bound is a peer's number"
         results["studies"][1]["checks"][0]["known_failure"] = "issue 99"
-        path = os.path.join(self.dir, "deviations.json")
-        with open(path, "w") as f:
-            json.dump(results, f)
-        out = os.path.join(self.dir, "deviations")
-        render.render(path, out)
-        with open(os.path.join(out, "report.md")) as f:
-            md = f.read()
+        md = self.render_variant(results, "deviations")
         self.assertIn("2 checks whose bound is not yet the expected physics", md)
         self.assertIn("| [bad-study](#bad-study) | bound check | known failure |", md)
         self.assertIn("(issue 99)", md)

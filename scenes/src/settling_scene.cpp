@@ -508,28 +508,6 @@ SceneSetup settling(const ParamValues& v) {
       }
       invalid_share[j] = all > 0 ? above_valid / all : 0.0;
     }
-    // 3D: the rms scatter of each species' eps_j about its laterally averaged profile, in units
-    // of the reference's peak eps_j (|z| <= zmax, the compared particles): how unevenly the
-    // particles of one height carry their dust, which a laterally averaged front hides. The
-    // average is over one height only (a kernel of h/4, support h/2, narrower than the spacing
-    // between layers), so that a profile's own vertical change is not counted as scatter.
-    std::vector<double> scatter;
-    const LateralProfile one_height =
-        snap.dim == 3 ? lateral_dust_profile(snap, zaxis, 0.25) : LateralProfile{};
-    if (snap.dim == 3)
-      for (std::size_t j = 0; j < species; ++j) {
-        double sum = 0.0, peak = 0.0;
-        std::size_t count = 0;
-        for (std::size_t i = 0; i < snap.size(); ++i) {
-          const double zi = std::abs(snap.x[zaxis][i]);
-          if (zi > disc.zmax) continue;
-          const double d = snap.eps[j][i] - one_height.at(j, zi);
-          sum += d * d;
-          peak = std::max(peak, reference->eps(j, zi * H));
-          ++count;
-        }
-        scatter.push_back(count > 0 && peak > 0 ? std::sqrt(sum / double(count)) / peak : NAN);
-      }
     auto results =
         std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
                                                    {"front_height", height},
@@ -544,21 +522,37 @@ SceneSetup settling(const ParamValues& v) {
                                                    {"front_spacing", spacing},
                                                    {"front_error_spacings", error_spacings},
                                                    {"front_fallen_spacings", fallen_spacings}};
-    if (!scatter.empty()) results["eps_scatter"] = scatter;
     return results;
   };
   // Each species' profile error against the reference in units of the reference's own peak
   // eps_j (L1 over the compared particles / max eps_j): what the figure shows, per species.
-  s.extra_results = [fronts = s.extra_results, compare = s.compare](const Snapshot& snap) {
+  // In 3D also eps_scatter, the rms scatter of eps_j about its laterally averaged profile in the
+  // same unit: how unevenly the particles of one height carry their dust, which a laterally
+  // averaged front hides. That average is over one height only (a kernel of h/4, support h/2,
+  // narrower than the spacing between layers), so that a profile's own vertical change is not
+  // counted as scatter.
+  s.extra_results = [fronts = s.extra_results, compare = s.compare, zaxis](const Snapshot& snap) {
     auto out = fronts(snap);
     const Comparisons c = compare(snap);
+    const LateralProfile one_height =
+        snap.dim == 3 ? lateral_dust_profile(snap, zaxis, 0.25) : LateralProfile{};
     for (std::size_t j = 0;; ++j) {
       const auto it = c.find("eps" + std::to_string(j + 1));
       if (it == c.end()) break;
-      const Norms n = error_norms(it->second.simulated, it->second.exact);
+      const FieldComparison& f = it->second;
+      const Norms n = error_norms(f.simulated, f.exact);
       double peak = 0.0;
-      for (double e : it->second.exact) peak = std::max(peak, e);
+      for (double e : f.exact) peak = std::max(peak, e);
       out["eps_error_of_peak"].push_back(n.count > 0 && peak > 0 ? n.L1 / peak : NAN);
+      if (snap.dim != 3) continue;
+      double sum = 0.0;
+      for (std::size_t i = 0; i < f.simulated.size(); ++i) {
+        const double d = f.simulated[i] - one_height.at(j, std::abs(f.coordinate[i]));
+        sum += d * d;
+      }
+      const std::size_t count = f.simulated.size();
+      out["eps_scatter"].push_back(count > 0 && peak > 0 ? std::sqrt(sum / double(count)) / peak
+                                                         : NAN);
     }
     return out;
   };
