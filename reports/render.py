@@ -148,6 +148,7 @@ def convergence_figure(study):
     expected = {(c["field"], c["norm"], c["group"]): c["expected"] for c in checks}
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     rows = []
+    names = set()
     for key, runs in groups(study).items():
         for field, norm in fields:
             pts = [(r["resolution"], error(r, field, norm)) for r in runs
@@ -155,9 +156,13 @@ def convergence_figure(study):
             if len(pts) < 2:
                 continue
             pts.sort()
+            # Errors drawn relative to the field's scale (the axis names it), kept raw in the CSV.
+            scale, _ = error_scale(study, runs[0], field)
+            name = normalised_name(study, runs[0], field, norm)
+            names.add(name)
             xs, ys = zip(*pts)
-            label = f"{norm}({field_label(study, runs[0], field)})" + (f" [{key}]" if key else "")
-            line, = ax.loglog(xs, ys, "o-", label=label)
+            label = name + (f" [{key}]" if key else "")
+            line, = ax.loglog(xs, [y / scale for y in ys], "o-", label=label)
             # Another code's errors on the same runs (a peer placed by its labels), open marks.
             theirs = [(r["resolution"], p["value"]) for p in study.get("peers", [])
                       if p["field"] == field and p["norm"] == norm and p.get("where")
@@ -166,21 +171,22 @@ def convergence_figure(study):
                 theirs.sort()
                 tx, ty = zip(*theirs)
                 code = study["peers"][0]["code"]
-                ax.loglog(tx, ty, "s--", mfc="none", color=line.get_color(), alpha=0.7,
-                          label=f"{label} ({code})")
+                ax.loglog(tx, [y / scale for y in ty], "s--", mfc="none", color=line.get_color(),
+                          alpha=0.7, label=f"{label} ({code})")
                 rows += [{"group": key, "field": field, "norm": norm, "resolution": x,
-                          "error": y, "code": code} for x, y in theirs]
+                          "error": y, "scale": scale, "code": code} for x, y in theirs]
             p = expected.get((field, norm, key))
             if p is not None:
-                ax.loglog(xs, [ys[-1] * (x / xs[-1]) ** (-p) for x in xs], ":", color="grey")
-            rows += [{"group": key, "field": field, "norm": norm, "resolution": x, "error": y}
-                     for x, y in pts]
+                ax.loglog(xs, [ys[-1] / scale * (x / xs[-1]) ** (-p) for x in xs], ":",
+                          color="grey")
+            rows += [{"group": key, "field": field, "norm": norm, "resolution": x, "error": y,
+                      "scale": scale} for x, y in pts]
     if not rows:
         plt.close(fig)
         return None, []
     ax.set_xlabel(resolution_label(study))
-    norms = sorted({norm for _, norm in fields})
-    ax.set_ylabel(f"{' / '.join(norms)} error of the field (code units)")
+    ax.set_ylabel(next(iter(names)) if len(names) == 1 else
+                  "error relative to its scale (the legend's norm/scale)")
     ax.set_title(f"{study['name']}: convergence (dotted: expected slope)", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
@@ -222,6 +228,50 @@ def axis_units(study):
     if study["scene"] in ("settling", "settling-gas"):
         return "H", lambda t: f"t = {t:.4g}/Ω = {t / (2 * math.pi):.3g} orbits"
     return "code units", lambda t: f"t = {t:.4g}"
+
+
+def error_scale(study, run, field):
+    """The scale an error of `field` is divided by on the report's error axes, and its name:
+    a linear wave's amplitude (v in A c_s, rho in A times its background), a shock tube's left
+    density, a box's initial velocity difference, a diffusion's central dust fraction; (1.0,
+    "") where the field is dimensionless already (settling's eps_j) or has no natural scale."""
+    params = run["summary"].get("params") or {}
+    scene = study["scene"]
+
+    def num(name, k=0):
+        try:
+            return float(str(params[name]).split(",")[k])
+        except (KeyError, ValueError, IndexError):
+            return None
+
+    if scene in ("soundwave", "dustywave") and num("amp"):
+        amp = num("amp")
+        if field.startswith("v") and num("cs"):
+            return amp * num("cs"), "A c_s"
+        if field == "rho_g" and num("rhog"):
+            return amp * num("rhog"), "A ρ_g0"
+        if field.startswith("rho_d") and num("rhod"):
+            j = int(field[5:]) - 1 if field[5:].isdigit() else 0
+            rhod = num("rhod", j) or num("rhod")
+            return amp * rhod, "A ρ_d0"
+    if scene in ("sod", "dustyshock") and field.startswith("rho") and num("rhoL"):
+        return num("rhoL"), "ρ_L"
+    if scene == "diffusion" and field.startswith("eps") and num("eps"):
+        return num("eps"), "ε_0"
+    if scene == "dustybox" and field.startswith("v") and params.get("vd") is not None:
+        vg = num("vg") or 0.0
+        vd = [float(x) for x in str(params["vd"]).split(",") if x]
+        dv = max((abs(x - vg) for x in vd), default=0.0)
+        if dv > 0:
+            return dv, "Δv_0"
+    return 1.0, ""
+
+
+def normalised_name(study, run, field, norm):
+    """"L1(v_g)/(A c_s)": the norm, the field as a reader knows it, and its scale."""
+    _, text = error_scale(study, run, field)
+    name = f"{norm}({field_label(study, run, field)})"
+    return f"{name}/({text})" if " " in text else (f"{name}/{text}" if text else name)
 
 
 def groups_with_own_exact(panels, field):
@@ -434,6 +484,49 @@ def fronts_figure(study):
     return fig_bytes(fig), rows
 
 
+def relaxation_figure(study):
+    """A uniform box's physics, the relaxation dv_j(t) = <v_d,j> - <v_g> of every phase against
+    the exact one, from the runs' "outputs" (the dustybox scene's --outputs), the residual
+    under it."""
+    series = []
+    for key, runs in groups(study).items():
+        run = finest(study, runs)
+        outs = [o for o in run["summary"].get("outputs", []) if "dv_mean" in o] if ok(run) else []
+        if outs:
+            series.append((key, outs))
+    if not series:
+        return None, []
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(6.4, 5.0), sharex=True,
+                                      gridspec_kw={"height_ratios": [2, 1]})
+    rows = []
+    for k, (key, outs) in enumerate(series):
+        phases = len(outs[0]["dv_mean"])
+        for j in range(phases):
+            t = [o["t"] for o in outs]
+            sim = [o["dv_mean"][j] for o in outs]
+            exact = [o["dv_exact"][j] for o in outs]
+            name = (key or "run") + (f", phase {j + 1}" if phases > 1 else "")
+            colour = f"C{(k * phases + j) % 10}"
+            if k == 0:
+                top.plot(t, exact, "-", color="black", lw=1, label="exact" if j == 0 else None)
+            top.plot(t, sim, "o", ms=3, mfc="none", color=colour, label=f"{name}: <v_d> − <v_g>")
+            bottom.plot(t, [a - b for a, b in zip(sim, exact)], "o-", ms=3, color=colour)
+            rows += [{"group": key, "phase": j + 1, "t": a, "dv_mean": b, "dv_exact": c}
+                     for a, b, c in zip(t, sim, exact)]
+    top.set_yscale("log")
+    top.set_ylabel("Δv [code velocity]", fontsize=8)
+    top.legend(fontsize=7)
+    bottom.set_ylabel("Δv − exact", fontsize=8)
+    bottom.set_xlabel("t [code time]", fontsize=8)
+    bottom.axhline(0.0, color="grey", lw=0.5)
+    for a in (top, bottom):
+        a.grid(True, alpha=0.3)
+        a.tick_params(labelsize=7)
+    top.set_title(f"{study['name']}: drag relaxation (the box is uniform)", fontsize=9)
+    fig.tight_layout()
+    return fig_bytes(fig), rows
+
+
 def work_precision(study):
     """Wall time against error per group (method), and the cheapest group at each accuracy."""
     if not study["resolution"] or len(groups(study)) < 2 or not study["checks"]:
@@ -444,12 +537,16 @@ def work_precision(study):
         return None, [], []
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     rows = []
+    x_name = ""
     for key, runs in groups(study).items():
-        pts = sorted((error(r, field, norm), r["summary"]["wall_seconds"]) for r in runs
-                     if ok(r) and error(r, field, norm))
-        if pts:
-            ax.loglog([p[0] for p in pts], [max(p[1], 1e-4) for p in pts], "o-", label=key)
-            rows += [{"group": key, "error": e, "wall_seconds": w} for e, w in pts]
+        good = [r for r in runs if ok(r) and error(r, field, norm)]
+        if not good:
+            continue
+        scale, _ = error_scale(study, good[0], field)
+        x_name = normalised_name(study, good[0], field, norm)
+        pts = sorted((error(r, field, norm) / scale, r["summary"]["wall_seconds"]) for r in good)
+        ax.loglog([p[0] for p in pts], [max(p[1], 1e-4) for p in pts], "o-", label=key)
+        rows += [{"group": key, "error": e, "wall_seconds": w} for e, w in pts]
     cheapest = []
     if rows:
         lo = math.floor(math.log10(min(r["error"] for r in rows)))
@@ -459,9 +556,9 @@ def work_precision(study):
             best = min((r for r in rows if r["error"] <= target), key=lambda r: r["wall_seconds"],
                        default=None)
             if best:
-                cheapest.append({"target": target, "group": best["group"],
+                cheapest.append({"target": target, "group": best["group"], "measure": x_name,
                                  "wall_seconds": best["wall_seconds"], "error": best["error"]})
-    ax.set_xlabel(f"{norm} error of {field}")
+    ax.set_xlabel(x_name if rows else f"{norm}({field})")
     ax.set_ylabel("wall time [s]")
     ax.set_title(f"{study['name']}: work against precision", fontsize=9)
     ax.legend(fontsize=7)
@@ -705,7 +802,8 @@ def render_into(results_path, out, scaling_csv):
         for kind, (png, rows) in (("convergence", convergence_figure(study)),
                                   ("profile", profile_figure(study)),
                                   ("section", section_figure(study)),
-                                  ("fronts", fronts_figure(study))):
+                                  ("fronts", fronts_figure(study)),
+                                  ("relaxation", relaxation_figure(study))):
             if png:
                 if kind == "convergence":
                     conv_rows = rows

@@ -200,6 +200,28 @@ class RenderTest(unittest.TestCase):
         run = {"summary": {"params": {"sizes": "1,3000"}}}
         self.assertEqual(render.field_label(settling, run, "eps2"), "ε_2 (3 mm)")
 
+    def test_errors_are_drawn_relative_to_the_field_s_scale_and_named_so(self):
+        wave = {"scene": "dustywave"}
+        run = {"summary": {"params": {"amp": "1e-4", "cs": "2", "rhog": "1", "rhod": "0.5,0.25"}}}
+        self.assertEqual(render.error_scale(wave, run, "v_g"), (2e-4, "A c_s"))
+        self.assertEqual(render.error_scale(wave, run, "rho_d2"), (0.25e-4, "A ρ_d0"))
+        self.assertEqual(render.normalised_name(wave, run, "v_g", "L1"), "L1(v_g)/(A c_s)")
+        box = {"scene": "dustybox"}
+        run = {"summary": {"params": {"vg": "0", "vd": "1,0.5,-1"}}}
+        self.assertEqual(render.normalised_name(box, run, "v_d2", "Linf"), "Linf(v_d2)/Δv_0")
+        # Dimensionless already: named, not divided.
+        settling = {"scene": "settling"}
+        run = {"summary": {"params": {"sizes": "1,3000"}}}
+        self.assertEqual(render.error_scale(settling, run, "eps1"), (1.0, ""))
+        self.assertEqual(render.normalised_name(settling, run, "eps1", "L1"), "L1(ε_1 (1 µm))")
+        # The convergence figure's data: the raw error and the scale it was drawn against.
+        st = json.loads(json.dumps(self.results["studies"][0]))
+        st["scene"] = "soundwave"
+        for r in st["runs"]:
+            r["summary"]["params"] = {"amp": "1e-2", "cs": "1"}
+        _, rows = render.convergence_figure(st)
+        self.assertTrue(rows and all(r["scale"] == 1e-2 for r in rows))
+
     def test_every_markdown_table_row_has_its_header_s_cells(self):
         # A check whose text holds |x| (the settling rows once broke the table so).
         results = json.loads(json.dumps(self.results))
@@ -311,6 +333,20 @@ class RenderTest(unittest.TestCase):
         self.assertEqual([(round(x["size_um"]), x["front_rel_error_percent"]) for x in rows],
                          [(10, 0.4), (100, -0.1)])
         self.assertEqual(render.fronts_figure(self.results["studies"][0]), (None, []))
+
+    def test_a_uniform_box_is_drawn_as_its_relaxation_in_time(self):
+        r = run({}, 24, 1e-4, 1.0)
+        r["summary"]["outputs"] = [{"t": t, "dv_mean": [0.5 + t, 2.0], "dv_exact": [0.5, 2.0 - t]}
+                                   for t in (0.5, 1.0)]
+        st = study("dustybox-phantom", True, [r], [], [])
+        st["scene"], st["resolution"], st["profile_fields"] = "dustybox", "", []
+        png, rows = render.relaxation_figure(st)
+        self.assertIsNotNone(png)
+        self.assertEqual([(x["phase"], x["t"], x["dv_mean"], x["dv_exact"]) for x in rows],
+                         [(1, 0.5, 1.0, 0.5), (1, 1.0, 1.5, 0.5), (2, 0.5, 2.0, 1.5),
+                          (2, 1.0, 2.0, 1.0)])
+        # A run without outputs has no such figure.
+        self.assertEqual(render.relaxation_figure(self.results["studies"][0]), (None, []))
 
 
 if __name__ == "__main__":

@@ -158,14 +158,18 @@ if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>
     [ -s "$tmp/r/$f" ] || { echo "FAIL: report did not write $f"; fail=1; }
   done
 fi
-# The renderer is started without a shell: an --out holding quotes and a command is a
-# directory name like any other (it once ran the command, then claimed the report was written).
+# The renderer is started without a shell: an --out holding spaces, both quotes, unicode and a
+# command is a directory name like any other (it once ran the command, then claimed the report
+# was written).
 if [ -x /usr/bin/python3 ] && /usr/bin/python3 -c "import matplotlib, jinja2" 2>/dev/null; then
-  hostile="$tmp/it's; touch $tmp/INJECTED; echo '"
+  hostile="$tmp/it's \"grain\" Größe µm; touch $tmp/INJECTED; echo '"
   "$mg" report --only "^diffusion-equal-split$" --out "$hostile" >/dev/null 2>&1 ||
     { echo "FAIL: report into a path with quotes exited non-zero"; fail=1; }
   [ -e "$tmp/INJECTED" ] && { echo "FAIL: report --out ran a command from its path"; fail=1; }
   [ -s "$hostile/index.html" ] || { echo "FAIL: report into a path with quotes wrote no index.html"; fail=1; }
+  for page in index.html report.md; do
+    grep -qF "$tmp" "$hostile/$page" 2>/dev/null && { echo "FAIL: $page names an absolute path"; fail=1; }
+  done
 fi
 # check: another code's snapshot (or ours) against the exact solution. A round trip gives the
 # run's own errors; bad files and options are clear errors.

@@ -126,6 +126,30 @@ SceneSetup dustybox(const ParamValues& v) {
         }
         return c;
       });
+  // The relaxation itself, dv_j(t) = <v_d,j> - <v_g> against the exact one, at --outputs
+  // evenly spaced times and at the end (the box has no structure in x: its physics is this
+  // curve).
+  if (const auto outputs = v.integer("outputs"); outputs > 0)
+    s.output_every = s.tmax / double(outputs);
+  {
+    s.extra_results = [compare = s.compare, phases](const Snapshot& snap) {
+      const Comparisons c = compare(snap);
+      const auto mean = [](const std::vector<double>& values) {
+        double sum = 0.0;
+        for (double x : values) sum += x;
+        return values.empty() ? 0.0 : sum / double(values.size());
+      };
+      const FieldComparison& gas_v = c.at("v_g");
+      std::vector<double> simulated, exact;
+      for (std::size_t j = 0; j < phases; ++j) {
+        const FieldComparison& dust = c.at(phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1));
+        simulated.push_back(mean(dust.simulated) - mean(gas_v.simulated));
+        exact.push_back(dust.exact.at(0) - gas_v.exact.at(0));
+      }
+      return std::map<std::string, std::vector<double>>{{"dv_mean", simulated},
+                                                        {"dv_exact", exact}};
+    };
+  }
   return s;
 }
 
@@ -160,6 +184,10 @@ std::vector<ParamSpec> dustybox_params() {
       number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
       integer("offset", "1", "dust lattices offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1", "time", "end time"),
+      integer("outputs", "0",
+              "the JSON also gives each phase's mean dv = <v_d> - <v_g> beside the exact one at "
+              "this many evenly spaced times (0: at the end only)",
+              0, 1000),
   };
   append(p, coupled_drag_specs("0.35"));
   append(p, {

@@ -216,14 +216,14 @@ std::vector<Study> all_studies() {
                "dustybox",
                "two-fluid DUSTYBOX, Phantom's case (3D, 24^3 gas + 24^3 dust, K = 0.35, t = 1)",
                "quick",
-               {{"dim", "3"}},
+               {{"dim", "3"}, {"outputs", "20"}},
                {axis("drag", {"explicit", "implicit"})},
                "",
                0,
                {bound("v_g", "Linf", 1e-3, "dv = exp(-2Kt) to 0.1 % at the gas time step"),
                 bound("v_d", "Linf", 1e-3, "as v_g"),
                 conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
-               {"v_g", "v_d"}});
+               {}});  // no profile: the box is uniform; the report draws dv(t) from "outputs"
   s.push_back(
       {"dustybox-three-phase",
        "dustybox",
