@@ -212,6 +212,10 @@ def size_text(um):
 
 def field_label(study, run, field):
     """A field's name as a reader knows it: ε_j with its grain size for settling."""
+    if study["scene"] == "settling" and field == "rho":
+        return "ρ (mixture) [ρ_g0]"
+    if study["scene"] == "settling" and field.startswith("rho_d") and field[5:].isdigit():
+        return field_label(study, run, "eps" + field[5:]).replace("ε_", "ρ_d,")
     if study["scene"] == "settling" and field.startswith("eps") and field[3:].isdigit():
         j = int(field[3:])
         params = run["summary"].get("params", {})
@@ -388,6 +392,70 @@ def profile_figure(study):
             a.grid(True, alpha=0.3)
             a.tick_params(labelsize=7)
     fig.suptitle(study["name"], fontsize=10)
+    fig.tight_layout()
+    return fig_bytes(fig), rows
+
+
+def dust_density_figure(study):
+    """The paper's Fig. 3: every species' dust density rho_d,j = eps_j rho against height, the
+    reference's as lines, from the finest run's profiles of eps_j and the mixture density rho
+    (the same particles, in the same order); under it each species' difference in units of its
+    reference peak."""
+    if study["scene"] != "settling":
+        return None, []
+    where = study.get("profile_where") or {}
+    runs = [r for r in study["runs"] if ok(r) and matches(r, where)
+            and "rho" in ((r["summary"].get("profiles") or {}).get("fields") or {})]
+    if not runs:
+        return None, []
+    run = finest(study, runs)
+    prof = run["summary"]["profiles"]
+    rho = prof["fields"]["rho"]
+    species = sorted((int(k[3:]) for k in prof["fields"] if k.startswith("eps") and k[3:].isdigit()))
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7.5, 6.2), sharex=True,
+                                      gridspec_kw={"height_ratios": [2.2, 1]})
+    cmap = plt.get_cmap("viridis")
+    length, time_text = axis_units(study)
+    rows, peaks = [], []
+    for n, j in enumerate(species):
+        eps = prof["fields"][f"eps{j}"]
+        if eps["coordinate"] != rho["coordinate"]:
+            continue  # not the same particles: nothing to multiply
+        z = eps["coordinate"]
+        sim = [e * r for e, r in zip(eps["simulated"], rho["simulated"])]
+        ref = [e * r for e, r in zip(eps["exact"], rho["exact"])]
+        peak = max(ref) if ref else 0.0
+        if peak <= 0:
+            continue
+        peaks.append(peak)
+        colour = cmap(n / max(1, len(species) - 1))
+        label = field_label(study, run, f"rho_d{j}")
+        order = sorted(range(len(z)), key=lambda k: z[k])
+        top.plot([z[k] for k in order], [max(sim[k], 1e-30) for k in order], ".", ms=2,
+                 color=colour, label=label)
+        top.plot([z[k] for k in order], [max(ref[k], 1e-30) for k in order], "-", lw=0.8,
+                 color=colour)
+        bottom.plot([z[k] for k in order], [(sim[k] - ref[k]) / peak for k in order], ".",
+                    ms=1.5, color=colour)
+        rows += [{"species": j, "size": label, prof["coordinate"]: a, "rho_d": b,
+                  "rho_d_reference": c} for a, b, c in zip(z, sim, ref)]
+    if not rows:
+        plt.close(fig)
+        return None, []
+    top.set_yscale("log")
+    # Down to a thousandth of the smallest species' peak: the fronts' drop, not the reference's
+    # emptied tails (1e-17 above the largest grains' fronts).
+    top.set_ylim(bottom=1e-3 * min(peaks))
+    top.set_ylabel("ρ_d,j = ε_j ρ  [ρ_g0]", fontsize=8)
+    top.legend(fontsize=6, markerscale=3, ncol=2, loc="lower left", framealpha=0.6)
+    top.set_title(f"{study['name']}: dust density of every species (lines: reference), "
+                  f"{time_text(prof['t'])}", fontsize=8)
+    bottom.set_ylabel("(simulated − reference) / reference peak", fontsize=7)
+    bottom.set_xlabel(f"{prof['coordinate']} [{length}]", fontsize=8)
+    bottom.axhline(0.0, color="black", lw=0.6)
+    for a in (top, bottom):
+        a.grid(True, alpha=0.3)
+        a.tick_params(labelsize=7)
     fig.tight_layout()
     return fig_bytes(fig), rows
 
@@ -802,6 +870,7 @@ def render_into(results_path, out, scaling_csv):
         for kind, (png, rows) in (("convergence", convergence_figure(study)),
                                   ("profile", profile_figure(study)),
                                   ("section", section_figure(study)),
+                                  ("dust-density", dust_density_figure(study)),
                                   ("fronts", fronts_figure(study)),
                                   ("relaxation", relaxation_figure(study))):
             if png:

@@ -348,6 +348,26 @@ class RenderTest(unittest.TestCase):
         # A run without outputs has no such figure.
         self.assertEqual(render.relaxation_figure(self.results["studies"][0]), (None, []))
 
+    def test_fig_3_draws_each_species_dust_density_against_the_reference(self):
+        z = [-1.0, 0.0, 1.0]
+        fields = {"rho": {"coordinate": z, "simulated": [0.5, 1.0, 0.5], "exact": [0.5, 2.0, 0.5]},
+                  "eps1": {"coordinate": z, "simulated": [0.1, 0.1, 0.1], "exact": [0.1, 0.2, 0.1]},
+                  "eps2": {"coordinate": z, "simulated": [0.0, 0.3, 0.0], "exact": [0.0, 0.3, 0.0]}}
+        r = run({}, 3, 1e-3, 1.0)
+        r["summary"]["params"] = {"sizes": "1,3000"}
+        r["summary"]["profiles"] = {"coordinate": "z", "t": 1.0, "fields": fields}
+        st = study("settling-1d", True, [r], [], [])
+        st["scene"], st["resolution"] = "settling", ""
+        png, rows = render.dust_density_figure(st)
+        self.assertIsNotNone(png)
+        # rho_d,j = eps_j rho, simulated and reference, labelled by grain size.
+        mid = [(x["size"], x["rho_d"], x["rho_d_reference"]) for x in rows if x["z"] == 0.0]
+        self.assertEqual(mid, [("ρ_d,1 (1 µm)", 0.1, 0.4), ("ρ_d,2 (3 mm)", 0.3, 0.6)])
+        # Not a settling study, or no mixture density: no such figure.
+        self.assertEqual(render.dust_density_figure(self.results["studies"][0]), (None, []))
+        del fields["rho"]
+        self.assertEqual(render.dust_density_figure(st), (None, []))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -399,6 +399,30 @@ SceneSetup settling(const ParamValues& v) {
         f.exact.push_back(column.eps(j, std::abs(z) * H));
       }
     }
+    // The dust densities rho_d,j = eps_j rho (the paper's Fig. 3), in units of the midplane gas
+    // density, against the reference's eps_j times its mixture density; only where the snapshot
+    // holds densities (a CSV may not: its rho is 0).
+    const bool densities =
+        snap.rho.size() == snap.size() &&
+        std::all_of(snap.rho.begin(), snap.rho.end(), [](double r) { return r > 0; });
+    if (!densities) return c;
+    FieldComparison& rho = c["rho"];
+    for (std::size_t i = 0; i < snap.size(); ++i) {
+      const double z = snap.x[zaxis][i];
+      if (std::abs(z) > disc.zmax) continue;
+      rho.coordinate.push_back(z);
+      rho.simulated.push_back(snap.rho[i]);
+      rho.exact.push_back(column.mixture_density(std::abs(z) * H) / disc.rho_g0);
+    }
+    for (std::size_t j = 0; j < species; ++j) {
+      const FieldComparison& eps = c.at("eps" + std::to_string(j + 1));
+      FieldComparison& f = c["rho_d" + std::to_string(j + 1)];
+      f.coordinate = rho.coordinate;
+      for (std::size_t k = 0; k < rho.coordinate.size(); ++k) {
+        f.simulated.push_back(eps.simulated[k] * rho.simulated[k]);
+        f.exact.push_back(eps.exact[k] * rho.exact[k]);
+      }
+    }
     return c;
   });
   // The settling front of each species: where eps_j, coming down from the depleted top, first
@@ -544,6 +568,13 @@ SceneSetup settling(const ParamValues& v) {
       double peak = 0.0;
       for (double e : f.exact) peak = std::max(peak, e);
       out["eps_error_of_peak"].push_back(n.count > 0 && peak > 0 ? n.L1 / peak : NAN);
+      if (const auto rho_d = c.find("rho_d" + std::to_string(j + 1)); rho_d != c.end()) {
+        // The same for rho_d,j = eps_j rho (Fig. 3's quantity).
+        const Norms nd = error_norms(rho_d->second.simulated, rho_d->second.exact);
+        double peak_d = 0.0;
+        for (double e : rho_d->second.exact) peak_d = std::max(peak_d, e);
+        out["rho_d_error_of_peak"].push_back(nd.count > 0 && peak_d > 0 ? nd.L1 / peak_d : NAN);
+      }
       if (snap.dim != 3) continue;
       double sum = 0.0;
       for (std::size_t i = 0; i < f.simulated.size(); ++i) {

@@ -504,10 +504,14 @@ std::vector<Study> all_studies() {
                  "the profile error of each species at every output, L1 over the column in units "
                  "of the reference's peak eps_j: first order in the spacing (0.9 % at 400 "
                  "particles, 0.4 % at 800, for the worst species), so 2 % at 400"),
+        list_bound("rho_d_error_of_peak", {}, 0.02,
+                   "the paper's Fig. 3 quantity, rho_d,j = eps_j rho, in units of its reference "
+                   "peak: the eps_j profile bound (2 %), the mixture density adding its own "
+                   "error (L1 0.15 % of the midplane density)"),
         conserved("dust_mass", 1e-8,
                   "theta is evolved, not eps: each species' mass kept to the time "
                   "integration error")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back(
       {"settling-1d-limited",
        "settling",
@@ -542,7 +546,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back(
       {"settling-1d-800",
        "settling",
@@ -572,7 +576,7 @@ std::vector<Study> all_studies() {
                  "of the reference's peak eps_j: first order in the spacing (0.9 % at 400 "
                  "particles, 0.4 % at 800), so 1 % at 800"),
         conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back(
       {"settling-3d",
        "settling",
@@ -605,7 +609,7 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-5,
                   "each species' dust mass kept to the time integration error (1.3e-6 measured "
                   "for the largest grains)")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back(
       {"settling-3d-limited",
        "settling",
@@ -642,10 +646,17 @@ std::vector<Study> all_studies() {
                      "coarser; eps with the limited donor cell at 8 across reaches 11.5 % for 1 mm "
                      "and 10 % for 360 µm, 6.6 % for 130 µm"),
             "issue 32: settling as accurate as it is fast"),
+        known_failure(
+            list_bound("rho_d_error_of_peak", {1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.05,
+                       "the paper's Fig. 3 quantity, rho_d,j = eps_j rho, better than a few per "
+                       "cent except the largest (its text), as 5 % of each species' peak: held "
+                       "to 17 µm (0.6-1.5 %), missed from 46 µm (3.4 %) to 360 µm (13.8 %), "
+                       "whose fronts h at 8 across smears over a tenth of the column"),
+            "issue 32: settling as accurate as it is fast"),
         conserved("dust_mass", 1e-12,
                   "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
                   "dust mass kept to round-off (6e-14 measured)")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back({"dustyshock-twofluid",
                "dustyshock",
                "the paper's Fig. 5: two-fluid DUSTYSHOCK, dust-to-gas ratio 1, K = 1000, "
@@ -773,44 +784,45 @@ std::vector<Study> all_studies() {
         conserved("dust_mass", 1e-12,
                   "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
                   "gives the same bits at 1 and 2 threads)")},
-       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
-  s.push_back({"settling-1d-3200",
-               "settling",
-               "settling-1d-800 at four times its resolution, 3200 particles: the fronts from 6 µm "
-               "to 1 mm within 1 %",
-               "full",
-               {{"n", "3200"}},
-               {},
-               "",
-               0,
-               {list_bound("front_rel_error", {5, 6, 7, 8, 9, 10}, 0.01,
-                           "6 µm to 1 mm within 1 % of the distance fallen (+0.14, +0.00, -0.01, "
-                           "-0.00, -0.00 and -0.01 % measured, the dust top placed to the mass; "
-                           "+0.69, +0.15, +0.03, +0.01, +0.00, -0.01 % with the dust on whole "
-                           "particles)"),
-                list_bound("front_rel_error", {4}, 0.05,
-                           "2 µm, fallen 0.27 H: within 5 % (+1.50 % measured; +3.55 % with the "
-                           "dust on whole particles; 0.77 µm, fallen 0.12 H, +7.1 %)"),
-                list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
-                           "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.18, "
-                           "0.13, 0.04, 0.00, -0.03, -0.02, -0.00 measured, fallen 2.5, 8.6, 29, "
-                           "91, 267, 692, 1540 spacings)"),
-                fronts("every resolved front at every output by the settling criterion (1 % of "
-                       "the fall once fallen 15 spacings, else 0.6 spacing): 0.46 of it used, by "
-                       "46 um at 3 orbits, fallen 47 spacings"),
-                known_failure(
-                    profiles(0.0025,
-                             "the profile error of each species at every output, L1 over the "
-                             "column in units of the reference's peak eps_j: settling-1d-800's "
-                             "1 % at a quarter of the spacing, were the error first order in the "
-                             "spacing. It is not: the 1 mm grains' 0.83, 0.41, 0.33 and 0.56 % at "
-                             "400, 800, 1600 and 3200 particles (360 um 0.63, 0.27, 0.30, 0.45 %), "
-                             "and the reference's 400 cells are no finer than 400 particles at the "
-                             "midplane (3 orbits, 1600 particles: 1 mm 0.15 % against 400 cells, "
-                             "0.33 % against 1600, 0.38 % against 3200)"),
-                    "issue 32: settling as accurate as it is fast"),
-                conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
-               {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10"}});
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
+  s.push_back(
+      {"settling-1d-3200",
+       "settling",
+       "settling-1d-800 at four times its resolution, 3200 particles: the fronts from 6 µm "
+       "to 1 mm within 1 %",
+       "full",
+       {{"n", "3200"}},
+       {},
+       "",
+       0,
+       {list_bound("front_rel_error", {5, 6, 7, 8, 9, 10}, 0.01,
+                   "6 µm to 1 mm within 1 % of the distance fallen (+0.14, +0.00, -0.01, "
+                   "-0.00, -0.00 and -0.01 % measured, the dust top placed to the mass; "
+                   "+0.69, +0.15, +0.03, +0.01, +0.00, -0.01 % with the dust on whole "
+                   "particles)"),
+        list_bound("front_rel_error", {4}, 0.05,
+                   "2 µm, fallen 0.27 H: within 5 % (+1.50 % measured; +3.55 % with the "
+                   "dust on whole particles; 0.77 µm, fallen 0.12 H, +7.1 %)"),
+        list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
+                   "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.18, "
+                   "0.13, 0.04, 0.00, -0.03, -0.02, -0.00 measured, fallen 2.5, 8.6, 29, "
+                   "91, 267, 692, 1540 spacings)"),
+        fronts("every resolved front at every output by the settling criterion (1 % of "
+               "the fall once fallen 15 spacings, else 0.6 spacing): 0.46 of it used, by "
+               "46 um at 3 orbits, fallen 47 spacings"),
+        known_failure(
+            profiles(0.0025,
+                     "the profile error of each species at every output, L1 over the "
+                     "column in units of the reference's peak eps_j: settling-1d-800's "
+                     "1 % at a quarter of the spacing, were the error first order in the "
+                     "spacing. It is not: the 1 mm grains' 0.83, 0.41, 0.33 and 0.56 % at "
+                     "400, 800, 1600 and 3200 particles (360 um 0.63, 0.27, 0.30, 0.45 %), "
+                     "and the reference's 400 cells are no finer than 400 particles at the "
+                     "midplane (3 orbits, 1600 particles: 1 mm 0.15 % against 400 cells, "
+                     "0.33 % against 1600, 0.38 % against 3200)"),
+            "issue 32: settling as accurate as it is fast"),
+        conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
+       {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9", "eps10", "rho"}});
   s.push_back({"soundwave-1d-order2-full",
                "soundwave",
                "linear sound wave in 1D, n = 64 to 512",

@@ -122,7 +122,7 @@ std::vector<Study> settling_phantom_studies() {
               "n",
               2,  // n x rows x 24 layers with rows ~ n: N grows as n^2
               {},
-              {"eps7", "eps9", "eps10"}};
+              {"eps7", "eps9", "eps10", "rho"}};
   // Where ours is above Phantom's (measured): the smallest grains at every npartx (their error
   // sits at the largest grains' fronts, where the backreaction term sum_k eps_k tau_k of their
   // t~_s jumps, and in the top layers), and at npartx 32 the 1.78 mm grains (+12 %).
@@ -130,6 +130,13 @@ std::vector<Study> settling_phantom_studies() {
   const std::array<bool, 10> at_32 = {true,  true,  true,  true, true,
                                       false, false, false, true, false};
   add_phantom_checks(quick, quick_phantom, {small, small}, 1e-4);
+  quick.checks.push_back(list_bound(
+      "rho_d_error_of_peak", {1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.05,
+      "the paper's Fig. 3 quantity, rho_d,j = eps_j rho, better than a few per cent except the "
+      "largest (its text), taken as 5 % of each species' peak: the column's mixture density sits "
+      "3-4 % below the reference at its midplane (its relaxed layers and open top) and sets the "
+      "small grains' error, 1.8 % at 8 across and 1.4 % at 16; the 5.62 mm grains' (4.5 %, 3.2 %) "
+      "is their unresolved cusp (see the order checks)"));
   out.push_back(std::move(quick));
 
   const std::vector<PhantomErrors> full_phantom = {
@@ -152,7 +159,7 @@ std::vector<Study> settling_phantom_studies() {
              "n",
              2,
              {},
-             {"eps7", "eps9", "eps10"}};
+             {"eps7", "eps9", "eps10", "rho"}};
   add_phantom_checks(full, full_phantom, {small, small, at_32}, 5e-4);
   out.push_back(std::move(full));
   return out;
