@@ -595,9 +595,62 @@ def relaxation_figure(study):
     return fig_bytes(fig), rows
 
 
+def solver_seconds(run):
+    """A run's work: the seconds of its solver passes (pass_seconds; "a.b" entries are parts of
+    "a"), without the set-up and the exact solution's evaluation (the settling reference's
+    integration would dominate a small run); its wall time where the passes are not given."""
+    passes = run["summary"].get("pass_seconds") or {}
+    total = sum(v for k, v in passes.items() if "." not in k)
+    return total if total > 0 else run["summary"]["wall_seconds"]
+
+
+def species_cost_figure(study):
+    """Cost against species count, per method, from a timed study with a "species" axis, beside
+    the economy of one run: N single-species runs of the same method cost N times its N = 1 run.
+    Returns (png, rows) with each method's time, its N = 1 time times N, and their ratio."""
+    if not study.get("timed") or not any(a["name"] == "species" for a in study["axes"]):
+        return None, []
+    by_method = {}
+    for run in study["runs"]:
+        if ok(run) and run["labels"].get("species", "").isdigit():
+            method = run["labels"].get("method", "")
+            by_method.setdefault(method, []).append((int(run["labels"]["species"]),
+                                                     solver_seconds(run)))
+    rows = []
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for k, (method, pts) in enumerate(sorted(by_method.items())):
+        pts.sort()
+        one = dict(pts).get(1)
+        ns, ts = zip(*pts)
+        ax.loglog(ns, ts, "o-", color=f"C{k}", label=f"{method or 'run'}: one run of N species")
+        if one:
+            ax.loglog(ns, [n * one for n in ns], ":", color=f"C{k}",
+                      label=f"{method or 'run'}: N single-species runs (N × its N = 1)")
+        rows += [{"method": method, "species": n, "solver_seconds": t,
+                  "n_single_runs_seconds": n * one if one else None,
+                  "economy": n * one / t if one and t > 0 else None} for n, t in pts]
+    if not rows:
+        plt.close(fig)
+        return None, []
+    # The two methods at the same N: how much a particle set per species costs.
+    one_fluid = {n: t for n, t in by_method.get("onefluid", [])}
+    for r in rows:
+        if r["method"] == "twofluid" and one_fluid.get(r["species"]):
+            r["over_onefluid"] = r["solver_seconds"] / one_fluid[r["species"]]
+    ax.set_xlabel("species N")
+    ax.set_ylabel("solver time [s] (its passes, one thread)")
+    ax.set_title(f"{study['name']}: cost against species count (timed one at a time)", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, which="both", alpha=0.3)
+    return fig_bytes(fig), rows
+
+
 def work_precision(study):
-    """Wall time against error per group (method), and the cheapest group at each accuracy."""
-    if not study["resolution"] or len(groups(study)) < 2 or not study["checks"]:
+    """Wall time against error per group (method), and the cheapest group at each accuracy: for
+    a timed study only, whose runs ran one at a time with nothing beside them (Study::timed);
+    the times of runs that shared the machine say little."""
+    if (not study.get("timed") or not study["resolution"] or len(groups(study)) < 2
+            or not study["checks"]):
         return None, [], []
     field, norm = next(((c["field"], c["norm"]) for c in study["checks"]
                         if c["kind"] in ("order", "bound") and c["field"]), (None, None))
@@ -612,23 +665,26 @@ def work_precision(study):
             continue
         scale, _ = error_scale(study, good[0], field)
         x_name = normalised_name(study, good[0], field, norm)
-        pts = sorted((error(r, field, norm) / scale, r["summary"]["wall_seconds"]) for r in good)
+        pts = sorted((error(r, field, norm) / scale, solver_seconds(r), r["summary"]["wall_seconds"])
+                     for r in good)
         ax.loglog([p[0] for p in pts], [max(p[1], 1e-4) for p in pts], "o-", label=key)
-        rows += [{"group": key, "error": e, "wall_seconds": w} for e, w in pts]
+        rows += [{"group": key, "error": e, "solver_seconds": t, "wall_seconds": w}
+                 for e, t, w in pts]
     cheapest = []
     if rows:
         lo = math.floor(math.log10(min(r["error"] for r in rows)))
         hi = math.ceil(math.log10(max(r["error"] for r in rows)))
         for k in range(lo + 1, hi + 1):
             target = 10.0 ** k
-            best = min((r for r in rows if r["error"] <= target), key=lambda r: r["wall_seconds"],
+            best = min((r for r in rows if r["error"] <= target), key=lambda r: r["solver_seconds"],
                        default=None)
             if best:
                 cheapest.append({"target": target, "group": best["group"], "measure": x_name,
-                                 "wall_seconds": best["wall_seconds"], "error": best["error"]})
+                                 "solver_seconds": best["solver_seconds"], "error": best["error"]})
     ax.set_xlabel(x_name if rows else f"{norm}({field})")
-    ax.set_ylabel("wall time [s]")
-    ax.set_title(f"{study['name']}: work against precision", fontsize=9)
+    ax.set_ylabel("solver time [s] (its passes, one thread)")
+    ax.set_title(f"{study['name']}: work against precision (runs timed one at a time, "
+                 "one thread)", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
     return fig_bytes(fig), rows, cheapest
@@ -805,6 +861,7 @@ PAPER_FIGURES = [
 ]
 TOPICS = [("gas", "Gas"), ("onefluid", "One-fluid dust"), ("twofluid", "Two-fluid dust"),
           ("settling", "Settling"), ("peers", "Beside other codes"), ("stress", "Stress matrix"),
+          ("performance", "Performance: work against precision, cost against species"),
           ("other", "Other")]
 
 
@@ -813,6 +870,8 @@ def topic_of(study):
     name, scene = study["name"], study["scene"]
     if name.startswith("stress-"):
         return "stress"
+    if name.startswith(("work-precision-", "cost-")):
+        return "performance"
     if "phantom" in name:
         return "peers"
     if scene in ("soundwave", "sod", "settling-gas"):
@@ -857,34 +916,52 @@ def render(results_path, out, scaling_csv=SCALING_CSV):
         shutil.rmtree(stage, ignore_errors=True)
 
 
+def study_figures(study):
+    """Every figure of one study: [(kind, png, rows)], the economy rows and the cheapest method
+    at each accuracy. A function of the study alone, so that studies render in parallel."""
+    out = [(kind, png, rows) for kind, (png, rows) in (
+        ("convergence", convergence_figure(study)),
+        ("profile", profile_figure(study)),
+        ("section", section_figure(study)),
+        ("dust-density", dust_density_figure(study)),
+        ("fronts", fronts_figure(study)),
+        ("relaxation", relaxation_figure(study)),
+        ("cost", species_cost_figure(study)))]
+    economy = out[-1][2]
+    png, rows, cheapest = work_precision(study)
+    out.append(("work-precision", png, rows))
+    return out, economy, cheapest
+
+
+def all_study_figures(studies):
+    """study_figures of every study, over the machine's cores (matplotlib draws on one); the
+    same bytes as one after the other."""
+    workers = min(len(studies), os.cpu_count() or 1)
+    if workers <= 1:
+        return [study_figures(s) for s in studies]
+    import concurrent.futures
+    with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(study_figures, studies))
+
+
 def render_into(results_path, out, scaling_csv):
     with open(results_path) as f:
         results = json.load(f)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     os.makedirs(os.path.join(out, "data"), exist_ok=True)
     sections = []
-    for study in results["studies"]:
+    drawn = all_study_figures(results["studies"])
+    for study, (kinds, economy, cheapest) in zip(results["studies"], drawn):
         name = study["name"]
         figures = []
         conv_rows = []
-        for kind, (png, rows) in (("convergence", convergence_figure(study)),
-                                  ("profile", profile_figure(study)),
-                                  ("section", section_figure(study)),
-                                  ("dust-density", dust_density_figure(study)),
-                                  ("fronts", fronts_figure(study)),
-                                  ("relaxation", relaxation_figure(study))):
+        for kind, png, rows in kinds:
             if png:
                 if kind == "convergence":
                     conv_rows = rows
                 figures.append({"kind": kind, "png": png, "file": f"figures/{name}-{kind}.png",
                                 "data": f"data/{name}-{kind}.csv"})
                 write_csv(os.path.join(out, "data", f"{name}-{kind}.csv"), rows)
-        png, rows, cheapest = work_precision(study)
-        if png:
-            figures.append({"kind": "work-precision", "png": png,
-                            "file": f"figures/{name}-work-precision.png",
-                            "data": f"data/{name}-work-precision.csv"})
-            write_csv(os.path.join(out, "data", f"{name}-work-precision.csv"), rows)
         for fig in figures:
             write_atomically(os.path.join(out, fig["file"]), fig["png"], "wb")
             fig["uri"] = "data:image/png;base64," + base64.b64encode(fig["png"]).decode()
@@ -909,6 +986,7 @@ def render_into(results_path, out, scaling_csv):
             error = "; ".join(measured_text(c) for c in bounds) or "–"
         sections.append({
             "study": study, "figures": figures, "cheapest": cheapest, "topic": topic_of(study),
+            "economy": economy,
             "rates": refinement_rates(conv_rows),
             "peers": peer_rows(study),
             "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,

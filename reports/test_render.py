@@ -27,8 +27,8 @@ def run(labels, n, err, wall, profile=False):
             "resolution": n, "summary": summary}
 
 
-def study(name, passed, runs, checks, axes):
-    return {"name": name, "scene": "soundwave", "summary": name + " summary", "set": "quick",
+def study(name, passed, runs, checks, axes, timed=False):
+    return {"timed": timed, "name": name, "scene": "soundwave", "summary": name + " summary", "set": "quick",
             "params": {}, "resolution": "n", "resolved_dims": 0, "profile_fields": ["v_g"],
             "profile_where": {}, "peers": [], "axes": axes, "passed": passed,
             "wall_seconds": sum(r["summary"]["wall_seconds"] for r in runs),
@@ -53,7 +53,7 @@ class RenderTest(unittest.TestCase):
         results = {"set": "quick", "only": "", "build": "abc", "passed": False, "studies": [
             study("good-study", True, fast + slow,
                   [check("order", True, 2.0, "method=a"), check("bound", True, 1e-4, "method=a")],
-                  axes),
+                  axes, timed=True),
             study("bad-study", False, [run({}, 10, 0.5, 0.1)],
                   [check("bound", False, 0.5, "", 1e-3)], [])]}
         results["studies"][1]["resolution"] = ""
@@ -149,6 +149,9 @@ class RenderTest(unittest.TestCase):
         # 0.25): b is cheaper. Error <= 1e-3 only a reaches.
         self.assertEqual(by_target[0.1], "method=b")
         self.assertEqual(by_target[1e-3], "method=a")
+        # Runs that shared the machine (not a timed study) get no work-precision figure.
+        untimed = dict(self.results["studies"][0], timed=False)
+        self.assertEqual(render.work_precision(untimed), (None, [], []))
 
     def test_expected_slope_only_for_promised_groups(self):
         png, rows = render.convergence_figure(self.results["studies"][0])
@@ -367,6 +370,28 @@ class RenderTest(unittest.TestCase):
         self.assertEqual(render.dust_density_figure(self.results["studies"][0]), (None, []))
         del fields["rho"]
         self.assertEqual(render.dust_density_figure(st), (None, []))
+
+    def test_cost_against_species_count_with_the_economy_of_one_run(self):
+        runs = []
+        for method, per_species, fixed in (("onefluid", 0.01, 0.1), ("twofluid", 0.1, 0.0)):
+            for n in (1, 2, 10):
+                r = run({"method": method, "species": str(n)}, 100, 1e-3, 9.0)
+                r["summary"]["pass_seconds"] = {"dust": fixed + per_species * n, "dust.sub": 5.0}
+                runs.append(r)
+        axes = [{"name": "method", "values": []}, {"name": "species", "values": []}]
+        st = study("cost-species", True, runs, [], axes, timed=True)
+        png, rows = render.species_cost_figure(st)
+        self.assertIsNotNone(png)
+        got = {(r["method"], r["species"]): r for r in rows}
+        # The passes' seconds ("dust.sub" is part of "dust"), not the wall time.
+        self.assertAlmostEqual(got[("onefluid", 10)]["solver_seconds"], 0.2)
+        # Ten single-species runs cost 10 x 0.11 s against 0.2 s: 5.5x.
+        self.assertAlmostEqual(got[("onefluid", 10)]["economy"], 5.5)
+        self.assertAlmostEqual(got[("twofluid", 10)]["economy"], 1.0)
+        self.assertAlmostEqual(got[("twofluid", 10)]["over_onefluid"], 5.0)
+        self.assertEqual(render.topic_of(st), "performance")
+        # Untimed, its times shared the machine: no figure.
+        self.assertEqual(render.species_cost_figure(dict(st, timed=False)), (None, []))
 
 
 if __name__ == "__main__":

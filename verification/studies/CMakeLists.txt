@@ -6,7 +6,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 configure_file(src/expected_costs_baseline.cpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp @ONLY)
 add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
-  src/stress_studies.cpp src/settling_phantom_studies.cpp src/cache_entry.cpp
+  src/stress_studies.cpp src/settling_phantom_studies.cpp src/work_precision_studies.cpp
+  src/cache_entry.cpp
   src/expected_costs.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp)
 add_library(multigrain::studies ALIAS multigrain_studies)
 target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -15,7 +16,7 @@ target_link_libraries(multigrain_studies
   PRIVATE multigrain::common multigrain_flags fmt::fmt)
 # The registry's entries name only the fields they set; the rest keep their defaults.
 set_source_files_properties(src/registry.cpp src/stress_studies.cpp
-  src/settling_phantom_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
+  src/settling_phantom_studies.cpp src/work_precision_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 
 # Each quick study is a test (label verification); the harness's own tests are unit tests; the
 # full set runs under label long.

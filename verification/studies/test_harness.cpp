@@ -60,16 +60,23 @@ TEST(ExpectedCosts, EveryQuickRunHasABaselineCost) {
   const detail::ExpectedCosts costs{std::filesystem::path()};
   for (const Study& s : registry()) {
     if (s.set != "quick") continue;
-    std::vector<std::string> names = {s.name};
+    // Every run's labels, named as labels_text names them: ordered by axis name.
+    std::vector<std::map<std::string, std::string>> runs = {{}};
     for (const Axis& a : s.axes) {
-      std::vector<std::string> next;
-      for (const std::string& n : names)
-        for (const Variant& v : a.values) next.push_back(n + " " + a.name + "=" + v.label);
-      names = next;
+      std::vector<std::map<std::string, std::string>> next;
+      for (const auto& labels : runs)
+        for (const Variant& v : a.values) {
+          auto more = labels;
+          more[a.name] = v.label;
+          next.push_back(std::move(more));
+        }
+      runs = std::move(next);
     }
-    // labels_text orders the labels by axis name (a std::map); with one axis that is the order.
-    if (s.axes.size() > 1) continue;
-    for (const std::string& n : names) EXPECT_TRUE(costs.of(n).has_value()) << n;
+    for (const auto& labels : runs) {
+      std::string name = s.name;
+      for (const auto& [axis, label] : labels) name += " " + axis + "=" + label;
+      EXPECT_TRUE(costs.of(name).has_value()) << name;
+    }
   }
 }
 

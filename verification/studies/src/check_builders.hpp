@@ -1,5 +1,6 @@
 // Internal to the studies library: the short constructors the registries write their checks
-// with (registry.cpp, stress_studies.cpp, settling_phantom_studies.cpp).
+// with (registry.cpp, stress_studies.cpp, settling_phantom_studies.cpp,
+// work_precision_studies.cpp).
 #pragma once
 
 #include "multigrain/studies/studies.hpp"
@@ -99,5 +100,7 @@ inline Check only(Check c, std::map<std::string, std::string> where) {
 std::vector<Study> stress_studies();
 /// The 3D settling column beside Phantom, like for like (settling_phantom_studies.cpp).
 std::vector<Study> settling_phantom_studies();
+/// One method family per study, timed (work_precision_studies.cpp).
+std::vector<Study> work_precision_studies();
 
 }  // namespace multigrain::studies::detail

@@ -633,18 +633,28 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
       expected[run_name(job)] = fallback;
       ++unknown;
     }
+  // The timed studies' runs last, in one quiet batch of their own (Study::timed).
   std::stable_sort(queue.begin(), queue.end(), [&](const Job& a, const Job& b) {
+    const bool timed_a = studies[a.study]->timed, timed_b = studies[b.study]->timed;
+    if (timed_a != timed_b) return timed_b;
     return expected[run_name(a)] > expected[run_name(b)];
   });
+  const std::size_t untimed =
+      std::size_t(std::find_if(queue.begin(), queue.end(),
+                               [&](const Job& job) { return studies[job.study]->timed; }) -
+                  queue.begin());
   // The machine's speed against the expected costs, from the runs done here: their wall
   // seconds over their expected seconds.
   double expected_total = 0.0, expected_done = 0.0, ran_expected = 0.0, ran_seconds = 0.0;
-  for (const Job& job : queue) expected_total += expected[run_name(job)];
+  double timed_total = 0.0;  // of the timed batch, which runs one at a time
+  for (const Job& job : queue)
+    (studies[job.study]->timed ? timed_total : expected_total) += expected[run_name(job)];
   if (options.progress)
     options.progress(fmt::format(
-        "expected: {} runs, ~{:.0f} s at {} at once ({} of them without a recorded cost, "
-        "counted at the mean of the rest; costs from {})",
-        queue.size(), expected_total / double(jobs), jobs, unknown,
+        "expected: {} runs, ~{:.0f} s at {} at once, the {} of timed studies after them one at "
+        "a time ({} without a recorded cost, counted at the mean of the rest; costs from {})",
+        queue.size(), expected_total / double(jobs) + timed_total, jobs, queue.size() - untimed,
+        unknown,
         options.cache.empty()
             ? detail::ExpectedCosts::baseline_source()
             : "the cache's last runs, else " + detail::ExpectedCosts::baseline_source()));
@@ -661,12 +671,12 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
     const Study& study = *studies[queue[q].study];
     RunRecord& run = results[queue[q].study].runs[queue[q].run];
     std::map<std::string, std::string> params = run.params;
-    if (jobs > 1 && !params.contains("threads")) params["threads"] = "1";
+    if ((jobs > 1 || study.timed) && !params.contains("threads")) params["threads"] = "1";
     const std::filesystem::path cached =
         options.cache.empty() ? std::filesystem::path()
                               : options.cache / (cache_key(study.scene, run.params) + ".json");
     bool loaded = false;
-    if (!cached.empty() && std::filesystem::exists(cached)) {
+    if (!cached.empty() && !study.timed && std::filesystem::exists(cached)) {
       std::ifstream in(cached, std::ios::binary);
       std::ostringstream text;
       text << in.rdbuf();
@@ -691,7 +701,10 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
     }
     std::lock_guard lock(report_mutex);
     ++done;
-    expected_done += expected[run_name(queue[q])];
+    if (study.timed)
+      timed_total -= expected[run_name(queue[q])];  // what the timed batch has left
+    else
+      expected_done += expected[run_name(queue[q])];
     if (!loaded && !run.failed()) {
       const double seconds = run.summary.value("wall_seconds", 0.0);
       ran_expected += expected[run_name(queue[q])];
@@ -705,7 +718,8 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
       // The expected seconds still to run (those running now included), at this machine's
       // speed, shared by the runs at once.
       const double speed = ran_expected > 0 ? ran_seconds / ran_expected : 1.0;
-      const double left = speed * (expected_total - expected_done) / double(jobs);
+      const double left =
+          speed * ((expected_total - expected_done) / double(jobs) + std::max(0.0, timed_total));
       options.progress(fmt::format(
           "[{}/{}] {} {}: {}{}; {:.0f} s elapsed, ~{:.0f} s left", done, queue.size(), study.name,
           labels_text(run),
@@ -714,8 +728,9 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
           run.from_cache ? " (cached)" : "", elapsed, left));
     }
   };
+  std::size_t last = untimed;  // the runs [next, last) are handed out
   const auto worker = [&] {
-    for (std::size_t q = next++; q < queue.size(); q = next++) {
+    for (std::size_t q = next++; q < last; q = next++) {
       try {
         run_one(q);
       } catch (...) {
@@ -729,6 +744,12 @@ std::vector<StudyResult> verify(const VerifyOptions& options) {
   for (int i = 1; i < jobs; ++i) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  // Then the timed runs, one at a time on this thread alone.
+  if (!worker_error) {
+    next = untimed;
+    last = queue.size();
+    worker();
+  }
   if (worker_error) std::rethrow_exception(worker_error);
   for (StudyResult& r : results) {
     r.checks = judge_runs(*r.study, r.runs);
@@ -775,6 +796,7 @@ json to_json(const std::vector<StudyResult>& results, const VerifyOptions& optio
     j["profile_fields"] = s.profile_fields;
     j["resolution_inverted"] = s.resolution_inverted;
     j["profile_where"] = s.profile_where;
+    j["timed"] = s.timed;
     j["peers"] = json::array();
     for (const PeerReference& p : s.peers)
       j["peers"].push_back({{"code", p.code},

@@ -323,6 +323,7 @@ std::vector<Study> all_studies() {
        {"v_g", "rho_d"},
        false,
        {{"n", "100"}}});
+  s.back().timed = true;  // the two-fluid family's work against precision
   s.push_back({"dustywave-twofluid-drag-strength",
                "dustywave",
                "two-fluid DUSTYWAVE (1D, 100 per wavelength, mc) at K = 1, 10, 100, one mixture "
@@ -869,6 +870,7 @@ std::vector<Study> all_studies() {
        {"eps"}});
   for (Study& phantom : settling_phantom_studies()) s.push_back(std::move(phantom));
   for (Study& stress : stress_studies()) s.push_back(std::move(stress));
+  for (Study& timed : work_precision_studies()) s.push_back(std::move(timed));
   return s;
 }
 

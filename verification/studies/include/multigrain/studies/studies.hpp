@@ -127,6 +127,10 @@ struct Study {
   std::map<std::string, std::string> profile_where;
   /// Published or measured numbers of other codes for this study's runs, in the same norm.
   std::vector<PeerReference> peers;
+  /// Its wall times are its result (a work-precision study): its runs go after every other,
+  /// one at a time on one thread, so that nothing else runs beside them, and none is taken from
+  /// the cache (their times would come from another batch).
+  bool timed = false;
 };
 
 /// Every study, quick and full.
