@@ -865,6 +865,82 @@ TOPICS = [("gas", "Gas"), ("onefluid", "One-fluid dust"), ("twofluid", "Two-flui
           ("other", "Other")]
 
 
+def paper_figure_rows(results):
+    """Each of the paper's figures: what its text claims, what our runs measure, and the command
+    that draws ours; a figure whose studies did not run is left out."""
+    studies = {st["name"]: st for st in results["studies"]}
+
+    def summary(name, **labels):
+        st = studies.get(name)
+        runs = [r for r in (st or {}).get("runs", []) if ok(r) and matches(r, labels)]
+        return finest(st, runs)["summary"] if runs else None
+
+    def checks(name, kind):
+        return [c for c in (studies.get(name) or {}).get("checks", []) if c["kind"] == kind]
+
+    def pct(x):
+        return "–" if x is None else f"{100 * x:.2g} %"
+
+    rows = []
+    split = [(n, max((c["measured"] for c in checks(n, "same_fields")), default=None))
+             for n in PAPER_FIGURES[0][2] if n in studies]
+    if split:
+        rows.append({"figure": "Fig. 1", "paper": "ten equal sub-species evolve as the one species "
+                     "they split (diffusion, wave, shock)",
+                     "ours": "; ".join(f"{n}: fields differ by {fmt_number(v)} of their maximum"
+                                       for n, v in split),
+                     "command": studies[split[0][0]]["command"].replace(
+                         f"'^{split[0][0]}$'", "'equal-split'")})
+    col = summary("settling-3d-limited")
+    if col and col.get("front_rel_error"):
+        fronts = col["front_rel_error"]
+        sizes = grain_sizes_um(col.get("params", {}))
+        rows.append({"figure": "Fig. 2", "paper": "ten grain sizes settle in the 3D column, each "
+                     "to its own front",
+                     "ours": "settling-3d-limited (8 across, 15 orbits), the fronts that have "
+                     "fallen 15 particle spacings or more, against the reference, per cent of "
+                     "their fall: " + ", ".join(
+                         f"{size_text(a)} {100 * f:+.2g}" for a, f, r, fallen in
+                         zip(sizes, fronts, col.get("front_resolved", [1] * len(fronts)),
+                             col.get("front_fallen_spacings", [15] * len(fronts)))
+                         if r and fallen >= 15) + " (the cross-section: the study's section "
+                     "figure)",
+                     "command": studies["settling-3d-limited"]["command"]})
+    parts = []
+    for name, labels in (("settling-1d", {}), ("settling-3d-phantom", {"n": "16"}),
+                         ("settling-3d-limited", {})):
+        sm = summary(name, **labels)
+        errs = (sm or {}).get("rho_d_error_of_peak")
+        if errs:
+            at = "".join(f" {k} = {v}" for k, v in labels.items())
+            parts.append(f"{name}{at}: {pct(max(errs[:-1]))} for all but the largest, "
+                         f"{pct(errs[-1])} for the largest")
+    if parts:
+        rows.append({"figure": "Fig. 3", "paper": "dust densities within a few per cent of the "
+                     "reference except for the largest grains",
+                     "ours": "L1(ρ_d,j) / its reference peak: " + "; ".join(parts),
+                     "command": "multigrain verify --only '^settling-(1d|3d-phantom|3d-limited)$'"})
+    wave = [(rec, summary("dustywave-twofluid-reconstruct", drag="explicit", reconstruct=rec,
+                          n="100")) for rec in ("off", "linear", "mc")]
+    if all(w for _, w in wave):
+        amp = float(wave[0][1]["params"].get("amp", 1e-4))
+        rows.append({"figure": "Fig. 4", "paper": "without reconstruction the drag over-damps the "
+                     "wave at low resolution; reconstruction removes it",
+                     "ours": "L1(v_g)/(A c_s) at 100 per wavelength, explicit drag: " + ", ".join(
+                         f"{rec} {fmt_number(w['errors']['v_g']['L1'] / amp)}" for rec, w in wave),
+                     "command": studies["dustywave-twofluid-reconstruct"]["command"]})
+    shock = [(rec, summary("dustyshock-twofluid", reconstruct=rec)) for rec in ("off", "linear", "mc")]
+    if all(w for _, w in shock):
+        rows.append({"figure": "Fig. 5", "paper": "within a few per cent of the perfect-coupling "
+                     "solution",
+                     "ours": "L1(v_g) over |x| < 0.5 (velocities of order 1), overshoot of the "
+                     "plateau (gas): " + ", ".join(
+                         f"{rec} {pct(w['errors']['v_g']['L1'])}, {pct(w['shock_overshoot'][0])}"
+                         for rec, w in shock),
+                     "command": studies["dustyshock-twofluid"]["command"]})
+    return rows
+
+
 def topic_of(study):
     """The topic a study belongs to, by its scene and name."""
     name, scene = study["name"], study["scene"]
@@ -1037,6 +1113,7 @@ def render_into(results_path, out, scaling_csv):
                   for sec in sections for c in sec["study"]["checks"]
                   if c.get("known_failure") or c.get("tight_reason")]
     context = {"results": results, "sections": sections, "external": external,
+               "paper_rows": paper_figure_rows(results),
                "deviations": deviations,
                "contents": contents(sections), "topics": TOPICS,
                "stress": stress,

@@ -393,6 +393,20 @@ class RenderTest(unittest.TestCase):
         # Untimed, its times shared the machine: no figure.
         self.assertEqual(render.species_cost_figure(dict(st, timed=False)), (None, []))
 
+    def test_the_paper_s_figures_stand_beside_their_text_with_our_numbers(self):
+        self.assertEqual(render.paper_figure_rows(self.results), [])
+        runs = []
+        for rec, err, over in (("off", 0.031, 0.012), ("linear", 0.014, 0.13), ("mc", 0.013, 0.069)):
+            r = run({"reconstruct": rec}, 100, err, 1.0)
+            r["summary"]["shock_overshoot"] = [over, over]
+            runs.append(r)
+        st = study("dustyshock-twofluid", True, runs, [], [{"name": "reconstruct", "values": []}])
+        st["resolution"] = ""
+        rows = render.paper_figure_rows({"studies": [st]})
+        self.assertEqual([r["figure"] for r in rows], ["Fig. 5"])
+        self.assertIn("off 3.1 %, 1.2 %, linear 1.4 %, 13 %, mc 1.3 %, 6.9 %", rows[0]["ours"])
+        self.assertEqual(rows[0]["command"], st["command"])
+
 
 if __name__ == "__main__":
     unittest.main()
