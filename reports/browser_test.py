@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Headless Chromium opens a rendered report: no script error and every figure decoded with a
 non-zero size; and a page with one figure broken on purpose is caught. The report is rendered
-from the hand-made results of test_render.py. Exits 0 when both hold, 1 otherwise.
+from the hand-made results of test_render.py, or given as PAGE (a report's index.html, e.g.
+reports/out/index.html: then also its height at 1400 px wide). Exits 0 when both hold, 1
+otherwise.
 
-Usage: browser_test.py [CHROMIUM]   (default: chromium on the PATH)"""
+Usage: browser_test.py [CHROMIUM [PAGE]]   (default: chromium on the PATH)"""
 import os
 import re
 import shutil
@@ -26,7 +28,8 @@ window.addEventListener('load', () => {
   const out = document.createElement('pre');
   out.id = 'browser-probe';
   out.textContent = 'figures=' + imgs.length + ' broken=' + broken.length +
-                    ' errors=' + window.__errors.length + ' ' + window.__errors.join('|');
+                    ' errors=' + window.__errors.length + ' height=' +
+                    document.documentElement.scrollHeight + ' ' + window.__errors.join('|');
   document.body.appendChild(out);
 });
 </script>"""
@@ -44,7 +47,8 @@ def probe(chromium, page):
         done = subprocess.run(
             [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
              f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0",
-             "--virtual-time-budget=10000", "--dump-dom", "file://" + probed],
+             "--window-size=1400,1000", "--virtual-time-budget=10000", "--dump-dom",
+             "file://" + os.path.abspath(probed)],
             capture_output=True, text=True, timeout=120)
     finally:
         shutil.rmtree(profile, ignore_errors=True)
@@ -58,9 +62,12 @@ def main():
     if not chromium:
         print("FAIL: no chromium (scripts/setup.sh installs it)")
         return 1
+    given = sys.argv[2] if len(sys.argv) > 2 else None
     case = test_render.RenderTest("test_every_file_is_written")
     case.setUp()
     page = os.path.join(case.dir, "index.html")
+    if given:  # probed from a copy beside the test's, so the given report is left as it was
+        shutil.copyfile(given, page)
     fail = 0
     line, console = probe(chromium, page)
     m = re.match(r"figures=(\d+) broken=(\d+) errors=(\d+)", line or "")
@@ -68,7 +75,9 @@ def main():
         print(f"FAIL: the report in Chromium: {line!r}; console: {console}")
         fail = 1
     else:
-        print(f"ok: {m.group(1)} figures decoded with a size, no script error")
+        height = re.search(r"height=(\d+)", line)
+        print(f"ok: {m.group(1)} figures decoded with a size, no script error"
+              + (f"; page height {height.group(1)} px at 1400 px wide" if height else ""))
     # One figure broken on purpose (its PNG data cut short): the probe must see it.
     with open(page) as f:
         html = f.read()

@@ -1039,6 +1039,8 @@ def render_into(results_path, out, scaling_csv):
                                 "data": f"data/{name}-{kind}.csv"})
                 write_csv(os.path.join(out, "data", f"{name}-{kind}.csv"), rows)
         for fig in figures:
+            # Wide: many panels (drawn a row each on the page); the rest go two to a row.
+            fig["wide"] = fig["kind"] in ("profile", "section", "dust-density", "fronts")
             write_atomically(os.path.join(out, fig["file"]), fig["png"], "wb")
             fig["uri"] = "data:image/png;base64," + base64.b64encode(fig["png"]).decode()
         write_csv(os.path.join(out, "data", f"{name}-runs.csv"), run_rows(study))
@@ -1062,7 +1064,7 @@ def render_into(results_path, out, scaling_csv):
             error = "; ".join(measured_text(c) for c in bounds) or "–"
         sections.append({
             "study": study, "figures": figures, "cheapest": cheapest, "topic": topic_of(study),
-            "economy": economy,
+            "economy": economy, "stress": is_stress(study),
             "rates": refinement_rates(conv_rows),
             "peers": peer_rows(study),
             "runs_csv": f"data/{name}-runs.csv", "offsets": offsets,
