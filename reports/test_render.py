@@ -407,6 +407,19 @@ class RenderTest(unittest.TestCase):
         self.assertIn("off 3.1 %, 1.2 %, linear 1.4 %, 13 %, mc 1.3 %, 6.9 %", rows[0]["ours"])
         self.assertEqual(rows[0]["command"], st["command"])
 
+    def test_the_first_screen_names_the_mutation_table_s_commit(self):
+        results = json.loads(json.dumps(self.results))
+        self.assertIn("Mutation tests: not run for this report", self.render_variant(results, "none"))
+        results["code"] = {"version": "0.1.0", "commit": "a" * 40, "flags": "-O3"}
+        results["mutants"] = {"killed": 2, "total": 2, "commit": "b" * 40, "date": "2026-12-25",
+                              "mutants": [{"name": "m", "killed": True, "killed_by": ["s"],
+                                           "seconds": 1.0, "how": "x"}] * 2}
+        md = self.render_variant(results, "older")
+        self.assertIn("Mutants killed **2 of 2** (the mutation tests of commit `bbbbbbbbbbbb`, "
+                      "2026-12-25: not this build's commit)", md)
+        results["mutants"]["commit"] = "a" * 40
+        self.assertNotIn("not this build's commit", self.render_variant(results, "same"))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -21,6 +21,7 @@ killers=(
   "reconstruct-slope|dustywave-twofluid-reconstruct|mc at 100 per wavelength: v_g L1 3.8e-5 (bound 2e-6)"
   "limiter-off|dustyshock-twofluid|mc's velocity total variation 0.47 (bound 0.3), overshoot 12.6 % (bound 10 %)"
   "dust-rate|diffusion-1d|eps L1 2.8e-3 against Barenblatt (bound 2e-4)"
+  "backreaction-sum|dustyshock-onefluid-equal-split|ten equal species no longer move as one: v differs by 1.3e-2 of its maximum (bound 1e-5)"
   "dust-transform|diffusion-1d|eps L1 5.4e-4 (bound 2e-4)"
   "eos|soundwave-1d-order2|the wave's speed: v_g L1 2e-5"
   "viscosity|sod-order1|post-shock ringing: velocity total variation 1.75 (bound 0.3)"
@@ -77,14 +78,18 @@ print(",".join(s["name"] for s in d["studies"] if not s["passed"]))' "$tmp/m.jso
 done
 echo "mutants killed $killed of $total"
 if [ -n "$out" ]; then
-  printf '%s\n' "${rows[@]}" | python3 -c 'import json, sys
+  # Which code the table is of: the mutants binary's commit line, and when it ran.
+  commit=$("$mg" --version 2>/dev/null | awk '/^commit /{print $2}')
+  printf '%s\n' "${rows[@]}" | python3 -c 'import json, sys, datetime
 rows = [l.rstrip("\n").split("|", 4) for l in sys.stdin if l.strip()]
 out = {"killed": sum(r[1] == "killed" for r in rows), "total": len(rows),
+       "commit": sys.argv[2],
+       "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
        "mutants": [{"name": r[0], "killed": r[1] == "killed",
                     "killed_by": [s for s in r[2].split(",") if s], "seconds": float(r[3]),
                     "how": r[4]} for r in rows]}
 tmp = sys.argv[1] + ".tmp"
 json.dump(out, open(tmp, "w"), indent=1)
-import os; os.replace(tmp, sys.argv[1])' "$out"
+import os; os.replace(tmp, sys.argv[1])' "$out" "${commit:-unknown}"
 fi
 exit $fail

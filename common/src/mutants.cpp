@@ -20,6 +20,8 @@ const std::vector<Mutant>& catalogue() {
       {"reconstruct-slope", "velocity reconstruction: the slope halved (linear and mc)"},
       {"limiter-off", "velocity reconstruction: mc unlimited (linear in its place)"},
       {"dust-rate", "one-fluid dust-diffusion rate halved (every dust variable)"},
+      {"backreaction-sum",
+       "one-fluid backreaction: sum_k eps_k tau_k of t~_s,j taken over the first species only"},
       {"dust-transform", "theta -> eps: sqrt(eps) = sin(theta) 1 % high"},
       {"eos", "the gas pressure 10 % high (isothermal and adiabatic)"},
       {"viscosity", "artificial viscosity alpha and beta a quarter of their values"},

@@ -24,6 +24,7 @@ inline const double kDragKwok = mutants::factor("drag-kwok", 4.0);
 inline const double kReconstructSlope = mutants::factor("reconstruct-slope", 0.5);
 inline const bool kLimiterOff = mutants::active("limiter-off");
 inline const double kDustRate = mutants::factor("dust-rate", 0.5);
+inline const bool kBackreactionFirstOnly = mutants::active("backreaction-sum");
 inline const double kDustTransform = mutants::factor("dust-transform", 1.01);
 inline const double kPressure = mutants::factor("eos", 1.1);
 inline const double kViscosity = mutants::factor("viscosity", 0.25);
@@ -48,7 +49,7 @@ inline constexpr double kKernelGradient = 1.0, kDragTs = 1.0, kDragTau = 1.0,
                         kDragEpstein = 1.0, kDragKwok = 1.0, kReconstructSlope = 1.0,
                         kDustTransform = 1.0, kPressure = 1.0, kViscosity = 1.0,
                         kSecondStage = 1.0;
-inline constexpr bool kLimiterOff = false;
+inline constexpr bool kLimiterOff = false, kBackreactionFirstOnly = false;
 #endif
 
 #if defined(MULTIGRAIN_FAULT_DENSITY_SLOW)

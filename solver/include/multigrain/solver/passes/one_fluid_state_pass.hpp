@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "multigrain/solver/dust_variables.hpp"
+#include "multigrain/solver/fault_injection.hpp"
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
@@ -161,7 +162,7 @@ class OneFluidStatePass {
       for (std::size_t j = 0; j < ns; ++j) {
         const double eps_j = sn[j] * sn[j];
         tt[j] = std::min(tau(a, j, eps_j), cap);
-        mean_tau += eps_j * tt[j];
+        if (j == 0 || !fault::kBackreactionFirstOnly) mean_tau += eps_j * tt[j];
       }
       for (std::size_t j = 0; j < ns; ++j) tt[j] -= mean_tau;
     }
