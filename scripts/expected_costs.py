@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes verification/studies/expected_costs.json, the baseline of each study run's cost that
+"""Writes studies/expected_costs.json, the baseline of each study run's cost that
 the progress estimate uses where the cache has no measurement of its own, from the results
 of `multigrain report` or `verify --json` (the later file wins for a run in several).
 

@@ -60,6 +60,7 @@ foreach(fault kernel-norm dust-rate drag-rate)
 endforeach()
 
 add_subdirectory(readers)
+add_subdirectory(studies)
 add_subdirectory(fuzz)
 
 # Value-for-value comparison of two snapshots, and the SIGTERM/SIGKILL restart test.

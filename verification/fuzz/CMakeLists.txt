@@ -27,9 +27,9 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(nlohmann_json REQUIRED)
   add_library(fuzz_code STATIC ${root}/readers/src/phantom.cpp ${root}/readers/src/readers.cpp
     ${root}/readers/src/hdf5_support.cpp ${root}/common/src/params.cpp
-    ${root}/verification/studies/src/cache_entry.cpp)
+    ${root}/studies/src/cache_entry.cpp)
   target_include_directories(fuzz_code PUBLIC ${root}/readers/include ${root}/solver/include
-    ${root}/common/include ${root}/verification/studies/include)
+    ${root}/common/include ${root}/studies/include)
   set(sanitizers -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g -O1)
   target_compile_options(fuzz_code PUBLIC ${sanitizers} -Wall -Wextra -Werror)

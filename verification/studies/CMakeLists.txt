@@ -1,23 +1,4 @@
-# The verification studies and their harness (`multigrain verify`, `multigrain report`).
-# The committed baseline of each run's cost (scripts/expected_costs.py), compiled in.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/expected_costs.json MULTIGRAIN_EXPECTED_COSTS)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/expected_costs.json)
-configure_file(src/expected_costs_baseline.cpp.in
-  ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp @ONLY)
-add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
-  src/stress_studies.cpp src/settling_phantom_studies.cpp src/work_precision_studies.cpp
-  src/cache_entry.cpp
-  src/expected_costs.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp)
-add_library(multigrain::studies ALIAS multigrain_studies)
-target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(multigrain_studies
-  PUBLIC multigrain::scenes nlohmann_json::nlohmann_json
-  PRIVATE multigrain::common multigrain_flags fmt::fmt)
-# The registry's entries name only the fields they set; the rest keep their defaults.
-set_source_files_properties(src/registry.cpp src/stress_studies.cpp
-  src/settling_phantom_studies.cpp src/work_precision_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
-
+# The studies' tests (the library is studies/).
 # Each quick study is a test (label verification); the harness's own tests are unit tests; the
 # full set runs under label long.
 foreach(t test_studies test_harness test_judge test_lattice_offset)
@@ -27,6 +8,8 @@ foreach(t test_studies test_harness test_judge test_lattice_offset)
     target_sources(studies_${t} PRIVATE ${PROJECT_SOURCE_DIR}/verification/fp_traps.cpp)
   endif()
 endforeach()
+# The harness test reads the cost model's internal header (studies/src/).
+target_include_directories(studies_test_harness PRIVATE ${PROJECT_SOURCE_DIR}/studies)
 gtest_discover_tests(studies_test_studies PROPERTIES LABELS "verification" DISCOVERY_TIMEOUT 120)
 foreach(t test_harness test_judge test_lattice_offset)
   gtest_discover_tests(studies_${t} PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)

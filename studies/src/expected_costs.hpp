@@ -12,7 +12,7 @@ namespace multigrain::studies::detail {
 /// The wall seconds each run (named "study labels", as the progress line names it) is expected
 /// to take: its last measurement in the cache's .expected-costs.json (written by any build: a run
 /// that a new build must redo still costs about what it did), else the committed baseline
-/// (verification/studies/expected_costs.json, measured on one 2-core machine), else unknown. An
+/// (studies/expected_costs.json, measured on one 2-core machine), else unknown. An
 /// estimate only: an unreadable .expected-costs.json is taken as empty and rewritten.
 class ExpectedCosts {
  public:
