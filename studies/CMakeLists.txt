@@ -15,6 +15,3 @@ target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(multigrain_studies
   PUBLIC multigrain::scenes nlohmann_json::nlohmann_json
   PRIVATE multigrain::common multigrain_flags fmt::fmt)
-# The registry's entries name only the fields they set; the rest keep their defaults.
-set_source_files_properties(src/registry.cpp src/stress_studies.cpp
-  src/settling_phantom_studies.cpp src/work_precision_studies.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

@@ -77,13 +77,13 @@ void add_phantom_checks(Study& s, const std::vector<PhantomErrors>& phantom,
         c = known_failure(std::move(c), "issue 32: settling as accurate as it is fast");
       s.checks.push_back(std::move(c));
       if (j >= kFirstFallen || std::string(p.n) == "16")
-        s.peers.push_back({"Phantom",
-                           field(j),
-                           "L1",
-                           p.L1[std::size_t(j - 1)],
-                           std::string("Phantom f68ddd7 (10-grain patch), npartx ") + p.n +
-                               ", its dump read by multigrain check",
-                           {{"n", p.n}}});
+        s.peers.push_back({.code = "Phantom",
+                           .field = field(j),
+                           .norm = "L1",
+                           .value = p.L1[std::size_t(j - 1)],
+                           .source = std::string("Phantom f68ddd7 (10-grain patch), npartx ") +
+                                     p.n + ", its dump read by multigrain check",
+                           .where = {{"n", p.n}}});
     }
   }
   for (int j = kFirstFallen; j <= 10; ++j)
@@ -111,18 +111,20 @@ std::vector<Study> settling_phantom_studies() {
       {"16",
        {1.02e-08, 1.92e-08, 3.99e-08, 1.06e-07, 3.91e-07, 1.96e-06, 1.29e-05, 3.08e-05, 8.47e-05,
         2.95e-04}}};
-  Study quick{"settling-3d-phantom",
-              "settling",
-              "the 3D settling column like for like with Phantom (its dustsettle column, grains, "
-              "kernel and numerics; half an orbit), npartx 8 and 16, each species' eps_j L1 "
-              "against Phantom's own",
-              "quick",
-              column_params("800"),
-              {axis("n", {"8", "16"})},
-              "n",
-              2,  // n x rows x 24 layers with rows ~ n: N grows as n^2
-              {},
-              {"eps7", "eps9", "eps10", "rho"}};
+  Study quick{
+      .name = "settling-3d-phantom",
+      .scene = "settling",
+      .summary =
+          "the 3D settling column like for like with Phantom (its dustsettle column, grains, "
+          "kernel and numerics; half an orbit), npartx 8 and 16, each species' eps_j L1 "
+          "against Phantom's own",
+      .set = "quick",
+      .params = column_params("800"),
+      .axes = {axis("n", {"8", "16"})},
+      .resolution = "n",
+      .resolved_dims = 2,  // n x rows x 24 layers with rows ~ n: N grows as n^2
+      .checks = {},
+      .profile_fields = {"eps7", "eps9", "eps10", "rho"}};
   // Where ours is above Phantom's (measured): the smallest grains at every npartx (their error
   // sits at the largest grains' fronts, where the backreaction term sum_k eps_k tau_k of their
   // t~_s jumps, and in the top layers), and at npartx 32 the 1.78 mm grains (+12 %).
@@ -149,17 +151,18 @@ std::vector<Study> settling_phantom_studies() {
       {"32",
        {8.12e-09, 1.54e-08, 3.41e-08, 1.01e-07, 4.17e-07, 2.23e-06, 1.08e-05, 2.59e-05, 5.35e-05,
         2.16e-04}}};
-  Study full{"settling-3d-phantom-full",
-             "settling",
-             "settling-3d-phantom at npartx 8, 16, 32 and 48 (191 232 particles), against a "
-             "reference of 1600 cells",
-             "full",
-             column_params("1600"),
-             {axis("n", {"8", "16", "32", "48"})},
-             "n",
-             2,
-             {},
-             {"eps7", "eps9", "eps10", "rho"}};
+  Study full{.name = "settling-3d-phantom-full",
+             .scene = "settling",
+             .summary =
+                 "settling-3d-phantom at npartx 8, 16, 32 and 48 (191 232 particles), against a "
+                 "reference of 1600 cells",
+             .set = "full",
+             .params = column_params("1600"),
+             .axes = {axis("n", {"8", "16", "32", "48"})},
+             .resolution = "n",
+             .resolved_dims = 2,
+             .checks = {},
+             .profile_fields = {"eps7", "eps9", "eps10", "rho"}};
   add_phantom_checks(full, full_phantom, {small, small, at_32}, 5e-4);
   out.push_back(std::move(full));
   return out;

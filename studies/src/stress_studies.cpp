@@ -11,13 +11,13 @@ namespace {
 /// One cell: its parameters, the field its error bound judges (none: sanity and conservation
 /// only), that bound and why, and its momentum bound.
 struct Cell {
-  std::string label;
-  std::map<std::string, std::string> params;
-  std::string field;  // "" = no exact-solution bound in this cell
+  std::string label{};
+  std::map<std::string, std::string> params{};
+  std::string field{};  // "" = no exact-solution bound in this cell
   double bound = 0.0;
-  std::string reason;
+  std::string reason{};
   double momentum = 1e-10;
-  std::string momentum_reason;
+  std::string momentum_reason{};
 };
 
 const char* kMomentum =

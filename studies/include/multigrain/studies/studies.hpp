@@ -61,16 +61,16 @@ struct Check {
   CheckKind kind = CheckKind::kBound;
   /// An error field (a column name of the scene's analytic problem), or for kConservation one
   /// of mass, momentum, energy, dust_mass (the largest over species).
-  std::string field;
+  std::string field{};
   std::string norm = "L1";  // L1, L2 or Linf
   double value = 0.0;
   double tolerance = 0.0;  // kOrder: accepted shortfall below `value`
   /// Only runs whose variants carry these labels, by axis name (e.g. {"reconstruct", "mc"}).
-  std::map<std::string, std::string> where;
+  std::map<std::string, std::string> where{};
   /// Why this is the expectation (e.g. "second order: smooth flow, cubic kernel").
-  std::string reason;
+  std::string reason{};
   /// kListBound: the entries judged (1-based), all if empty.
-  std::vector<int> items;
+  std::vector<int> items{};
   /// kOrder: only the lower edge is judged, for the reason given in `reason` (e.g. a lattice
   /// that superconverges); otherwise the order must lie in the band on both sides.
   bool one_sided = false;
@@ -85,11 +85,11 @@ struct Check {
   /// Why the bound may sit within 10 % of the measured value. A check that passes with less
   /// margin than that and gives no such reason fails: a bound is set from an error model, not at
   /// the last measurement.
-  std::string tight_reason;
+  std::string tight_reason{};
   /// A known failure, and where it is being worked on: the check is run and shown as measured,
   /// and the study passes only while it still FAILS (strict: a known failure that starts to
   /// pass is reported, so that the mark is removed and the bound becomes a promise).
-  std::string known_failure;
+  std::string known_failure{};
 };
 
 /// How close a check's measurement is to its bound: measured / bound for upper bounds, bound /
@@ -100,33 +100,33 @@ double bound_use(const Check& check, double measured, double uncertainty);
 /// A number another code reached on the same problem, in our norm of `field`; `where` names the
 /// run it stands beside by its axis labels (e.g. {"n", "16"}; empty: the study's last run).
 struct PeerReference {
-  std::string code, field, norm;
+  std::string code{}, field{}, norm{};
   double value = 0.0;
-  std::string source;
+  std::string source{};
   std::map<std::string, std::string> where = {};
 };
 
 struct Study {
-  std::string name;
-  std::string scene;
-  std::string summary;
+  std::string name{};
+  std::string scene{};
+  std::string summary{};
   std::string set = "quick";                  // quick (CI) or full
-  std::map<std::string, std::string> params;  // fixed for every run
-  std::vector<Axis> axes;
+  std::map<std::string, std::string> params{};  // fixed for every run
+  std::vector<Axis> axes{};
   /// The axis along which orders are fitted and "finest" is taken ("" when there is none). For
   /// "n" the resolution is N^(1/nu), N the particle count; otherwise the axis value itself.
   std::string resolution = "n";
   /// nu of N^(1/nu): 0 = the run's dimension; 1 for a slab whose cross-section is fixed.
   int resolved_dims = 0;
-  std::vector<Check> checks;
+  std::vector<Check> checks{};
   /// Fields drawn against their exact solution (the finest run of each group).
-  std::vector<std::string> profile_fields;
+  std::vector<std::string> profile_fields{};
   /// The resolution axis is a step size (e.g. the Courant factor): resolution is its inverse.
   bool resolution_inverted = false;
   /// The profile figure's runs, by axis label (e.g. {"n", "100"}); empty: the finest of each group.
-  std::map<std::string, std::string> profile_where;
+  std::map<std::string, std::string> profile_where{};
   /// Published or measured numbers of other codes for this study's runs, in the same norm.
-  std::vector<PeerReference> peers;
+  std::vector<PeerReference> peers{};
   /// Its wall times are its result (a work-precision study): its runs go after every other,
   /// one at a time on one thread, so that nothing else runs beside them, and none is taken from
   /// the cache (their times would come from another batch).
