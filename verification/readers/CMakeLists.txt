@@ -8,6 +8,12 @@ if(MULTIGRAIN_FP_TRAPS)
 endif()
 gtest_discover_tests(readers_test_readers PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)
 
+# What a Phantom dump means as our parameters, on dumps built in memory (readers alone).
+add_executable(readers_test_phantom_mapping test_phantom_mapping.cpp)
+target_link_libraries(readers_test_phantom_mapping PRIVATE multigrain::readers GTest::gtest_main
+  multigrain_flags)
+gtest_discover_tests(readers_test_phantom_mapping PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 120)
+
 # `check` on synthetic Phantom dumps (phantom_writer.hpp) of the problems the fixtures lack.
 add_executable(readers_test_check_phantom test_check_phantom.cpp)
 target_link_libraries(readers_test_check_phantom PRIVATE multigrain::cli GTest::gtest_main
