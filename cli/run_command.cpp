@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/common/build_info.hpp"
+#include "multigrain/readers/multigrain_snapshot.hpp"
 #include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
 #include "multigrain/studies/studies.hpp"
@@ -219,7 +220,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
                  "\r{}: t = {:.4g} of {:.4g} ({:.1f} %), step {}, {:.0f} s, ~{:.0f} s left   ",
                  scene.name, t, setup.tmax, 100.0 * t / setup.tmax, steps, wall, left);
     };
-  solver::SnapshotMetadata meta;
+  readers::SnapshotMetadata meta;
   meta.scene = scene.name;
   meta.params = values.as_text();
   meta.code_version = build_info().version + " " + build_info().commit;
@@ -229,7 +230,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   ro.on_failure = [&](const solver::Snapshot& last_good, const std::string&) {
     const std::string path = out_or("failed");
     try {
-      solver::write_hdf5(path, last_good, meta);
+      readers::write_multigrain_hdf5(path, last_good, meta);
       failure_note = fmt::format("; the last good state (t = {:.6g}, step {}) is in {}",
                                  last_good.t, last_good.step, path);
     } catch (const std::exception& e) {
@@ -257,10 +258,10 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
       // A stop request is honoured at this checkpoint (RunOptions::stop_requested), so it is
       // written whatever the cadence: the stopping state is the file the message names.
       if (c.step % checkpoint_every == 0 || stop_signal.load()) {
-        solver::SnapshotMetadata with_outputs = meta;
+        readers::SnapshotMetadata with_outputs = meta;
         if (!outputs.empty()) with_outputs.outputs_json = json_text(outputs, -1);
         try {
-          solver::write_hdf5(opts.checkpoint, c, with_outputs);
+          readers::write_multigrain_hdf5(opts.checkpoint, c, with_outputs);
         } catch (const std::exception& e) {
           throw std::runtime_error(fmt::format(
               "checkpoint at t = {:.6g}, step {} not written: {}{}", c.t, c.step, e.what(),
@@ -287,7 +288,7 @@ void run_scene(const scenes::SceneInfo& scene, const CLI::App& sub, const RunCli
   }
   clear_progress();
   const std::string out = result.stopped_by.empty() ? opts.out : out_or("stopped");
-  if (!out.empty()) solver::write_hdf5(out, result.final, meta);
+  if (!out.empty()) readers::write_multigrain_hdf5(out, result.final, meta);
   nlohmann::json summary = studies::run_summary(scene.name, values, setup, result);
   if (!outputs.empty()) summary["outputs"] = outputs;
   const std::string text = json_text(summary, 2);

@@ -6,4 +6,4 @@ add_library(multigrain::solver ALIAS multigrain_solver)
 target_include_directories(multigrain_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(multigrain_solver
   PUBLIC multigrain::common OpenMP::OpenMP_CXX fmt::fmt
-  PRIVATE multigrain_flags HDF5::HDF5)
+  PRIVATE multigrain_flags)

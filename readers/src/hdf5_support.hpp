@@ -1,5 +1,5 @@
-// Internal to the readers: a read-only HDF5 file behind RAII handles, with HDF5's own error
-// stack kept off the terminal (our messages name the file and the dataset).
+// Internal to the readers: HDF5 ids behind RAII handles, a read-only HDF5 file, with HDF5's own
+// error stack kept off the terminal (our messages name the file and the dataset).
 #pragma once
 
 #include <hdf5.h>
@@ -10,6 +10,26 @@
 #include <vector>
 
 namespace multigrain::readers::detail {
+
+/// An HDF5 object id closed by its own close function when it goes out of scope; an invalid id
+/// (< 0) is an error naming `what`.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw std::runtime_error("HDF5: cannot create " + what);
+  }
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  [[nodiscard]] hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  Closer close_;
+};
 
 class H5File {
  public:

@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "multigrain/readers/multigrain_snapshot.hpp"
 #include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
 
@@ -185,11 +186,11 @@ TEST(MultigrainReader, SnapshotsRoundTripWithTheirDustPhasesAndParameters) {
       "dustywave", {{"n", "16"}, {"K", "10,100"}, {"rhod", "0.5,0.5"}, {"tmax", "0.05"}});
   const auto final_state = run_to_end(setup);
   const fs::path path = fs::temp_directory_path() / "multigrain-roundtrip.h5";
-  multigrain::solver::SnapshotMetadata meta;
+  multigrain::readers::SnapshotMetadata meta;
   meta.scene = "dustywave";
   meta.params = {{"K", "10,100"}};
   meta.code_version = "test";
-  multigrain::solver::write_hdf5(path, final_state, meta);
+  multigrain::readers::write_multigrain_hdf5(path, final_state, meta);
   const SnapshotFile back = multigrain::readers::read_snapshot(path);
   EXPECT_EQ(back.format, "multigrain");
   EXPECT_EQ(back.scene, "dustywave");
@@ -203,12 +204,12 @@ TEST(MultigrainReader, NonFiniteOrOutOfRangeValuesAreRefusedNamingDatasetAndPart
   const auto setup =
       multigrain::scenes::build_scene("dustywave", {{"n", "16"}, {"K", "10"}, {"tmax", "0.01"}});
   const auto final_state = run_to_end(setup);
-  multigrain::solver::SnapshotMetadata meta;
+  multigrain::readers::SnapshotMetadata meta;
   meta.scene = "dustywave";
   meta.code_version = "test";
   const fs::path path = fs::temp_directory_path() / "multigrain-hostile.h5";
   auto refused = [&](multigrain::solver::Snapshot bad, const std::string& expected) {
-    multigrain::solver::write_hdf5(path, bad, meta);
+    multigrain::readers::write_multigrain_hdf5(path, bad, meta);
     try {
       (void)multigrain::readers::read_snapshot(path);
       ADD_FAILURE() << "accepted a file that should be refused: " << expected;

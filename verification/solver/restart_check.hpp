@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "multigrain/readers/multigrain_snapshot.hpp"
 #include "multigrain/readers/readers.hpp"
 #include "multigrain/scenes/scenes.hpp"
 #include "multigrain/solver/run.hpp"
@@ -32,7 +33,8 @@ inline void expect_restart_reproduces(const std::string& scene_name,
   ASSERT_EQ(checkpoint.step, at_step);
   // Through the file, as `run --restart` reads it.
   const auto path = std::filesystem::path(::testing::TempDir()) / (scene_name + "-checkpoint.h5");
-  multigrain::solver::write_hdf5(path, checkpoint, {scene_name, values.as_text(), "test"});
+  multigrain::readers::write_multigrain_hdf5(path, checkpoint,
+                                             {scene_name, values.as_text(), "test"});
   const auto file = multigrain::readers::read_multigrain_hdf5(path);
   auto state = setup.state;  // as run --restart builds it
   multigrain::solver::take_checkpoint_particles(file.snapshot, state);

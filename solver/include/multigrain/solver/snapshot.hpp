@@ -1,9 +1,8 @@
 // A dimension-independent copy of the particle state in original particle order, for output,
-// error norms and conservation diagnostics; and its self-describing HDF5 form.
+// error norms and conservation diagnostics (its HDF5 form: readers/multigrain_snapshot.hpp).
 #pragma once
 
 #include <array>
-#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,23 +32,9 @@ struct Snapshot {
   [[nodiscard]] std::size_t size() const { return m.size(); }
 };
 
-struct SnapshotMetadata {
-  std::string scene;
-  std::map<std::string, std::string> params;
-  std::string code_version;
-  /// A checkpoint's intermediate outputs so far (the run's JSON "outputs", as JSON text), so
-  /// that a restart reports all of them; empty: none (not written).
-  std::string outputs_json = {};
-  std::string units = "code units (G-free, scene-defined); see scene help";
-};
-
 /// The first field in which two snapshots differ, value for value (time, step, dimension,
 /// every particle array, the dust phases, the restart data), as a name ("x0", "dust phase 1
 /// v0", "restart gas.a0"), or "" when they are identical. For the restart tests.
 std::string first_difference(const Snapshot& a, const Snapshot& b);
-
-/// Writes an HDF5 file (atomically: temporary file, then rename). Datasets carry `units` and
-/// `description` attributes; the root carries time, step, scene, parameters and code version.
-void write_hdf5(const std::filesystem::path& path, const Snapshot& s, const SnapshotMetadata& meta);
 
 }  // namespace multigrain::solver
