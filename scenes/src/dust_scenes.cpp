@@ -181,7 +181,7 @@ std::vector<ParamSpec> dustybox_params() {
       positive("cs", "1", "velocity", "isothermal sound speed"),
       choice("drag", "implicit", {"implicit", "explicit"},
              "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
-      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
+      cdrag_spec(),
       integer("offset", "1", "dust lattices offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1", "time", "end time"),
       integer("outputs", "0",
@@ -226,9 +226,8 @@ SceneSetup dustywave(const ParamValues& v) {
   const auto K = analytic::drag_coefficients(v, rho_g, rho_d);
   const bool one_fluid = v.choice("method") == "onefluid";
   if (one_fluid) {
-    refuse_other_method_params(
-        v, {{"reconstruct", "mc"}, {"drag", "implicit"}, {"cdrag", "0.9"}, {"offset", "1"}},
-        "twofluid", "mixture particles have no drag pairs");
+    refuse_other_method_params(v, dustywave_params(), {"reconstruct", "drag", "cdrag", "offset"},
+                               "twofluid", "mixture particles have no drag pairs");
     // The same drag law as the two fluids (K_j: t_j = rho/K_j; tau_j; or t_s), so both methods
     // are compared with one exact solution.
     // --dust-energy-flux is the adiabatic gas's (read only there).
@@ -238,12 +237,10 @@ SceneSetup dustywave(const ParamValues& v) {
     dust.variable = dust_variable_of(v);
     phys.dust = dust;
   } else {
-    refuse_other_method_params(v,
-                               {{"dust-flux-limit", "off"},
-                                {"visc-eps-factor", "off"},
-                                {"dust-energy-flux", "enthalpy"},
-                                {"variable", "theta"}},
-                               "onefluid", "mixture particles");
+    refuse_other_method_params(
+        v, dustywave_params(),
+        {"dust-flux-limit", "visc-eps-factor", "dust-energy-flux", "variable"}, "onefluid",
+        "mixture particles");
     phys.dust = two_fluid_model(v, given_drag_law(v, K));
   }
   apply_dust_numerics(v, phys);
@@ -428,8 +425,7 @@ std::vector<ParamSpec> dustywave_params() {
              "MC-limited"),
       choice("drag", "implicit", {"implicit", "explicit"},
              "two-fluid drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
-      number("cdrag", "0.9", "", "two-fluid explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true,
-             false),
+      cdrag_spec("two-fluid explicit drag: dt <= cdrag min t_s"),
       integer("offset", "1",
               "two-fluid: dust particles offset by half a spacing (1) or on the gas (0)", 0, 1),
       positive("tmax", "1.4142135623730951", "time",

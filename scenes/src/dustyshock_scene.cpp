@@ -37,8 +37,8 @@ SceneSetup dustyshock(const ParamValues& v) {
   for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})
     exact_params[name] = text.at(name);
   if (one_fluid) {
-    refuse_other_method_params(v, {{"reconstruct", "mc"}, {"drag", "implicit"}, {"cdrag", "0.9"}},
-                               "twofluid", "mixture particles have no drag pairs");
+    refuse_other_method_params(v, dustyshock_params(), {"reconstruct", "drag", "cdrag"}, "twofluid",
+                               "mixture particles have no drag pairs");
     // Mixture particles (Hutchison et al. 2018, §4.1: the shock with the one-fluid method): the
     // gas tube's particles carrying the dust too, mass and density (1 + dtg) times the gas's (h
     // unchanged), eps = dtg/(1 + dtg) and u~ = (1 - eps) u_g (eq. 24); the drag K of the
@@ -78,11 +78,8 @@ SceneSetup dustyshock(const ParamValues& v) {
     });
     return s;
   }
-  refuse_other_method_params(v,
-                             {{"visc-eps-factor", "off"},
-                              {"species", "1"},
-                              {"dust-energy-flux", "enthalpy"},
-                              {"variable", "theta"}},
+  refuse_other_method_params(v, dustyshock_params(),
+                             {"visc-eps-factor", "species", "dust-energy-flux", "variable"},
                              "onefluid", "mixture particles");
   phys.dust = two_fluid_model(v, {K});
   apply_dust_numerics(v, phys);
@@ -154,7 +151,7 @@ std::vector<ParamSpec> dustyshock_params() {
              "drag velocity reconstruction: none, unlimited, MC-limited"),
       choice("drag", "implicit", {"implicit", "explicit"},
              "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
-      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
+      cdrag_spec(),
       number("alphau", "1", "", "artificial conductivity alpha_u (0 = off)", 0.0, 10.0),
       positive("tmax", "0.2", "time", "end time (<= 0.28)"),
       visc_eps_factor_param(),

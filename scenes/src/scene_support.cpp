@@ -126,14 +126,20 @@ DustVariable dust_variable_of(const ParamValues& v) {
                        "' is not one of {theta, sqrt-eps-rho, sqrt-dtg, eps}");
 }
 
-void refuse_other_method_params(const ParamValues& v,
-                                const std::vector<std::pair<const char*, const char*>>& names,
-                                const char* method, const char* why) {
+void refuse_other_method_params(const ParamValues& v, const std::vector<ParamSpec>& specs,
+                                const std::vector<const char*>& names, const char* method,
+                                const char* why) {
   const auto text = v.as_text();
-  for (const auto& [name, default_text] : names)
-    if (v.was_given(name) && text.at(name) != default_text)
+  for (const char* name : names) {
+    const ParamSpec& spec = find_by_name(specs, name, "parameter");
+    if (v.was_given(name) && text.at(name) != spec.default_value)
       throw ParameterError(
           fmt::format("parameter --{}: applies to --method {} only ({})", name, method, why));
+  }
+}
+
+ParamSpec cdrag_spec(const char* help) {
+  return number("cdrag", "0.9", "", help, 0.0, 1.0, true, false);
 }
 
 void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from) {

@@ -38,12 +38,16 @@ ParamSpec dust_moment_param(const char* fallback = "plain");
 /// and the variable it names.
 ParamSpec dust_variable_param(const char* fallback = "theta");
 solver::DustVariable dust_variable_of(const ParamValues& v);
-/// Throws ParameterError for the first of `names` (name, default text) that was given a value
-/// other than its default, saying it applies to `method` only. A snapshot's or checkpoint's
-/// parameters carry every value, defaults included, as given: those must pass.
-void refuse_other_method_params(const ParamValues& v,
-                                const std::vector<std::pair<const char*, const char*>>& names,
-                                const char* method, const char* why);
+/// Throws ParameterError for the first of `names` that was given a value other than its
+/// default (read from the scene's `specs`, so that it cannot drift), saying it applies to
+/// `method` only. A snapshot's or checkpoint's parameters carry every value, defaults
+/// included, as given: those must pass.
+void refuse_other_method_params(const ParamValues& v, const std::vector<ParamSpec>& specs,
+                                const std::vector<const char*>& names, const char* method,
+                                const char* why);
+/// --cdrag, the explicit drag's time-step factor (dt <= cdrag min t_s), as every two-fluid
+/// scene takes it.
+ParamSpec cdrag_spec(const char* help = "explicit drag: dt <= cdrag min t_s");
 void append(std::vector<ParamSpec>& to, std::vector<ParamSpec> from);
 /// --dim of a scene built in 1D and 3D; ParameterError naming the scene for 2.
 int dimension_1_or_3(const ParamValues& v, const char* scene);

@@ -216,7 +216,7 @@ std::vector<ParamSpec> dustyshock_steady_params() {
              "drag velocity reconstruction: none, unlimited, MC-limited"),
       choice("drag", "implicit", {"implicit", "explicit"},
              "drag update: stiff-safe (any dt) or explicit (dt < cdrag t_s)"),
-      number("cdrag", "0.9", "", "explicit drag: dt <= cdrag min t_s", 0.0, 1.0, true, false),
+      cdrag_spec(),
   };
   append(p, numerics_params("1", "2"));
   return p;
