@@ -1,4 +1,6 @@
-// Internal to the scenes library: the numerics parameters every scene shares, and the scene
+// Internal to the scenes library: what the scenes share, defined by purpose in
+// scene_params.cpp (parameters), scene_placement.cpp (lattices, tubes, columns),
+// drag_models.cpp (the two-fluid drag model) and comparisons.cpp (error norms); and the scene
 // builders the registry lists (one file per family of scenes).
 #pragma once
 
