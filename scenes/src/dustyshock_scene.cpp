@@ -21,17 +21,11 @@ using namespace multigrain::solver;
 SceneSetup dustyshock(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = 1;
-  apply_numerics(v, phys);
-  const double gamma = v.number("gamma");
-  phys.gas = Adiabatic{gamma};
-  if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
+  s.tmax = shock_tube_physics(v, phys);
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR"), dtg = v.number("dtg"),
                K = v.number("K");
   const bool one_fluid = v.choice("method") == "onefluid";
   InitialState& st = s.state;
-  s.tmax = v.number("tmax");
-  check_shock_tube_tmax(s.tmax, gamma);
   std::map<std::string, std::string> exact_params;
   const auto text = v.as_text();
   for (const char* name : {"gamma", "rhoL", "rhoR", "PL", "PR", "dtg"})

@@ -104,16 +104,11 @@ std::vector<ParamSpec> soundwave_params() {
 SceneSetup sod(const ParamValues& v) {
   SceneSetup s;
   Physics& phys = s.physics;
-  phys.dim = 1;
-  apply_numerics(v, phys);
+  s.tmax = shock_tube_physics(v, phys);
   const double gamma = v.number("gamma");
-  phys.gas = Adiabatic{gamma};
-  if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
   const double rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
   const double PL = v.number("PL"), PR = v.number("PR");
   shock_tube_gas(v, phys, s.state);
-  s.tmax = v.number("tmax");
-  check_shock_tube_tmax(s.tmax, gamma);
   std::map<std::string, std::string> exact_params = {{"gamma", fmt::format("{}", gamma)},
                                                      {"rhoL", fmt::format("{}", rhoL)},
                                                      {"rhoR", fmt::format("{}", rhoR)},

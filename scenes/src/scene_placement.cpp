@@ -102,6 +102,17 @@ int stratified_column(const Physics& phys, int n, const std::function<double(dou
   return zaxis;
 }
 
+double shock_tube_physics(const ParamValues& v, Physics& phys) {
+  phys.dim = 1;
+  apply_numerics(v, phys);
+  const double gamma = v.number("gamma");
+  phys.gas = Adiabatic{gamma};
+  if (v.number("alphau") > 0) phys.conductivity = Conductivity{v.number("alphau")};
+  const double tmax = v.number("tmax");
+  check_shock_tube_tmax(tmax, gamma);
+  return tmax;
+}
+
 void shock_tube_gas(const ParamValues& v, const Physics& phys, InitialState& st) {
   const double gamma = v.number("gamma"), rhoL = v.number("rhoL"), rhoR = v.number("rhoR");
   const double PL = v.number("PL"), PR = v.number("PR");

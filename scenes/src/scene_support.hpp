@@ -92,6 +92,10 @@ void shock_tube_gas(const ParamValues& v, const solver::Physics& phys, InitialSt
 /// --tmax of a tube: at most 0.28 (for gamma 1.4), before the periodic image's waves reach
 /// |x| < 0.5.
 void check_shock_tube_tmax(double tmax, double gamma);
+/// A tube's physics and end time, as sod and dustyshock share them: 1D, the numerics, the
+/// adiabatic gas of --gamma with --alphau's conductivity, and --tmax checked (the tube's
+/// tmax).
+double shock_tube_physics(const ParamValues& v, solver::Physics& phys);
 /// The smallest mixture stopping time (eq. 7) over dust phases of densities rho_d and drags K.
 double min_stopping_time(double rho_g, const std::vector<double>& rho_d,
                          const std::vector<double>& K);
