@@ -10,6 +10,7 @@
 
 #include "multigrain/solver/dust_variables.hpp"
 #include "multigrain/solver/kernels.hpp"
+#include "multigrain/solver/pairs/drag.hpp"
 #include "multigrain/solver/pairs/hydro.hpp"
 #include "multigrain/solver/pairs/one_fluid.hpp"
 
@@ -317,4 +318,30 @@ TEST_F(PairCases, TheDustToGasVariableKeepsTheTotalFractionBelowOne) {
     EXPECT_NEAR(total, 5 * big * big / (1 + 5 * big * big), 1e-15) << big;
     EXPECT_EQ(root[2], 0.0);
   }
+}
+
+// The relaxed drag impulse of a pair (pairs::relaxed_impulse): the exact integral of k u over
+// the step of du/dt = -Gamma u + da (Gamma the sum of the two particles' rates, da the
+// constant relative acceleration), by quadrature; the same whichever particle is "gas"; and
+// velocities already kicked (gamma = -1) give the impulse of the unkicked ones.
+TEST(RelaxedImpulse, IsTheExactIntegralOfThePairsRelaxationAndSymmetricInItsParticles) {
+  const double tau = 0.3, k = 2.0, u0 = 0.7, da = -0.4;
+  for (double rate_g : {1e-5, 0.01, 1.0, 50.0})
+    for (double rate_d : {2e-5, 0.5, 20.0}) {
+      const double em_g = std::expm1(-rate_g * tau), em_d = std::expm1(-rate_d * tau);
+      const double J = relaxed_impulse(rate_g, em_g, rate_d, em_d, tau, 0.0, k, u0, da);
+      // u(t) = u0 e^{-G t} + da (1 - e^{-G t})/G, integrated by composite Simpson (4000 panels).
+      const double G = rate_g + rate_d;
+      const auto u = [&](double t) { return u0 * std::exp(-G * t) - da * std::expm1(-G * t) / G; };
+      const int panels = 4000;
+      double sum = u(0.0) + u(tau);
+      for (int i = 1; i < panels; ++i) sum += (i % 2 ? 4.0 : 2.0) * u(tau * i / panels);
+      const double exact = k * sum * tau / (3.0 * panels);
+      EXPECT_NEAR(J, exact, 1e-11 * std::abs(exact) + 1e-15) << rate_g << " " << rate_d;
+      // The pair's, whichever side computes it: bit for bit.
+      EXPECT_EQ(J, relaxed_impulse(rate_d, em_d, rate_g, em_g, tau, 0.0, k, u0, da));
+      // Velocities in memory already kicked by tau da: gamma = -1 takes the kick back out.
+      EXPECT_NEAR(relaxed_impulse(rate_g, em_g, rate_d, em_d, tau, -1.0, k, u0 + tau * da, da), J,
+                  1e-14);
+    }
 }

@@ -43,15 +43,20 @@ struct VerticalGravity {
 /// The coefficient t~_s,j of eq. 28 itself, constant (for one species the t_s of eq. 7).
 struct ConstTs {
   std::vector<double> value;
+  /// Whether a pair's drag depends on its projected velocity difference u (drag passes gather
+  /// u for the rates only then).
+  static constexpr bool kDependsOnPairVelocity = false;
 };
 /// The physical stopping time tau_j = rho_d,j / K_j, constant; t~_s,j = tau_j - sum_k eps_k
 /// tau_k (eq. 33 in the tau form).
 struct ConstTau {
   std::vector<double> value;
+  static constexpr bool kDependsOnPairVelocity = false;  // as ConstTs
 };
 /// Constant drag coefficients K_j: tau_j = eps_j rho / K_j (eq. 32-33).
 struct ConstK {
   std::vector<double> value;
+  static constexpr bool kDependsOnPairVelocity = false;  // as ConstTs
 };
 /// Epstein drag on spheres of radius s_j (the values; the paper's eq. 35) and intrinsic density
 /// grain_density: tau_j = rho_grain s_j / (rho v_th), v_th = sqrt(8/(pi gamma)) c_s (gamma = 1
@@ -64,6 +69,7 @@ struct Epstein {
   std::vector<double> value;  // grain radius per species
   double grain_density = 3.0;
   bool supersonic = true;
+  static constexpr bool kDependsOnPairVelocity = true;  // Kwok's supersonic correction
 };
 using StoppingLaw = std::variant<ConstTs, ConstTau, ConstK, Epstein>;
 

@@ -98,4 +98,23 @@ inline double relaxed_fraction(double x) {
   return x > 1e-8 ? -std::expm1(-x) / x : 1.0 - 0.5 * x;
 }
 
+/// The relaxed impulse per unit mass of the partner over a step tau (the exact integral of k u
+/// over the step of a pair relaxing at the rates of its two particles, at constant relative
+/// acceleration da), J = tau k (phi (u* + gamma tau da) + tau
+/// psi da), with x = (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x,
+/// da = (a_g - a_d) . r_hat, and gamma tau the offset of the velocities in memory from their
+/// true start (0: the kick follows; -1: it was applied, over the same tau), from the rates and
+/// expm1 of the pair's gas and dust particle. x = 0 only where every k of the particle is 0
+/// (then k = 0 anyway).
+inline double relaxed_impulse(double rate_g, double em_g, double rate_d, double em_d, double tau,
+                              double gamma, double k, double u_star, double da) {
+  const double x = (rate_g + rate_d) * tau;
+  const double em = em_g + em_d + em_g * em_d;  // e^-x - 1
+  const double safe_x = x > 0.0 ? x : 1.0;
+  const double phi = -em / safe_x;
+  // psi = (x + e^-x - 1)/x^2, by its series where that difference cancels.
+  const double psi = x < 1e-3 ? 0.5 - x * (1.0 / 6.0 - x / 24.0) : (x + em) / (safe_x * safe_x);
+  return tau * k * (phi * u_star + tau * (psi + gamma * phi) * da);
+}
+
 }  // namespace multigrain::solver::pairs

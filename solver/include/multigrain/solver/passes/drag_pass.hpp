@@ -345,9 +345,8 @@ class DragPass {
     const double* cs_gas = gas.sound_speed;
     const double cs_s = kGasSide ? cs_gas[s] : 0.0;
     constexpr bool kReconstruct = kMode != Reconstruction::kOff;
-    // The relaxation rates need only k (and r_hat): u only where the law depends on it
-    // (Epstein's supersonic correction).
-    constexpr bool kNeedsU = !kRatesOnly || std::is_same_v<Law, Epstein>;
+    // The relaxation rates need only k (and r_hat): u only where the law depends on it.
+    constexpr bool kNeedsU = !kRatesOnly || Law::kDependsOnPairVelocity;
     static_assert(!kRatesOnly || !kReconstruct);
     const double* Gs = kReconstruct ? sd.grad_self + s * Dim * Dim : nullptr;
     const double* G_o = sd.grad_other;
@@ -644,7 +643,8 @@ class DragPass {
           const std::uint32_t b = ib[j];
           double da = 0.0;
           for (int d = 0; d < Dim; ++d) da += (acc_s[d] - acc_o[d][b]) * w.rhat[d][j];
-          const double J = impulse(rs, es, rate_o[b], em_o[b], tau, gamma, w.k[j], w.u_star[j], da);
+          const double J = pairs::relaxed_impulse(rs, es, rate_o[b], em_o[b], tau, gamma, w.k[j],
+                                                  w.u_star[j], da);
           kept[tb[j]] = J;
           const double mJ = m_o[b] * J;
           ch0 -= mJ * w.rhat[0][j];
@@ -657,23 +657,6 @@ class DragPass {
         if (heating) heat_[s] += q;
       }
     }
-  }
-
-  /// The relaxed impulse per unit mass of the partner, J = tau k (phi (u* + gamma tau da) + tau
-  /// psi da), with x = (Gamma_g + Gamma_d) tau, phi(x) = (1 - e^-x)/x, psi(x) = (1 - phi)/x,
-  /// da = (a_g - a_d) . r_hat, and gamma tau the offset of the velocities in memory from their
-  /// true start (0: the kick follows; -1: it was applied, over the same tau), from the rates and
-  /// expm1 of the pair's gas and dust particle. x = 0 only where every k of the particle is 0
-  /// (then k = 0 anyway).
-  static double impulse(double rate_g, double em_g, double rate_d, double em_d, double tau,
-                        double gamma, double k, double u_star, double da) {
-    const double x = (rate_g + rate_d) * tau;
-    const double em = em_g + em_d + em_g * em_d;  // e^-x - 1
-    const double safe_x = x > 0.0 ? x : 1.0;
-    const double phi = -em / safe_x;
-    // psi = (x + e^-x - 1)/x^2, by its series where that difference cancels.
-    const double psi = x < 1e-3 ? 0.5 - x * (1.0 / 6.0 - x / 24.0) : (x + em) / (safe_x * safe_x);
-    return tau * k * (phi * u_star + tau * (psi + gamma * phi) * da);
   }
 
   /// Completes the heat of each gas particle from phase j's relaxation, -sum_i m_i dv_ai .
