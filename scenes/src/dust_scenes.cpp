@@ -131,25 +131,22 @@ SceneSetup dustybox(const ParamValues& v) {
   // curve).
   if (const auto outputs = v.integer("outputs"); outputs > 0)
     s.output_every = s.tmax / double(outputs);
-  {
-    s.extra_results = [compare = s.compare, phases](const Snapshot& snap) {
-      const Comparisons c = compare(snap);
-      const auto mean = [](const std::vector<double>& values) {
-        double sum = 0.0;
-        for (double x : values) sum += x;
-        return values.empty() ? 0.0 : sum / double(values.size());
-      };
-      const FieldComparison& gas_v = c.at("v_g");
-      std::vector<double> simulated, exact;
-      for (std::size_t j = 0; j < phases; ++j) {
-        const FieldComparison& dust = c.at(phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1));
-        simulated.push_back(mean(dust.simulated) - mean(gas_v.simulated));
-        exact.push_back(dust.exact.at(0) - gas_v.exact.at(0));
-      }
-      return std::map<std::string, std::vector<double>>{{"dv_mean", simulated},
-                                                        {"dv_exact", exact}};
+  s.extra_results = [compare = s.compare, phases](const Snapshot& snap) {
+    const Comparisons c = compare(snap);
+    const auto mean = [](const std::vector<double>& values) {
+      double sum = 0.0;
+      for (double x : values) sum += x;
+      return values.empty() ? 0.0 : sum / double(values.size());
     };
-  }
+    const FieldComparison& gas_v = c.at("v_g");
+    std::vector<double> simulated, exact;
+    for (std::size_t j = 0; j < phases; ++j) {
+      const FieldComparison& dust = c.at(phases == 1 ? "v_d" : "v_d" + std::to_string(j + 1));
+      simulated.push_back(mean(dust.simulated) - mean(gas_v.simulated));
+      exact.push_back(dust.exact.at(0) - gas_v.exact.at(0));
+    }
+    return std::map<std::string, std::vector<double>>{{"dv_mean", simulated}, {"dv_exact", exact}};
+  };
   return s;
 }
 
