@@ -30,12 +30,16 @@
 // antisymmetric, so the total energy is conserved by it to round-off. Here P = (gamma - 1) rho u~
 // depends on u~, not on eps: the stiff mode is u~'s, with the same Gershgorin bound and c_s^2
 // replaced per pair by (gamma - 1) f (u_a + u_b)/2.
+//
+// This file: the pass and its sub-passes (the gas energies, the kernel moments, the kappa
+// gradients, the density rates, the species rates); the species sums of the rates:
+// one_fluid_species_sums.hpp.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <type_traits>
+#include <cstdint>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -46,6 +50,7 @@
 #include "multigrain/solver/pairs/one_fluid.hpp"
 #include "multigrain/solver/passes/eos_pass.hpp"
 #include "multigrain/solver/passes/neighbour_pass.hpp"
+#include "multigrain/solver/passes/one_fluid_species_sums.hpp"
 #include "multigrain/solver/passes/one_fluid_state_pass.hpp"
 
 namespace multigrain::solver {
@@ -87,116 +92,181 @@ class OneFluidDustPass {
              const EosPass<Dim, Shape>& eos, const OneFluidStatePass<Dim>& state,
              PassTimer& timer) {
     PassTimer::Scope s(timer, "dust");
-    Field& theta_field = p.field(dust_variable::field_name(variable_));
-    const std::size_t n = p.size(), ns = theta_field.components;
-    const double knorm = K::norm();
-    const auto period = image_periods(box);
-    const NeighbourList& list = nb.list();
-    const std::uint64_t* offsets = list.offsets.data();
-    const std::uint64_t* ends = nb.ends();
-    const std::uint32_t* idx = list.indices.data();
-    const std::uint32_t* img = list.images.data();
+    const Neighbours nv = neighbours(p, box, nb, eos);
+    if (std::holds_alternative<Adiabatic>(gas_)) gas_energies(p, state);
+    const double* moment = normalise_moment_ ? kernel_moments(nv) : nullptr;
+    const double* grad_kappa = flux_ == Flux::kLimited ? kappa_gradients(nv, state) : nullptr;
+    const bool moving_density = variable_ == DustVariable::kSqrtEpsRho && energy_accumulates_;
+    const double* rho_rate = moving_density ? density_rates(nv, p) : nullptr;
+    const auto [lambda, positivity] =
+        species_rates(p, nv, eos, state, moment, grad_kappa, rho_rate);
+    const double stable = lambda > 0 ? dust_factor_ * span_ / lambda : kNoBound;
+    // A forward-Euler stage below 1/positivity keeps every eps_j >= 0; dust_factor (<= 1) leaves
+    // the margin for the later stages' states.
+    return positivity > 0 ? std::min(stable, dust_factor_ / positivity) : stable;
+  }
+
+ private:
+  using Sums = OneFluidSpeciesSums<Dim>;
+  using Flux = DustPairFlux;
+  using PairFactors = typename Sums::PairFactors;
+  using Species = typename Sums::Species;
+
+  /// What every sub-pass reads of the particles and their neighbour list.
+  struct Neighbours {
+    std::size_t n;
     std::array<const double*, Dim> pos;
-    for (int d = 0; d < Dim; ++d) pos[d] = p.x[d].data();
-    const double *inv_h = eos.inv_h.data(), *gnorm = eos.gnorm.data(), *mass = p.m.data(),
-                 *rho = p.rho.data(), *press = eos.P.data();
+    std::array<double, Dim> period;
+    const std::uint64_t *offsets, *ends;
+    const std::uint32_t *idx, *img;
+    const double *inv_h, *gnorm, *mass, *rho;
+    double knorm;
+  };
+  static Neighbours neighbours(const ParticleSet<Dim>& p, const Box<Dim>& box,
+                               const NeighbourPass<Dim>& nb, const EosPass<Dim, Shape>& eos) {
+    const NeighbourList& list = nb.list();
+    Neighbours nv{p.size(),           {},
+                  image_periods(box), list.offsets.data(),
+                  nb.ends(),          list.indices.data(),
+                  list.images.data(), eos.inv_h.data(),
+                  eos.gnorm.data(),   p.m.data(),
+                  p.rho.data(),       K::norm()};
+    for (int d = 0; d < Dim; ++d) nv.pos[d] = p.x[d].data();
+    return nv;
+  }
+
+  /// Adiabatic: the gas's own thermal energy u = u~/(1 - eps) per particle, into gas_energy_.
+  void gas_energies(ParticleSet<Dim>& p, const OneFluidStatePass<Dim>& state) {
+    const std::size_t n = p.size();
+    const Field& energy = p.field(kThermalEnergy);
+    gas_energy_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) gas_energy_[a] = energy.value[a] / (1.0 - state.eps[a]);
+  }
+
+  /// The moment-normalised operator (OneFluid::normalise_moment): each particle's second moment
+  /// of the kernel gradient, M_a = -(1/nu) sum_b (m_b/rho_b) Fbar_ab |r_ab| (1 in the
+  /// continuum; 1.022 on a 1D lattice at hfact 1.2, so the plain operator diffuses 2 % fast
+  /// there), and every pair weight divided by (M_a + M_b)/2: exact for a quadratic on a
+  /// lattice, still symmetric, so each species' dust mass stays conserved to round-off. (Its
+  /// Fbar is written out as in stage 1: shared through a function, the 1-species step was
+  /// 2.7 % slower, A/B.)
+  const double* kernel_moments(const Neighbours& nv) {
+    const std::size_t n = nv.n;
+    const auto& pos = nv.pos;
+    const auto& period = nv.period;
+    const std::uint64_t *offsets = nv.offsets, *ends = nv.ends;
+    const std::uint32_t *idx = nv.idx, *img = nv.img;
+    const double *inv_h = nv.inv_h, *gnorm = nv.gnorm, *mass = nv.mass, *rho = nv.rho;
+    const double knorm = nv.knorm;
+    moment_.resize(n);
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double inv_ha = inv_h[a], gna = gnorm[a];
+      std::array<double, Dim> xa;
+      for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+      double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+      for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
+        const std::uint32_t b = idx[j];
+        double dx[Dim];
+        const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+        const double inv_hb = inv_h[b];
+        const bool inside = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius);
+        const double r = std::sqrt(r2);
+        const double Fbar =
+            0.5 * (gna * Shape::df(r * inv_ha) +
+                   pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
+        sum += inside ? mass[b] / rho[b] * Fbar * r : 0.0;
+      }
+      moment_[a] = -sum / Dim;
+    }
+    return moment_.data();
+  }
+
+  /// The limited donor cell (pairs::dust_limited_diffusivity): every particle's gradient of
+  /// kappa_j = eps_j t~_s,j, sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its
+  /// own second moment (exact for a linear kappa on a lattice), laid out [a][dim][species] so
+  /// that the species sums read a vector of species at a time.
+  const double* kappa_gradients(const Neighbours& nv, const OneFluidStatePass<Dim>& state) {
+    const std::size_t n = nv.n, stride = state.stride;
+    const double *sin_theta = state.sin_theta.data(), *tts = state.tts.data();
+    kappa_.resize(n * stride);
+    grad_kappa_.resize(n * Dim * stride);
+#pragma omp parallel for schedule(static) if (n > kSerialBelow)
+    for (std::size_t q = 0; q < n * stride; ++q) kappa_[q] = sin_theta[q] * sin_theta[q] * tts[q];
+    gradients(n, stride, nv.pos, nv.period, nv.offsets, nv.ends, nv.idx, nv.img, nv.inv_h, nv.gnorm,
+              nv.mass, nv.rho);
+    return grad_kappa_.data();
+  }
+
+  /// S = sqrt(eps rho) moves with the density (dust_variables.hpp): drho_a/dt = (1/Omega_a)
+  /// sum_b m_b v_ab . grad_a W_ab(h_a) (the SPH continuity equation with the grad-h term, the
+  /// exact time derivative of the summation density; Price 2012, JCP 231, 759, eq. 32).
+  const double* density_rates(const Neighbours& nv, const ParticleSet<Dim>& p) {
+    const std::size_t n = nv.n;
+    const auto& pos = nv.pos;
+    const auto& period = nv.period;
+    const std::uint64_t *offsets = nv.offsets, *ends = nv.ends;
+    const std::uint32_t *idx = nv.idx, *img = nv.img;
+    const double *inv_h = nv.inv_h, *gnorm = nv.gnorm, *mass = nv.mass;
+    rho_rate_.resize(n);
+    std::array<const double*, Dim> vel;
+    for (int d = 0; d < Dim; ++d) vel[d] = p.v[d].data();
+    const double* omega = p.omega.data();
+#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
+    for (std::size_t a = 0; a < n; ++a) {
+      const double inv_ha = inv_h[a], gna = gnorm[a];
+      std::array<double, Dim> xa, va;
+      for (int d = 0; d < Dim; ++d) {
+        xa[d] = pos[d][a];
+        va[d] = vel[d][a];
+      }
+      double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+      for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
+        const std::uint32_t b = idx[j];
+        double dx[Dim];
+        const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+        const bool inside = (r2 * inv_ha * inv_ha < K::radius * K::radius) & (r2 > 0.0);
+        const double r = std::sqrt(r2);
+        double vdotr = 0.0;
+        for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
+        const double F = gna * Shape::df(r * inv_ha);
+        sum += inside ? mass[b] * vdotr * F / r : 0.0;
+      }
+      rho_rate_[a] = sum / omega[a];
+    }
+    return rho_rate_.data();
+  }
+
+  /// Every species' rate of the dust variable (into its field's rate), the dust term of an
+  /// adiabatic mixture's du~/dt, and the two rates of the time-step bound: the largest
+  /// Gershgorin bound (lambda) and, for the eps variable, the largest rate of its positivity
+  /// bound. Three stages per particle: the pair weights vectorised over the neighbours, the
+  /// pairs inside a support with their factors, the species sums (OneFluidSpeciesSums).
+  std::pair<double, double> species_rates(ParticleSet<Dim>& p, const Neighbours& nv,
+                                          const EosPass<Dim, Shape>& eos,
+                                          const OneFluidStatePass<Dim>& state, const double* moment,
+                                          const double* grad_kappa, const double* rho_rate) {
+    Field& theta_field = p.field(dust_variable::field_name(variable_));
+    const std::size_t n = nv.n, ns = theta_field.components;
+    const auto& pos = nv.pos;
+    const auto& period = nv.period;
+    const std::uint64_t *offsets = nv.offsets, *ends = nv.ends;
+    const std::uint32_t *idx = nv.idx, *img = nv.img;
+    const double *inv_h = nv.inv_h, *gnorm = nv.gnorm, *mass = nv.mass, *rho = nv.rho,
+                 *press = eos.P.data();
+    const double knorm = nv.knorm;
     const double *sin_theta = state.sin_theta.data(), *tts = state.tts.data();
     const std::size_t stride = state.stride;
-    // Adiabatic: the gas's own thermal energy u = u~/(1 - eps) per particle, and du~/dt.
     const auto* adiabatic = std::get_if<Adiabatic>(&gas_);
-    double* energy_rate = nullptr;
+    double* const energy_rate = adiabatic ? p.field(kThermalEnergy).rate.data() : nullptr;
     double cs2 = 1.0;
     if (const auto* iso = std::get_if<Isothermal>(&gas_)) cs2 = iso->cs * iso->cs;
-    if (adiabatic) {
-      Field& energy = p.field(kThermalEnergy);
-      energy_rate = energy.rate.data();
-      gas_energy_.resize(n);
-#pragma omp parallel for schedule(static) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) gas_energy_[a] = energy.value[a] / (1.0 - state.eps[a]);
-    }
     const double* u_gas = gas_energy_.data();
     const double gamma_minus_1 = adiabatic ? adiabatic->gamma - 1.0 : 0.0;
     const double flux_factor = adiabatic && enthalpy_flux_ ? adiabatic->gamma : 1.0;
-    // The moment-normalised operator (OneFluid::normalise_moment): each particle's second moment
-    // of the kernel gradient, M_a = -(1/nu) sum_b (m_b/rho_b) Fbar_ab |r_ab| (1 in the
-    // continuum; 1.022 on a 1D lattice at hfact 1.2, so the plain operator diffuses 2 % fast
-    // there), and every pair weight divided by (M_a + M_b)/2: exact for a quadratic on a
-    // lattice, still symmetric, so each species' dust mass stays conserved to round-off. (Its
-    // Fbar is written out as in stage 1: shared through a function, the 1-species step was
-    // 2.7 % slower, A/B.)
-    const double* moment = nullptr;
-    if (normalise_moment_) {
-      moment_.resize(n);
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        const double inv_ha = inv_h[a], gna = gnorm[a];
-        std::array<double, Dim> xa;
-        for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
-        double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
-        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
-          const std::uint32_t b = idx[j];
-          double dx[Dim];
-          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
-          const double inv_hb = inv_h[b];
-          const bool inside = pairs::in_either_support(r2, inv_ha, inv_hb, K::radius);
-          const double r = std::sqrt(r2);
-          const double Fbar =
-              0.5 * (gna * Shape::df(r * inv_ha) +
-                     pairs::gradient_norm<Dim>(knorm, inv_hb) * Shape::df(r * inv_hb));
-          sum += inside ? mass[b] / rho[b] * Fbar * r : 0.0;
-        }
-        moment_[a] = -sum / Dim;
-      }
-      moment = moment_.data();
-    }
-    // The limited donor cell (pairs::dust_limited_diffusivity): every particle's gradient of
-    // kappa_j = eps_j t~_s,j, sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its
-    // own second moment (exact for a linear kappa on a lattice), laid out [a][dim][species] so
-    // that the species sums read a vector of species at a time.
-    const double* grad_kappa = nullptr;
-    if (flux_ == Flux::kLimited) {
-      kappa_.resize(n * stride);
-      grad_kappa_.resize(n * Dim * stride);
-#pragma omp parallel for schedule(static) if (n > kSerialBelow)
-      for (std::size_t q = 0; q < n * stride; ++q) kappa_[q] = sin_theta[q] * sin_theta[q] * tts[q];
-      gradients(n, stride, pos, period, offsets, ends, idx, img, inv_h, gnorm, mass, rho);
-      grad_kappa = grad_kappa_.data();
-    }
-    // S = sqrt(eps rho) moves with the density (dust_variables.hpp): drho_a/dt = (1/Omega_a)
-    // sum_b m_b v_ab . grad_a W_ab(h_a) (the SPH continuity equation with the grad-h term, the
-    // exact time derivative of the summation density; Price 2012, JCP 231, 759, eq. 32).
-    const double* rho_rate = nullptr;
-    if (variable_ == DustVariable::kSqrtEpsRho && energy_accumulates_) {
-      rho_rate_.resize(n);
-      std::array<const double*, Dim> vel;
-      for (int d = 0; d < Dim; ++d) vel[d] = p.v[d].data();
-      const double* omega = p.omega.data();
-#pragma omp parallel for schedule(guided) if (n > kSerialBelow)
-      for (std::size_t a = 0; a < n; ++a) {
-        const double inv_ha = inv_h[a], gna = gnorm[a];
-        std::array<double, Dim> xa, va;
-        for (int d = 0; d < Dim; ++d) {
-          xa[d] = pos[d][a];
-          va[d] = vel[d][a];
-        }
-        double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
-        for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
-          const std::uint32_t b = idx[j];
-          double dx[Dim];
-          const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
-          const bool inside = (r2 * inv_ha * inv_ha < K::radius * K::radius) & (r2 > 0.0);
-          const double r = std::sqrt(r2);
-          double vdotr = 0.0;
-          for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
-          const double F = gna * Shape::df(r * inv_ha);
-          sum += inside ? mass[b] * vdotr * F / r : 0.0;
-        }
-        rho_rate_[a] = sum / omega[a];
-      }
-      rho_rate = rho_rate_.data();
-    }
     double lambda = 0.0;  // largest Gershgorin bound over particles (a max: thread-independent)
     // The eps variable: its own pair flux, and the largest rate of its positivity bound.
     const bool mean_flux = variable_ == DustVariable::kEps;
@@ -283,16 +353,16 @@ class OneFluidDustPass {
         std::pair<double, double> sums;
         switch (flux_) {
           case Flux::kLimited:
-            sums = species_sums_of<Flux::kLimited>(f, sp, energy, rate.data());
+            sums = Sums::template species_sums_of<Flux::kLimited>(f, sp, energy, rate.data());
             break;
           case Flux::kDonor:
-            sums = species_sums_of<Flux::kDonor>(f, sp, energy, rate.data());
+            sums = Sums::template species_sums_of<Flux::kDonor>(f, sp, energy, rate.data());
             break;
           case Flux::kMean:
-            sums = species_sums_of<Flux::kMean>(f, sp, energy, rate.data());
+            sums = Sums::template species_sums_of<Flux::kMean>(f, sp, energy, rate.data());
             break;
           case Flux::kGeometric:
-            sums = species_sums_of<Flux::kGeometric>(f, sp, energy, rate.data());
+            sums = Sums::template species_sums_of<Flux::kGeometric>(f, sp, energy, rate.data());
             break;
         }
         const auto [stiffness, energy_sum] = sums;
@@ -318,41 +388,17 @@ class OneFluidDustPass {
         lambda = std::max(lambda, cs2 * stiffness);
       }
     }
-    const double stable = lambda > 0 ? dust_factor_ * span_ / lambda : kNoBound;
-    // A forward-Euler stage below 1/positivity keeps every eps_j >= 0; dust_factor (<= 1) leaves
-    // the margin for the later stages' states.
-    return positivity > 0 ? std::min(stable, dust_factor_ / positivity) : stable;
+    return {lambda, positivity};
   }
 
- private:
-  /// One particle's pairs inside a support (stage 2 of run()): the neighbour's row in the species
-  /// arrays (b stride: the species sums then need no multiply per pair), the rate factor c,
-  /// the stiffness factor d and, adiabatic, c times the pair's mean gas enthalpy (or energy).
-  struct PairFactors {
-    std::size_t live;
-    const std::size_t* row;
-    const double *c, *d, *cu;
-    const double* dx;  // r_a - r_b per pair, Dim each (kLimited)
-  };
-  /// Every particle's species arrays (dust_state's layout) and particle a's own rows.
-  struct Species {
-    const double *sin_theta, *tts;
-    std::size_t stride;
-    const double *tts_a, *sin_a;
-    const double *grad_kappa, *grad_a;  // [particle][dim][species], a's row (kLimited)
-  };
-  /// The pair flux of the species sums: eq. 41's sin theta_a sin theta_b, or the eps
-  /// variable's mean or donor-cell pair diffusivity.
-  enum class Flux { kGeometric, kMean, kDonor, kLimited };
-
   /// Every particle's gradient of kappa_j = eps_j t~_s,j (kappa_ filled) for the limited donor
-  /// cell, into grad_kappa_: sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its own
-  /// second moment, -(1/nu) sum_b (m_b/rho_b) F_ab(h_a) |r_ab| (exact for a linear kappa on a
-  /// lattice). Two stages as the rates' loop: the pair weights (m_b/rho_b) F_ab r_ab/|r_ab|
+  /// cell, into grad_kappa_: sum_b (m_b/rho_b) (kappa_b - kappa_a) grad_a W_ab(h_a) over its
+  /// own second moment, -(1/nu) sum_b (m_b/rho_b) F_ab(h_a) |r_ab| (exact for a linear kappa on
+  /// a lattice). Two stages as the rates' loop: the pair weights (m_b/rho_b) F_ab r_ab/|r_ab|
   /// vectorised over the neighbours, then the species sums Lanes species at a time over the
-  /// pairs inside h_a, Dim x Lanes accumulators in registers (the species-inner form, re-reading
-  /// and re-writing Dim rows of the gradient per pair, took about as long as all of the mean
-  /// flux's pass).
+  /// pairs inside h_a, Dim x Lanes accumulators in registers (the species-inner form,
+  /// re-reading and re-writing Dim rows of the gradient per pair, took about as long as all of
+  /// the mean flux's pass).
   void gradients(std::size_t n, std::size_t stride, const std::array<const double*, Dim>& pos,
                  const std::array<double, Dim>& period, const std::uint64_t* offsets,
                  const std::uint64_t* ends, const std::uint32_t* idx, const std::uint32_t* img,
@@ -398,182 +444,16 @@ class OneFluidDustPass {
         const double scale = second > 0.0 ? Dim / second : 0.0;
         double* const g = grad_kappa_.data() + a * Dim * stride;
         if (stride == 1) {
-          gradient_sums<1>(live, pair_row.data(), pair_w.data(), kappa, stride, a, 0, scale, g);
+          Sums::template gradient_sums<1>(live, pair_row.data(), pair_w.data(), kappa, stride, a, 0,
+                                          scale, g);
           continue;
         }
-        species_blocks<kWidestBlock>(stride, [&](auto lanes, std::size_t k0) {
-          gradient_sums<decltype(lanes)::value>(live, pair_row.data(), pair_w.data(), kappa, stride,
-                                                a, k0, scale, g);
+        Sums::template species_blocks<Sums::kWidestBlock>(stride, [&](auto lanes, std::size_t k0) {
+          Sums::template gradient_sums<decltype(lanes)::value>(live, pair_row.data(), pair_w.data(),
+                                                               kappa, stride, a, k0, scale, g);
         });
       }
     }
-  }
-  /// gradients()' species sums for one particle, species k0 to k0 + Lanes, over the pairs in
-  /// two interleaved halves with their own accumulators (one chain of dependent adds per
-  /// accumulator bounds the loop at a single species: an FMA's latency per pair), summed in a
-  /// fixed order.
-  template <std::size_t Lanes>
-  static void gradient_sums(std::size_t live, const std::size_t* pair_row, const double* pair_w,
-                            const double* kappa, std::size_t stride, std::size_t a, std::size_t k0,
-                            double scale, double* g) {
-    double even[Dim][Lanes] = {}, odd[Dim][Lanes] = {}, ka[Lanes];
-    for (std::size_t l = 0; l < Lanes; ++l) ka[l] = kappa[a * stride + k0 + l];
-    std::size_t q = 0;
-    for (; q + 1 < live; q += 2) {
-      const double *k_even = kappa + pair_row[q] + k0, *k_odd = kappa + pair_row[q + 1] + k0;
-      const double *w_even = pair_w + q * Dim, *w_odd = w_even + Dim;
-#pragma omp simd
-      for (std::size_t l = 0; l < Lanes; ++l) {
-        const double jump_even = k_even[l] - ka[l], jump_odd = k_odd[l] - ka[l];
-        for (int d = 0; d < Dim; ++d) {
-          even[d][l] += w_even[d] * jump_even;
-          odd[d][l] += w_odd[d] * jump_odd;
-        }
-      }
-    }
-    if (q < live) {
-      const double* kb = kappa + pair_row[q] + k0;
-      const double* wq = pair_w + q * Dim;
-#pragma omp simd
-      for (std::size_t l = 0; l < Lanes; ++l) {
-        const double jump = kb[l] - ka[l];
-        for (int d = 0; d < Dim; ++d) even[d][l] += wq[d] * jump;
-      }
-    }
-    for (int d = 0; d < Dim; ++d)
-      for (std::size_t l = 0; l < Lanes; ++l)
-        g[std::size_t(d) * stride + k0 + l] = (even[d][l] + odd[d][l]) * scale;
-  }
-  /// The widest block of species the sums take at once: up to this many species per pair are
-  /// independent chains of arithmetic in one pass over the pairs. The limited flux's chain per
-  /// species is about fifteen dependent operations; four species at a time over the pairs left
-  /// the core waiting on them (measured: blocks of 8, 10 species padded to 16, ran faster than
-  /// blocks of 4 padded to 12); all of a particle's species at once keep its units busy and read
-  /// each neighbour's species rows once (benchmarks/README.md).
-  static constexpr std::size_t kWidestBlock = 16;
-
-  /// Calls block(lanes, k0) over a particle's species (the stride a multiple of the lane count)
-  /// in blocks of kWidest species at most, lanes a std::integral_constant: kSpeciesLanes times
-  /// 1 to kWidest / kSpeciesLanes.
-  template <std::size_t kWidest, class Block>
-  static void species_blocks(std::size_t stride, Block&& block) {
-    constexpr std::size_t kLanes = OneFluidStatePass<Dim>::kSpeciesLanes;
-    static_assert(kWidest % kLanes == 0 && kWidest / kLanes <= 4);
-    for (std::size_t k0 = 0; k0 < stride; k0 += kWidest) {
-      const std::size_t blocks = std::min(stride - k0, kWidest) / kLanes;
-      if constexpr (kWidest >= 4 * kLanes)
-        if (blocks == 4) {
-          block(std::integral_constant<std::size_t, 4 * kLanes>{}, k0);
-          continue;
-        }
-      if constexpr (kWidest >= 3 * kLanes)
-        if (blocks == 3) {
-          block(std::integral_constant<std::size_t, 3 * kLanes>{}, k0);
-          continue;
-        }
-      if constexpr (kWidest >= 2 * kLanes)
-        if (blocks == 2) {
-          block(std::integral_constant<std::size_t, 2 * kLanes>{}, k0);
-          continue;
-        }
-      block(std::integral_constant<std::size_t, kLanes>{}, k0);
-    }
-  }
-
-  /// species_sums with its energy term fixed at compile time and the species in blocks of the
-  /// lane count (the stride is 1 or a multiple of it), kWidestBlock at most at a time.
-  template <Flux kFlux>
-  static std::pair<double, double> species_sums_of(const PairFactors& f, const Species& sp,
-                                                   bool energy, double* rate) {
-    return energy ? species_sums<true, kFlux>(f, sp, rate)
-                  : species_sums<false, kFlux>(f, sp, rate);
-  }
-
-  /// Stage 3 of run() for one particle: fills rate[k] (rate holds 2 stride: the rates, then
-  /// scratch for the couplings); returns the stiffness and (kEnergy) sum_j sin theta_j,a sum_b
-  /// cu_b g_bj, the dust term of du~_a/dt.
-  /// Not inlined: inlined with its four block widths into run(), it left GCC 12 not
-  /// vectorising stage 1's loop (the pass 25 % slower, measured).
-  template <bool kEnergy, Flux kFlux>
-  [[gnu::noinline]] static std::pair<double, double> species_sums(const PairFactors& f,
-                                                                  const Species& sp, double* rate) {
-    // Wide blocks for the donor-cell fluxes only: the mean fluxes' few operations per species
-    // ran 10 % slower in them (3D, 10 species; measured).
-    constexpr std::size_t kWidest = kFlux == Flux::kLimited || kFlux == Flux::kDonor
-                                        ? kWidestBlock
-                                        : OneFluidStatePass<Dim>::kSpeciesLanes;
-    double energy = 0.0;
-    double* const coupling = rate + sp.stride;
-    if (sp.stride == 1)
-      energy = species_block<1, kEnergy, kFlux>(f, sp, 0, rate, coupling);
-    else
-      species_blocks<kWidest>(sp.stride, [&](auto lanes, std::size_t k0) {
-        energy += species_block<decltype(lanes)::value, kEnergy, kFlux>(f, sp, k0, rate, coupling);
-      });
-    double stiffness = 0.0;
-    constexpr bool kMean = kFlux != Flux::kGeometric;
-    for (std::size_t k = 0; k < sp.stride; ++k)
-      stiffness += pairs::dust_coupling_term(kMean ? 1.0 : sp.sin_a[k], coupling[k]);
-    return {stiffness, energy};
-  }
-
-  /// The species sums of species k0 to k0 + Lanes over all of one particle's pairs: rate[k] and
-  /// coupling[k] (the stiffness sum before its factor sin theta_k,a) for those species; returns
-  /// (kEnergy) their share of sum_j sin theta_j,a sum_b cu_b g_bj. kMean: the eps variable's
-  /// flux, whose species factor is the capped pair diffusivity kbar_j,ab
-  /// (pairs::dust_mean_diffusivity) in place of sin theta_j,a sin theta_j,b (t~_j,a + t~_j,b)
-  /// (so the stiffness and energy sums carry no sin theta_j,a).
-  template <std::size_t Lanes, bool kEnergy, Flux kFlux>
-  static double species_block(const PairFactors& f, const Species& sp, std::size_t k0, double* rate,
-                              double* coupling) {
-    constexpr bool kMean = kFlux != Flux::kGeometric;
-    double sum_rate[Lanes] = {}, sum_coupling[Lanes] = {}, sum_energy[Lanes] = {}, tts_ak[Lanes],
-           kappa_ak[Lanes], grad_ak[Dim][Lanes] = {};
-    for (std::size_t l = 0; l < Lanes; ++l) {
-      tts_ak[l] = sp.tts_a[k0 + l];
-      kappa_ak[l] = sp.sin_a[k0 + l] * sp.sin_a[k0 + l] * tts_ak[l];
-      if constexpr (kFlux == Flux::kLimited)
-        for (int dd = 0; dd < Dim; ++dd)
-          grad_ak[dd][l] = sp.grad_a[std::size_t(dd) * sp.stride + k0 + l];
-    }
-    for (std::size_t q = 0; q < f.live; ++q) {
-      const double* sin_b = sp.sin_theta + f.row[q] + k0;
-      const double* tts_b = sp.tts + f.row[q] + k0;
-      const double c = f.c[q], d = f.d[q], cu = kEnergy ? f.cu[q] : 0.0;
-      const double* grad_b =
-          kFlux == Flux::kLimited ? sp.grad_kappa + f.row[q] * Dim + k0 : nullptr;
-      const double* dxq = kFlux == Flux::kLimited ? f.dx + q * Dim : nullptr;
-#pragma omp simd
-      for (std::size_t l = 0; l < Lanes; ++l) {
-        double g;
-        if constexpr (kFlux == Flux::kLimited) {
-          // The donors' slopes along the pair: a's towards b, b's towards a (dx = r_a - r_b).
-          double slope_a = 0.0, slope_b = 0.0;
-          for (int dd = 0; dd < Dim; ++dd) {
-            slope_a -= dxq[dd] * grad_ak[dd][l];
-            slope_b += dxq[dd] * grad_b[std::size_t(dd) * sp.stride + l];
-          }
-          g = pairs::dust_limited_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l],
-                                              tts_ak[l], tts_b[l], c, slope_a, slope_b);
-        } else if constexpr (kFlux == Flux::kDonor)
-          g = pairs::dust_donor_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], tts_ak[l],
-                                            tts_b[l], c);
-        else if constexpr (kMean)
-          g = pairs::dust_mean_diffusivity(kappa_ak[l], sin_b[l] * sin_b[l] * tts_b[l], c);
-        else
-          g = pairs::dust_species_factor(sin_b[l], tts_ak[l], tts_b[l]);
-        sum_rate[l] += pairs::dust_species_term(g, c);
-        sum_coupling[l] += d * (kMean ? std::abs(g) : g);
-        if constexpr (kEnergy) sum_energy[l] += pairs::dust_species_term(g, cu);
-      }
-    }
-    double energy = 0.0;
-    for (std::size_t l = 0; l < Lanes; ++l) {
-      rate[k0 + l] = sum_rate[l];
-      coupling[k0 + l] = sum_coupling[l];
-      if constexpr (kEnergy) energy += (kMean ? 1.0 : sp.sin_a[k0 + l]) * sum_energy[l];
-    }
-    return energy;
   }
 
   GasLaw gas_;
