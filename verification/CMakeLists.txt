@@ -50,6 +50,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
   add_subdirectory(solver)
 endif()
+add_subdirectory(scenes)
 
 # The studies can fail: each deliberate fault fails exactly the studies that should catch it
 # (a separate build each, so label long).

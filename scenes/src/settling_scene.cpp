@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "multigrain/analytic/settling.hpp"
+#include "multigrain/scenes/settling_diagnostics.hpp"
 #include "multigrain/solver/run.hpp"
 #include "scene_support.hpp"
 
@@ -21,101 +22,6 @@ namespace multigrain::scenes::detail {
 using namespace multigrain::solver;
 
 namespace {
-
-/// The dust fractions of a 3D column averaged over each height: eps_j(z) = sum_b m_b eps_j,b
-/// w(|z| - |z_b|, h_b) / sum_b m_b w(|z| - |z_b|, h_b) with w the 1D cubic spline (support
-/// 2 h_b), on a grid of heights |z| from the top particle down to the midplane, the two sides
-/// folded together (the column is symmetric). A mass-weighted lateral average, smoothed over
-/// the particles' own resolution.
-struct LateralProfile {
-  double dz = 0.0;
-  std::vector<double> z;                 // grid heights, top first
-  std::vector<std::vector<double>> eps;  // per species, on the grid
-  /// Where eps_j, going up from the midplane, first falls below `half` (linear between grid
-  /// points), and whether it does below the top (false: dusty up to the top). From below,
-  /// because the few dusty particles stranded above the front (see extra_results) would stop a
-  /// search from the top early.
-  [[nodiscard]] std::pair<double, bool> front(std::size_t j, double half) const {
-    const auto& e = eps[j];
-    if (z.empty()) return {0.0, false};
-    if (e.back() < half) return {0.0, true};
-    for (std::size_t k = z.size() - 1; k-- > 0;)
-      if (e[k] < half)
-        return {z[k + 1] + (half - e[k + 1]) * (z[k] - z[k + 1]) / (e[k] - e[k + 1]), true};
-    return {z[0], false};
-  }
-  /// eps_j at height |z| = zi, linear between grid points (the top value above the grid).
-  [[nodiscard]] double at(std::size_t j, double zi) const {
-    if (z.empty()) return 0.0;
-    const double k = std::clamp((z.front() - zi) / dz, 0.0, double(z.size() - 1));
-    const auto k0 = std::size_t(k);
-    const std::size_t k1 = std::min(k0 + 1, z.size() - 1);
-    const double w = k - double(k0);
-    return (1 - w) * eps[j][k0] + w * eps[j][k1];
-  }
-};
-
-/// The mean particle spacing (m/rho)^(1/dim) of the particles nearest the height |z| = z: in 1D
-/// the nearest two (one a side of the midplane), in 3D the nearest two layers' worth (two times
-/// layer_area over the nearest particle's spacing squared), so that the irregular layers of a
-/// relaxed column average out.
-double spacing_at(const Snapshot& snap, int zaxis, double z, double layer_area) {
-  const std::size_t np = snap.size();
-  const auto& zs = snap.x[std::size_t(zaxis)];
-  const auto spacing = [&](std::size_t i) {
-    return std::pow(snap.m[i] / snap.rho[i], 1.0 / double(snap.dim));
-  };
-  std::vector<std::size_t> order(np);
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  const auto nearer = [&](std::size_t a, std::size_t b) {
-    return std::abs(std::abs(zs[a]) - z) < std::abs(std::abs(zs[b]) - z);
-  };
-  std::size_t count = 2;
-  if (snap.dim == 3) {
-    const std::size_t nearest = *std::min_element(order.begin(), order.end(), nearer);
-    const double s = spacing(nearest);
-    count = std::max<std::size_t>(2, std::size_t(std::lround(2.0 * layer_area / (s * s))));
-  }
-  count = std::min(count, np);
-  std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(count), order.end(), nearer);
-  double sum = 0.0;
-  for (std::size_t k = 0; k < count; ++k) sum += spacing(order[k]);
-  return sum / double(count);
-}
-
-/// `width` scales each particle's smoothing length in the average: 1 for the profile the fronts
-/// are read on; 1/4 (support h/2, less than a layer spacing) for the average over one height only.
-LateralProfile lateral_dust_profile(const Snapshot& snap, int zaxis, double width = 1.0) {
-  const std::size_t n = snap.size(), ns = snap.eps.size();
-  LateralProfile p;
-  double top = 0.0, h_min = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    top = std::max(top, std::abs(snap.x[zaxis][i]));
-    h_min = std::min(h_min, width * snap.h[i]);
-  }
-  p.dz = 0.1 * h_min;
-  const auto cells = std::size_t(top / p.dz) + 1;
-  p.eps.assign(ns, std::vector<double>(cells, 0.0));
-  std::vector<double> weight(cells, 0.0);
-  for (std::size_t k = 0; k < cells; ++k) p.z.push_back(top - double(k) * p.dz);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double zi = std::abs(snap.x[zaxis][i]), hi = width * snap.h[i];
-    // Grid points within 2 h of the particle: top - k dz in [zi - 2h, zi + 2h].
-    const double k_lo = std::max(0.0, std::ceil((top - zi - 2 * hi) / p.dz));
-    const double k_hi = std::min(double(cells - 1), std::floor((top - zi + 2 * hi) / p.dz));
-    for (auto k = std::size_t(k_lo); double(k) <= k_hi; ++k) {
-      const double q = std::abs(p.z[k] - zi) / hi;
-      const double w =
-          (q < 1 ? 1 - 1.5 * q * q + 0.75 * q * q * q : 0.25 * std::pow(2 - q, 3)) * snap.m[i] / hi;
-      weight[k] += w;
-      for (std::size_t j = 0; j < ns; ++j) p.eps[j][k] += w * snap.eps[j][i];
-    }
-  }
-  for (std::size_t j = 0; j < ns; ++j)
-    for (std::size_t k = 0; k < cells; ++k)
-      p.eps[j][k] = weight[k] > 0 ? p.eps[j][k] / weight[k] : 0.0;
-  return p;
-}
 
 /// The reference column at a snapshot's time: `compare` and `extra_results` both need it at
 /// every output and at the end. Outputs come in time order, so each is the previous one
@@ -368,16 +274,7 @@ SceneSetup settling(const ParamValues& v) {
       return disc.stopping_time(j, initial.mixture_density(z * H)) * omega;
     };
     stokes_midplane[j] = stokes(0.0);
-    double& valid = tva_valid[j];
-    if (stokes(0.0) >= 1.0) {
-      valid = 0.0;
-    } else if (stokes(dust_top) < 1.0) {
-      valid = zmax;
-    } else {
-      double lo = 0.0, hi = dust_top;
-      for (int it = 0; it < 60; ++it) (stokes(0.5 * (lo + hi)) < 1.0 ? lo : hi) = 0.5 * (lo + hi);
-      valid = 0.5 * (lo + hi);
-    }
+    const double valid = tva_valid[j] = tva_valid_below(stokes, dust_top, zmax);
     if (valid < zmax)
       s.warnings.push_back(fmt::format(
           "species {} ({:.3g} um): the terminal-velocity approximation fails above |z| = {:.2f} H "
@@ -459,54 +356,14 @@ SceneSetup settling(const ParamValues& v) {
       const double z_ode = ode.front_height(j, snap.t / omega) / H;
       const double z_exact = reference->front(j, z_ode * H, 0.05 * H) / H;
       const double half = 0.5 * reference->eps(j, std::max(z_exact - 0.05, 0.0) * H);
-      // The share of species j's dust above the reference front (none in the exact solution).
-      double dust_above = 0.0, dust_all = 0.0;
-      for (std::size_t i = 0; i < snap.size(); ++i) {
-        const double md = snap.m[i] * snap.eps[j][i];
-        dust_all += md;
-        if (std::abs(snap.x[zaxis][i]) > z_exact) dust_above += md;
-      }
-      above[j] = dust_all > 0 ? dust_above / dust_all : 0.0;
+      above[j] = dust_share_above(snap, zaxis, j, z_exact);  // none in the exact solution
       exact[j] = z_exact;
       ode_height[j] = z_ode;
-      if (snap.dim == 3) {
-        const auto [z_front, found] = profile.front(j, half);
-        height[j] = z_front;
-        // Resolved once a particle of the dust's column has lost half its dust (the empty gas
-        // above it puts the profile's crossing near the dust top from the start).
-        bool emptied = false;
-        for (std::size_t i = 0; i < snap.size() && !emptied; ++i)
-          emptied = std::abs(snap.x[zaxis][i]) <= above_full && snap.eps[j][i] < half;
-        resolved[j] = found && emptied ? 1.0 : 0.0;
-      } else {
-        double sum = 0.0;
-        bool all_resolved = true;
-        for (const double side : {1.0, -1.0}) {
-          std::vector<std::pair<double, double>> column;  // (height on this side, eps_j), top first
-          for (std::size_t i = 0; i < snap.size(); ++i)
-            if (side * snap.x[zaxis][i] >= 0)
-              column.push_back({side * snap.x[zaxis][i], snap.eps[j][i]});
-          std::sort(column.begin(), column.end(), std::greater<>());
-          // Particles above the dust's column (--zgas) are empty from the start; the front has
-          // left the top once the top particle that started with all its dust has lost half.
-          std::size_t top = 0;
-          while (top < column.size() && column[top].first > above_dust) ++top;
-          std::size_t full = top;
-          while (full < column.size() && column[full].first > above_full) ++full;
-          std::size_t k = top;
-          while (k < column.size() && column[k].second < half) ++k;
-          all_resolved = all_resolved && k > full && k < column.size();
-          if (k == top || k == column.size()) {
-            sum += column.empty() ? 0.0 : column[std::min(k, column.size() - 1)].first;
-            continue;
-          }
-          const auto [z_in, eps_in] = column[k];        // still dusty
-          const auto [z_out, eps_out] = column[k - 1];  // depleted, above it
-          sum += z_in + (half - eps_in) * (z_out - z_in) / (eps_out - eps_in);
-        }
-        height[j] = 0.5 * sum;
-        resolved[j] = all_resolved ? 1.0 : 0.0;
-      }
+      const ColumnFront front = snap.dim == 3
+                                    ? column_front_3d(profile, snap, zaxis, j, half, above_full)
+                                    : column_front_1d(snap, zaxis, j, half, above_dust, above_full);
+      height[j] = front.height;
+      resolved[j] = front.resolved ? 1.0 : 0.0;
       // Relative to the fall; a front that has fallen less than 1e-6 H (the reference's, or the
       // test grain's, still at its top: a dust-laden column, whose t~_s -> 0, or a very early
       // output) has no measurable relative error: 0, and unresolved.
@@ -522,16 +379,9 @@ SceneSetup settling(const ParamValues& v) {
     // The share of each species' dust that sits where its TVA does not hold (above
     // tva_valid_below): what of the comparison is the approximation's and not physics.
     std::vector<double> invalid_share(species, 0.0);
-    for (std::size_t j = 0; j < species; ++j) {
-      double above_valid = 0.0, all = 0.0;
-      for (std::size_t i = 0; i < snap.size(); ++i) {
-        const double md = snap.m[i] * snap.eps[j][i];
-        all += md;
-        if (tva_valid[j] < disc.zmax && std::abs(snap.x[zaxis][i]) > tva_valid[j])
-          above_valid += md;
-      }
-      invalid_share[j] = all > 0 ? above_valid / all : 0.0;
-    }
+    for (std::size_t j = 0; j < species; ++j)
+      if (tva_valid[j] < disc.zmax)
+        invalid_share[j] = dust_share_above(snap, zaxis, j, tva_valid[j]);
     auto results =
         std::map<std::string, std::vector<double>>{{"front_rel_error", relative},
                                                    {"front_height", height},
