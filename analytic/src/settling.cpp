@@ -13,6 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "column_profile.hpp"
 #include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 #include "problems.hpp"
@@ -197,29 +198,15 @@ double SettlingColumn::dust_mass(std::size_t j) const {
 }
 
 double SettlingColumn::front(std::size_t j, double fraction) const {
-  const std::size_t nz = setup_.nz;
-  const double half = fraction * eps_initial(j);
-  if (eps_cell(j, nz - 1) >= half) return setup_.disc.top();
-  for (std::size_t i = nz - 1; i-- > 0;) {
-    const double e = eps_cell(j, i);
-    if (e >= half) {
-      const double e_up = eps_cell(j, i + 1);
-      return zc_[i] + (e - half) / (e - e_up) * dz_;
-    }
-  }
-  return 0.0;
+  return detail::downward_crossing(
+      setup_.nz, fraction * eps_initial(j), setup_.disc.top(),
+      [&](std::size_t i) { return eps_cell(j, i); }, [&](std::size_t i) { return zc_[i]; },
+      [&](std::size_t) { return dz_; }, 1.0);
 }
 
 Table SettlingColumn::evaluate(double t_orbits, const std::vector<double>& x_au) {
   advance(t_orbits * setup_.disc.orbit_time());
-  const std::size_t m = x_au.size();
-  Table table;
-  table.add("x", m) = x_au;
-  for (std::size_t j = 0; j < n_; ++j) {
-    auto& e = table.add(species_column("eps", j, n_), m);
-    for (std::size_t i = 0; i < m; ++i) e[i] = eps(j, x_au[i] * settling_units::kAu);
-  }
-  return table;
+  return detail::eps_table(*this, x_au);
 }
 
 ProblemInfo settling_problem() {

@@ -15,6 +15,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "column_profile.hpp"
 #include "multigrain/analytic/settling.hpp"
 #include "multigrain/common/params.hpp"
 #include "problems.hpp"
@@ -333,17 +334,10 @@ double SettlingMixtureColumn::dust_mass(std::size_t j) const {
 }
 
 double SettlingMixtureColumn::crossing(std::size_t j, double level) const {
-  const std::size_t nz = setup_.nz;
-  auto centre = [&](std::size_t i) { return 0.5 * (zf_c_[i] + zf_c_[i + 1]); };
-  if (eps_cell(j, nz - 1) >= level) return zf_c_[nz] * H_;
-  for (std::size_t i = nz - 1; i-- > 0;) {
-    const double e = eps_cell(j, i);
-    if (e >= level) {
-      const double e_up = eps_cell(j, i + 1);
-      return (centre(i) + (e - level) / (e - e_up) * (centre(i + 1) - centre(i))) * H_;
-    }
-  }
-  return 0.0;
+  const auto centre = [&](std::size_t i) { return 0.5 * (zf_c_[i] + zf_c_[i + 1]); };
+  return detail::downward_crossing(
+      setup_.nz, level, zf_c_[setup_.nz] * H_, [&](std::size_t i) { return eps_cell(j, i); },
+      centre, [&](std::size_t i) { return centre(i + 1) - centre(i); }, H_);
 }
 
 double SettlingMixtureColumn::front(std::size_t j, double guess, double behind) const {
@@ -358,14 +352,7 @@ double SettlingMixtureColumn::front(std::size_t j, double guess, double behind) 
 
 Table SettlingMixtureColumn::evaluate(double t_orbits, const std::vector<double>& x_au) {
   advance(t_orbits * setup_.disc.orbit_time());
-  const std::size_t m = x_au.size();
-  Table table;
-  table.add("x", m) = x_au;
-  for (std::size_t j = 0; j < n_; ++j) {
-    auto& e = table.add(species_column("eps", j, n_), m);
-    for (std::size_t i = 0; i < m; ++i) e[i] = eps(j, x_au[i] * settling_units::kAu);
-  }
-  return table;
+  return detail::eps_table(*this, x_au);
 }
 
 }  // namespace multigrain::analytic
