@@ -2,7 +2,10 @@
 """Tests of render.py on hand-made results: every file is written, verdicts (pass and FAIL)
 reach the summary, figures are embedded, the CSVs hold the numbers they were given, the
 cheapest method at each accuracy is the one with least wall time, and expected slopes are
-drawn only where an order is promised."""
+drawn only where an order is promised.
+
+Over 400 lines: every test renders hand-made results built by the same few helpers (run,
+study, check) and reads the files back; split, each file would repeat them."""
 import csv
 import json
 import os

@@ -6,7 +6,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/expected_costs.json)
 configure_file(src/expected_costs_baseline.cpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp @ONLY)
-add_library(multigrain_studies src/harness.cpp src/registry.cpp src/summary.cpp
+add_library(multigrain_studies src/harness.cpp src/judge.cpp src/registry.cpp src/summary.cpp
   src/stress_studies.cpp src/settling_phantom_studies.cpp src/work_precision_studies.cpp
   src/cache_entry.cpp
   src/expected_costs.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp)

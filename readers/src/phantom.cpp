@@ -1,6 +1,8 @@
 // Phantom's snapshots: the native dump (Fortran unformatted sequential records with 4-byte
 // markers, little-endian; layout of Phantom's dump_utils module, src/main/utils_dumpfiles.f90)
 // and phantom2hdf5's HDF5 files, both turned into a Snapshot the same way.
+// Over 400 lines: the two containers of one format share its record layout, its header's
+// tags and every validation of a count or length against the file, which belong together.
 #include <fmt/format.h>
 #include <hdf5.h>
 

@@ -1,5 +1,7 @@
 // Two-fluid dust scenes: dustybox (1D/3D, one or several dust phases) and dustywave (1D) against
 // the exact N-species solutions of the analytic library (dustyshock: its own file).
+// Over 400 lines: two scenes that share their phases' parameters, their lattice placement and
+// their comparison against the same N-species library; apart, each would repeat the other's.
 #include <fmt/format.h>
 
 #include <cmath>

@@ -10,14 +10,13 @@ using namespace detail;
 
 const char* kSmooth = "second order: smooth linear flow, no viscosity, cubic kernel";
 const char* kLatticeOffset =
-    "the density offset removed from the comparison is the lattice's own SPH bias, computed "
-    "independently by a brute-force lattice sum; what is left is O(A^2) and the h iteration's "
-    "tolerance, far below 1 % of A, while a kernel 1 % off in its normalisation leaves 1e-2";
+    "the offset removed is the lattice's own SPH density bias, computed independently by a "
+    "brute-force lattice sum; what is left (O(A^2) and the h iteration's tolerance) is far below "
+    "1 % of A";
 const char* kDustBehindJump =
-    "at least first order, one-sided: the dust velocity is continuous, and its error is the lag "
-    "behind a gas jump smeared over O(h), relaxed over the species' zone; it falls between first "
-    "and second order while the zone is resolved by tens of particles (v_d 1.44 and 1.44, rho_d "
-    "1.73 and 1.60 measured over n = 24 to 96)";
+    "one-sided, at least first order: the dust's lag behind a gas jump smeared over O(h) falls "
+    "between first and second order while tens of particles resolve the species' zone (1.44 to "
+    "1.73 measured)";
 const char* kPeriod = "1.4142135623730951";  // one mixture period sqrt(2) L/c_s (rho_d = rho_g)
 
 std::vector<Study> all_studies() {
@@ -83,11 +82,9 @@ std::vector<Study> all_studies() {
                   conserved("energy", 1e-4, "the leapfrog conserves energy to O(dt^2)"),
                   list_bound(
                       "shock_tv_excess", {}, 0.3,
-                      "the artificial viscosity damps the post-shock ringing: the velocity's "
-                      "total variation beyond the exact profile's, in units of the plateau "
-                      "velocity, stays near 0.1 at every resolution (0.118, 0.121, 0.090 at "
-                      "200, 400, 800: the start-up and the contact's blip, which do not "
-                      "converge away), 1.75 with a quarter of the viscosity"),
+                      "the artificial viscosity damps the post-shock ringing: the velocity's total "
+                      "variation beyond the exact profile's, in plateau velocities, stays near 0.1 "
+                      "(0.118, 0.121, 0.090 measured at 200, 400, 800)"),
                   list_bound("shock_overshoot", {}, 0.03,
                              "the velocity rises at most 3 % above the exact plateau (1.4, 0.97, "
                              "0.69 % measured at 200, 400, 800; 6.8 % with a quarter of the "
@@ -156,11 +153,9 @@ std::vector<Study> all_studies() {
                       bound("eps_support", "L2", 6.39e-4 * 1.1,
                             "within 10 % of Phantom's 6.39e-4 in Phantom's norm (rms over the "
                             "particles where the exact eps > 0; docs/peers.md)"),
-                      "this bound is Phantom's own error plus 10 %, a comparison and not an error "
+                      "the bound is Phantom's own error plus 10 %, a comparison and not an error "
                       "model: theta with the geometric-mean flux (41) is 5.7 % worse than Phantom "
-                      "here (6.76e-4), the front lagging because an empty particle gains eps only "
-                      "through sqrt(eps); evolving eps itself (diffusion-3d-phantom-eps) gives "
-                      "1.57e-4, 4x better than Phantom"),
+                      "here (6.76e-4 measured)"),
                   conserved("dust_mass", 1e-5,
                             "theta = asin sqrt(eps) is evolved, not eps: the dust mass is kept to "
                             "the time-integration error")},
@@ -220,12 +215,10 @@ std::vector<Study> all_studies() {
                  .resolved_dims = 0,
                  .checks = {same_field(
                      "eps", 1e-6,
-                     "equal sub-species with the same t_s obey the same equation as their sum "
-                     "(Hutchison, Price & Laibe 2018, §2.4; docs/physics.md), so the runs agree "
-                     "particle by particle up to the time integration of the nonlinear variable "
-                     "theta_j = asin sqrt(eps_j), which differs with eps_j: of the order of the "
-                     "dust-mass drift of either run (1.5e-6, diffusion-1d; 1.7e-8 measured). A "
-                     "sub-species with a wrong rate or a lost species differs by O(1)")},
+                     "equal sub-species with one t_s obey the equation of their sum (Hutchison, "
+                     "Price & Laibe 2018, §2.4; docs/physics.md), so the runs differ only by the "
+                     "time integration of theta_j = asin sqrt(eps_j), about either run's dust-mass "
+                     "drift (1.5e-6, diffusion-1d; 1.7e-8 measured)")},
                  .profile_fields = {"eps"}});
   }
 
@@ -310,13 +303,10 @@ std::vector<Study> all_studies() {
          .axes = {law},
          .resolution = "",
          .resolved_dims = 0,
-         .checks = {bound(
-                        "v_g", "Linf", 2e-3,
-                        "each law's relaxation against its exact solution (exp(Mt), or Kwok's "
-                        "closed form) to 0.2 % of the initial velocity difference: the implicit "
-                        "drag's error is O((rate dt)^2), 6.2e-4 at K = 1 and 3.6e-5 to 2.9e-4 for "
-                        "the others measured, while a rate off by 10 % errs by 0.1 rate t "
-                        "e^(-rate t) ~ 4e-2 at one e-folding (a Kwok term 4x too strong: 1.8e-2)"),
+         .checks = {bound("v_g", "Linf", 2e-3,
+                          "each law's relaxation against its exact solution (exp(Mt), or Kwok's "
+                          "closed form) to 0.2 % of the initial velocity difference, above the "
+                          "implicit drag's O((rate dt)^2) error (6.2e-4 measured at K = 1)"),
                     bound("v_d", "Linf", 2e-3, "as v_g"),
                     conserved("momentum", 1e-12, "pairwise drag: momentum exchanged exactly")},
          .profile_fields = {}});
@@ -341,13 +331,11 @@ std::vector<Study> all_studies() {
                            "~1e4 particles needed)",
                            {{"reconstruct", "off"}, {"drag", "explicit"}, {"n", "100"}}),
                   fitted_from(
-                      order(
-                          "v_g", "L1", 2.0, 0.25,
-                          "mc: second order once resolved (a smooth wave; the limiter leaves "
-                          "its extrema second order in L1). At 25 per wavelength the explicit "
-                          "wave is still over-damped (local order 3.55 from 25 to 50, 2.51, 2.17, "
-                          "1.82 after), so the fit starts at 50",
-                          {{"reconstruct", "mc"}}),
+                      order("v_g", "L1", 2.0, 0.25,
+                            "mc: second order once resolved (a smooth wave, whose extrema the "
+                            "limiter leaves second order in L1), fitted from 50 per wavelength "
+                            "because at 25 the explicit wave is still over-damped",
+                            {{"reconstruct", "mc"}}),
                       50)},
        .profile_fields = {"v_g", "rho_d"},
        .resolution_inverted = false,
@@ -410,12 +398,9 @@ std::vector<Study> all_studies() {
        .checks =
            {one_sided(order(
                 "v", "L1", 1.0, 0.3,
-                "the terminal-velocity approximation is an expansion to first order in t_s "
-                "(Laibe & Price 2014; Price & Laibe 2015), so its error falls at least as t_s "
-                "~ 1/K; for this wave it falls faster (1.56 fitted, 1.69 from K = 10 to 30 and "
-                "1.44 from 30 to 100, the phase error of the TVA's dispersion relation being "
-                "O((k c_s t_s)^2) while the SPH error at 200 per wavelength is approached): "
-                "judged on the lower edge")),
+                "the terminal-velocity approximation is first order in t_s (Laibe & Price 2014; "
+                "Price & Laibe 2015), so its error falls at least as t_s ~ 1/K, judged on the "
+                "lower edge as this wave's falls faster (1.56 fitted)")),
             bound("v", "L1", 2e-7,
                   "0.2 % of the amplitude at K = 100 (t_s = 0.005; 0.1 % measured): the TVA "
                   "and the SPH dust-diffusion rate together"),
@@ -440,8 +425,7 @@ std::vector<Study> all_studies() {
                                "equal sub-species obey the one-species equations, so the mixture "
                                "velocity agrees particle by particle up to the time integration of "
                                "the nonlinear dust variable, which differs with eps_j (1.2e-9 of "
-                               "max |v| measured; the wave's own error is 1e-3 of it): a "
-                               "backreaction summed wrongly over ten species differs by 1e-1"),
+                               "max |v| measured)"),
                     same_field("rho_g", 1e-7, "as v (5.7e-14 measured)")},
          .profile_fields = {"v"}});
   }
@@ -459,10 +443,8 @@ std::vector<Study> all_studies() {
        .checks = {same_field("v", 1e-5,
                              "equal sub-species obey the one-species equations, so the velocity "
                              "agrees particle by particle up to the time integration of the "
-                             "nonlinear dust variable theta_j, which differs with eps_j (the "
-                             "mixture's velocity and density differ by 2e-8 of their maxima, "
-                             "5-6x less at half the step: the integration's, not the method's); a "
-                             "backreaction summed wrongly over ten species differs by 1e-1"),
+                             "nonlinear dust variable theta_j, which differs with eps_j (2e-8 of "
+                             "its maximum measured)"),
                   same_field("rho_g", 1e-5,
                              "as v: (1 - sum eps_j) rho, the ten sin^2 theta_j summed against one "
                              "(1.2e-6 measured)"),
@@ -522,30 +504,23 @@ std::vector<Study> all_studies() {
            {tight(
                 list_bound("front_rel_error", {7, 8, 9}, 0.01,
                            "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen "
-                           "(+0.97, +0.48 and +0.26 % measured, the mixture column starting in its "
-                           "own balance, its dust top placed to the mass and the dust operator "
-                           "moment-normalised; the front where eps_j falls to half the reference's "
-                           "value behind it, against the reference's front; -0.16, +0.13, +0.14 % "
-                           "with the dust on whole particles, its top up to half a particle off)"),
-                "1 % of the fall is the accuracy the paper claims for a front that has fallen many "
-                "particle spacings (46 µm has fallen ~30 here), not an error model of this run: "
-                "theta with flux (41) just meets it, at 0.97 %, where eps with the limited donor "
-                "cell (settling-1d-limited) gives 0.28 %"),
+                           "(+0.97, +0.48 and +0.26 % measured), a front being where eps_j falls "
+                           "to half the reference's value behind it"),
+                "1 % of the fall is the paper's claimed accuracy for a front that has fallen many "
+                "particle spacings (46 µm has fallen ~30 here), not an error model of this run, "
+                "and theta with flux (41) just meets it (0.97 % measured)"),
             list_bound("front_rel_error", {6}, 0.03,
                        "17 µm: within 3 % (+1.54 % measured); it has fallen only 0.8 H, a few "
                        "particle spacings of the thin top (the fronts of the grains below 10 µm "
                        "have not yet left the top particle)"),
             list_bound(
                 "front_rel_error", {10}, 0.01,
-                "the largest grains (the paper: better than a few per cent except the "
-                "largest): +0.12 % measured with the TVA cap, the 1D default (--dust-flux-limit "
-                "auto); +1.8 % with the dust-flux limiter, which holds them back where tau > "
-                "h/c_s"),
+                "the largest grains (the paper: better than a few per cent except the largest): "
+                "+0.12 % measured with the TVA cap, the 1D default (--dust-flux-limit auto)"),
             known_failure(
-                fronts("every resolved front at every output by the settling criterion (1 % "
-                       "of the fall once fallen 15 spacings, else 0.6 spacing): theta with "
-                       "flux (41) at 400 particles misses it, the 46 µm front 1.55 % off at "
-                       "9 orbits, fallen 19.6 spacings (0.97 % at 15 orbits)"),
+                fronts("every resolved front at every output by the settling criterion (1 % of the "
+                       "fall once fallen 15 spacings, else 0.6 spacing), which theta with flux "
+                       "(41) at 400 particles misses (46 µm 1.55 % off at 9 orbits)"),
                 "issue 32: settling as accurate as it is fast"),
             profiles(
                 0.02,
@@ -585,10 +560,9 @@ std::vector<Study> all_studies() {
                        "the largest grains: +0.03 % measured with the TVA cap (the 1D default; "
                        "+1.75 % with the dust-flux limiter)"),
             list_bound("front_error_spacings", {5, 6, 7, 8, 9}, 0.5,
-                       "every resolved front but the largest's within half a particle spacing of "
-                       "the reference's, the spacing (m/rho) at the reference front (6 µm 0.42, "
-                       "fallen 3.3 spacings; 17 µm 0.10, fallen 11; 46 µm 0.09, fallen 32; the "
-                       "error relative to the fall is about this over the spacings fallen)"),
+                       "every resolved front but the largest's within half a particle spacing "
+                       "(m/rho at the reference front) of the reference's (6 µm 0.42, 17 µm 0.10, "
+                       "46 µm 0.09 measured)"),
             fronts(
                 "every resolved front at every output by the settling criterion (1 % of the fall "
                 "once fallen 15 spacings, else 0.6 spacing): 0.90 of it used, by 6 µm at 9 orbits, "
@@ -616,9 +590,9 @@ std::vector<Study> all_studies() {
        .resolved_dims = 0,
        .checks =
            {list_bound("front_rel_error", {6, 7, 8, 9, 10}, 0.01,
-                       "17 µm to 1 mm within 1 % (+0.64, +0.14, +0.03, +0.01 and +0.01 % measured; "
-                       "the front is read to about a fifth of the local particle spacing, so a "
-                       "front within 1 % must have fallen some 25 spacings: 17 µm has fallen 24)"),
+                       "17 µm to 1 mm within 1 % (+0.64, +0.14, +0.03, +0.01 and +0.01 % "
+                       "measured), as each has fallen some 25 spacings, enough for a front read to "
+                       "about a fifth of a spacing"),
             list_bound(
                 "front_rel_error", {5}, 0.05,
                 "6 µm, fallen 0.5 H, 7 spacings of the thin column there: within 5 % (+2.73 % "
@@ -656,10 +630,9 @@ std::vector<Study> all_studies() {
        .checks =
            {list_bound(
                 "front_rel_error", {7, 8, 9, 10}, 0.05,
-                "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of "
-                "the distance fallen at this coarse resolution (+1.61, +0.97, -0.04 and "
-                "+1.49 % measured against the mixture-balanced reference, the dust top placed "
-                "to the mass; +1.15, +0.62, +0.04, +1.41 % with the dust on whole layers)"),
+                "the 46 µm to 1 mm fronts (on the laterally averaged profile) within 5 % of the "
+                "distance fallen at this coarse resolution (+1.61, +0.97, -0.04 and +1.49 % "
+                "measured against the mixture-balanced reference)"),
             known_failure(
                 fronts(
                     "every resolved front at every output by the settling criterion: theta at 8 "
@@ -668,11 +641,10 @@ std::vector<Study> all_studies() {
             known_failure(
                 profiles(
                     0.05,
-                    "the profile error of each species at every output in units of the "
-                    "reference's peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % "
-                    "at 400 particles) carried to this column's midplane spacing, about six times "
-                    "coarser; theta at 8 across reaches 17 % for 1 mm and 12 % for 360 µm (the "
-                    "particle values twice the exact peak that the figure shows), 7 % for 130 µm"),
+                    "the profile error of each species at every output in units of the reference's "
+                    "peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % at 400 "
+                    "particles) carried to this column's midplane spacing, about six times "
+                    "coarser"),
                 "issue 32: settling as accurate as it is fast"),
             conserved("dust_mass", 1e-5,
                       "each species' dust mass kept to the time integration error (1.3e-6 measured "
@@ -694,40 +666,31 @@ std::vector<Study> all_studies() {
        .checks =
            {list_bound(
                 "front_rel_error", {7, 8, 9}, 0.01,
-                "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen, "
-                "already at 8 across (+0.70, +0.20 and -0.45 % measured; theta +1.61, +0.97, "
-                "-0.04 %, and at 16 across theta 46 to 360 µm +1.33, +1.61, +1.64 %: its "
-                "scatter between the particles of one height grows with resolution)"),
+                "the 46 µm, 130 µm and 360 µm fronts within 1 % of the distance fallen, already at "
+                "8 across (+0.70, +0.20 and -0.45 % measured)"),
             list_bound("front_rel_error", {10}, 0.05,
                        "the largest grains, TVA invalid above ~2 H (+0.37 % measured)"),
             list_bound(
                 "front_error_spacings", {4, 5, 6, 7, 8, 9}, 0.5,
-                "every resolved front but the largest's within half the local particle "
-                "spacing, (m/rho)^(1/3) at the reference front, of the reference's (2 µm 0.36, "
-                "fallen 1.3 spacings; 6 µm 0.25, fallen 2.9; 17 µm 0.15, fallen 5.7; 46 µm "
-                "0.07, fallen 10.5; 130 and 360 µm 0.04 and -0.12, fallen 17 and 27). A front "
-                "that has fallen fewer than ~15 spacings is judged in spacings, not as a "
-                "fraction of its fall: the 17 µm front's +2.8 % of its fall (0.15 spacing) "
-                "was checked against 3 %, a bound set at the measurement"),
+                "every resolved front but the largest's within half the local particle spacing "
+                "((m/rho)^(1/3) at the reference front) of the reference's, as a front fallen "
+                "under ~15 spacings is judged in spacings (2 µm 0.36 measured)"),
             fronts(
                 "every resolved front at every output by the settling criterion: 0.61 of it used, "
                 "by 2 µm at 12 orbits, fallen 1.1 spacings"),
             known_failure(
                 profiles(
                     0.05,
-                    "the profile error of each species at every output in units of the "
-                    "reference's peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % "
-                    "at 400 particles) carried to this column's midplane spacing, about six times "
-                    "coarser; eps with the limited donor cell at 8 across reaches 11.5 % for 1 mm "
-                    "and 10 % for 360 µm, 6.6 % for 130 µm"),
+                    "the profile error of each species at every output in units of the reference's "
+                    "peak eps_j: 5 % is the 1D error's first-order convergence (0.9 % at 400 "
+                    "particles) carried to this column's midplane spacing, about six times "
+                    "coarser"),
                 "issue 32: settling as accurate as it is fast"),
             known_failure(
                 list_bound(
                     "rho_d_error_of_peak", {1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.05,
-                    "the paper's Fig. 3 quantity, rho_d,j = eps_j rho, better than a few per "
-                    "cent except the largest (its text), as 5 % of each species' peak: held "
-                    "to 17 µm (0.6-1.5 %), missed from 46 µm (3.4 %) to 360 µm (13.8 %), "
-                    "whose fronts h at 8 across smears over a tenth of the column"),
+                    "the paper's Fig. 3 quantity, rho_d,j = eps_j rho, better than a few per cent "
+                    "except the largest (its text), as 5 % of each species' peak"),
                 "issue 32: settling as accurate as it is fast"),
             conserved("dust_mass", 1e-12,
                       "eps_j is evolved itself and the pair flux is antisymmetric: each species' "
@@ -750,11 +713,10 @@ std::vector<Study> all_studies() {
                         {{"reconstruct", "mc"}}),
                   bound("v_d", "L1", 0.03, "as v_g", {{"reconstruct", "mc"}}),
                   list_bound("shock_tv_excess", {}, 0.3,
-                             "mc: the limiter removes most of the oscillation that unlimited "
-                             "reconstruction makes behind the shock (the paper's Fig. 5). The gas "
-                             "and dust velocities' total variation beyond the exact profile's, in "
-                             "units of the post-shock plateau, is 0.18 and 0.17 with mc against "
-                             "0.47 for linear: the bound sits between the two regimes",
+                             "mc: the limiter removes most of the oscillation unlimited "
+                             "reconstruction makes behind the shock (the paper's Fig. 5), so the "
+                             "bound sits between mc's excess variation (0.18 and 0.17 measured) "
+                             "and linear's (0.47)",
                              {{"reconstruct", "mc"}}),
                   list_at_least("shock_tv_excess", {}, 0.3,
                                 "linear: the oscillations reproduced (0.47 and 0.47 measured), so "
@@ -762,15 +724,8 @@ std::vector<Study> all_studies() {
                                 {{"reconstruct", "linear"}}),
                   list_bound("shock_overshoot", {}, 0.1,
                              "mc: velocities at most 10 % above the exact plateau (6.9 % measured "
-                             "for gas and dust, linear 12.6 %, off 1.2 %). The overshoot comes "
-                             "from pairs whose reconstructed difference u* has the opposite sign "
-                             "of the raw u: keeping the sign of u and |u*| <= |u| (the 'entropy "
-                             "condition' Phantom leaves commented out in reconstruct_dv) brings it "
-                             "to 2.0 % and the excess variation to 0.06, but the shock's L1 rises "
-                             "from 1.24 % to 1.82 % and DUSTYWAVE at K = 1000 is over-damped "
-                             "again (v_g L1 5.7e-7 becomes 7.1e-6): those sign flips are what "
-                             "the reconstruction corrects in smooth flow, so the overshoot is the "
-                             "method's, kept",
+                             "for gas and dust), an overshoot that is the method's, from the sign "
+                             "flips of u* against u that the reconstruction needs in smooth flow",
                              {{"reconstruct", "mc"}})},
        .profile_fields = {"v_g", "v_d", "rho_g"}});
   // The steady finite-drag shock: the analytic library's dustyshock-drag judging a simulation.
@@ -844,9 +799,7 @@ std::vector<Study> all_studies() {
        .checks =
            {list_bound("front_rel_error", {6, 7, 8, 9}, 0.01,
                        "the 17 µm, 46 µm, 130 µm and 360 µm fronts within 1 % of the distance "
-                       "fallen (+0.72, +0.07, +0.07 and +0.10 % measured, the dust top placed "
-                       "to the mass; with the dust on whole layers +0.81, +0.18, +0.04, "
-                       "+0.17 %; theta 46 to 360 µm +1.33, +1.61, +1.64 %)"),
+                       "fallen (+0.72, +0.07, +0.07 and +0.10 % measured)"),
             list_bound("front_rel_error", {10}, 0.05, "the largest grains (+0.21 % measured)"),
             list_bound("front_error_spacings", {3, 4, 5, 6, 7, 8, 9}, 0.3,
                        "0.77 µm to 360 µm within 0.3 of the local particle spacing (0.24, "
@@ -858,11 +811,8 @@ std::vector<Study> all_studies() {
             known_failure(
                 profiles(0.025,
                          "the profile error of each species at every output in units of the "
-                         "reference's peak eps_j: settling-3d-limited's 5 % halved, were the "
-                         "error first order in the spacing. It grows instead: 1 mm 16.7 % "
-                         "(11.5 % at 8 across), 360 um 13.6 %, and the grains that hardly "
-                         "move (0.1 um) 0.5 % at 3 orbits to 2.2 % at 15, growing with time "
-                         "as the 3D column's layers jostle"),
+                         "reference's peak eps_j: settling-3d-limited's 5 % halved, were the error "
+                         "first order in the spacing"),
                 "issue 32: settling as accurate as it is fast"),
             conserved("dust_mass", 1e-12,
                       "each species' dust mass kept to round-off (5.3e-13 measured; one orbit "
@@ -882,9 +832,7 @@ std::vector<Study> all_studies() {
        .resolved_dims = 0,
        .checks = {list_bound("front_rel_error", {5, 6, 7, 8, 9, 10}, 0.01,
                              "6 µm to 1 mm within 1 % of the distance fallen (+0.14, +0.00, -0.01, "
-                             "-0.00, -0.00 and -0.01 % measured, the dust top placed to the mass; "
-                             "+0.69, +0.15, +0.03, +0.01, +0.00, -0.01 % with the dust on whole "
-                             "particles)"),
+                             "-0.00, -0.00 and -0.01 % measured)"),
                   list_bound("front_rel_error", {4}, 0.05,
                              "2 µm, fallen 0.27 H: within 5 % (+1.50 % measured; +3.55 % with the "
                              "dust on whole particles; 0.77 µm, fallen 0.12 H, +7.1 %)"),
@@ -898,14 +846,9 @@ std::vector<Study> all_studies() {
                   known_failure(
                       profiles(
                           0.0025,
-                          "the profile error of each species at every output, L1 over the "
-                          "column in units of the reference's peak eps_j: settling-1d-800's "
-                          "1 % at a quarter of the spacing, were the error first order in the "
-                          "spacing. It is not: the 1 mm grains' 0.83, 0.41, 0.33 and 0.56 % at "
-                          "400, 800, 1600 and 3200 particles (360 um 0.63, 0.27, 0.30, 0.45 %), "
-                          "and the reference's 400 cells are no finer than 400 particles at the "
-                          "midplane (3 orbits, 1600 particles: 1 mm 0.15 % against 400 cells, "
-                          "0.33 % against 1600, 0.38 % against 3200)"),
+                          "the profile error of each species at every output, L1 over the column "
+                          "in units of the reference's peak eps_j: settling-1d-800's 1 % at a "
+                          "quarter of the spacing, were the error first order in the spacing"),
                       "issue 32: settling as accurate as it is fast"),
                   conserved("dust_mass", 1e-12, "each species' dust mass kept to round-off")},
        .profile_fields = {"eps1", "eps2", "eps3", "eps4", "eps5", "eps6", "eps7", "eps8", "eps9",

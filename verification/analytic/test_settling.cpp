@@ -6,6 +6,8 @@
 // test (Hutchison, Price & Laibe 2018, §4.1) and the slowing by backreaction.
 // References: Price & Laibe 2015, MNRAS 451, 813, §4.5; Hutchison, Price & Laibe 2018, MNRAS 476,
 // 2186, eqs. (28), (33), §4.2.
+// Over 400 lines: the settling references build on each other (scales, then the single-grain
+// ODE, then the PDE checked against the ODE), and the tests follow that chain in one file.
 #include <gsl/gsl_integration.h>
 #include <gtest/gtest.h>
 

@@ -5,6 +5,8 @@ multigrain_test(solver_test_gradients unit test_gradients.cpp)
 multigrain_test(solver_test_gas verification test_gas.cpp)
 multigrain_test(solver_test_long long test_long.cpp)
 multigrain_test(solver_test_dust verification test_dust.cpp)
+multigrain_test(solver_test_dust_variables verification test_dust_variables.cpp)
+multigrain_test(solver_test_dust_scenes verification test_dust_scenes.cpp)
 # Linked with the SPH library alone: the solver stands without the analytic library and scenes.
 set(MULTIGRAIN_TEST_LIBS multigrain::solver)
 multigrain_test(solver_test_pairs unit test_pairs.cpp)

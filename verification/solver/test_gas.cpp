@@ -2,6 +2,7 @@
 // 1D; 3D equals 1D), exact Sod solution (bound and first-order convergence), conservation of
 // momentum (round-off) and energy (integrator order), hydrostatic equilibrium, determinism
 // across thread counts, and clear errors for bad scene parameters.
+// Over 400 lines: seventeen tests of one solver path (the gas), sharing the scene runner.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,5 +1,7 @@
 // Neighbour lists from the cell grid equal the O(N^2) brute-force oracle: random and lattice
 // particles, periodic and open boundaries (and mixed, as for settling), in 1D and 3D.
+// Over 400 lines: the one oracle and its random and lattice cases serve every list (neighbour,
+// cross, core); split, each file would carry its own copy of the oracle.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -34,6 +34,8 @@
 // This file: the pass and its sub-passes (the gas energies, the kernel moments, the kappa
 // gradients, the density rates, the species rates); the species sums of the rates:
 // one_fluid_species_sums.hpp.
+// Over 400 lines: the derivations of the time-step bound and of the adiabatic energy flux above
+// are the reasons for the code below, and stay beside it.
 #pragma once
 
 #include <algorithm>
