@@ -1,5 +1,6 @@
 // Runs studies (in parallel across runs, resuming from a cache of finished runs, the timed ones
 // last and alone), has their checks judged (judge.cpp), and writes the results' JSON.
+// Over 400 lines (412): the run loop and the JSON it writes share the run records' layout.
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>

@@ -1,6 +1,8 @@
 // The studies: each scene's sweeps and the accuracy they promise, with the reason for every
-// expectation. Amplitudes: linear waves have A = 1e-4 (errors of v in c_s, of rho in rho0), so
-// "1 % of A" is 1e-6.
+// expectation. Over 400 lines: a table, one entry per study (the families with their own
+// builders are in work_precision_studies.cpp, stress_studies.cpp, settling_phantom_studies.cpp);
+// the longer record behind each reason is docs/study-reasons.md. Amplitudes: linear waves have A =
+// 1e-4 (errors of v in c_s, of rho in rho0), so "1 % of A" is 1e-6.
 #include "check_builders.hpp"
 
 namespace multigrain::studies {
