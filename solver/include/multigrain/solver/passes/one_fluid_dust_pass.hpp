@@ -137,6 +137,29 @@ class OneFluidDustPass {
     return nv;
   }
 
+  /// The sum over particle a's neighbours b of term(b, r_ab^2, r_a - r_b (its image)),
+  /// vectorised over the neighbours. (kernel_moments keeps its loop written out: through this
+  /// helper its sums changed in the last bits, and the settling digests with them.)
+  template <class Term>
+  [[gnu::always_inline]] static double neighbour_sum(const Neighbours& nv, std::size_t a,
+                                                     const Term& term) {
+    const auto& pos = nv.pos;
+    const auto& period = nv.period;
+    const std::uint32_t *idx = nv.idx, *img = nv.img;
+    std::array<double, Dim> xa;
+    for (int d = 0; d < Dim; ++d) xa[d] = pos[d][a];
+    const std::uint64_t begin = nv.offsets[a], end = nv.ends[a];
+    double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+    for (std::uint64_t j = begin; j < end; ++j) {
+      const std::uint32_t b = idx[j];
+      double dx[Dim];
+      const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+      sum += term(b, r2, dx);
+    }
+    return sum;
+  }
+
   /// Adiabatic: the gas's own thermal energy u = u~/(1 - eps) per particle, into gas_energy_.
   void gas_energies(ParticleSet<Dim>& p, const OneFluidStatePass<Dim>& state) {
     const std::size_t n = p.size();
@@ -207,10 +230,6 @@ class OneFluidDustPass {
   /// exact time derivative of the summation density; Price 2012, JCP 231, 759, eq. 32).
   const double* density_rates(const Neighbours& nv, const ParticleSet<Dim>& p) {
     const std::size_t n = nv.n;
-    const auto& pos = nv.pos;
-    const auto& period = nv.period;
-    const std::uint64_t *offsets = nv.offsets, *ends = nv.ends;
-    const std::uint32_t *idx = nv.idx, *img = nv.img;
     const double *inv_h = nv.inv_h, *gnorm = nv.gnorm, *mass = nv.mass;
     rho_rate_.resize(n);
     std::array<const double*, Dim> vel;
@@ -219,24 +238,16 @@ class OneFluidDustPass {
 #pragma omp parallel for schedule(guided) if (n > kSerialBelow)
     for (std::size_t a = 0; a < n; ++a) {
       const double inv_ha = inv_h[a], gna = gnorm[a];
-      std::array<double, Dim> xa, va;
-      for (int d = 0; d < Dim; ++d) {
-        xa[d] = pos[d][a];
-        va[d] = vel[d][a];
-      }
-      double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
-      for (std::uint64_t j = offsets[a]; j < ends[a]; ++j) {
-        const std::uint32_t b = idx[j];
-        double dx[Dim];
-        const double r2 = pairs::separation<Dim>(xa, pos, b, img[j], period, dx);
+      std::array<double, Dim> va;
+      for (int d = 0; d < Dim; ++d) va[d] = vel[d][a];
+      const double sum = neighbour_sum(nv, a, [&](std::uint32_t b, double r2, const double* dx) {
         const bool inside = (r2 * inv_ha * inv_ha < K::radius * K::radius) & (r2 > 0.0);
         const double r = std::sqrt(r2);
         double vdotr = 0.0;
         for (int d = 0; d < Dim; ++d) vdotr += (va[d] - vel[d][b]) * dx[d];
         const double F = gna * Shape::df(r * inv_ha);
-        sum += inside ? mass[b] * vdotr * F / r : 0.0;
-      }
+        return inside ? mass[b] * vdotr * F / r : 0.0;
+      });
       rho_rate_[a] = sum / omega[a];
     }
     return rho_rate_.data();
