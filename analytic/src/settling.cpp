@@ -186,9 +186,7 @@ double SettlingColumn::eps(std::size_t j, double z) const {
 }
 
 double SettlingColumn::eps_initial(std::size_t j) const {
-  double total = 0;
-  for (double v : setup_.disc.dtg) total += v;
-  return setup_.disc.dtg[j] / (1 + total);
+  return setup_.disc.initial_fraction(j);
 }
 
 double SettlingColumn::dust_mass(std::size_t j) const {

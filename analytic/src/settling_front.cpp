@@ -96,6 +96,12 @@ double SettlingDisc::rho_gas(double z) const {
   return rho_g0 * std::exp(-0.5 * u * u);  // Hutchison et al. 2018, eq. (43)
 }
 
+double SettlingDisc::initial_fraction(std::size_t j) const {
+  double total = 0;
+  for (double v : dtg) total += v;
+  return dtg[j] / (1 + total);
+}
+
 double SettlingDisc::stopping_time(std::size_t j, double rho) const {
 #if defined(MULTIGRAIN_MUTANTS)
   // The reference-settling mutant (common/mutants.hpp): every stopping time 5 % long.

@@ -186,8 +186,11 @@ void SettlingMixtureColumn::hydrostatic(const double* y) {
       throw std::runtime_error(
           fmt::format("settling mixture column: the dust top's height did not converge ({})", r.z));
     (r.z < 0 ? lo : hi) = Z;
-    double next = r.reached && r.dz > 0 ? Z - r.z / r.dz : std::numeric_limits<double>::quiet_NaN();
-    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * Z;
+    // No NaN for "no Newton step": an ordered comparison with one raises FE_INVALID (the
+    // debug build's floating-point traps stopped here when a sweep missed the midplane).
+    const bool newton = r.reached && r.dz > 0;
+    double next = newton ? Z - r.z / r.dz : 0.0;
+    if (!newton || !(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2 * Z;
     Z = next;
   }
   zf_c_[0] = 0.0;
@@ -322,9 +325,7 @@ double SettlingMixtureColumn::mixture_mass_below(double z) const {
 }
 
 double SettlingMixtureColumn::eps_initial(std::size_t j) const {
-  double total = 0;
-  for (double v : setup_.disc.dtg) total += v;
-  return setup_.disc.dtg[j] / (1 + total);
+  return setup_.disc.initial_fraction(j);
 }
 
 double SettlingMixtureColumn::dust_mass(std::size_t j) const {

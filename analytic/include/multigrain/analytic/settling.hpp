@@ -63,6 +63,8 @@ struct SettlingDisc {
   [[nodiscard]] double rho_gas(double z) const;  // hydrostatic rho_g(z), g cm^-3
   /// Stopping time tau_j (s) of species j in a medium of density rho (Epstein, or tau_const).
   [[nodiscard]] double stopping_time(std::size_t j, double rho) const;
+  /// Species j's initial dust fraction eps_j = dtg_j / (1 + sum_k dtg_k).
+  [[nodiscard]] double initial_fraction(std::size_t j) const;
 };
 
 /// (1) Settling of single grains in the test-particle limit: each grain moves at its terminal

@@ -35,6 +35,7 @@
 #include "multigrain/solver/kernels.hpp"
 #include "multigrain/solver/lists/cross_list.hpp"
 #include "multigrain/solver/pairs/drag.hpp"
+#include "multigrain/solver/pairs/geometry.hpp"
 #include "multigrain/solver/passes/pass.hpp"
 #include "multigrain/solver/physics.hpp"
 #include "multigrain/solver/sets/particle_set.hpp"
