@@ -78,6 +78,41 @@ add_subdirectory(solver)
 add_subdirectory(scenes)
 add_subdirectory(readers)
 add_subdirectory(studies)
+add_subdirectory(check)
+add_subdirectory(testing)
+add_subdirectory(capi)
 add_subdirectory(cli)
 add_subdirectory(verification)
 add_subdirectory(benchmarks)
+
+# The installed, relocatable package: `cmake --install build --prefix P` puts the headers, the
+# static libraries, the command with its renderer and Phantom fixture, and a CMake package
+# (find_package(multigrain 0.1 CONFIG)) under P. The command finds P/share/multigrain from
+# its own path. Consumer example: examples/consumer/.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(multigrain_exported)
+foreach(layer common analytic solver scenes readers check studies testing capi)
+  set_target_properties(multigrain_${layer} PROPERTIES EXPORT_NAME ${layer})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  list(APPEND multigrain_exported multigrain_${layer})
+endforeach()
+install(TARGETS ${multigrain_exported} EXPORT multigrainTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(multigrain_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/multigrain)
+install(EXPORT multigrainTargets NAMESPACE multigrain:: DESTINATION ${multigrain_cmake_dir})
+configure_package_config_file(cmake/multigrainConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/multigrainConfig.cmake INSTALL_DESTINATION ${multigrain_cmake_dir}
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+# 0.x: a minor version may change the API, so only the same minor version is compatible.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/multigrainConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/multigrainConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/multigrainConfigVersion.cmake DESTINATION ${multigrain_cmake_dir})
+install(TARGETS multigrain RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES reports/render.py reports/results_view.py reports/figures.py reports/tables.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/multigrain/reports)
+install(DIRECTORY reports/templates DESTINATION ${CMAKE_INSTALL_DATADIR}/multigrain/reports)
+install(FILES verification/fixtures/phantom/dustywave_K1000_00001
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/multigrain/fixtures/phantom)

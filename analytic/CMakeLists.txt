@@ -13,7 +13,8 @@ add_library(multigrain_analytic
   src/gsl_errors.cpp
 )
 add_library(multigrain::analytic ALIAS multigrain_analytic)
-target_include_directories(multigrain_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(multigrain_analytic PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(multigrain_analytic
   PUBLIC multigrain::common Eigen3::Eigen GSL::gsl
-  PRIVATE multigrain_flags fmt::fmt)
+  PRIVATE $<BUILD_INTERFACE:multigrain_flags> fmt::fmt)

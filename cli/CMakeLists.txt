@@ -1,9 +1,9 @@
-# The commands as a library (tests call check_snapshot), and the executable around them.
+# The commands as a library, and the executable around them.
 add_library(multigrain_cli STATIC analytic_command.cpp check_command.cpp report_command.cpp
   run_command.cpp)
 add_library(multigrain::cli ALIAS multigrain_cli)
 target_include_directories(multigrain_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(multigrain_cli PUBLIC multigrain::studies multigrain::readers multigrain::scenes
+target_link_libraries(multigrain_cli PUBLIC multigrain::studies multigrain::check multigrain::readers multigrain::scenes
   multigrain::analytic multigrain::solver multigrain::common CLI11::CLI11 fmt::fmt
   nlohmann_json::nlohmann_json PRIVATE multigrain_flags)
 # `multigrain report` runs the renderer from the source tree unless $MULTIGRAIN_REPORTS_DIR says.

@@ -39,31 +39,6 @@ struct AnalyticOptions {
   std::string t, x;
 };
 
-// A given option that the problem never read does not apply to it (--rhod of a one-species
-// problem given --tau, say): refused, as `run` refuses them, before any row is written.
-void refuse_unread(const analytic::ProblemInfo& problem, const ParamValues& values) {
-  const auto unread = values.given_but_unread();
-  if (unread.empty()) return;
-  std::string names;
-  for (const auto& name : unread) names += (names.empty() ? "--" : ", --") + name;
-  throw ParameterError(
-      fmt::format("parameter {}: given, but problem {} does not use it with "
-                  "the other options given; leave it out",
-                  names, problem.name));
-}
-
-// The last guard: a value that overflowed (dustyshock at --dtg 1e300 had printed inf) is an
-// error naming the column, the position and the time, never a row of the CSV.
-void refuse_non_finite(const analytic::ProblemInfo& problem, const Table& tab, double t) {
-  for (std::size_t c = 0; c < tab.columns.size(); ++c)
-    for (std::size_t i = 0; i < tab.rows(); ++i)
-      if (!std::isfinite(tab.columns[c][i]))
-        throw std::runtime_error(fmt::format(
-            "analytic {}: {} = {} at x = {}, t = {}: the parameters are beyond the range where "
-            "the solution can be evaluated in double precision",
-            problem.name, tab.names[c], tab.columns[c][i], tab.columns[0][i], t));
-}
-
 void run_problem(const analytic::ProblemInfo& problem, const CLI::App& sub,
                  const AnalyticOptions& opts) {
   const ParamValues values = ParamValues::parse(problem.params, given_text(sub, opts.params));
@@ -80,8 +55,8 @@ void run_problem(const analytic::ProblemInfo& problem, const CLI::App& sub,
   // number of times (--t 0:1:100000 --x 0:1:100000 is 1e10 rows, streamed).
   for (std::size_t it = 0; it < times.size(); ++it) {
     Table tab = problem.evaluate(values, times[it], xs);
-    if (it == 0) refuse_unread(problem, values);
-    refuse_non_finite(problem, tab, times[it]);
+    if (it == 0) analytic::refuse_unread(problem, values);
+    analytic::refuse_non_finite(problem, tab, times[it]);
     if (times.size() > 1) {  // several times: a leading t column, blocks in time order
       tab.names.insert(tab.names.begin(), "t");
       tab.columns.insert(tab.columns.begin(), std::vector<double>(tab.rows(), times[it]));

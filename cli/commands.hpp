@@ -1,6 +1,8 @@
 // The `multigrain` subcommands; each registers itself on the CLI11 app and runs when selected.
 #pragma once
 
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 #include <map>
 #include <memory>
@@ -34,10 +36,9 @@ inline std::string json_text(const nlohmann::json& j, int indent) {
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-/// `multigrain check`'s JSON for one snapshot (for the report's external-snapshot section).
-nlohmann::json check_snapshot(const std::string& problem,
-                              const std::map<std::string, std::string>& given,
-                              const std::string& path, const std::string& format);
+/// An installed tree's data (PREFIX/share/multigrain, found from the binary's own path, so that
+/// the install is relocatable); empty when the binary runs from its build tree.
+std::filesystem::path installed_share_dir();
 
 void add_analytic_command(CLI::App& app);
 void add_check_command(CLI::App& app);

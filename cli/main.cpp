@@ -153,8 +153,11 @@ int main(int argc, char** argv) {
   CLI::App app{"multigrain: verification suite and benchmark harness for SPH dust-gas algorithms"};
   app.require_subcommand(1);
   const auto& build = multigrain::build_info();
-  app.set_version_flag("--version", fmt::format("multigrain {}\ncommit {}\nbuild {}", build.version,
-                                                build.commit, build.flags));
+  const auto share = multigrain::cli::installed_share_dir();
+  app.set_version_flag(
+      "--version",
+      fmt::format("multigrain {}\ncommit {}\nbuild {}\ndata {}", build.version, build.commit,
+                  build.flags, share.empty() ? "the source tree (not installed)" : share.string()));
   multigrain::cli::add_analytic_command(app);
   multigrain::cli::add_run_command(app);
   multigrain::cli::add_list_command(app);

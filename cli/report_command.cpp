@@ -16,6 +16,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "multigrain/check/check.hpp"
 #include "multigrain/common/atomic_file.hpp"
 #include "multigrain/studies/studies.hpp"
 
@@ -141,10 +142,18 @@ void verify_command(const VerifyCli& o) {
   if (!all_passed(results)) throw std::runtime_error("a study failed its expectation (see above)");
 }
 
-/// The renderer: $MULTIGRAIN_REPORTS_DIR, else the source tree's reports/ (compiled in).
+/// The renderer: $MULTIGRAIN_REPORTS_DIR, else the installed tree's, else the source tree's
+/// reports/ (compiled in, for the build tree).
 std::filesystem::path reports_dir() {
   if (const char* env = std::getenv("MULTIGRAIN_REPORTS_DIR")) return env;
+  if (const auto share = installed_share_dir(); !share.empty()) return share / "reports";
   return MULTIGRAIN_REPORTS_DIR;
+}
+
+/// The committed Phantom fixtures: the installed tree's, else the source tree's.
+std::filesystem::path fixtures_dir() {
+  if (const auto share = installed_share_dir(); !share.empty()) return share / "fixtures";
+  return MULTIGRAIN_FIXTURES_DIR;
 }
 
 /// Debian's python3 (where apt puts matplotlib and Jinja2), unless $MULTIGRAIN_PYTHON says.
@@ -178,8 +187,7 @@ int run_program(const std::vector<std::string>& args) {
 /// results beside ours this way).
 nlohmann::json external_snapshots(const std::string& dir) {
   nlohmann::json out = nlohmann::json::array();
-  const std::filesystem::path fixture =
-      std::filesystem::path(MULTIGRAIN_FIXTURES_DIR) / "phantom" / "dustywave_K1000_00001";
+  const std::filesystem::path fixture = fixtures_dir() / "phantom" / "dustywave_K1000_00001";
   if (std::filesystem::exists(fixture)) {
     nlohmann::json entry;
     entry["source"] =
@@ -187,7 +195,8 @@ nlohmann::json external_snapshots(const std::string& dir) {
     // Named relative to the source tree: the page carries no path of the machine it was made on.
     const std::string shown = "verification/fixtures/phantom/dustywave_K1000_00001";
     entry["command"] = "multigrain check dustywave " + shown + " --K 1000";
-    nlohmann::json snapshot = check_snapshot("dustywave", {{"K", "1000"}}, fixture.string(), "auto");
+    nlohmann::json snapshot =
+        check::check_snapshot("dustywave", {{"K", "1000"}}, fixture.string(), "auto");
     snapshot["file"] = shown;
     entry["check"] = {{"problem", "dustywave"},
                       {"snapshots", nlohmann::json::array({snapshot})}};
@@ -293,6 +302,15 @@ void add_report_command(CLI::App& app) {
   report->add_option("--snapshots", report_options->snapshots,
                      "directory of `multigrain check --json` outputs to render beside ours");
   report->callback([report_options] { report_command(*report_options); });
+}
+
+std::filesystem::path installed_share_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const auto share = exe.parent_path().parent_path() / "share" / "multigrain";
+  return std::filesystem::exists(share / "reports" / "render.py", ec) ? share
+                                                                      : std::filesystem::path{};
 }
 
 }  // namespace multigrain::cli

@@ -17,5 +17,6 @@ add_library(multigrain_common src/params.cpp src/table.cpp src/atomic_file.cpp s
   ${MULTIGRAIN_BUILD_INFO})
 add_library(multigrain::common ALIAS multigrain_common)
 add_dependencies(multigrain_common multigrain_build_info)
-target_include_directories(multigrain_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(multigrain_common PUBLIC fmt::fmt PRIVATE multigrain_flags)
+target_include_directories(multigrain_common PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(multigrain_common PUBLIC fmt::fmt PRIVATE $<BUILD_INTERFACE:multigrain_flags>)

@@ -8,6 +8,7 @@ packages=(build-essential cmake ninja-build ccache pkg-config
   python3-matplotlib python3-jinja2
   clang libclang-rt-14-dev  # clang and libFuzzer: the fuzz targets (verification/fuzz)
   valgrind  # cachegrind: the instruction counts of benchmarks/compare.py
+  gfortran  # examples/fortran: the C interface called from Fortran (verification/install_test.sh)
   chromium)  # headless: the report opened in a browser (reports/browser_test.py)
 missing=()
 for p in "${packages[@]}"; do

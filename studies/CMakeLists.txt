@@ -11,7 +11,8 @@ add_library(multigrain_studies src/harness.cpp src/judge.cpp src/registry.cpp sr
   src/cache_entry.cpp
   src/expected_costs.cpp ${CMAKE_CURRENT_BINARY_DIR}/expected_costs_baseline.cpp)
 add_library(multigrain::studies ALIAS multigrain_studies)
-target_include_directories(multigrain_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(multigrain_studies PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(multigrain_studies
   PUBLIC multigrain::scenes nlohmann_json::nlohmann_json
-  PRIVATE multigrain::common multigrain_flags fmt::fmt)
+  PRIVATE multigrain::common $<BUILD_INTERFACE:multigrain_flags> fmt::fmt)

@@ -51,6 +51,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
   add_subdirectory(solver)
 endif()
 add_subdirectory(scenes)
+add_subdirectory(capi)
 
 # The studies can fail: each deliberate fault fails exactly the studies that should catch it
 # (a separate build each, so label long).
@@ -70,3 +71,9 @@ target_link_libraries(snapshot_diff PRIVATE multigrain::readers multigrain_flags
 add_test(NAME restart_after_kill
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh $<TARGET_FILE:multigrain> $<TARGET_FILE:snapshot_diff>)
 set_tests_properties(restart_after_kill PROPERTIES LABELS "verification" TIMEOUT 900)
+
+# The installed package, the consumer and Fortran examples built against it, every installed
+# header alone, and the prefix moved (install_test.sh). Label install: in CI's release run.
+add_test(NAME install_and_consume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+  ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_and_consume PROPERTIES LABELS "install" TIMEOUT 900)

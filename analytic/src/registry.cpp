@@ -1,6 +1,9 @@
 // The list of analytic problems known to the command line.
 #include <fmt/format.h>
 
+#include <cmath>
+#include <stdexcept>
+
 #include "problems.hpp"
 
 namespace multigrain::analytic {
@@ -22,6 +25,43 @@ const std::vector<ProblemInfo>& problems() {
 
 const ProblemInfo& find_problem(const std::string& name) {
   return find_by_name(problems(), name, "problem");
+}
+
+// A given option that the problem never read does not apply to it (--rhod of a one-species
+// problem given --tau, say): refused, as `run` refuses them, before any row is written.
+void refuse_unread(const ProblemInfo& problem, const ParamValues& values) {
+  const auto unread = values.given_but_unread();
+  if (unread.empty()) return;
+  std::string names;
+  for (const auto& name : unread) names += (names.empty() ? "--" : ", --") + name;
+  throw ParameterError(
+      fmt::format("parameter {}: given, but problem {} does not use it with "
+                  "the other options given; leave it out",
+                  names, problem.name));
+}
+
+// The last guard: a value that overflowed (dustyshock at --dtg 1e300 had printed inf) is an
+// error naming the column, the position and the time, never a row of the CSV.
+void refuse_non_finite(const ProblemInfo& problem, const Table& tab, double t) {
+  for (std::size_t c = 0; c < tab.columns.size(); ++c)
+    for (std::size_t i = 0; i < tab.rows(); ++i)
+      if (!std::isfinite(tab.columns[c][i]))
+        throw std::runtime_error(fmt::format(
+            "analytic {}: {} = {} at x = {}, t = {}: the parameters are beyond the range where "
+            "the solution can be evaluated in double precision",
+            problem.name, tab.names[c], tab.columns[c][i], tab.columns[0][i], t));
+}
+
+Table evaluate(const std::string& name, const std::map<std::string, std::string>& params, double t,
+               const std::vector<double>& x) {
+  const ProblemInfo& problem = find_problem(name);
+  const ParamValues values = ParamValues::parse(problem.params, params);
+  if (!(t >= 0) || !std::isfinite(t))
+    throw ParameterError(fmt::format("parameter --t: {} must be finite and >= 0", t));
+  Table table = problem.evaluate(values, t, x);
+  refuse_unread(problem, values);
+  refuse_non_finite(problem, table, t);
+  return table;
 }
 
 std::vector<ParamSpec> drag_param_specs(const std::string& default_K) {

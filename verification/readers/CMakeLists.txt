@@ -16,7 +16,7 @@ gtest_discover_tests(readers_test_phantom_mapping PROPERTIES LABELS "unit" DISCO
 
 # `check` on synthetic Phantom dumps (phantom_writer.hpp) of the problems the fixtures lack.
 add_executable(readers_test_check_phantom test_check_phantom.cpp)
-target_link_libraries(readers_test_check_phantom PRIVATE multigrain::cli GTest::gtest_main
+target_link_libraries(readers_test_check_phantom PRIVATE multigrain::check GTest::gtest_main
   multigrain_flags)
 if(MULTIGRAIN_FP_TRAPS)
   target_sources(readers_test_check_phantom PRIVATE ${PROJECT_SOURCE_DIR}/verification/fp_traps.cpp)

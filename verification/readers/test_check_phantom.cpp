@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include <fmt/format.h>
-#include "commands.hpp"
+#include "multigrain/check/check.hpp"
 
 #include "multigrain/analytic/problem.hpp"
 #include "multigrain/common/params.hpp"
@@ -113,7 +113,7 @@ PhantomDump dustybox_dump(double t, double totmom) {
 
 TEST(CheckPhantom, DustyboxTakesDensitiesAndTheInitialDustVelocityFromTheDump) {
   const auto path = write_dump(dustybox_dump(0.5, 2.0), "dustybox_00001");
-  const json j = multigrain::cli::check_snapshot("dustybox", {{"K", "1,10"}}, path, "phantom");
+  const json j = multigrain::check::check_snapshot("dustybox", {{"K", "1,10"}}, path, "phantom");
   EXPECT_NEAR(param(j, "rhog"), 1.0, 1e-14);
   EXPECT_NEAR(param(j, "vd"), 1.0, 1e-14);
   EXPECT_EQ(j.at("params").at("tmax"), "0.5");
@@ -121,14 +121,14 @@ TEST(CheckPhantom, DustyboxTakesDensitiesAndTheInitialDustVelocityFromTheDump) {
   EXPECT_EQ(j.at("param_sources").at("K"), "given");
   for (const char* field : {"v_g", "v_d1", "v_d2"}) EXPECT_LT(error_of(j, field), 1e-14) << field;
   // A wrong initial velocity is seen: the mapping is what makes the errors vanish.
-  const json wrong =
-      multigrain::cli::check_snapshot("dustybox", {{"K", "1,10"}, {"vd", "0.9"}}, path, "phantom");
+  const json wrong = multigrain::check::check_snapshot("dustybox", {{"K", "1,10"}, {"vd", "0.9"}},
+                                                       path, "phantom");
   EXPECT_GT(error_of(wrong, "v_d2"), 1e-3);
 }
 
 TEST(CheckPhantom, DustyboxAtTimeZeroTakesEachPhasesMeanVelocity) {
   const auto path = write_dump(dustybox_dump(0.0, 2.0), "dustybox_00000");
-  const json j = multigrain::cli::check_snapshot("dustybox", {{"K", "1,10"}}, path, "phantom");
+  const json j = multigrain::check::check_snapshot("dustybox", {{"K", "1,10"}}, path, "phantom");
   EXPECT_EQ(param(j, "vg"), 0.0);
   EXPECT_EQ(j.at("param_sources").at("vd"), "file (mean velocities at t = 0)");
   for (const char* field : {"v_g", "v_d1", "v_d2"}) EXPECT_EQ(error_of(j, field), 0.0) << field;
@@ -177,25 +177,26 @@ PhantomDump shock_dump(const std::string& problem, double gamma, double dtg, dou
 
 TEST(CheckPhantom, SodTakesGammaFromTheDumpAndPutsTheInterfaceAtZero) {
   const auto path = write_dump(shock_dump("sod", 5.0 / 3.0, 0.0, 0.15, false), "sod_00001");
-  const json j = multigrain::cli::check_snapshot("sod", {}, path, "phantom");
+  const json j = multigrain::check::check_snapshot("sod", {}, path, "phantom");
   EXPECT_EQ(j.at("param_sources").at("gamma"), "file");
   EXPECT_EQ(j.at("param_sources").at("tmax"), "file (time)");
   // float32 h: rho to ~3e-7 relative; the velocity and u are stored exactly.
   EXPECT_LT(error_of(j, "rho_g"), 1e-6);
   EXPECT_LT(error_of(j, "v_g"), 1e-15);
   EXPECT_LT(error_of(j, "u_g"), 1e-15);
-  const json wrong = multigrain::cli::check_snapshot("sod", {{"gamma", "1.4"}}, path, "phantom");
+  const json wrong = multigrain::check::check_snapshot("sod", {{"gamma", "1.4"}}, path, "phantom");
   EXPECT_GT(error_of(wrong, "u_g"), 1e-3);
 }
 
 TEST(CheckPhantom, DustyshockTakesTheDustToGasRatioFromTheHeadersMasses) {
   const auto path = write_dump(shock_dump("dustyshock", 1.4, 0.5, 0.1, true), "dustyshock_00001");
-  const json j = multigrain::cli::check_snapshot("dustyshock", {}, path, "phantom");
+  const json j = multigrain::check::check_snapshot("dustyshock", {}, path, "phantom");
   EXPECT_EQ(j.at("params").at("dtg"), "0.5");
   EXPECT_EQ(j.at("params").at("gamma"), "1.4");
   for (const char* field : {"rho_g", "rho_d"}) EXPECT_LT(error_of(j, field), 1e-6) << field;
   for (const char* field : {"v_g", "v_d"}) EXPECT_LT(error_of(j, field), 1e-15) << field;
-  const json wrong = multigrain::cli::check_snapshot("dustyshock", {{"dtg", "1"}}, path, "phantom");
+  const json wrong =
+      multigrain::check::check_snapshot("dustyshock", {{"dtg", "1"}}, path, "phantom");
   EXPECT_GT(error_of(wrong, "rho_d"), 1e-3);
 }
 
@@ -204,7 +205,7 @@ TEST(CheckPhantom, AnAdiabaticProblemRefusesADumpWithoutInternalEnergy) {
   d.arrays.pop_back();  // no u, as an isothermal Phantom build writes
   const auto path = write_dump(d, "sod_isothermal_00001");
   try {
-    multigrain::cli::check_snapshot("sod", {}, path, "phantom");
+    multigrain::check::check_snapshot("sod", {}, path, "phantom");
     FAIL() << "no error";
   } catch (const multigrain::ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("no internal energy"), std::string::npos) << e.what();
@@ -248,14 +249,14 @@ TEST(CheckPhantom, DiffusionTakesTheBoxAndTheSoundSpeedFromTheDump) {
               {"vy", std::vector<double>(x.size(), 0.0)},
               {"vz", std::vector<double>(x.size(), 0.0)}};
   const auto path = write_dump(d, "dustydiffuse_00001");
-  const json j = multigrain::cli::check_snapshot("diffusion", {{"ts", "0.1"}}, path, "phantom");
+  const json j = multigrain::check::check_snapshot("diffusion", {{"ts", "0.1"}}, path, "phantom");
   EXPECT_NEAR(param(j, "L"), 1.5, 1e-14);
   EXPECT_NEAR(param(j, "cs"), 2.0, 1e-14);
   EXPECT_EQ(param(j, "species"), 2.0);
   EXPECT_EQ(j.at("param_sources").at("cs"), "file (sqrt(2/3 RK2), Phantom's polyk)");
   EXPECT_LT(error_of(j, "eps"), 1e-15);
   const json wrong =
-      multigrain::cli::check_snapshot("diffusion", {{"ts", "0.1"}, {"cs", "1"}}, path, "phantom");
+      multigrain::check::check_snapshot("diffusion", {{"ts", "0.1"}, {"cs", "1"}}, path, "phantom");
   EXPECT_GT(error_of(wrong, "eps"), 1e-5);
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,17 @@ struct ProblemInfo {
 const std::vector<ProblemInfo>& problems();
 /// The problem called `name`; throws ParameterError (listing the known names) otherwise.
 const ProblemInfo& find_problem(const std::string& name);
+
+/// Problem `name` at time t on the positions x, with `params` (by name without "--", as text as
+/// on the command line; the rest default): the table `multigrain analytic` prints. Throws
+/// ParameterError naming a bad, inconsistent or unread parameter or a bad t, and
+/// std::runtime_error where a value is not finite (beyond double precision).
+Table evaluate(const std::string& name, const std::map<std::string, std::string>& params, double t,
+               const std::vector<double>& x);
+/// The checks evaluate() makes, for a caller that evaluates itself: a given parameter the
+/// problem did not read (ParameterError), and a non-finite value in the table at time t.
+void refuse_unread(const ProblemInfo& problem, const ParamValues& values);
+void refuse_non_finite(const ProblemInfo& problem, const Table& table, double t);
 
 // The drag-parameter convention shared by the problems and the scenes built on them.
 /// Parameter specs for per-species drag: --K (list), --tau (list), --ts (one species only).
