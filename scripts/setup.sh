@@ -6,6 +6,7 @@ packages=(build-essential cmake ninja-build ccache pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   python3-matplotlib python3-jinja2
+  python3-dev python3-numpy python3-pybind11 pybind11-dev python3-pytest  # python/ (import multigrain)
   clang libclang-rt-14-dev  # clang and libFuzzer: the fuzz targets (verification/fuzz)
   valgrind  # cachegrind: the instruction counts of benchmarks/compare.py
   gfortran  # examples/fortran: the C interface called from Fortran (verification/install_test.sh)

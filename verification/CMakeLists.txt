@@ -77,3 +77,9 @@ set_tests_properties(restart_after_kill PROPERTIES LABELS "verification" TIMEOUT
 add_test(NAME install_and_consume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_and_consume PROPERTIES LABELS "install" TIMEOUT 900)
+
+# The parameter pages in docs/ are the command's own --help (scripts/make_docs.py): a spec
+# changed without its page fails here.
+add_test(NAME docs_up_to_date COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_docs.py
+  $<TARGET_FILE:multigrain> --check)
+set_tests_properties(docs_up_to_date PROPERTIES LABELS "cli")

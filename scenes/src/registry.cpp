@@ -24,7 +24,8 @@ const std::vector<SceneInfo>& scenes() {
        "particles); error against the exact N-species solution",
        dustywave_params(), dustywave},
       {"dustyshock",
-       "two-fluid shock tube, dust-to-gas ratio 1 (1D); error against the coupled Riemann solution",
+       "shock tube with dust, dust-to-gas ratio 1 (1D; two-fluid, or one-fluid mixture "
+       "particles); error against the perfectly coupled Riemann solution",
        dustyshock_params(), dustyshock},
       {"dustyshock-steady",
        "steady finite-drag J-shock grown from colliding streams, N dust phases (1D, two-fluid); "
@@ -32,7 +33,8 @@ const std::vector<SceneInfo>& scenes() {
        dustyshock_steady_params(), dustyshock_steady},
       {"settling",
        "one-fluid dust settling in a disc column, N grain sizes, Epstein drag (1D/3D); errors "
-       "of eps_j against the TVA PDE, fronts against the single-grain ODE",
+       "of eps_j and rho_d,j against the multi-species TVA column, fronts against its fronts "
+       "(and the single-grain ODE's)",
        settling_params(), settling},
   };
   return all;
