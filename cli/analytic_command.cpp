@@ -49,8 +49,7 @@ void run_problem(const analytic::ProblemInfo& problem, const CLI::App& sub,
       parse_number_list(opts.t.empty() ? problem.default_t : opts.t, "--t", kMaxTimes);
   const auto xs =
       parse_number_list(opts.x.empty() ? problem.default_x : opts.x, "--x", kMaxPositions);
-  for (double t : times)
-    if (t < 0) throw ParameterError(fmt::format("parameter --t: {} must be >= 0", t));
+  for (double t : times) analytic::refuse_bad_time(t);
   // One block per time, written as it is evaluated: memory holds one time's rows, whatever the
   // number of times (--t 0:1:100000 --x 0:1:100000 is 1e10 rows, streamed).
   for (std::size_t it = 0; it < times.size(); ++it) {

@@ -52,12 +52,16 @@ void refuse_non_finite(const ProblemInfo& problem, const Table& tab, double t) {
             problem.name, tab.names[c], tab.columns[c][i], tab.columns[0][i], t));
 }
 
+void refuse_bad_time(double t) {
+  if (!(t >= 0) || !std::isfinite(t))
+    throw ParameterError(fmt::format("parameter --t: {} must be finite and >= 0", t));
+}
+
 Table evaluate(const std::string& name, const std::map<std::string, std::string>& params, double t,
                const std::vector<double>& x) {
   const ProblemInfo& problem = find_problem(name);
   const ParamValues values = ParamValues::parse(problem.params, params);
-  if (!(t >= 0) || !std::isfinite(t))
-    throw ParameterError(fmt::format("parameter --t: {} must be finite and >= 0", t));
+  refuse_bad_time(t);
   Table table = problem.evaluate(values, t, x);
   refuse_unread(problem, values);
   refuse_non_finite(problem, table, t);

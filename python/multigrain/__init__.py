@@ -38,8 +38,9 @@ def _text(name, value):
     return ",".join(_text(name, v) for v in items)
 
 
-def _params(specs, kwargs, where):
-    known = {s["name"].replace("-", "_"): s["name"] for s in specs}
+def _params(names, kwargs, where):
+    """Keyword arguments as the command line's {name: text}, refusing names not in `names`."""
+    known = {n.replace("-", "_"): n for n in names}
     out = {}
     for key, value in kwargs.items():
         if key not in known:
@@ -68,7 +69,7 @@ def _make_problem(info):
         for tt in times:
             if not isinstance(tt, (int, float, _np.integer, _np.floating)) or isinstance(tt, bool):
                 raise ValueError(f"t: {tt!r} is not a number")
-        given = _params(info["params"], params, name)
+        given = _params([s["name"] for s in info["params"]], params, name)
         blocks = [_multigrain.evaluate(name, given, float(tt), xs) for tt in times]
         if len(blocks) == 1:
             return blocks[0]
@@ -112,13 +113,7 @@ def read_snapshot(path, format="auto"):
 def check(problem, path, format="auto", **params):
     """`multigrain check PROBLEM PATH` for one file: the same dict as one entry of its JSON's
     "snapshots" (errors by field and norm, params and where each came from, totals)."""
-    names = {s.replace("-", "_"): s for s in _multigrain.scene_params(problem)}
-    given = {}
-    for key, value in params.items():
-        if key not in names:
-            raise ValueError(f"check {problem}: unknown parameter '{key}' "
-                             f"(known: {', '.join(sorted(names))})")
-        given[names[key]] = _text(key, value)
+    given = _params(_multigrain.scene_params(problem), params, f"check {problem}")
     return _json.loads(_multigrain.check(problem, given, str(path), format))
 
 

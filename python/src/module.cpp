@@ -79,17 +79,23 @@ py::dict evaluate(const std::string& name, const std::map<std::string, std::stri
   return out;
 }
 
+/// A set's particles (the gas or mixture set, or a two-fluid dust phase): x0.., v0.., m, h, rho.
+template <class Set>
+void put_particles(py::dict& d, const Set& set, int dim) {
+  for (int k = 0; k < dim; ++k) {
+    d[py::str("x" + std::to_string(k))] = to_numpy(set.x[std::size_t(k)]);
+    d[py::str("v" + std::to_string(k))] = to_numpy(set.v[std::size_t(k)]);
+  }
+  d["m"] = to_numpy(set.m);
+  d["h"] = to_numpy(set.h);
+  d["rho"] = to_numpy(set.rho);
+}
+
 py::dict snapshot_dict(const multigrain::solver::Snapshot& s) {
   py::dict d;
   d["dim"] = s.dim;
   d["t"] = s.t;
-  for (int k = 0; k < s.dim; ++k) {
-    d[py::str("x" + std::to_string(k))] = to_numpy(s.x[std::size_t(k)]);
-    d[py::str("v" + std::to_string(k))] = to_numpy(s.v[std::size_t(k)]);
-  }
-  d["m"] = to_numpy(s.m);
-  d["h"] = to_numpy(s.h);
-  d["rho"] = to_numpy(s.rho);
+  put_particles(d, s, s.dim);
   if (!s.u.empty()) d["u"] = to_numpy(s.u);
   py::list eps;
   for (const auto& e : s.eps) eps.append(to_numpy(e));
@@ -97,13 +103,7 @@ py::dict snapshot_dict(const multigrain::solver::Snapshot& s) {
   py::list phases;
   for (const auto& ph : s.dust_phases) {
     py::dict p;
-    for (int k = 0; k < s.dim; ++k) {
-      p[py::str("x" + std::to_string(k))] = to_numpy(ph.x[std::size_t(k)]);
-      p[py::str("v" + std::to_string(k))] = to_numpy(ph.v[std::size_t(k)]);
-    }
-    p["m"] = to_numpy(ph.m);
-    p["h"] = to_numpy(ph.h);
-    p["rho"] = to_numpy(ph.rho);
+    put_particles(p, ph, s.dim);
     phases.append(p);
   }
   d["dust_phases"] = phases;

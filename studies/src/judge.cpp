@@ -173,33 +173,6 @@ const RunRecord* finest(const Study& study, const std::vector<const RunRecord*>&
   return best ? best : group.back();
 }
 
-/// Least squares of log(error) against log(resolution): the order is minus the slope, with the
-/// slope's standard error (0 with fewer than three points).
-std::pair<double, double> fit_order(const std::vector<double>& resolution,
-                                    const std::vector<double>& error) {
-  const std::size_t n = resolution.size();
-  std::vector<double> x(n), y(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x[i] = std::log(resolution[i]);
-    y[i] = std::log(error[i]);
-  }
-  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / double(n);
-  const double my = std::accumulate(y.begin(), y.end(), 0.0) / double(n);
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    sxx += (x[i] - mx) * (x[i] - mx);
-    sxy += (x[i] - mx) * (y[i] - my);
-  }
-  const double slope = sxy / sxx;
-  double residual = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double r = y[i] - (my + slope * (x[i] - mx));
-    residual += r * r;
-  }
-  const double stderr_slope = n > 2 ? std::sqrt(residual / double(n - 2) / sxx) : 0.0;
-  return {-slope, stderr_slope};
-}
-
 std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRecord>& runs) {
   std::vector<CheckResult> out;
   for (const Check& check : study.checks) {
@@ -456,6 +429,31 @@ std::vector<CheckResult> judge_runs(const Study& study, const std::vector<RunRec
   return out;
 }
 }  // namespace
+
+std::pair<double, double> fit_order(const std::vector<double>& resolution,
+                                    const std::vector<double>& error) {
+  const std::size_t n = resolution.size();
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = std::log(resolution[i]);
+    y[i] = std::log(error[i]);
+  }
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / double(n);
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / double(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+  }
+  const double slope = sxy / sxx;
+  double residual = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = y[i] - (my + slope * (x[i] - mx));
+    residual += r * r;
+  }
+  const double stderr_slope = n > 2 ? std::sqrt(residual / double(n - 2) / sxx) : 0.0;
+  return {-slope, stderr_slope};
+}
 
 std::vector<CheckResult> judge(const Study& study, const std::vector<RunRecord>& runs) {
   return judge_runs(study, runs);

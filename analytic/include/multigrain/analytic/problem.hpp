@@ -34,8 +34,10 @@ const ProblemInfo& find_problem(const std::string& name);
 /// std::runtime_error where a value is not finite (beyond double precision).
 Table evaluate(const std::string& name, const std::map<std::string, std::string>& params, double t,
                const std::vector<double>& x);
-/// The checks evaluate() makes, for a caller that evaluates itself: a given parameter the
-/// problem did not read (ParameterError), and a non-finite value in the table at time t.
+/// The checks evaluate() makes, for a caller that evaluates itself: a time that is not finite
+/// and >= 0 and a given parameter the problem did not read (ParameterError), and a non-finite
+/// value in the table at time t.
+void refuse_bad_time(double t);
 void refuse_unread(const ProblemInfo& problem, const ParamValues& values);
 void refuse_non_finite(const ProblemInfo& problem, const Table& table, double t);
 

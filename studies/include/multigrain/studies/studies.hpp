@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multigrain/scenes/scenes.hpp"
@@ -96,6 +97,11 @@ struct Check {
 /// measured for lower ones, |order - expected| / half-width for orders; NaN where it means
 /// nothing (bit-for-bit identity).
 double bound_use(const Check& check, double measured, double uncertainty);
+
+/// Least squares of log(error) against log(resolution): the order is minus the slope, with the
+/// slope's standard error (0 with fewer than three points). Positive, finite values expected.
+std::pair<double, double> fit_order(const std::vector<double>& resolution,
+                                    const std::vector<double>& error);
 
 /// A number another code reached on the same problem, in our norm of `field`; `where` names the
 /// run it stands beside by its axis labels (e.g. {"n", "16"}; empty: the study's last run).

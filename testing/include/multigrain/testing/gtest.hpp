@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "multigrain/check/check.hpp"
+#include "multigrain/studies/studies.hpp"
 
 namespace multigrain::testing {
 
@@ -40,8 +41,8 @@ inline ::testing::AssertionResult SnapshotMatches(const std::string& problem,
 }
 
 /// Whether `errors` fall with `resolution` at order `order` +- `tolerance`: the order is minus
-/// the least-squares slope of log(error) against log(resolution). At least two points, all
-/// positive and finite; the message gives the fitted order and its standard error.
+/// the least-squares slope of log(error) against log(resolution) (studies::fit_order). At least two
+/// points, all positive and finite; the message gives the fitted order and its standard error.
 inline ::testing::AssertionResult ConvergesAtOrder(const std::vector<double>& resolution,
                                                    const std::vector<double>& errors, double order,
                                                    double tolerance) {
@@ -49,29 +50,12 @@ inline ::testing::AssertionResult ConvergesAtOrder(const std::vector<double>& re
   if (n < 2 || errors.size() != n)
     return ::testing::AssertionFailure() << "need two or more resolutions with one error each ("
                                          << n << " resolutions, " << errors.size() << " errors)";
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
     if (!(resolution[i] > 0) || !(errors[i] > 0) || !std::isfinite(errors[i]))
       return ::testing::AssertionFailure() << "resolution " << resolution[i] << " has error "
                                            << errors[i] << ": not positive and finite";
-    const double x = std::log(resolution[i]), y = std::log(errors[i]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-  }
-  const double dn = double(n), det = dn * sxx - sx * sx;
-  const double slope = (dn * sxy - sx * sy) / det, fitted = -slope;
-  double sigma = 0;
-  if (n > 2) {
-    const double intercept = (sy - slope * sx) / dn;
-    double ss = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double r = std::log(errors[i]) - intercept - slope * std::log(resolution[i]);
-      ss += r * r;
-    }
-    sigma = std::sqrt(ss / (dn - 2) * dn / det);
-  }
+  // The studies' own fit (multigrain verify's order checks), so both judge alike.
+  const auto [fitted, sigma] = studies::fit_order(resolution, errors);
   std::ostringstream what;
   what << "fitted order " << fitted << " +- " << sigma << " over " << n << " resolutions; expected "
        << order << " +- " << tolerance;
